@@ -1,0 +1,65 @@
+#pragma once
+/// Shape data in world space, independent of the ray caster: triangle meshes (from
+/// OBJ files, quads and boxes) and analytic spheres. A shape can be sampled by area,
+/// which area lights use. Immutable after construction; thread-safe to read.
+
+#include <cstdint>
+#include <ostream>
+#include <variant>
+#include <vector>
+
+#include "mlt/core/aabb.h"
+#include "mlt/core/distribution.h"
+#include "mlt/core/vec.h"
+
+namespace mlt {
+
+struct TriangleMesh {
+    std::vector<Vec3> positions;   ///< world space
+    std::vector<uint32_t> indices; ///< 3 per triangle, counter-clockwise = front (normal)
+    size_t TriangleCount() const { return indices.size() / 3; }
+};
+
+struct Sphere {
+    Vec3 center;
+    float radius = 1;
+    bool flipNormals = false;  ///< normals point inwards (a camera inside a sphere)
+};
+
+/// A point on a shape, sampled by area.
+struct AreaSample {
+    Vec3 p;
+    Vec3 n;          ///< unit geometric normal (outward as the shape defines it)
+    float pdfArea;   ///< density with respect to area, 1 / total area
+};
+
+class Shape {
+public:
+    explicit Shape(TriangleMesh mesh);  ///< drops degenerate (zero-area) triangles
+    explicit Shape(Sphere sphere);
+
+    bool IsSphere() const { return std::holds_alternative<Sphere>(data_); }
+    const TriangleMesh& Mesh() const { return std::get<TriangleMesh>(data_); }
+    const Sphere& GetSphere() const { return std::get<Sphere>(data_); }
+    float Area() const { return area_; }
+    AABB Bounds() const;
+    /// Uniform point on the surface (density 1 / Area()).
+    AreaSample SampleArea(Vec2 u, float uPrim) const;
+    /// Unit geometric normal of triangle `prim` (ignored for spheres) at `p`.
+    Vec3 Normal(uint32_t prim, const Vec3& p) const;
+
+private:
+    std::variant<TriangleMesh, Sphere> data_;
+    Distribution1D triangleAreas_;
+    float area_ = 0;
+};
+
+std::ostream& operator<<(std::ostream& os, const Shape& s);
+
+/// Builders for the scene file's primitive shapes (before any transform).
+TriangleMesh MakeQuad(const Vec3& center, const Vec3& normal, const Vec3& u, float sizeU,
+                      float sizeV);
+/// Box of 12 triangles with outward normals (inward when `flipNormals`).
+TriangleMesh MakeBox(const Vec3& lo, const Vec3& hi, bool flipNormals);
+
+}  // namespace mlt

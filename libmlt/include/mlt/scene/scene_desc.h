@@ -1,0 +1,106 @@
+#pragma once
+/// Stage 1 of 3 (parse -> build -> render): the plain description of a scene file.
+/// Every value has been type- and range-checked by the parser; each entity remembers
+/// where it came from (file and JSON path) so the builder can report errors there.
+/// No third-party types.
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mlt/core/spectrum.h"
+#include "mlt/core/transform.h"
+#include "mlt/core/vec.h"
+
+namespace mlt {
+
+/// Where a value came from: the scene file and the JSON pointer of the value.
+struct SourceLoc {
+    std::string file;  ///< as given on the command line
+    std::string path;  ///< JSON pointer, e.g. "/shapes/2/material"
+};
+
+struct CameraDesc {
+    SourceLoc loc;
+    Vec3 eye{0, 1, 4}, lookAt{0, 1, 0}, up{0, 1, 0};
+    float fovDegrees = 40;  ///< vertical, in (0, 180)
+};
+
+struct FilmDesc {
+    SourceLoc loc;
+    int width = 352, height = 288;
+    float exposure = 0;  ///< stops, for the PNG preview only
+};
+
+struct MarcherDesc {
+    std::string method = "random_offset";  ///< equidistant | stratified | random_offset | delta
+    float step = 0.5f;                     ///< base step, in voxels
+};
+
+/// The `render` block; command-line flags override it (see RenderOptions).
+struct RenderDesc {
+    SourceLoc loc;
+    std::string integrator = "pt";
+    uint64_t seed = 1;
+    int spp = 16;
+    double mutationsPerPixel = 500;
+    int maxDepth = 64;
+    double timeLimit = 0;  ///< seconds; 0 = none
+    int threads = 0;       ///< 0 = all hardware threads
+    MarcherDesc marcher;
+};
+
+struct MaterialDesc {
+    SourceLoc loc;
+    std::string name;
+    std::string type;  ///< lambert | ward | mirror | dielectric
+    RGB albedo{0.8f};          ///< lambert
+    RGB diffuse{0.5f};         ///< ward
+    RGB specular{0.2f};        ///< ward
+    float roughness = 0.1f;    ///< ward alpha, > 0
+    RGB reflectance{1.0f};     ///< mirror; dielectric tint of reflection and transmission
+    float ior = 1.5f;          ///< dielectric, > 0
+};
+
+struct ShapeDesc {
+    SourceLoc loc;
+    std::string type;      ///< obj | quad | box | sphere
+    std::string file;      ///< obj: path resolved against the scene file's folder
+    Vec3 center{0}, normal{0, 1, 0};
+    std::optional<Vec3> u; ///< quad: explicit first in-plane axis
+    Vec2 size{1, 1};       ///< quad
+    Vec3 min{-1}, max{1};  ///< box
+    float radius = 1;      ///< sphere
+    bool flipNormals = false;
+    std::string material;  ///< name in `materials`
+    SourceLoc materialLoc;
+    RGB emission{0};       ///< radiance; black = not a light
+    bool twoSided = false;
+    Transform transform;
+};
+
+struct LightDesc {
+    SourceLoc loc;
+    std::string type;      ///< point | spot | sun | environment
+    Vec3 position{0}, direction{0, -1, 0};
+    RGB intensity{1};      ///< point, spot: radiant intensity (W/sr)
+    float coneAngle = 30, falloffAngle = 25;  ///< spot, degrees (half-angles)
+    RGB irradiance{1};     ///< sun, on a plane perpendicular to `direction`
+    float angularRadius = 0;  ///< sun, degrees; 0 = a delta direction
+    RGB radiance{1};       ///< environment
+};
+
+struct SceneDesc {
+    std::string file;      ///< the scene file as given
+    std::string directory; ///< its folder, for relative paths
+    CameraDesc camera;
+    FilmDesc film;
+    RenderDesc render;
+    std::map<std::string, MaterialDesc> materials;
+    std::vector<ShapeDesc> shapes;
+    std::vector<LightDesc> lights;
+};
+
+}  // namespace mlt

@@ -1,0 +1,30 @@
+# Three test programs, one per label: unit (fast, exact), stat (statistical, fixed
+# seeds, tolerances from the estimator's standard error), e2e (the apps and scenes).
+include(GoogleTest)
+
+file(GLOB MLT_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(mlt_test_support STATIC ${MLT_TEST_SUPPORT})
+target_include_directories(mlt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mlt_test_support PUBLIC mlt GTest::gtest)
+target_compile_definitions(mlt_test_support PUBLIC
+  MLT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MLT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  MLT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+foreach(label unit stat e2e)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/*.cpp)
+  if(sources)
+    add_executable(mlt_${label}_tests ${sources})
+    target_link_libraries(mlt_${label}_tests PRIVATE mlt_test_support GTest::gtest_main)
+    gtest_discover_tests(mlt_${label}_tests
+      WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+      PROPERTIES LABELS ${label}
+      DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+if(TARGET mlt_e2e_tests)
+  add_dependencies(mlt_e2e_tests mlt-render mlt-imgtool)
+  target_compile_definitions(mlt_e2e_tests PRIVATE
+    MLT_RENDER_EXE="$<TARGET_FILE:mlt-render>"
+    MLT_IMGTOOL_EXE="$<TARGET_FILE:mlt-imgtool>")
+endif()
