@@ -1,2 +1,156 @@
-// mlt-render: being built (issue 2).
-int main() { return 1; }
+// mlt-render: renders a scene file to an EXR (and optionally a PNG preview).
+// Exit codes: 0 done (or stopped by --time-limit), 1 bad input or I/O error,
+// 130 interrupted by Ctrl-C (the image of the work done is still written).
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include "mlt/core/error.h"
+#include "mlt/integrators/integrators.h"
+#include "mlt/io/exr.h"
+#include "mlt/io/png.h"
+#include "mlt/scene/scene_parser.h"
+#include "progress.h"
+
+namespace {
+
+std::atomic<bool> gCancel{false};
+
+extern "C" void OnInterrupt(int) {
+    gCancel = true;
+    std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
+}
+
+struct Options {
+    std::string scene, exr, png;
+    std::optional<std::string> integrator;
+    std::optional<int> spp, threads, width, height, maxDepth;
+    std::optional<double> timeLimit;
+    std::optional<uint64_t> seed;
+    std::optional<float> exposure;
+    bool quiet = false;
+};
+
+void AddOptions(CLI::App& app, Options& o) {
+    app.add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
+    app.add_option("-o,--output", o.exr, "Output EXR (default: <scene name>.exr)");
+    app.add_option("--png", o.png, "Also write an sRGB PNG preview here");
+    app.add_option("--integrator", o.integrator, "pt (overrides render.integrator)");
+    app.add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)");
+    app.add_option("--max-depth", o.maxDepth, "Maximum scattering events (render.max_depth)");
+    app.add_option("--time-limit", o.timeLimit,
+                   "Stop after this many seconds and write what is done (render.time_limit)");
+    app.add_option("--threads", o.threads, "Worker threads, 0 = all (render.threads)");
+    app.add_option("--seed", o.seed, "Random seed (render.seed)");
+    app.add_option("--width", o.width, "Image width in pixels (film.width)");
+    app.add_option("--height", o.height, "Image height in pixels (film.height)");
+    app.add_option("--exposure", o.exposure, "PNG exposure in stops (film.exposure)");
+    app.add_flag("-q,--quiet", o.quiet, "No progress output");
+}
+
+template <typename T>
+void Require(bool ok, const std::string& flag, const T& value, const std::string& what) {
+    if (ok) return;
+    std::ostringstream os;
+    os << "must be " << what << ", got " << value;
+    throw mlt::InputError("", flag, os.str());
+}
+
+/// Command-line values override the scene file's.
+void ApplyOverrides(const Options& o, mlt::SceneDesc& desc) {
+    mlt::RenderDesc& r = desc.render;
+    if (o.integrator) r.integrator = *o.integrator;
+    if (o.spp) { Require(*o.spp > 0, "--spp", *o.spp, "> 0"); r.spp = *o.spp; }
+    if (o.maxDepth) {
+        Require(*o.maxDepth >= 0, "--max-depth", *o.maxDepth, ">= 0");
+        r.maxDepth = *o.maxDepth;
+    }
+    if (o.timeLimit) {
+        Require(*o.timeLimit >= 0 && std::isfinite(*o.timeLimit), "--time-limit", *o.timeLimit,
+                ">= 0");
+        r.timeLimit = *o.timeLimit;
+    }
+    if (o.threads) { Require(*o.threads >= 0, "--threads", *o.threads, ">= 0"); r.threads = *o.threads; }
+    if (o.seed) r.seed = *o.seed;
+    if (o.width) { Require(*o.width > 0, "--width", *o.width, "> 0"); desc.film.width = *o.width; }
+    if (o.height) { Require(*o.height > 0, "--height", *o.height, "> 0"); desc.film.height = *o.height; }
+    if (o.exposure) {
+        Require(std::isfinite(*o.exposure), "--exposure", *o.exposure, "finite");
+        desc.film.exposure = *o.exposure;
+    }
+}
+
+void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int threads,
+                 mlt::Image& img) {
+    auto& m = img.metadata;
+    m["mlt/version"] = MLT_VERSION_STRING;
+    m["mlt/scene"] = desc.file;
+    m["mlt/integrator"] = desc.render.integrator;
+    m["mlt/seed"] = std::to_string(desc.render.seed);
+    m["mlt/spp"] = std::to_string(desc.render.spp);
+    m["mlt/spp_done"] = std::to_string(st.sppDone);
+    m["mlt/max_depth"] = std::to_string(desc.render.maxDepth);
+    m["mlt/render_time_s"] = std::to_string(st.seconds);
+    m["mlt/threads"] = std::to_string(threads);
+    m["mlt/rays"] = std::to_string(st.rays);
+    m["mlt/bad_samples"] = std::to_string(st.badSamples);
+    m["mlt/interrupted"] = st.interrupted ? "true" : "false";
+}
+
+int Run(const Options& o) {
+    mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene);
+    ApplyOverrides(o, desc);
+    std::string field = o.integrator ? "--integrator" : "/render/integrator";
+    auto integrator = mlt::MakeIntegrator(desc.render.integrator,
+                                          o.integrator ? "" : desc.file, field);
+    std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
+    std::string exrPath = o.exr.empty()
+                              ? std::filesystem::path(o.scene).stem().string() + ".exr"
+                              : o.exr;
+
+    mlt::ThreadPool pool(desc.render.threads);
+    mlt::app::Progress progress(o.quiet);
+    mlt::RenderControl control;
+    control.cancel = &gCancel;
+    control.timeLimit = desc.render.timeLimit;
+    control.progress = [&](double f) { progress.Update(f); };
+    std::signal(SIGINT, OnInterrupt);
+    mlt::RenderResult result = integrator->Render(*scene, pool, control);
+    std::signal(SIGINT, SIG_DFL);
+    progress.Finish();
+
+    AddMetadata(desc, result.stats, pool.Threads(), result.image);
+    mlt::WriteExr(exrPath, result.image);
+    if (!o.png.empty()) mlt::WritePng(o.png, result.image, desc.film.exposure);
+    const mlt::RenderStats& st = result.stats;
+    if (!o.quiet)
+        std::fprintf(stderr,
+                     "%s: %.1f spp in %.2f s (%.2f M rays/s), %llu bad samples%s -> %s\n",
+                     desc.render.integrator.c_str(), st.sppDone, st.seconds,
+                     st.rays / std::max(1e-9, st.seconds) * 1e-6,
+                     (unsigned long long)st.badSamples, st.interrupted ? ", interrupted" : "",
+                     exrPath.c_str());
+    return gCancel ? 130 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"mlt-render: physically based rendering of scenes with participating media"};
+    Options o;
+    AddOptions(app, o);
+    CLI11_PARSE(app, argc, argv);
+    try {
+        return Run(o);
+    } catch (const mlt::InputError& e) {
+        std::fprintf(stderr, "mlt-render: %s\n", e.what());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "mlt-render: internal error: %s\n", e.what());
+    }
+    return 1;
+}

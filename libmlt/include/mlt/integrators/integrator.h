@@ -1,0 +1,56 @@
+#pragma once
+/// Stage 3 of 3: integrators turn a Scene into an image. Implementations (listed in
+/// integrators/integrators.h): PathTracer (`pt`). BDPT and MLT come next.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "mlt/core/image.h"
+#include "mlt/parallel/parallel.h"
+#include "mlt/scene/scene.h"
+
+namespace mlt {
+
+/// How a render is steered from outside: cancellation (Ctrl-C), a time limit, and
+/// progress reports. A cancelled or timed-out render still returns a valid image of
+/// the work done.
+struct RenderControl {
+    const std::atomic<bool>* cancel = nullptr;  ///< render stops soon after it turns true
+    double timeLimit = 0;                       ///< seconds, 0 = none
+    /// Called with the fraction of the work done, from any thread (must be thread-safe).
+    std::function<void(double)> progress;
+};
+
+/// What a render did, for the log and the EXR metadata.
+struct RenderStats {
+    uint64_t samples = 0;          ///< camera samples (pt, bdpt) or mutations (mlt)
+    uint64_t rays = 0;             ///< ray casts, closest-hit and occlusion
+    uint64_t badSamples = 0;       ///< NaN, Inf or negative contributions, dropped
+    double seconds = 0;
+    bool interrupted = false;      ///< stopped by the time limit or cancellation
+    double sppDone = 0;            ///< mean samples per pixel actually taken
+};
+
+struct RenderResult {
+    Image image;
+    RenderStats stats;
+};
+
+class Integrator {
+public:
+    virtual ~Integrator() = default;
+    /// Renders `scene` with its own render settings. Thread-safe only in the sense that
+    /// it uses `pool` for its threads; one Render at a time per Integrator.
+    virtual RenderResult Render(const Scene& scene, ThreadPool& pool,
+                                const RenderControl& control) = 0;
+};
+
+/// The integrator named `name` ("pt"); throws InputError naming `field` otherwise.
+std::unique_ptr<Integrator> MakeIntegrator(const std::string& name, const std::string& file,
+                                           const std::string& field);
+
+}  // namespace mlt

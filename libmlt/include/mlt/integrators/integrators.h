@@ -1,0 +1,5 @@
+#pragma once
+/// The list of integrators. Adding one touches: its class, this list, MakeIntegrator in
+/// src/integrators/integrators.cpp, and its tests.
+
+#include "mlt/integrators/path_tracer.h"

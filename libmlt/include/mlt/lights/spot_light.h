@@ -1,0 +1,29 @@
+#pragma once
+/// Spot light: radiant intensity I inside `falloffAngle` of its axis, fading smoothly
+/// (Hermite smoothstep in cos theta) to zero at `coneAngle` (half-angles, degrees).
+
+#include "mlt/lights/light.h"
+
+namespace mlt {
+
+class SpotLight : public Light {
+public:
+    SpotLight(const Vec3& position, const Vec3& direction, const RGB& intensity,
+              float coneAngleDeg, float falloffAngleDeg);
+    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u, float uc) const override;
+    float PdfLi(const Vec3&, const Vec3&, const Vec3&, const Vec3&) const override { return 0; }
+    RGB Power() const override;
+    bool IsDelta() const override { return true; }
+    std::string ToString() const override;
+    /// Intensity towards the unit world direction `w` (leaving the light).
+    RGB Intensity(const Vec3& w) const;
+    const Vec3& Position() const { return p_; }
+    const Vec3& Axis() const { return axis_; }
+
+private:
+    Vec3 p_, axis_;
+    RGB I_;
+    float cosCone_, cosFalloff_;
+};
+
+}  // namespace mlt

@@ -1,0 +1,70 @@
+#pragma once
+/// Stage 2 of 3: the immutable, render-ready scene built from a SceneDesc. Integrators
+/// see only this. Thread-safe to read from any number of threads.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mlt/core/frame.h"
+#include "mlt/geometry/ray_caster.h"
+#include "mlt/geometry/shape.h"
+#include "mlt/lights/light.h"
+#include "mlt/lights/light_sampler.h"
+#include "mlt/materials/bsdf.h"
+#include "mlt/scene/camera.h"
+#include "mlt/scene/scene_desc.h"
+
+namespace mlt {
+
+/// A surface point found by a ray, with what shading it needs.
+struct SurfaceInteraction {
+    Vec3 p;              ///< world position
+    Vec3 ng;             ///< unit geometric normal, as the shape defines it
+    Frame frame;         ///< shading frame, z = ng
+    float t = 0;         ///< ray parameter
+    const Bsdf* bsdf = nullptr;
+    const Light* light = nullptr;  ///< the area light of an emissive shape, or null
+    int lightIndex = -1;
+    uint32_t shapeId = 0;
+};
+
+class Scene {
+public:
+    /// Builds the scene (stage 2). Throws InputError, with the file and JSON path of the
+    /// entity at fault, for what the parser could not check (an OBJ file, ...).
+    static std::unique_ptr<const Scene> Build(const SceneDesc& desc);
+
+    std::optional<SurfaceInteraction> Intersect(const Ray& ray) const;
+    /// V(x <-> y) between two points; normals as for SpawnRayTo (zero in a medium).
+    bool Unoccluded(const Vec3& p0, const Vec3& n0, const Vec3& p1, const Vec3& n1) const;
+    bool Occluded(const Ray& ray) const { return caster_->Occluded(ray); }
+
+    const Camera& GetCamera() const { return *camera_; }
+    const RenderDesc& Render() const { return desc_.render; }
+    const FilmDesc& Film() const { return desc_.film; }
+    const std::string& File() const { return desc_.file; }
+    const std::vector<std::unique_ptr<Light>>& Lights() const { return lights_; }
+    /// Indices (into Lights()) of the lights reached by rays that escape the scene.
+    const std::vector<int>& InfiniteLights() const { return infiniteLights_; }
+    const LightSampler& GetLightSampler() const { return lightSampler_; }
+    const std::vector<Shape>& Shapes() const { return shapes_; }
+    AABB Bounds() const { return bounds_; }
+
+private:
+    Scene() = default;
+    SceneDesc desc_;
+    std::unique_ptr<Camera> camera_;
+    std::vector<Shape> shapes_;             // fixed before the ray caster is built
+    std::vector<BsdfPtr> shapeBsdfs_;
+    std::vector<int> shapeLights_;          // light index per shape, -1 if none
+    std::vector<std::unique_ptr<Light>> lights_;
+    std::vector<int> infiniteLights_;
+    LightSampler lightSampler_;
+    std::unique_ptr<RayCaster> caster_;
+    AABB bounds_;
+    friend class SceneBuilder;
+};
+
+}  // namespace mlt

@@ -1,0 +1,15 @@
+#include "mlt/integrators/integrators.h"
+
+#include "mlt/core/error.h"
+
+namespace mlt {
+
+std::unique_ptr<Integrator> MakeIntegrator(const std::string& name, const std::string& file,
+                                           const std::string& field) {
+    if (name == "pt") return std::make_unique<PathTracer>();
+    if (name == "bdpt" || name == "mlt")
+        throw InputError(file, field, "integrator '" + name + "' is not implemented yet; use 'pt'");
+    throw InputError(file, field, "unknown integrator '" + name + "' (known: pt, bdpt, mlt)");
+}
+
+}  // namespace mlt

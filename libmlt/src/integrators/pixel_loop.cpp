@@ -1,0 +1,106 @@
+#include "mlt/integrators/pixel_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <vector>
+
+namespace mlt {
+namespace {
+
+constexpr int kTileSize = 16;
+
+struct Tile {
+    int x0, y0, x1, y1;
+};
+
+std::vector<Tile> MakeTiles(int width, int height) {
+    std::vector<Tile> tiles;
+    for (int y = 0; y < height; y += kTileSize)
+        for (int x = 0; x < width; x += kTileSize)
+            tiles.push_back({x, y, std::min(x + kTileSize, width), std::min(y + kTileSize, height)});
+    return tiles;
+}
+
+/// Sample ranges of the passes: 1, 1, 2, 4, ... up to 16 samples per pass, so that an
+/// early stop still covers the whole image evenly.
+std::vector<std::pair<int, int>> MakePasses(int spp) {
+    std::vector<std::pair<int, int>> passes;
+    int s = 0, size = 1;
+    while (s < spp) {
+        int e = std::min(spp, s + size);
+        passes.push_back({s, e});
+        s = e;
+        if (passes.size() > 1) size = std::min(16, size * 2);
+    }
+    return passes;
+}
+
+}  // namespace
+
+RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderControl& control,
+                          const PixelSampleFn& fn) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    const RenderDesc& rd = scene.Render();
+    const int width = scene.GetCamera().Width(), height = scene.GetCamera().Height();
+    const auto deadline =
+        start + std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(control.timeLimit > 0 ? control.timeLimit : 1e9));
+
+    Film film(width, height);
+    std::vector<Tile> tiles = MakeTiles(width, height);
+    std::vector<SampleCounters> tileCounters(tiles.size());
+    std::atomic<bool> stop{false};
+    std::atomic<uint64_t> pixelSamplesDone{0};
+    const double totalPixelSamples = double(width) * height * rd.spp;
+
+    auto shouldStop = [&] {
+        if (stop.load(std::memory_order_relaxed)) return true;
+        if ((control.cancel && control.cancel->load()) || Clock::now() > deadline) {
+            stop = true;
+            return true;
+        }
+        return false;
+    };
+
+    for (auto [s0, s1] : MakePasses(rd.spp)) {
+        pool.ParallelFor(int64_t(tiles.size()), [&](int64_t ti) {
+            const Tile& t = tiles[ti];
+            SampleCounters& counters = tileCounters[ti];
+            for (int y = t.y0; y < t.y1; ++y)
+                for (int x = t.x0; x < t.x1; ++x) {
+                    if (shouldStop()) return;
+                    uint64_t pixel = uint64_t(y) * width + x;
+                    for (int s = s0; s < s1; ++s) {
+                        Rng rng(HashSeed(rd.seed, pixel, uint64_t(s)));
+                        RGB L = fn(x, y, rng, counters);
+                        if (!L.IsFinite() || L.HasNegative()) {
+                            ++counters.bad;
+                            L = RGB(0);
+                        }
+                        film.AddSample(x, y, L);
+                    }
+                    uint64_t done = pixelSamplesDone.fetch_add(s1 - s0) + (s1 - s0);
+                    if (control.progress && (x == t.x1 - 1))
+                        control.progress(double(done) / totalPixelSamples);
+                }
+        });
+        if (stop) break;
+    }
+
+    RenderResult result;
+    result.image = film.Resolve();
+    RenderStats& st = result.stats;
+    for (const SampleCounters& c : tileCounters) {
+        st.rays += c.rays;
+        st.badSamples += c.bad;
+    }
+    st.samples = film.TotalSamples();
+    st.sppDone = double(st.samples) / (double(width) * height);
+    st.interrupted = stop.load();
+    st.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return result;
+}
+
+}  // namespace mlt

@@ -1,0 +1,34 @@
+#include "mlt/lights/environment_light.h"
+
+#include <sstream>
+
+#include "mlt/core/math.h"
+#include "mlt/core/sampling.h"
+
+namespace mlt {
+
+void EnvironmentLight::Preprocess(const AABB& b) {
+    sceneRadius_ = std::max(1e-6f, Length(b.Extent()) * 0.5f);
+}
+
+std::optional<LightLiSample> EnvironmentLight::SampleLi(const Vec3& ref, Vec2 u,
+                                                        float) const {
+    Vec3 wi = SampleUniformSphere(u);
+    return LightLiSample{L_, wi, ref + wi * (4 * sceneRadius_), Vec3(0), kInfinity,
+                         UniformSpherePdf()};
+}
+
+float EnvironmentLight::PdfLi(const Vec3&, const Vec3&, const Vec3&, const Vec3&) const {
+    return UniformSpherePdf();
+}
+
+// Power through the scene's bounding disk from every direction: 4 pi * pi r^2 * L.
+RGB EnvironmentLight::Power() const { return L_ * (4 * kPi * kPi * sceneRadius_ * sceneRadius_); }
+
+std::string EnvironmentLight::ToString() const {
+    std::ostringstream os;
+    os << "EnvironmentLight{L=" << L_ << "}";
+    return os.str();
+}
+
+}  // namespace mlt

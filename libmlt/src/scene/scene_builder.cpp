@@ -1,0 +1,144 @@
+// Stage 2: SceneDesc -> Scene. Creates materials, shapes (meshes in world space),
+// lights, and the ray caster; reports what the parser could not check.
+#include <cmath>
+
+#include "mlt/core/error.h"
+#include "mlt/lights/lights.h"
+#include "mlt/materials/materials.h"
+#include "mlt/scene/obj_loader.h"
+#include "mlt/scene/scene.h"
+
+namespace mlt {
+
+class SceneBuilder {
+public:
+    explicit SceneBuilder(const SceneDesc& desc) : desc_(desc) {}
+    std::unique_ptr<const Scene> Build();
+
+private:
+    BsdfPtr MakeMaterial(const MaterialDesc& m) const;
+    Shape MakeShape(const ShapeDesc& s) const;
+    std::unique_ptr<Light> MakeLight(const LightDesc& l) const;
+
+    const SceneDesc& desc_;
+};
+
+BsdfPtr SceneBuilder::MakeMaterial(const MaterialDesc& m) const {
+    if (m.type == "lambert") return std::make_shared<Lambert>(m.albedo);
+    if (m.type == "ward") return std::make_shared<Ward>(m.diffuse, m.specular, m.roughness);
+    if (m.type == "mirror") return std::make_shared<Mirror>(m.reflectance);
+    if (m.type == "dielectric") return std::make_shared<Dielectric>(m.ior, m.reflectance);
+    throw InputError(m.loc.file, m.loc.path + "/type", "unknown material type '" + m.type + "'");
+}
+
+namespace {
+
+/// Applies `t` to a mesh built in object space, keeping its normals outward.
+TriangleMesh TransformMesh(TriangleMesh mesh, const Transform& t) {
+    if (t.IsIdentity()) return mesh;
+    for (Vec3& p : mesh.positions) p = t.ApplyPoint(p);
+    if (t.SwapsHandedness())
+        for (size_t i = 0; i < mesh.indices.size(); i += 3)
+            std::swap(mesh.indices[i + 1], mesh.indices[i + 2]);
+    return mesh;
+}
+
+/// The in-plane axis of a quad: explicit `u`, or the first of the world axes other
+/// than the normal's dominant one (scene-format.md).
+Vec3 QuadAxis(const ShapeDesc& s) {
+    Vec3 n = Normalize(s.normal);
+    if (s.u) return Normalize(*s.u - n * Dot(*s.u, n));
+    int dominant = MaxDimension(Abs(n));
+    Vec3 u = dominant == 0 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
+    return Normalize(u - n * Dot(u, n));
+}
+
+}  // namespace
+
+Shape SceneBuilder::MakeShape(const ShapeDesc& s) const {
+    if (s.type == "obj") return Shape(LoadObj(s.file, s.transform));
+    if (s.type == "quad") {
+        Vec3 n = Normalize(s.normal), u = QuadAxis(s);
+        return Shape(TransformMesh(MakeQuad(s.center, n, u, s.size.x, s.size.y), s.transform));
+    }
+    if (s.type == "box")
+        return Shape(TransformMesh(MakeBox(s.min, s.max, s.flipNormals), s.transform));
+    if (s.type == "sphere") {
+        const Transform& t = s.transform;
+        Vec3 ax = t.ApplyVector({1, 0, 0}), ay = t.ApplyVector({0, 1, 0}),
+             az = t.ApplyVector({0, 0, 1});
+        float sx = Length(ax), sy = Length(ay), sz = Length(az);
+        float smax = std::max(sx, std::max(sy, sz)), smin = std::min(sx, std::min(sy, sz));
+        if (smax - smin > 1e-5f * smax || std::abs(Dot(ax, ay)) > 1e-5f * sx * sy)
+            throw InputError(s.loc.file, s.loc.path + "/transform",
+                             "a sphere's transform must scale uniformly (use an obj mesh "
+                             "for an ellipsoid)");
+        Sphere sp{t.ApplyPoint(s.center), s.radius * sx, s.flipNormals};
+        return Shape(sp);
+    }
+    throw InputError(s.loc.file, s.loc.path + "/type", "unknown shape type '" + s.type + "'");
+}
+
+std::unique_ptr<Light> SceneBuilder::MakeLight(const LightDesc& l) const {
+    if (l.type == "point") return std::make_unique<PointLight>(l.position, l.intensity);
+    if (l.type == "spot")
+        return std::make_unique<SpotLight>(l.position, l.direction, l.intensity, l.coneAngle,
+                                           l.falloffAngle);
+    if (l.type == "sun")
+        return std::make_unique<SunLight>(l.direction, l.irradiance, l.angularRadius);
+    if (l.type == "environment") return std::make_unique<EnvironmentLight>(l.radiance);
+    throw InputError(l.loc.file, l.loc.path + "/type", "unknown light type '" + l.type + "'");
+}
+
+std::unique_ptr<const Scene> SceneBuilder::Build() {
+    std::unique_ptr<Scene> scene(new Scene());
+    scene->desc_ = desc_;
+    const CameraDesc& c = desc_.camera;
+    scene->camera_ = std::make_unique<Camera>(c.eye, c.lookAt, c.up, c.fovDegrees,
+                                              desc_.film.width, desc_.film.height);
+    std::map<std::string, BsdfPtr> materials;
+    for (const auto& [name, m] : desc_.materials) materials[name] = MakeMaterial(m);
+
+    // Shapes first, in full, so that their addresses are stable for lights and Embree.
+    scene->shapes_.reserve(desc_.shapes.size());
+    for (const ShapeDesc& s : desc_.shapes) {
+        scene->shapes_.push_back(MakeShape(s));
+        if (scene->shapes_.back().Area() <= 0)
+            throw InputError(s.loc.file, s.loc.path, "shape has zero area");
+        auto it = materials.find(s.material);
+        if (it == materials.end())
+            throw InputError(s.materialLoc.file, s.materialLoc.path,
+                             "no material named '" + s.material + "'");
+        scene->shapeBsdfs_.push_back(it->second);
+    }
+    for (size_t i = 0; i < desc_.shapes.size(); ++i) {
+        const ShapeDesc& s = desc_.shapes[i];
+        int index = -1;
+        if (!s.emission.IsBlack()) {
+            index = int(scene->lights_.size());
+            scene->lights_.push_back(
+                std::make_unique<AreaLight>(&scene->shapes_[i], s.emission, s.twoSided));
+        }
+        scene->shapeLights_.push_back(index);
+    }
+    for (const LightDesc& l : desc_.lights) scene->lights_.push_back(MakeLight(l));
+
+    std::vector<const Shape*> shapePtrs;
+    for (const Shape& s : scene->shapes_) shapePtrs.push_back(&s);
+    scene->caster_ = std::make_unique<RayCaster>(shapePtrs);
+    scene->bounds_ = scene->caster_->Bounds();
+    AABB lightBounds = scene->bounds_;
+    lightBounds.Expand(c.eye);
+    for (size_t i = 0; i < scene->lights_.size(); ++i) {
+        scene->lights_[i]->Preprocess(lightBounds);
+        if (scene->lights_[i]->IsInfinite()) scene->infiniteLights_.push_back(int(i));
+    }
+    scene->lightSampler_ = LightSampler(scene->lights_);
+    return scene;
+}
+
+std::unique_ptr<const Scene> Scene::Build(const SceneDesc& desc) {
+    return SceneBuilder(desc).Build();
+}
+
+}  // namespace mlt
