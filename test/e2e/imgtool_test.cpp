@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mlt/io/exr.h"
+#include "mlt/io/png.h"
+#include "support/paths.h"
+
+namespace mlt {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+    int exitCode = -1;
+    std::string out, err;
+};
+
+std::string Quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+std::string ReadText(const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// Runs mlt-imgtool with `args` (already quoted), capturing stdout and stderr.
+RunResult RunImgtool(const std::string& dir, const std::string& args) {
+    const std::string errPath = dir + "/stderr.txt";
+    const std::string cmd = Quote(MLT_IMGTOOL_EXE) + " " + args + " 2>" + Quote(errPath);
+    RunResult r;
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    char buf[4096];
+    for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
+    const int status = pclose(pipe);
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = ReadText(errPath);
+    fs::remove(errPath);
+    return r;
+}
+
+/// The value of "key: value" in `text`, or "<missing>".
+std::string Value(const std::string& text, const std::string& key) {
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind(key + ": ", 0) == 0) return line.substr(key.size() + 2);
+    return "<missing>";
+}
+
+Image TestImage() {
+    Image img(4, 2);
+    img.pixels.assign(img.pixels.size(), RGB(0.5f, 0.25f, 2.0f));
+    img.pixels[0] = RGB(1.5f, 0.25f, 0.0f);
+    img.pixels[7] = RGB(std::numeric_limits<float>::quiet_NaN(), 0, 0);
+    img.metadata["spp"] = "16";
+    return img;
+}
+
+TEST(Imgtool, StatsPrintsKeyValueLines) {
+    const std::string dir = test::TempDir("imgtool_stats");
+    WriteExr(dir + "/a.exr", TestImage());
+    const RunResult r = RunImgtool(dir, "stats " + Quote(dir + "/a.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(Value(r.out, "size"), "4 2") << r.out;
+    EXPECT_EQ(Value(r.out, "pixels"), "8") << r.out;
+    // Seven finite pixels: r = (1.5 + 6 * 0.5) / 7, b = 12 / 7.
+    std::istringstream mean(Value(r.out, "mean"));
+    float mr = 0, mg = 0, mb = 0;
+    mean >> mr >> mg >> mb;
+    EXPECT_FLOAT_EQ(mr, 4.5f / 7) << r.out;
+    EXPECT_FLOAT_EQ(mg, 0.25f) << r.out;
+    EXPECT_FLOAT_EQ(mb, 12.0f / 7) << r.out;
+    EXPECT_EQ(Value(r.out, "min"), "0.5 0.25 0") << r.out;
+    EXPECT_EQ(Value(r.out, "max"), "1.5 0.25 2") << r.out;
+    EXPECT_EQ(Value(r.out, "nan_pixels"), "1") << r.out;
+    EXPECT_EQ(Value(r.out, "inf_pixels"), "0") << r.out;
+    EXPECT_EQ(Value(r.out, "finite_pixels"), "7") << r.out;
+}
+
+TEST(Imgtool, DiffOfIdenticalImagesIsZero) {
+    const std::string dir = test::TempDir("imgtool_diff_same");
+    Image img = TestImage();
+    img.pixels[7] = RGB(1.0f);
+    WriteExr(dir + "/a.exr", img);
+    WriteExr(dir + "/b.exr", img);
+    const RunResult r = RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " +
+                                            Quote(dir + "/b.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(Value(r.out, "rmse"), "0") << r.out;
+    EXPECT_EQ(Value(r.out, "rel_mse"), "0") << r.out;
+    EXPECT_EQ(Value(r.out, "mean_diff"), "0") << r.out;
+}
+
+TEST(Imgtool, DiffOfKnownImages) {
+    const std::string dir = test::TempDir("imgtool_diff_known");
+    Image a(1, 1), b(1, 1);
+    a.pixels[0] = RGB(2, 2, 1);
+    b.pixels[0] = RGB(1, 2, 3);
+    WriteExr(dir + "/a.exr", a);
+    WriteExr(dir + "/b.exr", b);
+    const RunResult r = RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " +
+                                            Quote(dir + "/b.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NEAR(std::stod(Value(r.out, "rmse")), std::sqrt(5.0 / 3.0), 1e-12) << r.out;
+    EXPECT_NEAR(std::stod(Value(r.out, "rel_mse")), (1 / 1.01 + 4 / 9.01) / 3, 1e-12);
+    EXPECT_NEAR(std::stod(Value(r.out, "mean_diff")), -1.0 / 3.0, 1e-12) << r.out;
+}
+
+TEST(Imgtool, DiffOfDifferentSizesFails) {
+    const std::string dir = test::TempDir("imgtool_diff_sizes");
+    WriteExr(dir + "/a.exr", Image(2, 2));
+    WriteExr(dir + "/b.exr", Image(2, 3));
+    const RunResult r = RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " +
+                                            Quote(dir + "/b.exr"));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err.rfind("mlt-imgtool: " + dir + "/a.exr: ", 0), 0u) << r.err;
+}
+
+TEST(Imgtool, ConvertMakesPng) {
+    const std::string dir = test::TempDir("imgtool_convert");
+    Image img(2, 1);
+    img.pixels = {RGB(0.5f), RGB(0.25f)};
+    WriteExr(dir + "/a.exr", img);
+    RunResult r = RunImgtool(dir, "convert " + Quote(dir + "/a.exr") + " " +
+                                      Quote(dir + "/a.png"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    Image png = ReadPng(dir + "/a.png");
+    ASSERT_EQ(png.width, 2);
+    EXPECT_EQ(LinearToSrgb8(png.pixels[0].g), 188);
+
+    r = RunImgtool(dir, "convert " + Quote(dir + "/a.exr") + " " + Quote(dir + "/b.png") +
+                            " --exposure 1");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    png = ReadPng(dir + "/b.png");
+    EXPECT_EQ(LinearToSrgb8(png.pixels[0].r), 255);
+    EXPECT_EQ(LinearToSrgb8(png.pixels[1].r), 188);
+}
+
+TEST(Imgtool, MissingInputFailsWithOneLineNamingTheFile) {
+    const std::string dir = test::TempDir("imgtool_missing");
+    const std::string missing = dir + "/missing.exr";
+    for (const std::string& args :
+         {"stats " + Quote(missing), "diff " + Quote(missing) + " " + Quote(missing),
+          "convert " + Quote(missing) + " " + Quote(dir + "/out.png")}) {
+        const RunResult r = RunImgtool(dir, args);
+        EXPECT_EQ(r.exitCode, 1) << args;
+        EXPECT_EQ(r.out, "") << args;
+        EXPECT_EQ(r.err.rfind("mlt-imgtool: " + missing + ": ", 0), 0u) << r.err;
+        ASSERT_FALSE(r.err.empty());
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    }
+    EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(Imgtool, UsageErrorsAndHelp) {
+    const std::string dir = test::TempDir("imgtool_usage");
+    RunResult r = RunImgtool(dir, "--help");
+    EXPECT_EQ(r.exitCode, 0);
+    for (const char* word : {"stats", "diff", "convert"})
+        EXPECT_NE(r.out.find(word), std::string::npos) << r.out;
+    r = RunImgtool(dir, "convert --help");
+    EXPECT_EQ(r.exitCode, 0);
+    EXPECT_NE(r.out.find("--exposure"), std::string::npos) << r.out;
+    r = RunImgtool(dir, "");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(r.err.rfind("mlt-imgtool: ", 0), 0u) << r.err;
+    r = RunImgtool(dir, "frobnicate x");
+    EXPECT_EQ(r.exitCode, 1);
+    r = RunImgtool(dir, "stats " + Quote(dir + "/a.tiff"));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("a.tiff"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace mlt
