@@ -2,11 +2,9 @@
 // Exit codes: 0 success, 1 bad input or usage (one line on stderr), 2 internal error.
 
 #include <CLI/CLI.hpp>
-
 #include <charconv>
 #include <cmath>
 #include <iostream>
-#include <map>
 #include <string>
 
 #include "mlt/core/error.h"
@@ -68,51 +66,60 @@ void Convert(const std::string& in, const std::string& out,
 
 struct Options {
     std::string statsImage, diffA, diffB, convertIn, convertOut;
+    std::string toneMap = "clamp";
     mlt::PngOptions png;
 };
 
 void AddCommands(CLI::App& app, Options& o) {
     CLI::App* stats = app.add_subcommand(
-        "stats", "Print size, per-channel mean/min/max over finite pixels and the counts "
-                 "of pixels with a NaN or an infinite channel, one 'key: value' a line.");
+        "stats",
+        "Print size, per-channel mean/min/max over finite pixels and the counts "
+        "of pixels with a NaN or an infinite channel, one 'key: value' a line.");
     stats->add_option("IMG", o.statsImage, "image (.exr or .png)")->required();
 
     CLI::App* diff = app.add_subcommand(
-        "diff", "Compare A with the reference B: rmse, rel_mse = mean((a-b)^2 / (b^2 + "
-                "0.01)), mean_diff = mean(A) - mean(B), max_abs_diff, non_finite_pixels.");
+        "diff",
+        "Compare A with the reference B: rmse, rel_mse = mean((a-b)^2 / (b^2 + "
+        "0.01)), mean_diff = mean(A) - mean(B), max_abs_diff, non_finite_pixels.");
     diff->add_option("A", o.diffA, "test image (.exr or .png)")->required();
     diff->add_option("B", o.diffB, "reference image (.exr or .png)")->required();
 
     CLI::App* convert = app.add_subcommand(
-        "convert", "Convert between .exr and .png. PNG output: scale by 2^exposure, tone "
-                   "map, sRGB, 8 bits; NaN/Inf pixels become black. EXR output: 32-bit "
-                   "float RGB scaled by 2^exposure, metadata kept.");
+        "convert",
+        "Convert between .exr and .png. PNG output: scale by 2^exposure, tone "
+        "map, sRGB, 8 bits; NaN/Inf pixels become black. EXR output: 32-bit "
+        "float RGB scaled by 2^exposure, metadata kept.");
     convert->add_option("IN", o.convertIn, "input image (.exr or .png)")->required();
     convert->add_option("OUT", o.convertOut, "output image (.exr or .png)")->required();
-    convert->add_option("--exposure", o.png.exposureStops, "exposure in stops (default 0)");
-    const std::map<std::string, mlt::ToneMap> toneMaps = {
-        {"clamp", mlt::ToneMap::Clamp}, {"reinhard", mlt::ToneMap::ReinhardLuminance}};
+    convert->add_option("--exposure", o.png.exposureStops,
+                        "exposure in stops (default 0)");
     convert
-        ->add_option("--tonemap", o.png.toneMap,
+        ->add_option("--tonemap", o.toneMap,
                      "PNG tone map: clamp (default; each channel clamped to [0, 1]) or "
-                     "reinhard (L/(1+L) on Rec.709 luminance, hue kept)")
-        ->transform(CLI::CheckedTransformer(toneMaps, CLI::ignore_case));
+                     "reinhard (colour scaled by 1/(1+L), L the Rec.709 luminance)")
+        ->transform(CLI::IsMember({"clamp", "reinhard"}, CLI::ignore_case));
     app.require_subcommand(1);
 }
 
 int Run(CLI::App& app, const Options& o) {
     if (app.got_subcommand("stats")) PrintStats(o.statsImage);
     if (app.got_subcommand("diff")) PrintDiff(o.diffA, o.diffB);
-    if (app.got_subcommand("convert")) Convert(o.convertIn, o.convertOut, o.png);
+    if (app.got_subcommand("convert")) {
+        mlt::PngOptions png = o.png;
+        png.toneMap = o.toneMap == "reinhard" ? mlt::ToneMap::ReinhardLuminance
+                                              : mlt::ToneMap::Clamp;
+        Convert(o.convertIn, o.convertOut, png);
+    }
     return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app("mlt-imgtool: statistics, comparison and conversion of images.\n"
-                 "Errors print one line 'mlt-imgtool: <file>: <message>' on stderr and "
-                 "exit with code 1 (2 for an internal error); no output file is left.");
+    CLI::App app(
+        "mlt-imgtool: statistics, comparison and conversion of images.\n"
+        "Errors print one line 'mlt-imgtool: <file>: <message>' on stderr and "
+        "exit with code 1 (2 for an internal error); no output file is left.");
     app.name("mlt-imgtool");
     Options options;
     AddCommands(app, options);

@@ -92,8 +92,8 @@ TEST(Imgtool, DiffOfIdenticalImagesIsZero) {
     img.pixels[7] = RGB(1.0f);
     WriteExr(dir + "/a.exr", img);
     WriteExr(dir + "/b.exr", img);
-    const RunResult r = RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " +
-                                            Quote(dir + "/b.exr"));
+    const RunResult r =
+        RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " + Quote(dir + "/b.exr"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(Value(r.out, "rmse"), "0") << r.out;
     EXPECT_EQ(Value(r.out, "rel_mse"), "0") << r.out;
@@ -107,8 +107,8 @@ TEST(Imgtool, DiffOfKnownImages) {
     b.pixels[0] = RGB(1, 2, 3);
     WriteExr(dir + "/a.exr", a);
     WriteExr(dir + "/b.exr", b);
-    const RunResult r = RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " +
-                                            Quote(dir + "/b.exr"));
+    const RunResult r =
+        RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " + Quote(dir + "/b.exr"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NEAR(std::stod(Value(r.out, "rmse")), std::sqrt(5.0 / 3.0), 1e-12) << r.out;
     EXPECT_NEAR(std::stod(Value(r.out, "rel_mse")), (1 / 1.01 + 4 / 9.01) / 3, 1e-12);
@@ -119,8 +119,8 @@ TEST(Imgtool, DiffOfDifferentSizesFails) {
     const std::string dir = test::TempDir("imgtool_diff_sizes");
     WriteExr(dir + "/a.exr", Image(2, 2));
     WriteExr(dir + "/b.exr", Image(2, 3));
-    const RunResult r = RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " +
-                                            Quote(dir + "/b.exr"));
+    const RunResult r =
+        RunImgtool(dir, "diff " + Quote(dir + "/a.exr") + " " + Quote(dir + "/b.exr"));
     EXPECT_EQ(r.exitCode, 1);
     EXPECT_EQ(r.out, "");
     EXPECT_EQ(r.err.rfind("mlt-imgtool: " + dir + "/a.exr: ", 0), 0u) << r.err;
@@ -131,8 +131,8 @@ TEST(Imgtool, ConvertMakesPng) {
     Image img(2, 1);
     img.pixels = {RGB(0.5f), RGB(0.25f)};
     WriteExr(dir + "/a.exr", img);
-    RunResult r = RunImgtool(dir, "convert " + Quote(dir + "/a.exr") + " " +
-                                      Quote(dir + "/a.png"));
+    RunResult r =
+        RunImgtool(dir, "convert " + Quote(dir + "/a.exr") + " " + Quote(dir + "/a.png"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     Image png = ReadPng(dir + "/a.png");
     ASSERT_EQ(png.width, 2);

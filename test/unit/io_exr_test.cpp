@@ -50,12 +50,15 @@ Image ExtremeImage() {
 /// written by hand so that the test needs no OpenEXR: `channels` sorted by name,
 /// data window [x0, x0 + w) x [y0, y0 + h), value(channel, x, y) a half bit pattern.
 class TinyExrWriter {
-public:
+  public:
     std::string bytes;
 
     void Int(int32_t v) { Raw(&v, 4); }
     void Raw(const void* p, size_t n) { bytes.append(static_cast<const char*>(p), n); }
-    void Str(const std::string& s) { bytes += s; bytes += '\0'; }
+    void Str(const std::string& s) {
+        bytes += s;
+        bytes += '\0';
+    }
     void Attr(const std::string& name, const std::string& type, int32_t size) {
         Str(name);
         Str(type);
@@ -117,7 +120,10 @@ std::string TinyHalfExr(const std::vector<std::string>& channels, int x0, int y0
 
 /// Half bit patterns: 0.25, 0.5, 1, 2 for R, G, B, A, plus x and y in the mantissa.
 uint16_t RgbaValue(const std::string& c, int x, int y) {
-    const uint16_t base = c == "R" ? 0x3400 : c == "G" ? 0x3800 : c == "B" ? 0x3C00 : 0x4000;
+    const uint16_t base = c == "R"   ? 0x3400
+                          : c == "G" ? 0x3800
+                          : c == "B" ? 0x3C00
+                                     : 0x4000;
     return uint16_t(base + (x - 10) + 2 * (y - 20));
 }
 
@@ -206,7 +212,8 @@ TEST(Exr, ReadsHalfRgbaWithOffsetDataWindow) {
 
 TEST(Exr, ReadsLuminanceOnlyAsGrey) {
     const std::string path = test::TempDir("exr_half_y") + "/y.exr";
-    std::ofstream(path, std::ios::binary) << TinyHalfExr({"Y"}, 0, 0, 4, 1, LuminanceValue);
+    std::ofstream(path, std::ios::binary)
+        << TinyHalfExr({"Y"}, 0, 0, 4, 1, LuminanceValue);
     const Image img = ReadExr(path);
     ASSERT_EQ(img.width, 4);
     for (int x = 0; x < 4; ++x) {
@@ -218,7 +225,8 @@ TEST(Exr, ReadsLuminanceOnlyAsGrey) {
 
 TEST(Exr, NoColourChannelsIsInputError) {
     const std::string path = test::TempDir("exr_no_rgb") + "/z.exr";
-    std::ofstream(path, std::ios::binary) << TinyHalfExr({"Z"}, 0, 0, 2, 2, LuminanceValue);
+    std::ofstream(path, std::ios::binary)
+        << TinyHalfExr({"Z"}, 0, 0, 2, 2, LuminanceValue);
     EXPECT_THROW(ReadExr(path), InputError);
 }
 

@@ -40,7 +40,8 @@ TEST(Png, KnownSrgbCodes) {
 
 TEST(Png, DecodeInvertsEncodeOnEveryCode) {
     for (int c = 0; c < 256; ++c) {
-        EXPECT_EQ(LinearToSrgb8(Srgb8ToLinear(uint8_t(c))), c) << Srgb8ToLinear(uint8_t(c));
+        EXPECT_EQ(LinearToSrgb8(Srgb8ToLinear(uint8_t(c))), c)
+            << Srgb8ToLinear(uint8_t(c));
         if (c > 0) {
             EXPECT_LT(Srgb8ToLinear(uint8_t(c - 1)), Srgb8ToLinear(uint8_t(c)));
         }
@@ -94,8 +95,9 @@ TEST(Png, ReinhardKeepsHueAndCompressesHighlights) {
 
 TEST(Png, NonFiniteExposureIsInputError) {
     const std::string dir = test::TempDir("png_bad_exposure");
-    EXPECT_THROW(WritePng(dir + "/a.png", Image(1, 1), std::numeric_limits<float>::quiet_NaN()),
-                 InputError);
+    EXPECT_THROW(
+        WritePng(dir + "/a.png", Image(1, 1), std::numeric_limits<float>::quiet_NaN()),
+        InputError);
     EXPECT_TRUE(fs::is_empty(dir));
 }
 

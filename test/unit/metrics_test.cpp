@@ -1,3 +1,5 @@
+#include "mlt/io/metrics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 #include <sstream>
 
 #include "mlt/core/error.h"
-#include "mlt/io/metrics.h"
 
 namespace mlt {
 namespace {
@@ -31,8 +32,9 @@ TEST(Metrics, StatsOfFinitePixels) {
 }
 
 TEST(Metrics, StatsCountNanAndInfAndSkipThem) {
-    const ImageStats s = ComputeStats(Row({RGB(1), RGB(kNan, 0, 0), RGB(0, kInf, 0),
-                                           RGB(0, 0, -kInf), RGB(kNan, kInf, 0), RGB(3)}));
+    const ImageStats s =
+        ComputeStats(Row({RGB(1), RGB(kNan, 0, 0), RGB(0, kInf, 0), RGB(0, 0, -kInf),
+                          RGB(kNan, kInf, 0), RGB(3)}));
     EXPECT_EQ(s.nanCount, 2u) << s;
     EXPECT_EQ(s.infCount, 3u) << s;
     EXPECT_EQ(s.finiteCount, 2u) << s;
@@ -84,7 +86,8 @@ TEST(Metrics, IdenticalImagesHaveZeroError) {
 }
 
 TEST(Metrics, NonFinitePropagatesAndIsCounted) {
-    const ImageDiff d = CompareImages(Row({RGB(kNan, 0, 0), RGB(1)}), Row({RGB(0), RGB(1)}));
+    const ImageDiff d =
+        CompareImages(Row({RGB(kNan, 0, 0), RGB(1)}), Row({RGB(0), RGB(1)}));
     EXPECT_TRUE(std::isnan(d.rmse)) << d;
     EXPECT_EQ(d.nonFiniteCount, 1u);
 }
@@ -111,7 +114,8 @@ TEST(Metrics, BlockMeans) {
 
 TEST(Metrics, Printable) {
     std::ostringstream os;
-    os << ComputeStats(Row({RGB(1)})) << " " << CompareImages(Row({RGB(1)}), Row({RGB(1)}));
+    os << ComputeStats(Row({RGB(1)})) << " "
+       << CompareImages(Row({RGB(1)}), Row({RGB(1)}));
     EXPECT_NE(os.str().find("ImageStats(mean=1 1 1"), std::string::npos) << os.str();
     EXPECT_NE(os.str().find("ImageDiff(rmse=0"), std::string::npos) << os.str();
 }

@@ -25,7 +25,7 @@ namespace {
 
 /// String attributes that describe the file's structure rather than the image.
 bool IsStructuralAttribute(const std::string& name) {
-    static const std::set<std::string> names = {"type", "name", "version", "chunkCount",
+    static const std::set<std::string> names = {"type",  "name", "version",  "chunkCount",
                                                 "tiles", "view", "multiView"};
     return names.count(name) > 0;
 }
@@ -33,7 +33,8 @@ bool IsStructuralAttribute(const std::string& name) {
 Imf::Header MakeHeader(const std::string& path, const Image& img) {
     Imf::Header header(img.width, img.height);
     header.compression() = Imf::ZIP_COMPRESSION;
-    for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    for (const char* c : {"R", "G", "B"})
+        header.channels().insert(c, Imf::Channel(Imf::FLOAT));
     for (const auto& [key, value] : img.metadata) {
         if (key.empty()) throw InputError(path, "metadata", "empty attribute name");
         if (header.find(key) != header.end() || IsStructuralAttribute(key))
@@ -49,7 +50,8 @@ void WriteExrFile(const std::string& file, const Imf::Header& header, const Imag
     Imf::FrameBuffer fb;
     for (int c = 0; c < 3; ++c) {
         const char* name[] = {"R", "G", "B"};
-        fb.insert(name[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride));
+        fb.insert(name[c],
+                  Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride));
     }
     Imf::OutputFile out(file.c_str(), header, Imf::globalThreadCount());
     out.setFrameBuffer(fb);
@@ -101,7 +103,8 @@ Image ReadExrFile(const std::string& path) {
     Image img(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
     ReadMetadata(in.header(), img);
     const Imf::ChannelList& channels = in.header().channels();
-    if (HasChannel(channels, "R") && HasChannel(channels, "G") && HasChannel(channels, "B"))
+    if (HasChannel(channels, "R") && HasChannel(channels, "G") &&
+        HasChannel(channels, "B"))
         ReadRgbChannels(in, img);
     else if (channels.findChannel("Y"))
         ReadLuminanceChroma(path, img);

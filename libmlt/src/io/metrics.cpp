@@ -10,8 +10,12 @@ namespace mlt {
 
 namespace {
 
-bool HasNan(const RGB& c) { return std::isnan(c.r) || std::isnan(c.g) || std::isnan(c.b); }
-bool HasInf(const RGB& c) { return std::isinf(c.r) || std::isinf(c.g) || std::isinf(c.b); }
+bool HasNan(const RGB& c) {
+    return std::isnan(c.r) || std::isnan(c.g) || std::isnan(c.b);
+}
+bool HasInf(const RGB& c) {
+    return std::isinf(c.r) || std::isinf(c.g) || std::isinf(c.b);
+}
 
 RGB Min(const RGB& a, const RGB& b) {
     return {std::min(a.r, b.r), std::min(a.g, b.g), std::min(a.b, b.b)};
@@ -53,10 +57,10 @@ ImageStats ComputeStats(const Image& img) {
 
 ImageDiff CompareImages(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height)
-        throw InputError("", "", "image sizes differ: " + std::to_string(a.width) + "x" +
-                                     std::to_string(a.height) + " vs " +
-                                     std::to_string(b.width) + "x" +
-                                     std::to_string(b.height));
+        throw InputError("", "",
+                         "image sizes differ: " + std::to_string(a.width) + "x" +
+                             std::to_string(a.height) + " vs " + std::to_string(b.width) +
+                             "x" + std::to_string(b.height));
     MLT_CHECK(a.pixels.size() == b.pixels.size());
     ImageDiff d;
     d.pixelCount = a.pixels.size();

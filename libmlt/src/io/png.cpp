@@ -63,8 +63,8 @@ std::ostream& operator<<(std::ostream& os, ToneMap t) {
 }
 
 std::ostream& operator<<(std::ostream& os, const PngOptions& o) {
-    return os << "PngOptions(exposureStops=" << o.exposureStops << ", toneMap=" << o.toneMap
-              << ")";
+    return os << "PngOptions(exposureStops=" << o.exposureStops
+              << ", toneMap=" << o.toneMap << ")";
 }
 
 std::uint8_t LinearToSrgb8(float linear) {
@@ -103,8 +103,9 @@ void WritePng(const std::string& path, const Image& img, float exposureStops) {
 Image ReadPng(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
-        throw InputError(path, "", std::filesystem::exists(path, ec) ? "not a regular file"
-                                                                     : "no such file");
+        throw InputError(
+            path, "",
+            std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
     png_image image = MakePngImage(0, 0);
     if (!png_image_begin_read_from_file(&image, path.c_str()))
         throw InputError(path, "", std::string("cannot read PNG: ") + image.message);

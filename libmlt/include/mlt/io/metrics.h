@@ -13,12 +13,12 @@ namespace mlt {
 /// Summary of one image. A pixel is finite when all three channels are finite; only
 /// finite pixels enter mean, min and max (all zero when there is none).
 struct ImageStats {
-    RGB mean;                 ///< per-channel mean over finite pixels
-    RGB min, max;             ///< per-channel extremes over finite pixels
-    size_t nanCount = 0;      ///< pixels with at least one NaN channel
-    size_t infCount = 0;      ///< pixels with at least one infinite channel
-    size_t finiteCount = 0;   ///< pixels with all channels finite
-    size_t pixelCount = 0;    ///< width * height
+    RGB mean;                ///< per-channel mean over finite pixels
+    RGB min, max;            ///< per-channel extremes over finite pixels
+    size_t nanCount = 0;     ///< pixels with at least one NaN channel
+    size_t infCount = 0;     ///< pixels with at least one infinite channel
+    size_t finiteCount = 0;  ///< pixels with all channels finite
+    size_t pixelCount = 0;   ///< width * height
 };
 
 /// Statistics of `img`.
@@ -28,10 +28,10 @@ ImageStats ComputeStats(const Image& img);
 /// three channels. Non-finite values propagate (a NaN anywhere makes rmse NaN);
 /// nonFiniteCount says how many pixels are to blame.
 struct ImageDiff {
-    double rmse = 0;        ///< sqrt(mean((a - b)^2))
-    double relMse = 0;      ///< mean((a - b)^2 / (b^2 + kRelMseEpsilon))
-    double meanDiff = 0;    ///< mean(a) - mean(b), over all channel values
-    double maxAbsDiff = 0;  ///< max |a - b| over finite values
+    double rmse = 0;            ///< sqrt(mean((a - b)^2))
+    double relMse = 0;          ///< mean((a - b)^2 / (b^2 + kRelMseEpsilon))
+    double meanDiff = 0;        ///< mean(a) - mean(b), over all channel values
+    double maxAbsDiff = 0;      ///< max |a - b| over finite values
     size_t nonFiniteCount = 0;  ///< pixels where a or b has a non-finite channel
     size_t pixelCount = 0;
 };
