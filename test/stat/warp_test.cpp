@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
@@ -82,7 +83,9 @@ Chi2Result DirectionChi2(const Warp3& warp, const test::DirectionPdf& pdf, uint6
     options.numTests = kChi2Tests;
     options.seed = seed;
     auto sample = [&](Rng& rng) -> std::optional<Vec3> { return warp(rng.Uniform2()); };
-    return test::SphereChi2Test(sample, pdf, options);
+    Chi2Result r = test::SphereChi2Test(sample, pdf, options);
+    std::cout << "[chi2] " << r.summary << "\n";
+    return r;
 }
 
 /// The concentric map creases along the diagonals of the square.
@@ -211,6 +214,7 @@ TEST(ConcentricDisk, ChiSquare) {
     options.numTests = kChi2Tests;
     options.seed = 7;
     Chi2Result r = test::RectChi2Test(sample, pdf, options);
+    std::cout << "[chi2] " << r.summary << "\n";
     EXPECT_TRUE(r.Passed()) << r.details;
 }
 
@@ -237,6 +241,7 @@ TEST(UniformTriangle, ChiSquare) {
     options.numTests = kChi2Tests;
     options.seed = 9;
     Chi2Result r = test::RectChi2Test(sample, pdf, options);
+    std::cout << "[chi2] " << r.summary << "\n";
     EXPECT_TRUE(r.Passed()) << r.details;
 }
 

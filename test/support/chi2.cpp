@@ -80,6 +80,7 @@ Chi2Result FinishTest(std::vector<double> observed, const std::vector<double>& c
     if (invalid > 0) {
         os << "; " << invalid << " samples were not finite or outside the domain";
         r.pValue = 0;
+        r.summary += " (invalid samples)";
     }
     r.details = os.str();
     return r;
@@ -137,7 +138,7 @@ Chi2Result Chi2FromCounts(const std::vector<double>& observed,
             if (observed[i] > 0) {
                 os << "cell " << i << ": " << observed[i] << " samples where the density is 0";
                 r.pValue = 0;
-                r.details = os.str();
+                r.summary = r.details = os.str();
                 return r;
             }
             continue;
@@ -165,6 +166,7 @@ Chi2Result Chi2FromCounts(const std::vector<double>& observed,
     os << "chi2 " << r.statistic << ", dof " << r.dof << ", p " << r.pValue
        << ", level " << significance;
     if (r.dof < 1) os << " (too few cells with expected count >= 5)";
+    r.summary = os.str();
     if (worst >= 0)
         os << "; worst cell " << worstCell << ": observed " << observed[worstCell]
            << ", expected " << expected[worstCell];

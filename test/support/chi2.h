@@ -26,7 +26,8 @@ struct Chi2Result {
     int dof = 0;
     double pValue = 1;
     double significance = 0;  ///< the Sidak-corrected per-test level
-    std::string details;
+    std::string summary;      ///< one line: statistic, dof, p-value, level
+    std::string details;      ///< the summary, the worst cell, the pooled cell, layout
     bool Passed() const { return pValue >= significance; }
 };
 
