@@ -5,6 +5,7 @@
 /// No third-party types.
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -35,6 +36,7 @@ struct FilmDesc {
 };
 
 struct MarcherDesc {
+    SourceLoc loc;
     std::string method = "random_offset";  ///< equidistant | stratified | random_offset | delta
     float step = 0.5f;                     ///< base step, in voxels
 };
@@ -49,6 +51,8 @@ struct RenderDesc {
     int maxDepth = 64;
     double timeLimit = 0;  ///< seconds; 0 = none
     int threads = 0;       ///< 0 = all hardware threads
+    int bootstrapSamples = 100000;  ///< mlt: BDPT paths drawn to estimate b and seed chains
+    int chains = 1000;              ///< mlt: independent Markov chains
     MarcherDesc marcher;
 };
 
@@ -68,9 +72,12 @@ struct ShapeDesc {
     SourceLoc loc;
     std::string type;      ///< obj | quad | box | sphere
     std::string file;      ///< obj: path resolved against the scene file's folder
-    Vec3 center{0}, normal{0, 1, 0};
-    std::optional<Vec3> u; ///< quad: explicit first in-plane axis
-    Vec2 size{1, 1};       ///< quad
+    SourceLoc fileLoc;     ///< obj: where `file` was given, for the mesh loader's errors
+    Vec3 center{0};        ///< quad, sphere
+    Vec3 normal{0, 1, 0};  ///< quad: unit length
+    std::optional<Vec3> u; ///< quad: explicit first in-plane axis, as given
+    Vec3 axisU{1, 0, 0}, axisV{0, 0, 1};  ///< quad: resolved unit in-plane axes
+    Vec2 size{1, 1};       ///< quad: full extent along axisU, axisV
     Vec3 min{-1}, max{1};  ///< box
     float radius = 1;      ///< sphere
     bool flipNormals = false;
@@ -78,13 +85,14 @@ struct ShapeDesc {
     SourceLoc materialLoc;
     RGB emission{0};       ///< radiance; black = not a light
     bool twoSided = false;
-    Transform transform;
+    Transform transform;   ///< object to world; identity when absent
 };
 
 struct LightDesc {
     SourceLoc loc;
     std::string type;      ///< point | spot | sun | environment
-    Vec3 position{0}, direction{0, -1, 0};
+    Vec3 position{0};
+    Vec3 direction{0, -1, 0};  ///< spot, sun: unit length, the way the light travels
     RGB intensity{1};      ///< point, spot: radiant intensity (W/sr)
     float coneAngle = 30, falloffAngle = 25;  ///< spot, degrees (half-angles)
     RGB irradiance{1};     ///< sun, on a plane perpendicular to `direction`
@@ -101,6 +109,7 @@ struct SceneDesc {
     std::map<std::string, MaterialDesc> materials;
     std::vector<ShapeDesc> shapes;
     std::vector<LightDesc> lights;
+    // Media (`media` array) are added by a later issue.
 };
 
 }  // namespace mlt

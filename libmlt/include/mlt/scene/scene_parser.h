@@ -1,0 +1,28 @@
+#pragma once
+/// Stage 1 of 3 (parse -> build -> render): reads a scene file (JSON; every key is
+/// documented in docs/scene-format.md) into a plain SceneDesc, checking every key, type
+/// and range on the way. Assets such as .obj meshes are not opened here; their paths are
+/// resolved and the mesh loader reports their errors. No third-party types; thread-safe
+/// (no shared state).
+
+#include <string>
+
+#include "mlt/scene/scene_desc.h"
+
+namespace mlt {
+
+/// Reads and parses the scene file at `path`; relative asset paths are resolved against
+/// the file's folder. Throws InputError(path, jsonPointer, message) when the file cannot
+/// be read (empty pointer), on a JSON syntax error (empty pointer; the message gives line
+/// and column), and for an unknown key (suggesting the closest known one), a wrong type,
+/// a value out of range, an unknown `type` or material name, a missing required key or a
+/// degenerate camera (pointer of the offending value, e.g. "/shapes/2/material").
+SceneDesc ParseSceneFile(const std::string& path);
+
+/// As ParseSceneFile, for JSON text in memory: `fileLabel` names it in errors and in
+/// SceneDesc::file; relative asset paths are resolved against `directory` (left relative
+/// to the working folder when `directory` is empty).
+SceneDesc ParseSceneString(const std::string& json, const std::string& fileLabel,
+                           const std::string& directory);
+
+}  // namespace mlt

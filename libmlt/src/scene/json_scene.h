@@ -1,0 +1,38 @@
+#pragma once
+/// Internal to the scene parser: one function per section of a scene file, each in its
+/// own scene_parser_*.cpp. A new section (e.g. `media`) adds one declaration here, one
+/// file, and one line in ParseSceneString (scene_parser.cpp).
+
+#include <string>
+
+#include "json_reader.h"
+#include "mlt/core/transform.h"
+#include "mlt/scene/scene_desc.h"
+
+namespace mlt::json {
+
+/// `camera`, `film`, `render` (scene_parser_settings.cpp).
+CameraDesc ParseCamera(const Value& value);
+FilmDesc ParseFilm(const Value& value);
+RenderDesc ParseRender(const Value& value);
+
+/// `materials`: an object from name to material (scene_parser_materials.cpp).
+std::map<std::string, MaterialDesc> ParseMaterials(const Value& value);
+
+/// `shapes`: an array; every `material` must name one of `materials`
+/// (scene_parser_shapes.cpp). Relative `file` paths are resolved against `directory`.
+std::vector<ShapeDesc> ParseShapes(const Value& value,
+                                   const std::map<std::string, MaterialDesc>& materials,
+                                   const std::string& directory);
+
+/// `lights`: an array (scene_parser_lights.cpp).
+std::vector<LightDesc> ParseLights(const Value& value);
+
+/// A `transform` object: scale, rotate, translate, or a 4x4 row-major `matrix`
+/// (scene_parser_transform.cpp).
+Transform ParseTransform(const Value& value);
+
+/// A non-zero direction, normalised; fails at `value` if its length is zero.
+Vec3 UnitVector(const Value& value);
+
+}  // namespace mlt::json

@@ -1,0 +1,85 @@
+// The `camera`, `film` and `render` sections.
+
+#include <cmath>
+
+#include "json_scene.h"
+
+namespace mlt::json {
+namespace {
+
+/// Fails unless eye, look_at and up give a well-defined view frame.
+void CheckViewFrame(const CameraDesc& camera, Object& o) {
+    Vec3 view = camera.lookAt - camera.eye;
+    float viewLength = Length(view);
+    if (!(viewLength > 1e-6f * std::max(1.0f, Length(camera.eye)))) {
+        o.Find("look_at").value_or(o.Self()).Fail("look_at equals eye, so the view direction is undefined");
+    }
+    float upLength = Length(camera.up);
+    Value upAt = o.Find("up").value_or(o.Self());
+    if (!(upLength > 0)) upAt.Fail("up must be a non-zero vector");
+    float sinAngle = Length(Cross(view / viewLength, camera.up / upLength));
+    if (!(sinAngle > 1e-4f))
+        upAt.Fail("up is parallel to the view direction (look_at - eye)");
+}
+
+MarcherDesc ParseMarcher(const Value& value) {
+    Object o(value);
+    MarcherDesc m;
+    m.loc = value.Loc();
+    m.method = o.Choice("method", m.method,
+                        {"equidistant", "stratified", "random_offset", "delta"},
+                        "marcher method");
+    m.step = float(o.Number("step", m.step, Range::Above(0)));
+    o.RejectUnknownKeys();
+    return m;
+}
+
+}  // namespace
+
+CameraDesc ParseCamera(const Value& value) {
+    Object o(value);
+    CameraDesc c;
+    c.loc = value.Loc();
+    o.Choice("type", "pinhole", {"pinhole"}, "camera type");
+    c.eye = o.Vector3("eye", c.eye);
+    c.lookAt = o.Vector3("look_at", c.lookAt);
+    c.up = o.Vector3("up", c.up);
+    c.fovDegrees = float(o.Number("fov", c.fovDegrees, Range::Open(0, 180)));
+    o.RejectUnknownKeys();
+    CheckViewFrame(c, o);
+    return c;
+}
+
+FilmDesc ParseFilm(const Value& value) {
+    constexpr int kMaxResolution = 32768;
+    Object o(value);
+    FilmDesc f;
+    f.loc = value.Loc();
+    f.width = o.Int("width", f.width, Range::Closed(1, kMaxResolution));
+    f.height = o.Int("height", f.height, Range::Closed(1, kMaxResolution));
+    f.exposure = float(o.Number("exposure", f.exposure, Range::Closed(-64, 64)));
+    o.RejectUnknownKeys();
+    return f;
+}
+
+RenderDesc ParseRender(const Value& value) {
+    Object o(value);
+    RenderDesc r;
+    r.loc = value.Loc();
+    r.marcher.loc = {value.File(), value.ChildPath("marcher")};
+    r.integrator = o.Choice("integrator", r.integrator, {"pt", "bdpt", "mlt"}, "integrator");
+    if (std::optional<Value> seed = o.Find("seed")) r.seed = seed->UInt64();
+    r.spp = o.Int("spp", r.spp, Range::AtLeast(1));
+    r.mutationsPerPixel =
+        o.Number("mutations_per_pixel", r.mutationsPerPixel, Range::Above(0));
+    r.maxDepth = o.Int("max_depth", r.maxDepth, Range::AtLeast(0));
+    r.timeLimit = o.Number("time_limit", r.timeLimit, Range::AtLeast(0));
+    r.threads = o.Int("threads", r.threads, Range::AtLeast(0));
+    r.bootstrapSamples = o.Int("bootstrap_samples", r.bootstrapSamples, Range::AtLeast(1));
+    r.chains = o.Int("chains", r.chains, Range::AtLeast(1));
+    if (std::optional<Value> marcher = o.Find("marcher")) r.marcher = ParseMarcher(*marcher);
+    o.RejectUnknownKeys();
+    return r;
+}
+
+}  // namespace mlt::json
