@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -102,6 +104,16 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
     m["mlt/interrupted"] = st.interrupted ? "true" : "false";
 }
 
+/// Fails before rendering, not after, when an output folder is missing.
+void CheckOutputFolder(const std::string& path, const std::string& flag) {
+    std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    if (folder.empty()) folder = ".";
+    if (!std::filesystem::is_directory(folder))
+        throw mlt::InputError("", flag, "folder '" + folder.string() + "' does not exist");
+    if (access(folder.c_str(), W_OK) != 0)
+        throw mlt::InputError("", flag, "folder '" + folder.string() + "' is not writable");
+}
+
 int Run(const Options& o) {
     mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene);
     ApplyOverrides(o, desc);
@@ -112,6 +124,8 @@ int Run(const Options& o) {
     std::string exrPath = o.exr.empty()
                               ? std::filesystem::path(o.scene).stem().string() + ".exr"
                               : o.exr;
+    CheckOutputFolder(exrPath, "--output");
+    if (!o.png.empty()) CheckOutputFolder(o.png, "--png");
 
     mlt::ThreadPool pool(desc.render.threads);
     mlt::app::Progress progress(o.quiet);
