@@ -47,6 +47,11 @@ public:
     AreaSample SampleArea(Vec2 u, float uPrim) const;
     /// Unit geometric normal of triangle `prim` (ignored for spheres) at `p`.
     Vec3 Normal(uint32_t prim, const Vec3& p) const;
+    /// The point (1 - b1 - b2) v0 + b1 v1 + b2 v2 of triangle `prim` of a mesh,
+    /// computed in double and moved inside the triangle by a few ulps of its vertices'
+    /// coordinates, so that rounding to float never takes it past an edge (onto or
+    /// beyond a neighbouring wall). Precondition: a mesh, b1, b2 >= 0, b1 + b2 <= 1.
+    Vec3 PointOnTriangle(uint32_t prim, float b1, float b2) const;
 
 private:
     std::variant<TriangleMesh, Sphere> data_;
