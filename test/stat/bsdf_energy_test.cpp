@@ -1,0 +1,228 @@
+// Energy tests of the BSDFs: the directional albedo, the integral of f |cos wi| over
+// wi, estimated by the BSDF's own sampling and independently by uniform hemisphere
+// sampling, never exceeds 1 for energy-conserving parameters, and both estimates
+// agree. Tolerances are 4 standard errors of the estimators, plus a floor for float
+// rounding when an estimator has zero variance. Also: reciprocity.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "mlt/core/rng.h"
+#include "mlt/core/sampling.h"
+#include "mlt/materials/materials.h"
+
+namespace mlt {
+namespace {
+
+constexpr int kSamples = 100000;
+constexpr double kSigmas = 4;
+/// Per-sample weights carry float rounding of a few ulps (~1e-7 relative); 1e-5
+/// bounds its effect on a mean of O(1) values when the standard error is zero.
+constexpr double kRoundingFloor = 1e-5;
+
+/// Sample mean and its standard error, per channel.
+struct Estimate {
+    double mean[3] = {0, 0, 0};
+    double stdError[3] = {0, 0, 0};
+};
+
+std::ostream& operator<<(std::ostream& os, const Estimate& e) {
+    for (int k = 0; k < 3; ++k)
+        os << (k ? ", " : "(") << e.mean[k] << " +- " << e.stdError[k];
+    return os << ")";
+}
+
+class MeanAccumulator {
+public:
+    void Add(const RGB& v) {
+        for (int k = 0; k < 3; ++k) {
+            sum_[k] += v[k];
+            sumSq_[k] += double(v[k]) * v[k];
+        }
+        ++n_;
+    }
+    Estimate Get() const {
+        Estimate e;
+        for (int k = 0; k < 3; ++k) {
+            e.mean[k] = sum_[k] / n_;
+            double variance = std::max(0.0, sumSq_[k] / n_ - Sqr(e.mean[k]));
+            e.stdError[k] = std::sqrt(variance / (n_ - 1));
+        }
+        return e;
+    }
+
+private:
+    double sum_[3] = {0, 0, 0}, sumSq_[3] = {0, 0, 0};
+    long n_ = 0;
+};
+
+Vec3 Outgoing(float thetaDegrees) {
+    float theta = Radians(thetaDegrees);
+    return Vec3(std::sin(theta), 0, std::cos(theta));
+}
+
+/// Albedo by the BSDF's own sampling: the mean of f |cos wi| / pdf (0 when declined).
+Estimate AlbedoBySampling(const Bsdf& bsdf, const Vec3& wo, TransportMode mode,
+                          uint64_t seed) {
+    Rng rng(seed);
+    MeanAccumulator acc;
+    for (int i = 0; i < kSamples; ++i) {
+        float uLobe = rng.Uniform();
+        std::optional<BsdfSample> s = bsdf.Sample(wo, uLobe, rng.Uniform2(), mode);
+        acc.Add(s ? s->f * (std::abs(s->wi.z) / s->pdf) : RGB(0));
+    }
+    return acc.Get();
+}
+
+/// Albedo by uniform sampling of the hemisphere of wo (reflection only).
+Estimate AlbedoByUniformSampling(const Bsdf& bsdf, const Vec3& wo, uint64_t seed) {
+    Rng rng(seed);
+    MeanAccumulator acc;
+    for (int i = 0; i < kSamples; ++i) {
+        Vec3 wi = SampleUniformHemisphere(rng.Uniform2());
+        if (wo.z < 0) wi.z = -wi.z;
+        RGB f = bsdf.Eval(wo, wi, TransportMode::Radiance);
+        acc.Add(f * (std::abs(wi.z) / UniformHemispherePdf()));
+    }
+    return acc.Get();
+}
+
+double Tolerance(double stdError) { return kSigmas * stdError + kRoundingFloor; }
+
+void ExpectAtMostOne(const Estimate& e, const std::string& what) {
+    for (int k = 0; k < 3; ++k)
+        EXPECT_LE(e.mean[k], 1 + Tolerance(e.stdError[k])) << what << " channel " << k << " "
+                                                           << e;
+}
+
+void ExpectEqual(const Estimate& e, const RGB& expected, const std::string& what) {
+    for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(e.mean[k], expected[k], Tolerance(e.stdError[k]))
+            << what << " channel " << k << " " << e;
+}
+
+void ExpectAgree(const Estimate& a, const Estimate& b, const std::string& what) {
+    for (int k = 0; k < 3; ++k) {
+        double stdError = std::hypot(a.stdError[k], b.stdError[k]);
+        EXPECT_NEAR(a.mean[k], b.mean[k], Tolerance(stdError))
+            << what << " channel " << k << ": sampled " << a << " uniform " << b;
+    }
+}
+
+const float kAngles[] = {0, 30, 60, 85};
+
+TEST(LambertEnergy, WhiteAlbedoIsOne) {
+    Lambert white(RGB(1));
+    for (float theta : kAngles) {
+        for (bool below : {false, true}) {
+            Vec3 wo = Outgoing(theta);
+            if (below) wo.z = -wo.z;
+            std::ostringstream what;
+            what << white.ToString() << " wo " << wo;
+            Estimate sampled = AlbedoBySampling(white, wo, TransportMode::Radiance, 1);
+            Estimate uniform = AlbedoByUniformSampling(white, wo, 2);
+            ExpectEqual(sampled, RGB(1), what.str() + " by sampling");
+            ExpectEqual(uniform, RGB(1), what.str() + " by uniform sampling");
+        }
+    }
+}
+
+struct WardEnergyCase {
+    RGB diffuse, specular;
+    float alpha;
+};
+
+class WardEnergyTest : public testing::TestWithParam<WardEnergyCase> {};
+
+TEST_P(WardEnergyTest, AlbedoAtMostOne) {
+    const WardEnergyCase& c = GetParam();
+    Ward ward(c.diffuse, c.specular, c.alpha);
+    for (float theta : kAngles) {
+        Vec3 wo = Outgoing(theta);
+        std::ostringstream what;
+        what << ward.ToString() << " theta_o " << theta;
+        Estimate sampled = AlbedoBySampling(ward, wo, TransportMode::Radiance, 3);
+        Estimate uniform = AlbedoByUniformSampling(ward, wo, 4);
+        ExpectAtMostOne(sampled, what.str() + " by sampling");
+        ExpectAtMostOne(uniform, what.str() + " by uniform sampling");
+        ExpectAgree(sampled, uniform, what.str());
+        std::cout << "[albedo] " << what.str() << ": " << sampled << "\n";
+    }
+}
+
+std::vector<WardEnergyCase> WardEnergyCases() {
+    std::vector<WardEnergyCase> cases;
+    for (float alpha : {0.05f, 0.1f, 0.3f, 0.6f}) {
+        cases.push_back({RGB(0), RGB(1), alpha});
+        cases.push_back({RGB(0.2f, 0.5f, 0.8f), RGB(0.8f, 0.5f, 0.2f), alpha});
+    }
+    return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(SumToOne, WardEnergyTest, testing::ValuesIn(WardEnergyCases()),
+                         [](const auto& info) {
+                             const WardEnergyCase& c = info.param;
+                             return std::string(c.diffuse.IsBlack() ? "Specular" : "Mixed") +
+                                    "Alpha" + std::to_string(int(std::lround(c.alpha * 100)));
+                         });
+
+TEST(MirrorEnergy, AlbedoIsTheReflectance) {
+    RGB reflectance(0.9f, 0.5f, 0.1f);
+    Mirror mirror(reflectance);
+    for (float theta : kAngles) {
+        Vec3 wo = Outgoing(theta);
+        ExpectEqual(AlbedoBySampling(mirror, wo, TransportMode::Radiance, 5), reflectance,
+                    mirror.ToString());
+        for (float side : {1.f, -1.f}) {
+            Vec3 w(wo.x, wo.y, side * wo.z);
+            auto s = mirror.Sample(w, 0.5f, {0.5f, 0.5f}, TransportMode::Radiance);
+            ASSERT_TRUE(s);
+            EXPECT_EQ(s->wi, Vec3(-w.x, -w.y, w.z));
+            EXPECT_EQ(s->pdf, 1);
+            EXPECT_TRUE(s->singular && !s->transmission);
+            EXPECT_FLOAT_EQ(s->f.r, reflectance.r / std::abs(w.z));
+        }
+    }
+    EXPECT_TRUE(mirror.Eval(Vec3(0, 0, 1), Vec3(0, 0, 1), TransportMode::Radiance).IsBlack());
+    EXPECT_EQ(mirror.Pdf(Vec3(0, 0, 1), Vec3(0, 0, 1), TransportMode::Radiance), 0);
+}
+
+TEST(DielectricEnergy, ReflectionPlusTransmissionIsOneForImportance) {
+    Dielectric glass(1.5f);
+    for (float theta : {0.f, 30.f, 41.f, 42.f, 60.f, 85.f}) {
+        for (bool inside : {false, true}) {
+            Vec3 wo = Outgoing(theta);
+            if (inside) wo.z = -wo.z;
+            std::ostringstream what;
+            what << glass.ToString() << " wo " << wo;
+            ExpectEqual(AlbedoBySampling(glass, wo, TransportMode::Importance, 6), RGB(1),
+                        what.str());
+        }
+    }
+}
+
+TEST(Reciprocity, LambertAndWardAreSymmetric) {
+    std::vector<BsdfPtr> bsdfs = {std::make_shared<Lambert>(RGB(0.3f, 0.6f, 0.9f))};
+    for (float alpha : {0.05f, 0.1f, 0.3f, 0.6f})
+        bsdfs.push_back(std::make_shared<Ward>(RGB(0.2f), RGB(0.7f, 0.6f, 0.5f), alpha));
+    Rng rng(7);
+    for (const BsdfPtr& bsdf : bsdfs) {
+        for (int i = 0; i < 10000; ++i) {
+            Vec3 wo = SampleUniformSphere(rng.Uniform2());
+            Vec3 wi = SampleUniformSphere(rng.Uniform2());
+            RGB forward = bsdf->Eval(wo, wi, TransportMode::Radiance);
+            RGB backward = bsdf->Eval(wi, wo, TransportMode::Radiance);
+            for (int k = 0; k < 3; ++k)
+                ASSERT_FLOAT_EQ(forward[k], backward[k])
+                    << bsdf->ToString() << " wo " << wo << " wi " << wi;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace mlt
