@@ -96,8 +96,8 @@ double Tolerance(double stdError) { return kSigmas * stdError + kRoundingFloor; 
 
 void ExpectAtMostOne(const Estimate& e, const std::string& what) {
     for (int k = 0; k < 3; ++k)
-        EXPECT_LE(e.mean[k], 1 + Tolerance(e.stdError[k])) << what << " channel " << k << " "
-                                                           << e;
+        EXPECT_LE(e.mean[k], 1 + Tolerance(e.stdError[k]))
+            << what << " channel " << k << " " << e;
 }
 
 void ExpectEqual(const Estimate& e, const RGB& expected, const std::string& what) {
@@ -167,8 +167,10 @@ std::vector<WardEnergyCase> WardEnergyCases() {
 INSTANTIATE_TEST_SUITE_P(SumToOne, WardEnergyTest, testing::ValuesIn(WardEnergyCases()),
                          [](const auto& info) {
                              const WardEnergyCase& c = info.param;
-                             return std::string(c.diffuse.IsBlack() ? "Specular" : "Mixed") +
-                                    "Alpha" + std::to_string(int(std::lround(c.alpha * 100)));
+                             return std::string(c.diffuse.IsBlack() ? "Specular"
+                                                                    : "Mixed") +
+                                    "Alpha" +
+                                    std::to_string(int(std::lround(c.alpha * 100)));
                          });
 
 TEST(MirrorEnergy, AlbedoIsTheReflectance) {
@@ -188,7 +190,8 @@ TEST(MirrorEnergy, AlbedoIsTheReflectance) {
             EXPECT_FLOAT_EQ(s->f.r, reflectance.r / std::abs(w.z));
         }
     }
-    EXPECT_TRUE(mirror.Eval(Vec3(0, 0, 1), Vec3(0, 0, 1), TransportMode::Radiance).IsBlack());
+    EXPECT_TRUE(
+        mirror.Eval(Vec3(0, 0, 1), Vec3(0, 0, 1), TransportMode::Radiance).IsBlack());
     EXPECT_EQ(mirror.Pdf(Vec3(0, 0, 1), Vec3(0, 0, 1), TransportMode::Radiance), 0);
 }
 

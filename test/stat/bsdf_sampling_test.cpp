@@ -37,7 +37,9 @@ std::string CaseName(const std::string& bsdf, float thetaDegrees, bool below) {
     return os.str();
 }
 
-std::string AlphaName(float alpha) { return std::to_string(int(std::lround(alpha * 100))); }
+std::string AlphaName(float alpha) {
+    return std::to_string(int(std::lround(alpha * 100)));
+}
 
 std::vector<SamplingCase> Cases() {
     std::vector<SamplingCase> cases;
@@ -45,19 +47,21 @@ std::vector<SamplingCase> Cases() {
     auto lambert = std::make_shared<Lambert>(RGB(0.8f, 0.5f, 0.2f));
     auto wardDiffuse = std::make_shared<Ward>(RGB(0.7f), RGB(0), 0.1f);
     for (float theta : angles) {
-        cases.push_back({CaseName("Lambert", theta, false), lambert, Outgoing(theta), false});
-        cases.push_back({CaseName("WardDiffuse", theta, false), wardDiffuse, Outgoing(theta),
-                         false});
+        cases.push_back(
+            {CaseName("Lambert", theta, false), lambert, Outgoing(theta), false});
+        cases.push_back(
+            {CaseName("WardDiffuse", theta, false), wardDiffuse, Outgoing(theta), false});
     }
     for (float alpha : {0.05f, 0.1f, 0.3f, 0.6f}) {
         auto specular = std::make_shared<Ward>(RGB(0), RGB(0.9f), alpha);
-        auto mixed = std::make_shared<Ward>(RGB(0.4f, 0.3f, 0.2f), RGB(0.3f, 0.5f, 0.6f), alpha);
+        auto mixed =
+            std::make_shared<Ward>(RGB(0.4f, 0.3f, 0.2f), RGB(0.3f, 0.5f, 0.6f), alpha);
         for (float theta : angles) {
             std::string a = AlphaName(alpha);
             cases.push_back({CaseName("WardSpecular" + a, theta, false), specular,
                              Outgoing(theta), true});
-            cases.push_back({CaseName("WardMixed" + a, theta, false), mixed, Outgoing(theta),
-                             true});
+            cases.push_back(
+                {CaseName("WardMixed" + a, theta, false), mixed, Outgoing(theta), true});
         }
     }
     // Two-sidedness: wo below the surface.
@@ -92,7 +96,8 @@ TEST_P(BsdfSamplingTest, ChiSquareAgainstPdf) {
         if (!s) return std::nullopt;
         worstPdf = std::max(worstPdf, RelativeError(s->pdf, bsdf.Pdf(c.wo, s->wi, mode)));
         RGB f = bsdf.Eval(c.wo, s->wi, mode);
-        for (int k = 0; k < 3; ++k) worstF = std::max(worstF, RelativeError(s->f[k], f[k]));
+        for (int k = 0; k < 3; ++k)
+            worstF = std::max(worstF, RelativeError(s->f[k], f[k]));
         return s->wi;
     };
     auto pdf = [&](const Vec3& wi) { return double(bsdf.Pdf(c.wo, wi, mode)); };
@@ -140,27 +145,27 @@ INSTANTIATE_TEST_SUITE_P(Cases, BsdfSamplingTest, testing::ValuesIn(AllCases()),
 /// along the normal, on either side.
 Vec3 NastyDirection(Rng& rng) {
     Vec3 w = SampleUniformSphere(rng.Uniform2());
-    switch (rng.UniformInt(5)) {
-        case 0: w.z = 0; break;
-        case 1: w.z = std::copysign(1e-7f, w.z); break;
-        case 2: w = Vec3(0, 0, std::copysign(1.0f, w.z)); break;
-        default: return w;
-    }
-    return Normalize(w);
+    uint32_t kind = rng.UniformInt(5);
+    if (kind == 0) w.z = 0;
+    if (kind == 1) w.z = std::copysign(1e-7f, w.z);
+    if (kind == 2) w = Vec3(0, 0, std::copysign(1.0f, w.z));
+    return LengthSquared(w) > 0 ? Normalize(w) : Vec3(1, 0, 0);
 }
 
 TEST(BsdfRobustness, NeverReturnsNonFiniteValues) {
-    std::vector<BsdfPtr> bsdfs = {
-        std::make_shared<Lambert>(RGB(1)), std::make_shared<Ward>(RGB(0.5f), RGB(0.5f), 1e-3f),
-        std::make_shared<Ward>(RGB(0), RGB(1), 1.0f), std::make_shared<Ward>(RGB(0), RGB(0), 0.2f),
-        std::make_shared<Mirror>(RGB(1)), std::make_shared<Dielectric>(1.5f),
-        std::make_shared<Dielectric>(1.0f)};
+    std::vector<BsdfPtr> bsdfs = {std::make_shared<Lambert>(RGB(1)),
+                                  std::make_shared<Ward>(RGB(0.5f), RGB(0.5f), 1e-3f),
+                                  std::make_shared<Ward>(RGB(0), RGB(1), 1.0f),
+                                  std::make_shared<Ward>(RGB(0), RGB(0), 0.2f),
+                                  std::make_shared<Mirror>(RGB(1)),
+                                  std::make_shared<Dielectric>(1.5f),
+                                  std::make_shared<Dielectric>(1.0f)};
     Rng rng(99);
     for (const BsdfPtr& bsdf : bsdfs) {
         for (int i = 0; i < 100000; ++i) {
             Vec3 wo = NastyDirection(rng), wi = NastyDirection(rng);
-            TransportMode mode = rng.UniformInt(2) ? TransportMode::Radiance
-                                                   : TransportMode::Importance;
+            TransportMode mode =
+                rng.UniformInt(2) ? TransportMode::Radiance : TransportMode::Importance;
             RGB f = bsdf->Eval(wo, wi, mode);
             float pdf = bsdf->Pdf(wo, wi, mode);
             ASSERT_TRUE(f.IsFinite() && !f.HasNegative()) << bsdf->ToString() << wo << wi;
@@ -178,8 +183,9 @@ TEST(BsdfRobustness, NeverReturnsNonFiniteValues) {
 
 TEST(BsdfToString, PrintsParameters) {
     EXPECT_EQ(Lambert(RGB(0.5f)).ToString(), "Lambert{albedo=RGB(0.5, 0.5, 0.5)}");
-    EXPECT_EQ(Ward(RGB(0.25f), RGB(0.5f), 0.1f).ToString(),
-              "Ward{diffuse=RGB(0.25, 0.25, 0.25) specular=RGB(0.5, 0.5, 0.5) alpha=0.1}");
+    EXPECT_EQ(
+        Ward(RGB(0.25f), RGB(0.5f), 0.1f).ToString(),
+        "Ward{diffuse=RGB(0.25, 0.25, 0.25) specular=RGB(0.5, 0.5, 0.5) alpha=0.1}");
     EXPECT_EQ(Mirror(RGB(1)).ToString(), "Mirror{reflectance=RGB(1, 1, 1)}");
     EXPECT_EQ(Dielectric(1.5f).ToString(), "Dielectric{ior=1.5 tint=RGB(1, 1, 1)}");
 }

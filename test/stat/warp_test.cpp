@@ -74,11 +74,13 @@ void ExpectAreaDensity(const Warp2& warp, float density,
     Rng rng(12);
     for (int i = 0; i < kJacobianPoints; ++i) {
         Vec2 u = SmoothPoint(rng, kink);
-        ASSERT_NEAR(density * AreaJacobian(warp, u), 1, kJacobianTolerance) << "u = " << u;
+        ASSERT_NEAR(density * AreaJacobian(warp, u), 1, kJacobianTolerance)
+            << "u = " << u;
     }
 }
 
-Chi2Result DirectionChi2(const Warp3& warp, const test::DirectionPdf& pdf, uint64_t seed) {
+Chi2Result DirectionChi2(const Warp3& warp, const test::DirectionPdf& pdf,
+                         uint64_t seed) {
     test::SphereChi2Options options;
     options.numTests = kChi2Tests;
     options.seed = seed;
@@ -185,8 +187,8 @@ TEST_P(UniformConeTest, ChiSquare) {
     EXPECT_TRUE(r.Passed()) << r.details;
 }
 
-INSTANTIATE_TEST_SUITE_P(HalfAngles, UniformConeTest, testing::Values(10.f, 45.f, 90.f, 150.f),
-                         [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(HalfAngles, UniformConeTest,
+                         testing::Values(10.f, 45.f, 90.f, 150.f), [](const auto& info) {
                              return std::to_string(int(info.param)) + "deg";
                          });
 
@@ -221,7 +223,9 @@ TEST(ConcentricDisk, ChiSquare) {
 TEST(UniformTriangle, DensityMatchesMap) {
     // Barycentrics (b0, b1) fill the half square of area 1/2: density 2.
     auto warp = [](Vec2 u) { return SampleUniformTriangle(u); };
-    auto nearDiagonal = [](Vec2 u, float margin) { return std::abs(u.x - u.y) < 2 * margin; };
+    auto nearDiagonal = [](Vec2 u, float margin) {
+        return std::abs(u.x - u.y) < 2 * margin;
+    };
     ExpectAreaDensity(warp, 2, nearDiagonal);
     Rng rng(8);
     for (int i = 0; i < 1000; ++i) {

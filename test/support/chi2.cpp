@@ -40,8 +40,8 @@ double AdaptiveSimpson(const Fn1& f, double a, double b, double eps) {
 }
 
 Vec3 DirectionAt(const Frame& frame, double theta, double phi) {
-    Vec3 local(float(std::sin(theta) * std::cos(phi)), float(std::sin(theta) * std::sin(phi)),
-               float(std::cos(theta)));
+    Vec3 local(float(std::sin(theta) * std::cos(phi)),
+               float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)));
     return frame.ToWorld(local);
 }
 
@@ -136,7 +136,8 @@ Chi2Result Chi2FromCounts(const std::vector<double>& observed,
     for (size_t i : order) {
         if (expected[i] <= 0) {
             if (observed[i] > 0) {
-                os << "cell " << i << ": " << observed[i] << " samples where the density is 0";
+                os << "cell " << i << ": " << observed[i]
+                   << " samples where the density is 0";
                 r.pValue = 0;
                 r.summary = r.details = os.str();
                 return r;
@@ -163,8 +164,8 @@ Chi2Result Chi2FromCounts(const std::vector<double>& observed,
     }
     r.dof -= 1;
     r.pValue = r.dof >= 1 ? RegularizedGammaQ(r.dof / 2.0, r.statistic / 2) : 0;
-    os << "chi2 " << r.statistic << ", dof " << r.dof << ", p " << r.pValue
-       << ", level " << significance;
+    os << "chi2 " << r.statistic << ", dof " << r.dof << ", p " << r.pValue << ", level "
+       << significance;
     if (r.dof < 1) os << " (too few cells with expected count >= 5)";
     r.summary = os.str();
     if (worst >= 0)
@@ -175,8 +176,8 @@ Chi2Result Chi2FromCounts(const std::vector<double>& observed,
     return r;
 }
 
-double IntegrateRect(const std::function<double(double, double)>& f, double x0,
-                     double x1, double y0, double y1, double eps) {
+double IntegrateRect(const std::function<double(double, double)>& f, double x0, double x1,
+                     double y0, double y1, double eps) {
     double innerEps = eps / std::max(x1 - x0, 1e-30);
     auto inner = [&](double x) {
         return AdaptiveSimpson([&](double y) { return f(x, y); }, y0, y1, innerEps);
@@ -230,7 +231,8 @@ Chi2Result RectChi2Test(const PointSampler& sample, const PointPdf& pdf,
             observed[cells] += 1;
             continue;
         }
-        bool inside = p->x >= o.lo.x && p->x <= o.hi.x && p->y >= o.lo.y && p->y <= o.hi.y;
+        bool inside =
+            p->x >= o.lo.x && p->x <= o.hi.x && p->y >= o.lo.y && p->y <= o.hi.y;
         if (!inside) {
             ++invalid;
             continue;

@@ -49,8 +49,8 @@ Chi2Result Chi2FromCounts(const std::vector<double>& observed,
 /// Integral of f over [x0, x1] x [y0, y1] by nested adaptive Simpson quadrature with
 /// absolute tolerance `eps`. Every dimension is first split 8 ways so that narrow
 /// features are not missed; steps are resolved down to 2^-20 of the interval.
-double IntegrateRect(const std::function<double(double, double)>& f, double x0,
-                     double x1, double y0, double y1, double eps = 1e-8);
+double IntegrateRect(const std::function<double(double, double)>& f, double x0, double x1,
+                     double y0, double y1, double eps = 1e-8);
 
 /// Solid-angle density of a direction sampler, at a unit direction.
 using DirectionPdf = std::function<double(const Vec3& w)>;
@@ -61,12 +61,12 @@ using DirectionSampler = std::function<std::optional<Vec3>(Rng& rng)>;
 double IntegrateSphere(const DirectionPdf& pdf);
 
 struct SphereChi2Options {
-    int thetaRes = 10;        ///< bins of theta in [0, pi], angle from frame.n
-    int phiRes = 20;          ///< bins of phi in [0, 2 pi), about frame.n from frame.s
+    int thetaRes = 10;  ///< bins of theta in [0, pi], angle from frame.n
+    int phiRes = 20;    ///< bins of phi in [0, 2 pi), about frame.n from frame.s
     int sampleCount = 200000;
-    Frame frame;              ///< cells are laid out about frame.n (default: +z)
-    double alpha = 0.01;      ///< family-wise significance
-    int numTests = 1;         ///< family size for the Sidak correction
+    Frame frame;          ///< cells are laid out about frame.n (default: +z)
+    double alpha = 0.01;  ///< family-wise significance
+    int numTests = 1;     ///< family size for the Sidak correction
     uint64_t seed = 1;
 };
 

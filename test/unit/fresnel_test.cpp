@@ -1,5 +1,7 @@
 // Fresnel reflectance, refraction, and the smooth dielectric BSDF built on them.
 
+#include "mlt/materials/fresnel.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
 #include "mlt/materials/dielectric.h"
-#include "mlt/materials/fresnel.h"
 
 namespace mlt {
 namespace {
@@ -42,8 +43,10 @@ TEST(Fresnel, NormalIncidenceFromEitherSide) {
 TEST(Fresnel, MatchesClosedFormAtManyAngles) {
     for (double deg = 0; deg < 90; deg += 7.5) {
         double theta = Radians(float(deg));
-        double expected = (ReflectanceS(1, kIor, theta) + ReflectanceP(1, kIor, theta)) / 2;
-        EXPECT_NEAR(FresnelDielectric(float(std::cos(theta)), kIor), expected, 1e-6) << deg;
+        double expected =
+            (ReflectanceS(1, kIor, theta) + ReflectanceP(1, kIor, theta)) / 2;
+        EXPECT_NEAR(FresnelDielectric(float(std::cos(theta)), kIor), expected, 1e-6)
+            << deg;
     }
     EXPECT_EQ(FresnelDielectric(0, kIor), 1);
 }
@@ -160,7 +163,8 @@ TEST(Dielectric, LobesCarryTheirWeights) {
     EXPECT_TRUE(glass.Eval(wo, -wo, TransportMode::Radiance).IsBlack());
     EXPECT_EQ(glass.Pdf(wo, -wo, TransportMode::Radiance), 0);
     EXPECT_TRUE(glass.IsSingular());
-    EXPECT_FALSE(glass.Sample(Vec3(1, 0, 0), 0.5f, {0.5f, 0.5f}, TransportMode::Radiance));
+    EXPECT_FALSE(
+        glass.Sample(Vec3(1, 0, 0), 0.5f, {0.5f, 0.5f}, TransportMode::Radiance));
 }
 
 TEST(Dielectric, ReflectsTotallyBeyondTheCriticalAngleFromInside) {

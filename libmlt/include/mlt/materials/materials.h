@@ -12,6 +12,7 @@
 namespace mlt {
 
 /// The material `type` names of the scene format, one per variant above.
-inline constexpr const char* kBsdfTypeNames[] = {"lambert", "ward", "mirror", "dielectric"};
+inline constexpr const char* kBsdfTypeNames[] = {"lambert", "ward", "mirror",
+                                                 "dielectric"};
 
 }  // namespace mlt
