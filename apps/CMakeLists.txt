@@ -3,3 +3,11 @@ target_link_libraries(mlt-render PRIVATE mlt CLI11::CLI11)
 
 add_executable(mlt-imgtool imgtool/main.cpp)
 target_link_libraries(mlt-imgtool PRIVATE mlt CLI11::CLI11)
+
+# OpenVDB tools: thin front ends over libmlt/media (OpenVDB itself stays there).
+foreach(tool vdbgen vdbinfo)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/main.cpp)
+    add_executable(mlt-${tool} ${tool}/main.cpp)
+    target_link_libraries(mlt-${tool} PRIVATE mlt CLI11::CLI11)
+  endif()
+endforeach()

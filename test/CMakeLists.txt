@@ -27,4 +27,12 @@ if(TARGET mlt_e2e_tests)
   target_compile_definitions(mlt_e2e_tests PRIVATE
     MLT_RENDER_EXE="$<TARGET_FILE:mlt-render>"
     MLT_IMGTOOL_EXE="$<TARGET_FILE:mlt-imgtool>")
+  foreach(tool vdbgen vdbinfo)
+    if(TARGET mlt-${tool})
+      string(TOUPPER ${tool} upper)
+      add_dependencies(mlt_e2e_tests mlt-${tool})
+      target_compile_definitions(mlt_e2e_tests PRIVATE
+        MLT_${upper}_EXE="$<TARGET_FILE:mlt-${tool}>")
+    endif()
+  endforeach()
 endif()
