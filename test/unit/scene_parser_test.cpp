@@ -112,7 +112,8 @@ TEST(SceneParser, MissingFileNamesTheReason) {
 }
 
 TEST(SceneParser, SyntaxErrorsGiveLineAndColumn) {
-    ExpectInputError("{\n  \"a\": 1,\n  \"b\" 2\n}", "", "JSON syntax error at line 3, column 7");
+    ExpectInputError("{\n  \"a\": 1,\n  \"b\" 2\n}", "",
+                     "JSON syntax error at line 3, column 7");
     ExpectInputError("{\"film\": [1, 2,]}", "", "JSON syntax error at line 1, column 16");
     ExpectInputError("{\"film\":\n", "", "JSON syntax error at line 2, column 1");
     ExpectInputError("{\n\"film\": {\"width\": 1e999}}", "/film/width",
@@ -122,8 +123,8 @@ TEST(SceneParser, SyntaxErrorsGiveLineAndColumn) {
 }
 
 TEST(SceneParser, DuplicateKeysAreErrors) {
-    ExpectInputError(R"({"shapes": [{}, {"type": "box", "type": "quad"}]})", "/shapes/1/type",
-                     "key 'type' is given twice");
+    ExpectInputError(R"({"shapes": [{}, {"type": "box", "type": "quad"}]})",
+                     "/shapes/1/type", "key 'type' is given twice");
 }
 
 TEST(SceneParser, UnknownKeysAreFoundAtEveryLevelWithASuggestion) {
@@ -136,19 +137,24 @@ TEST(SceneParser, UnknownKeysAreFoundAtEveryLevelWithASuggestion) {
         {R"({"camera": {"fvo": 30}})", "/camera/fvo", "fov"},
         {R"({"film": {"widht": 30}})", "/film/widht", "width"},
         {R"({"render": {"sed": 3}})", "/render/sed", "seed"},
-        {R"({"render": {"marcher": {"metod": "delta"}}})", "/render/marcher/metod", "method"},
-        {WithMaterial(R"({"type": "lambert", "albdo": 0.5})"), "/materials/m/albdo", "albedo"},
+        {R"({"render": {"marcher": {"metod": "delta"}}})", "/render/marcher/metod",
+         "method"},
+        {WithMaterial(R"({"type": "lambert", "albdo": 0.5})"), "/materials/m/albdo",
+         "albedo"},
         {WithMaterial(R"({"type": "ward", "diffuze": 0.5})"), "/materials/m/diffuze",
          "diffuse"},
         {WithMaterial(R"({"type": "mirror", "reflectence": 1})"),
          "/materials/m/reflectence", "reflectance"},
-        {WithMaterial(R"({"type": "dielectric", "iro": 1.3})"), "/materials/m/iro", "ior"},
-        {WithShape(R"({"type": "obj", "file": "a.obj", "material": "m", "flip_normal": true})"),
+        {WithMaterial(R"({"type": "dielectric", "iro": 1.3})"), "/materials/m/iro",
+         "ior"},
+        {WithShape(R"({"type": "obj", "file": "a.obj", "material": "m", "emision": 1})"),
+         "/shapes/0/emision", "emission"},
+        {WithShape(R"({"type": "box", "flip_normal": true, "material": "m"})"),
          "/shapes/0/flip_normal", "flip_normals"},
         {WithShape(R"({"type": "quad", "sise": 1, "material": "m"})"), "/shapes/0/sise",
          "size"},
-        {WithShape(R"({"type": "box", "mx": [1, 1, 1], "material": "m"})"), "/shapes/0/mx",
-         "max"},
+        {WithShape(R"({"type": "box", "mx": [1, 1, 1], "material": "m"})"),
+         "/shapes/0/mx", "max"},
         {WithShape(R"({"type": "sphere", "raduis": 1, "material": "m"})"),
          "/shapes/0/raduis", "radius"},
         {WithShape(R"({"type": "sphere", "material": "m", "transform": {"scal": 2}})"),
@@ -162,19 +168,22 @@ TEST(SceneParser, UnknownKeysAreFoundAtEveryLevelWithASuggestion) {
         {R"({"lights": [{"type": "environment", "radiace": 1}]})", "/lights/0/radiace",
          "radiance"},
         // A typo of a required key is reported as the typo, not as a missing key.
-        {WithShape(R"({"type": "sphere", "materal": "m"})"), "/shapes/0/materal", "material"},
+        {WithShape(R"({"type": "sphere", "materal": "m"})"), "/shapes/0/materal",
+         "material"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.json);
         std::string key = c.field.substr(c.field.rfind('/') + 1);
-        ExpectInputError(c.json, c.field,
-                         "unknown key '" + key + "'; did you mean '" + c.suggestion + "'?");
+        ExpectInputError(
+            c.json, c.field,
+            "unknown key '" + key + "'; did you mean '" + c.suggestion + "'?");
     }
 }
 
 TEST(SceneParser, UnknownKeyFarFromAnyKnownOneListsTheKnownKeys) {
-    ExpectInputError(R"({"film": {"zzzzzzzz": 1}})", "/film/zzzzzzzz",
-                     "unknown key 'zzzzzzzz'; known keys here: 'width', 'height', 'exposure'");
+    ExpectInputError(
+        R"({"film": {"zzzzzzzz": 1}})", "/film/zzzzzzzz",
+        "unknown key 'zzzzzzzz'; known keys here: 'width', 'height', 'exposure'");
 }
 
 TEST(SceneParser, ErrorsNameEscapedPointersAndListKnownNames) {
@@ -193,6 +202,11 @@ TEST(SceneParser, ErrorsNameEscapedPointersAndListKnownNames) {
     ExpectInputError(WithShape(R"({"type": "quad", "material": "m", "two_sided": 1})"),
                      "/shapes/0/two_sided", "expected true or false, got the number 1");
     ExpectInputError(R"([])", "", "expected an object, got an array of 0 values");
+    ExpectInputError(
+        WithShape(R"({"type": "quad", "material": "m", "flip_normals": true})"),
+        "/shapes/0/flip_normals", "unknown key 'flip_normals'");
+    ExpectInputError(R"({"lights": [{"type": "area"}]})", "/lights/0/type",
+                     "there is no 'area' light type: give a shape an 'emission' instead");
 }
 
 // ------------------------------------------------------------------ valid scenes
@@ -249,6 +263,27 @@ TEST(SceneParser, SharedExampleParsesWithTheRightValues) {
     EXPECT_EQ(s.lights[3].radiance, RGB(0.1f));
 }
 
+TEST(SceneParser, DocumentedCompleteExampleParses) {
+    std::ifstream in(test::SourcePath("docs/scene-format.md"));
+    std::stringstream doc;
+    doc << in.rdbuf();
+    std::string text = doc.str();
+    size_t heading = text.find("## Complete example");
+    ASSERT_NE(heading, std::string::npos);
+    size_t begin = text.find("```json\n", heading);
+    ASSERT_NE(begin, std::string::npos);
+    begin += 8;
+    std::string json = text.substr(begin, text.find("```", begin) - begin);
+    SceneDesc s = ParseSceneString(json, "docs/scene-format.md", "/scenes");
+    EXPECT_EQ(s.materials.size(), 5u);
+    EXPECT_EQ(s.shapes.size(), 6u);
+    EXPECT_EQ(s.lights.size(), 4u);
+    EXPECT_EQ(s.shapes[0].file, "/scenes/room.obj");
+    EXPECT_EQ(s.materials.at("red").albedo, RGB(0.63f, 0.065f, 0.05f));
+    EXPECT_EQ(s.shapes[2].axisU, Vec3(0, 0, 1));
+    EXPECT_EQ(s.lights[2].angularRadius, 0.27f);
+}
+
 TEST(SceneParser, DefaultsApply) {
     SceneDesc s = ParseSceneString("{}", "empty.json", "");
     SceneDesc d;
@@ -262,14 +297,16 @@ TEST(SceneParser, DefaultsApply) {
     EXPECT_EQ(s.render.loc.path, "/render");
     EXPECT_TRUE(s.shapes.empty());
 
-    s = ParseSceneString(WithShape(R"({"type": "sphere", "material": "m"})"), "x.json", "");
+    s = ParseSceneString(WithShape(R"({"type": "sphere", "material": "m"})"), "x.json",
+                         "");
     EXPECT_EQ(s.materials.at("m").albedo, RGB(0.8f));
     EXPECT_EQ(s.shapes[0].radius, 1);
     EXPECT_EQ(s.shapes[0].emission, RGB(0));
     EXPECT_FALSE(s.shapes[0].twoSided);
     EXPECT_TRUE(s.shapes[0].transform.IsIdentity());
 
-    s = ParseSceneString(R"({"lights": [{"type": "spot", "cone_angle": 10}]})", "x.json", "");
+    s = ParseSceneString(R"({"lights": [{"type": "spot", "cone_angle": 10}]})", "x.json",
+                         "");
     EXPECT_EQ(s.lights[0].falloffAngle, 10);  // the default 25 clipped to the cone
 }
 
@@ -306,12 +343,14 @@ TEST(SceneParser, RenderBlockIsReadInFull) {
 TEST(SceneParser, RelativeObjPathsResolveAgainstTheSceneFolder) {
     std::string path = test::SourcePath("test/data/good/obj_relative.json");
     SceneDesc s = ParseSceneFile(path);
-    fs::path expected = (fs::path(path).parent_path() / "meshes/triangle.obj").lexically_normal();
+    fs::path expected =
+        (fs::path(path).parent_path() / "meshes/triangle.obj").lexically_normal();
     EXPECT_EQ(s.shapes[0].file, expected.string());
     EXPECT_TRUE(fs::exists(s.shapes[0].file));
 
     auto resolve = [](const std::string& file, const std::string& dir) {
-        std::string shape = R"({"type": "obj", "material": "m", "file": ")" + file + "\"}";
+        std::string shape =
+            R"({"type": "obj", "material": "m", "file": ")" + file + "\"}";
         return ParseSceneString(WithShape(shape), "x.json", dir).shapes[0].file;
     };
     EXPECT_EQ(resolve("../meshes/a.obj", "/data/scenes"), "/data/meshes/a.obj");
@@ -321,7 +360,8 @@ TEST(SceneParser, RelativeObjPathsResolveAgainstTheSceneFolder) {
 
 TEST(SceneParser, TransformScalesThenRotatesXYZThenTranslates) {
     SceneDesc s = ParseSceneString(WithShape(R"({"type": "sphere", "material": "m",
-        "transform": {"scale": [2, 3, 4], "rotate": [90, 0, 90], "translate": [10, 20, 30]}})"),
+        "transform": {"scale": [2, 3, 4], "rotate": [90, 0, 90],
+                      "translate": [10, 20, 30]}})"),
                                    "x.json", "");
     // (1, 1, 0) -> scale (2, 3, 0) -> rotX 90 (2, 0, 3) -> rotZ 90 (0, 2, 3) -> +t.
     Vec3 p = s.shapes[0].transform.ApplyPoint(Vec3(1, 1, 0));
@@ -335,19 +375,24 @@ TEST(SceneParser, TransformScalesThenRotatesXYZThenTranslates) {
     EXPECT_EQ(s.shapes[0].transform.ApplyPoint(Vec3(1, 1, 1)), Vec3(6, 8, 8));
 
     s = ParseSceneString(WithShape(R"({"type": "sphere", "material": "m",
-        "transform": {"scale": 3}})"), "x.json", "");
+        "transform": {"scale": 3}})"),
+                         "x.json", "");
     EXPECT_EQ(s.shapes[0].transform.ApplyPoint(Vec3(1, 2, 3)), Vec3(3, 6, 9));
 }
 
 TEST(SceneParser, QuadAxesFollowTheNormalOrAnExplicitU) {
     auto axes = [](const std::string& extra) {
         SceneDesc s = ParseSceneString(
-            WithShape(R"({"type": "quad", "material": "m", )" + extra + "}"), "x.json", "");
+            WithShape(R"({"type": "quad", "material": "m", )" + extra + "}"), "x.json",
+            "");
         return std::make_pair(s.shapes[0].axisU, s.shapes[0].axisV);
     };
-    EXPECT_EQ(axes(R"("normal": [0, -1, 0])"), std::make_pair(Vec3(1, 0, 0), Vec3(0, 0, 1)));
-    EXPECT_EQ(axes(R"("normal": [0, 0, 2])"), std::make_pair(Vec3(1, 0, 0), Vec3(0, 1, 0)));
-    EXPECT_EQ(axes(R"("normal": [-3, 0, 0])"), std::make_pair(Vec3(0, 1, 0), Vec3(0, 0, 1)));
+    EXPECT_EQ(axes(R"("normal": [0, -1, 0])"),
+              std::make_pair(Vec3(1, 0, 0), Vec3(0, 0, 1)));
+    EXPECT_EQ(axes(R"("normal": [0, 0, 2])"),
+              std::make_pair(Vec3(1, 0, 0), Vec3(0, 1, 0)));
+    EXPECT_EQ(axes(R"("normal": [-3, 0, 0])"),
+              std::make_pair(Vec3(0, 1, 0), Vec3(0, 0, 1)));
     auto [u, v] = axes(R"("normal": [0, 1, 0], "u": [1, 1, 0])");  // u made orthogonal
     EXPECT_NEAR(Distance(u, Vec3(1, 0, 0)), 0, 1e-6);
     EXPECT_NEAR(Distance(v, Cross(Vec3(0, 1, 0), u)), 0, 1e-6);

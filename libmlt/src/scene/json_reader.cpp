@@ -40,8 +40,10 @@ std::string Range::Describe() const {
         return "must be in " + std::string(loOpen ? "(" : "[") + FormatNumber(lo) + ", " +
                FormatNumber(hi) + (hiOpen ? ")" : "]");
     }
-    if (hasLo) return std::string("must be ") + (loOpen ? "> " : ">= ") + FormatNumber(lo);
-    if (hasHi) return std::string("must be ") + (hiOpen ? "< " : "<= ") + FormatNumber(hi);
+    if (hasLo)
+        return std::string("must be ") + (loOpen ? "> " : ">= ") + FormatNumber(lo);
+    if (hasHi)
+        return std::string("must be ") + (hiOpen ? "< " : "<= ") + FormatNumber(hi);
     return "must be finite";
 }
 
@@ -58,7 +60,9 @@ std::string Value::ChildPath(size_t index) const {
     return path_ + "/" + std::to_string(index);
 }
 
-void Value::Fail(const std::string& message) const { throw InputError(file_, path_, message); }
+void Value::Fail(const std::string& message) const {
+    throw InputError(file_, path_, message);
+}
 
 void Value::FailExpected(const std::string& expected) const {
     Fail("expected " + expected + ", got " + Describe());
@@ -66,16 +70,20 @@ void Value::FailExpected(const std::string& expected) const {
 
 std::string Value::Describe() const {
     switch (json_->type()) {
-        case Json::value_t::null: return "null";
-        case Json::value_t::boolean: return std::string("a boolean (") + json_->dump() + ")";
+        case Json::value_t::null:
+            return "null";
+        case Json::value_t::boolean:
+            return std::string("a boolean (") + json_->dump() + ")";
         case Json::value_t::string: {
             std::string s = json_->dump();
             return "a string (" + (s.size() > 40 ? s.substr(0, 37) + "...\"" : s) + ")";
         }
         case Json::value_t::array:
             return "an array of " + std::to_string(json_->size()) + " values";
-        case Json::value_t::object: return "an object";
-        default: return "the number " + json_->dump();
+        case Json::value_t::object:
+            return "an object";
+        default:
+            return "the number " + json_->dump();
     }
 }
 
@@ -104,7 +112,8 @@ uint64_t Value::UInt64() const {
     if (json_->is_number_integer()) Fail("must be >= 0, got " + json_->dump());
     if (json_->is_number_float()) {
         double x = json_->get<double>();
-        if (std::floor(x) == x && x >= 0 && x < 18446744073709551616.0) return uint64_t(x);
+        if (std::floor(x) == x && x >= 0 && x < 18446744073709551616.0)
+            return uint64_t(x);
     }
     FailExpected("a non-negative integer");
 }
@@ -125,7 +134,8 @@ std::string Value::Choice(const std::vector<std::string>& options,
     if (std::find(options.begin(), options.end(), s) != options.end()) return s;
     std::string closest = ClosestMatch(s, options);
     std::string hint = closest.empty() ? "" : "; did you mean '" + closest + "'?";
-    Fail("unknown " + what + " '" + s + "'" + hint + " (known: " + JoinList(options) + ")");
+    Fail("unknown " + what + " '" + s + "'" + hint + " (known: " + JoinList(options) +
+         ")");
 }
 
 Value Value::Element(size_t index) const {
@@ -182,7 +192,8 @@ Object::Object(const Value& value) : value_(value) {
 }
 
 std::optional<Value> Object::Find(const std::string& key) {
-    if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.push_back(key);
+    if (std::find(known_.begin(), known_.end(), key) == known_.end())
+        known_.push_back(key);
     auto it = value_.Raw().find(key);
     if (it == value_.Raw().end()) return std::nullopt;
     return Value(*it, value_.ChildPath(key), value_.File());
@@ -193,9 +204,11 @@ Value Object::Require(const std::string& key) {
     // A present key that nobody asked for and that looks like this one is a typo.
     for (const std::string& present : Keys()) {
         bool isKnown = std::find(known_.begin(), known_.end(), present) != known_.end();
-        if (!isKnown && ClosestMatch(present, {key}) == key) FailUnknownKey(present, {key});
+        if (!isKnown && ClosestMatch(present, {key}) == key)
+            FailUnknownKey(present, {key});
     }
-    throw InputError(value_.File(), value_.ChildPath(key), "missing required key '" + key + "'");
+    throw InputError(value_.File(), value_.ChildPath(key),
+                     "missing required key '" + key + "'");
 }
 
 std::vector<std::string> Object::Keys() const {
@@ -239,7 +252,8 @@ bool Object::Bool(const std::string& key, bool fallback) {
 }
 
 std::string Object::Choice(const std::string& key, const std::string& fallback,
-                           const std::vector<std::string>& options, const std::string& what) {
+                           const std::vector<std::string>& options,
+                           const std::string& what) {
     std::optional<Value> v = Find(key);
     return v ? v->Choice(options, what) : fallback;
 }

@@ -6,7 +6,8 @@
 ///
 /// Usage: wrap a value in `Object`, ask for each key the parser understands (`Find`,
 /// `Require` or a typed getter with a default; asking records the key as known, present
-/// or not), then call `RejectUnknownKeys`. All failures throw InputError(file, path, ...).
+/// or not), then call `RejectUnknownKeys`. All failures throw InputError(file, path,
+/// ...).
 
 #include <cmath>
 #include <cstdint>
@@ -39,7 +40,8 @@ TextPos LineColumn(const std::string& text, size_t offset);
 size_t EditDistance(const std::string& a, const std::string& b);
 /// The candidate closest to `word` by edit distance, or "" when even the closest one
 /// differs too much to be a plausible typo.
-std::string ClosestMatch(const std::string& word, const std::vector<std::string>& candidates);
+std::string ClosestMatch(const std::string& word,
+                         const std::vector<std::string>& candidates);
 /// A number as a user would write it: 0.5, 1e+20, -3.
 std::string FormatNumber(double x);
 /// "a, b, c".
@@ -66,7 +68,7 @@ struct Range {
 /// One value of the document with its JSON pointer. Cheap to copy; refers to the
 /// document, which must outlive it.
 class Value {
-public:
+  public:
     Value(const Json& json, std::string path, std::string file);
 
     const std::string& Path() const { return path_; }
@@ -95,7 +97,8 @@ public:
     std::string String() const;
     /// A string from `options`; otherwise fails with "unknown <what> '<v>'" plus the
     /// closest option and the list of options.
-    std::string Choice(const std::vector<std::string>& options, const std::string& what) const;
+    std::string Choice(const std::vector<std::string>& options,
+                       const std::string& what) const;
     /// An array of 3 finite numbers, or (with `allowScalar`) one number for all three.
     Vec3 Vector3(bool allowScalar = false, const Range& range = Range::Any()) const;
     /// An array of 2 numbers or one number for both, each inside `range`.
@@ -107,7 +110,7 @@ public:
     /// The elements of an array.
     std::vector<Value> Elements() const;
 
-private:
+  private:
     /// "a string (\"abc\")", "an array of 2 values", ... for "got ..." messages.
     std::string Describe() const;
     Value Element(size_t index) const;
@@ -118,7 +121,7 @@ private:
 
 /// An object whose keys are checked: every key present must have been asked for.
 class Object {
-public:
+  public:
     /// Fails unless `value` is an object.
     explicit Object(const Value& value);
 
@@ -134,7 +137,8 @@ public:
     void RejectUnknownKeys() const;
 
     /// Typed getters: the member checked, or `fallback` when absent.
-    double Number(const std::string& key, double fallback, const Range& range = Range::Any());
+    double Number(const std::string& key, double fallback,
+                  const Range& range = Range::Any());
     int Int(const std::string& key, int fallback, const Range& range = Range::Any());
     bool Bool(const std::string& key, bool fallback);
     std::string Choice(const std::string& key, const std::string& fallback,
@@ -142,7 +146,7 @@ public:
     Vec3 Vector3(const std::string& key, const Vec3& fallback);
     RGB Colour(const std::string& key, const RGB& fallback, const Range& range);
 
-private:
+  private:
     [[noreturn]] void FailUnknownKey(const std::string& key,
                                      const std::vector<std::string>& candidates) const;
 

@@ -14,7 +14,7 @@ namespace {
 
 /// A DOM-building SAX handler that tracks where in the document it is.
 class TrackingBuilder {
-public:
+  public:
     using Base = nlohmann::detail::json_sax_dom_parser<Json>;
 
     TrackingBuilder(Json* result, const std::string& text, const std::string& file)
@@ -22,7 +22,9 @@ public:
 
     bool null() { return Scalar(dom_.null()); }
     bool boolean(bool v) { return Scalar(dom_.boolean(v)); }
-    bool number_integer(Json::number_integer_t v) { return Scalar(dom_.number_integer(v)); }
+    bool number_integer(Json::number_integer_t v) {
+        return Scalar(dom_.number_integer(v));
+    }
     bool number_unsigned(Json::number_unsigned_t v) {
         return Scalar(dom_.number_unsigned(v));
     }
@@ -39,7 +41,8 @@ public:
     bool key(Json::string_t& k) {
         Frame& top = frames_.back();
         if (!top.keys.insert(k).second) {
-            throw InputError(file_, CurrentPath(frames_.size() - 1) + "/" + PointerToken(k),
+            throw InputError(file_,
+                             CurrentPath(frames_.size() - 1) + "/" + PointerToken(k),
                              "key '" + k + "' is given twice in the same object");
         }
         top.key = k;
@@ -68,11 +71,11 @@ public:
                              StripPrefix(ex.what()));
     }
 
-private:
+  private:
     struct Frame {
         bool isArray = false;
-        size_t index = 0;    // array: the element being read
-        std::string key;     // object: the member being read
+        size_t index = 0;  // array: the element being read
+        std::string key;   // object: the member being read
         std::set<std::string> keys;
     };
 
@@ -101,14 +104,17 @@ private:
     size_t ErrorOffset(size_t position, const std::string& token) const {
         size_t last = position > 0 ? position - 1 : 0;
         size_t n = token.size();
-        if (n == 0 || n > position || text_.compare(position - n, n, token) != 0) return last;
+        if (n == 0 || n > position || text_.compare(position - n, n, token) != 0)
+            return last;
         bool number = token.find_first_not_of("0123456789+-.eE") == std::string::npos;
-        bool word = token.find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos;
+        bool word =
+            token.find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos;
         bool string = n >= 2 && token.front() == '"' && token.back() == '"' &&
                       token.find('\n') == std::string::npos;
         return number || word || string ? position - n : last;
     }
-    /// nlohmann's message without "[json.exception...] parse error at line L, column C: ".
+    /// nlohmann's message without "[json.exception...] parse error at line L, column C:
+    /// ".
     static std::string StripPrefix(const std::string& what) {
         size_t column = what.find("column ");
         size_t colon = what.find(": ", column == std::string::npos ? 0 : column);
@@ -165,7 +171,8 @@ size_t EditDistance(const std::string& a, const std::string& b) {
     return row[b.size()];
 }
 
-std::string ClosestMatch(const std::string& word, const std::vector<std::string>& candidates) {
+std::string ClosestMatch(const std::string& word,
+                         const std::vector<std::string>& candidates) {
     std::string best;
     size_t bestDistance = SIZE_MAX;
     for (const std::string& c : candidates) {

@@ -38,7 +38,8 @@ std::string ReadFile(const std::string& path) {
 
 SceneDesc ParseSceneFile(const std::string& path) {
     std::string text = ReadFile(path);
-    return ParseSceneString(text, path, std::filesystem::path(path).parent_path().string());
+    return ParseSceneString(text, path,
+                            std::filesystem::path(path).parent_path().string());
 }
 
 SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel,

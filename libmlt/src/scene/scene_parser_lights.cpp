@@ -29,15 +29,19 @@ std::vector<LightDesc> ParseLights(const Value& value) {
         Object o(element);
         LightDesc l;
         l.loc = element.Loc();
-        l.type = o.Require("type").Choice({"point", "spot", "sun", "environment"},
-                                          "light type");
+        Value type = o.Require("type");
+        if (type.Raw() == "area")
+            type.Fail(
+                "there is no 'area' light type: give a shape an 'emission' instead");
+        l.type = type.Choice({"point", "spot", "sun", "environment"}, "light type");
         if (l.type == "point") {
             l.position = o.Vector3("position", l.position);
             l.intensity = o.Colour("intensity", l.intensity, kNonNegative);
         } else if (l.type == "spot") {
             ParseSpot(o, &l);
         } else if (l.type == "sun") {
-            if (std::optional<Value> d = o.Find("direction")) l.direction = UnitVector(*d);
+            if (std::optional<Value> d = o.Find("direction"))
+                l.direction = UnitVector(*d);
             l.irradiance = o.Colour("irradiance", l.irradiance, kNonNegative);
             l.angularRadius =
                 float(o.Number("angular_radius", l.angularRadius, Range::Closed(0, 90)));

@@ -14,9 +14,12 @@ void ParseWard(Object& o, MaterialDesc* m) {
     m->roughness = float(o.Number("roughness", m->roughness, Range::OpenClosed(0, 1)));
     for (int c = 0; c < 3; ++c) {
         if (m->diffuse[c] + m->specular[c] > 1.0f + 1e-6f) {
-            o.Find("specular").value_or(o.Self()).Fail(
-                "diffuse + specular must not exceed 1 in any channel (energy "
-                "conservation), got " + FormatNumber(m->diffuse[c] + m->specular[c]));
+            o.Find("specular")
+                .value_or(o.Self())
+                .Fail(
+                    "diffuse + specular must not exceed 1 in any channel (energy "
+                    "conservation), got " +
+                    FormatNumber(m->diffuse[c] + m->specular[c]));
         }
     }
 }

@@ -12,7 +12,8 @@ void CheckViewFrame(const CameraDesc& camera, Object& o) {
     Vec3 view = camera.lookAt - camera.eye;
     float viewLength = Length(view);
     if (!(viewLength > 1e-6f * std::max(1.0f, Length(camera.eye)))) {
-        o.Find("look_at").value_or(o.Self()).Fail("look_at equals eye, so the view direction is undefined");
+        o.Find("look_at").value_or(o.Self()).Fail(
+            "look_at equals eye, so the view direction is undefined");
     }
     float upLength = Length(camera.up);
     Value upAt = o.Find("up").value_or(o.Self());
@@ -67,7 +68,8 @@ RenderDesc ParseRender(const Value& value) {
     RenderDesc r;
     r.loc = value.Loc();
     r.marcher.loc = {value.File(), value.ChildPath("marcher")};
-    r.integrator = o.Choice("integrator", r.integrator, {"pt", "bdpt", "mlt"}, "integrator");
+    r.integrator =
+        o.Choice("integrator", r.integrator, {"pt", "bdpt", "mlt"}, "integrator");
     if (std::optional<Value> seed = o.Find("seed")) r.seed = seed->UInt64();
     r.spp = o.Int("spp", r.spp, Range::AtLeast(1));
     r.mutationsPerPixel =
@@ -75,9 +77,11 @@ RenderDesc ParseRender(const Value& value) {
     r.maxDepth = o.Int("max_depth", r.maxDepth, Range::AtLeast(0));
     r.timeLimit = o.Number("time_limit", r.timeLimit, Range::AtLeast(0));
     r.threads = o.Int("threads", r.threads, Range::AtLeast(0));
-    r.bootstrapSamples = o.Int("bootstrap_samples", r.bootstrapSamples, Range::AtLeast(1));
+    r.bootstrapSamples =
+        o.Int("bootstrap_samples", r.bootstrapSamples, Range::AtLeast(1));
     r.chains = o.Int("chains", r.chains, Range::AtLeast(1));
-    if (std::optional<Value> marcher = o.Find("marcher")) r.marcher = ParseMarcher(*marcher);
+    if (std::optional<Value> marcher = o.Find("marcher"))
+        r.marcher = ParseMarcher(*marcher);
     o.RejectUnknownKeys();
     return r;
 }

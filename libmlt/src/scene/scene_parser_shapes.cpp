@@ -63,7 +63,8 @@ void ParseGeometry(Object& o, const std::string& directory, ShapeDesc* s) {
         s->fileLoc = file.Loc();
     } else if (s->type == "quad") {
         s->center = o.Vector3("center", s->center);
-        if (std::optional<Value> normal = o.Find("normal")) s->normal = UnitVector(*normal);
+        if (std::optional<Value> normal = o.Find("normal"))
+            s->normal = UnitVector(*normal);
         if (std::optional<Value> size = o.Find("size"))
             s->size = size->Vector2(Range::Above(0));
         ResolveQuadAxes(o.Find("u"), s);
@@ -73,7 +74,8 @@ void ParseGeometry(Object& o, const std::string& directory, ShapeDesc* s) {
         for (int i = 0; i < 3; ++i) {
             if (!(s->max[i] > s->min[i]))
                 o.Find("max").value_or(o.Self()).Fail(
-                    "must be greater than 'min' on every axis (the box is empty or flat)");
+                    "must be greater than 'min' on every axis (the box is empty or "
+                    "flat)");
         }
     } else {
         s->center = o.Vector3("center", s->center);
@@ -81,7 +83,8 @@ void ParseGeometry(Object& o, const std::string& directory, ShapeDesc* s) {
     }
 }
 
-ShapeDesc ParseShape(const Value& value, const std::map<std::string, MaterialDesc>& materials,
+ShapeDesc ParseShape(const Value& value,
+                     const std::map<std::string, MaterialDesc>& materials,
                      const std::string& directory) {
     Object o(value);
     ShapeDesc s;
@@ -91,7 +94,9 @@ ShapeDesc ParseShape(const Value& value, const std::map<std::string, MaterialDes
     ParseMaterialRef(o, materials, &s);
     s.emission = o.Colour("emission", s.emission, Range::AtLeast(0));
     s.twoSided = o.Bool("two_sided", s.twoSided);
-    s.flipNormals = o.Bool("flip_normals", s.flipNormals);
+    // A quad faces its `normal`; meshes keep their file's winding.
+    if (s.type == "box" || s.type == "sphere")
+        s.flipNormals = o.Bool("flip_normals", s.flipNormals);
     if (std::optional<Value> transform = o.Find("transform"))
         s.transform = ParseTransform(*transform);
     o.RejectUnknownKeys();

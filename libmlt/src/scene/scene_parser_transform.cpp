@@ -13,14 +13,17 @@ namespace {
 Transform ParseMatrix(const Value& value) {
     std::vector<double> v = value.Numbers(16);
     if (v[12] != 0 || v[13] != 0 || v[14] != 0 || v[15] != 1)
-        value.Fail("the last row must be [0, 0, 0, 1] (only affine transforms are supported)");
+        value.Fail(
+            "the last row must be [0, 0, 0, 1] (only affine transforms are supported)");
     // Singular or so close to it that normals and inverse rays would be meaningless.
-    double det = v[0] * (v[5] * v[10] - v[6] * v[9]) - v[1] * (v[4] * v[10] - v[6] * v[8]) +
-                 v[2] * (v[4] * v[9] - v[5] * v[8]);
+    double det = v[0] * (v[5] * v[10] - v[6] * v[9]) -
+                 v[1] * (v[4] * v[10] - v[6] * v[8]) + v[2] * (v[4] * v[9] - v[5] * v[8]);
     double largest = 0;
-    for (int i : {0, 1, 2, 4, 5, 6, 8, 9, 10}) largest = std::max(largest, std::abs(v[i]));
+    for (int i : {0, 1, 2, 4, 5, 6, 8, 9, 10})
+        largest = std::max(largest, std::abs(v[i]));
     if (!(std::abs(det) > 1e-12 * largest * largest * largest))
-        value.Fail("the matrix is singular (its determinant is " + FormatNumber(det) + ")");
+        value.Fail("the matrix is singular (its determinant is " + FormatNumber(det) +
+                   ")");
     std::array<double, 16> m;
     std::copy(v.begin(), v.end(), m.begin());
     try {
@@ -35,7 +38,8 @@ Transform ParseComponents(Object& o) {
     if (std::optional<Value> scale = o.Find("scale")) {
         Vec3 s = scale->Vector3(true);
         if (!(s.x != 0 && s.y != 0 && s.z != 0))
-            scale->Fail("must be non-zero on every axis (the transform would be singular)");
+            scale->Fail(
+                "must be non-zero on every axis (the transform would be singular)");
         t = Transform::Scale(s);
     }
     if (std::optional<Value> rotate = o.Find("rotate")) {

@@ -80,7 +80,7 @@ struct ShapeDesc {
     Vec2 size{1, 1};       ///< quad: full extent along axisU, axisV
     Vec3 min{-1}, max{1};  ///< box
     float radius = 1;      ///< sphere
-    bool flipNormals = false;
+    bool flipNormals = false;  ///< box, sphere: normals point inwards
     std::string material;  ///< name in `materials`
     SourceLoc materialLoc;
     RGB emission{0};       ///< radiance; black = not a light
