@@ -185,31 +185,77 @@ std::vector<Config> Configs() {
 
 INSTANTIATE_TEST_SUITE_P(Scales, RayRobustness, ::testing::ValuesIn(Configs()));
 
-/// A tilted square through the origin, seen from points near its centre, where the
-/// coordinates are much smaller than the square: the offset relative to |p| is then
-/// tiny compared with Embree's plane error (relative to the vertices). Any hit is a
-/// self-hit, since the square is alone.
-TEST(RayRobustness, TiltedPlaneThroughTheOrigin) {
+/// Surfaces through the origin, seen from points near it, where the coordinates are
+/// much smaller than the surface: an offset relative to |p| is then far below Embree's
+/// single-precision error, which is relative to the primitive. Kind 0: a tilted square
+/// centred at the origin. Kind 1: a sphere resting on the origin (a ball on a floor).
+struct OriginCounts {
+    int rays = 0, selfHits = 0, misses = 0, shadowRays = 0, blocked = 0;
+};
+
+/// A point near the origin on `shape`, within a distance spread over 6 decades below
+/// `size`, and its normal.
+void PointNearOrigin(const Shape& shape, float size, Rng& rng, Vec3* p, Vec3* ng) {
+    float radius = size * std::pow(10.0f, -6 * rng.Uniform());
+    if (shape.IsSphere()) {  // projected in double, as RayCaster refines its hits
+        Vec3 q = SampleUniformSphere(rng.Uniform2()) * radius;
+        const Sphere& s = shape.GetSphere();
+        double d[3], len = 0;
+        for (int k = 0; k < 3; ++k) d[k] = double(q[k]) - s.center[k], len += d[k] * d[k];
+        for (int k = 0; k < 3; ++k) (*p)[k] = float(s.center[k] + s.radius * d[k] / std::sqrt(len));
+    } else {  // on the square's diagonal (through the origin) and an in-plane axis
+        const TriangleMesh& m = shape.Mesh();
+        Vec3 diagonal = Normalize(m.positions[2]), side = Normalize(m.positions[1]);
+        Vec2 disk = SampleConcentricDisk(rng.Uniform2());
+        *p = diagonal * (radius * disk.x) + side * (radius * disk.y);
+    }
+    *ng = shape.Normal(0, *p);
+}
+
+OriginCounts RunNearOrigin(const Shape& shape, float size) {
+    RayCaster caster({&shape});
+    Rng rng(99);
+    OriginCounts c;
+    for (int i = 0; i < 100000; ++i) {
+        Vec3 p, ng;
+        PointNearOrigin(shape, size, rng, &p, &ng);
+        bool inward = rng.Uniform() < 0.5f;  // into the sphere, or below the square
+        Vec3 d = Frame::FromZ(inward ? -ng : ng).ToWorld(SampleCosineHemisphere(rng.Uniform2()));
+        ++c.rays;
+        auto hit = caster.Intersect(SpawnRay(p, ng, d));
+        if (shape.IsSphere() && inward) {  // must reach the far side, 2 r cos(theta) away
+            float chord = 2 * shape.GetSphere().radius * Dot(d, -ng);
+            if (!hit) ++c.misses;
+            else if (Distance(hit->p, p) < 0.5f * chord) ++c.selfHits;
+        } else if (hit) {
+            ++c.selfHits;
+        }
+        if (inward) continue;
+        // Shadow rays both ways between p and a point in a medium on the outer side.
+        Vec3 q = p + d * (size * rng.Uniform());
+        c.shadowRays += 2;
+        c.blocked += caster.Occluded(SpawnRayTo(p, ng, q, Vec3(0)));
+        c.blocked += caster.Occluded(SpawnRayTo(q, Vec3(0), p, ng));
+    }
+    return c;
+}
+
+TEST(RayRobustness, SurfacesThroughTheOrigin) {
     Vec3 n = Normalize(Vec3(0.3f, 1, -0.45f));
     Vec3 u = Normalize(Cross(n, Vec3(0.2f, 0.1f, 1)));
-    Vec3 v = Cross(n, u);
-    for (float size : {1e-3f, 1.0f, 1e4f}) {
-        Shape quad(MakeQuad(Vec3(0), n, u, size, size));
-        RayCaster caster({&quad});
-        Rng rng(99);
-        int rays = 0, selfHits = 0;
-        for (int i = 0; i < 100000; ++i) {
-            float radius = size * std::pow(10.0f, -6 * rng.Uniform());  // down to 1e-6 size
-            Vec2 disk = SampleConcentricDisk(rng.Uniform2());
-            Vec3 p = u * (radius * disk.x) + v * (radius * disk.y);
-            Vec3 side = rng.Uniform() < 0.5f ? n : -n;
-            Vec3 d = Frame::FromZ(side).ToWorld(SampleCosineHemisphere(rng.Uniform2()));
-            ++rays;
-            if (caster.Intersect(SpawnRay(p, quad.Normal(0, p), d))) ++selfHits;
+    for (int kind : {0, 1}) {
+        for (float size : {1e-3f, 1.0f, 1e4f}) {
+            Shape shape = kind == 0 ? Shape(MakeQuad(Vec3(0), n, u, size, size))
+                                    : Shape(Sphere{n * (size / 2), size / 2, false});
+            OriginCounts c = RunNearOrigin(shape, size);
+            std::cout << "[robustness] " << (kind == 0 ? "tilted square" : "sphere")
+                      << " through the origin, size=" << size << ": rays=" << c.rays
+                      << " selfHits=" << c.selfHits << " misses=" << c.misses
+                      << " shadowRays=" << c.shadowRays << " blocked=" << c.blocked << "\n";
+            EXPECT_EQ(c.selfHits, 0) << shape;
+            EXPECT_EQ(c.misses, 0) << shape;
+            EXPECT_EQ(c.blocked, 0) << shape;
         }
-        std::cout << "[robustness] tilted plane through origin size=" << size
-                  << ": rays=" << rays << " selfHits=" << selfHits << "\n";
-        EXPECT_EQ(selfHits, 0) << "size " << size;
     }
 }
 

@@ -1,9 +1,21 @@
 // The only file that includes Embree. One device and one scene per RayCaster; each
 // mesh is a triangle geometry, each sphere an analytic sphere-point geometry.
+//
+// Robustness has three parts:
+// 1. SpawnRay moves the origin off its surface by 2^-18 of the point's largest
+//    coordinate (OffsetDistance).
+// 2. Hit points are recomputed from the primitive in double and rounded once; triangle
+//    points are kept a few ulps inside their triangle (Shape::PointOnTriangle).
+// 3. Filters decide in double whether each hit Embree reports is real: the segment
+//    [o, o + tMax d] must cross the triangle's plane, or reach the sphere root that
+//    Embree found. Embree's single-precision tests err by a few ulps of the
+//    primitive's coordinates, which near the world origin can exceed any offset
+//    relative to |p|; the filters remove those self-hits at every scale.
 #include "mlt/geometry/ray_caster.h"
 
 #include <embree3/rtcore.h>
 
+#include <cmath>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -17,8 +29,9 @@ namespace {
 constexpr float kOffsetScale = 0x1p-18f;
 /// Magnitude floor, so that a point at the origin still moves by a normal float.
 constexpr float kMinMagnitude = 0x1p-40f;
-/// A shadow ray stops this fraction of its length short of the far end.
-constexpr float kShadowEpsilon = 1e-4f;
+/// A shadow ray stops this fraction of its length short of the far end: 128 times the
+/// rounding of d = p1' - p0', so that the far end's own surface is never reached.
+constexpr float kShadowEpsilon = 0x1p-16f;
 
 /// The last message of Embree's error callback.
 struct ErrorLog {
@@ -38,6 +51,83 @@ struct DeviceDeleter {
 struct SceneDeleter {
     void operator()(RTCSceneTy* s) const { rtcReleaseScene(s); }
 };
+
+/// Embree's context extended with the query's tMax, which the filters need (Embree
+/// overwrites the ray's tfar with the candidate's distance before calling them).
+struct QueryContext {
+    RTCIntersectContext embree;  // first: Embree hands its address back to the filters
+    float tMax;
+};
+
+struct Vec3d {
+    double x, y, z;
+};
+Vec3d ToDouble(const Vec3& v) { return {v.x, v.y, v.z}; }
+Vec3d Sub(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+double Dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3d Cross(const Vec3d& a, const Vec3d& b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+/// Ray `i` of a filter's packet, in double, and the query's tMax.
+struct FilterRay {
+    Vec3d o, d;
+    double tHit, tMax;
+};
+
+FilterRay GetFilterRay(const RTCFilterFunctionNArguments* args, unsigned i) {
+    unsigned n = args->N;
+    RTCRayN* r = args->ray;
+    return {{RTCRayN_org_x(r, n, i), RTCRayN_org_y(r, n, i), RTCRayN_org_z(r, n, i)},
+            {RTCRayN_dir_x(r, n, i), RTCRayN_dir_y(r, n, i), RTCRayN_dir_z(r, n, i)},
+            RTCRayN_tfar(r, n, i),
+            reinterpret_cast<const QueryContext*>(args->context)->tMax};
+}
+
+/// Whether the segment crosses the plane of triangle `prim`, decided in double from
+/// the float vertices: the origin strictly on one side, the crossing before tMax.
+bool CrossesTrianglePlane(const TriangleMesh& m, uint32_t prim, const FilterRay& ray) {
+    Vec3d v0 = ToDouble(m.positions[m.indices[3 * prim]]);
+    Vec3d v1 = ToDouble(m.positions[m.indices[3 * prim + 1]]);
+    Vec3d v2 = ToDouble(m.positions[m.indices[3 * prim + 2]]);
+    Vec3d n = Cross(Sub(v1, v0), Sub(v2, v0));
+    double side = Dot(Sub(ray.o, v0), n), towards = Dot(ray.d, n);
+    if (side == 0 || towards == 0 || (side > 0) == (towards > 0)) return false;
+    return -side / towards < ray.tMax;
+}
+
+/// Whether the root of the sphere nearest to Embree's candidate distance lies in
+/// (0, tMax), with the roots computed in double (Press et al., Numerical Recipes
+/// 5.6: the two roots without cancellation).
+bool ReachesSphereRoot(const Sphere& s, const FilterRay& ray) {
+    Vec3d oc = Sub(ray.o, ToDouble(s.center));
+    double a = Dot(ray.d, ray.d), b = Dot(oc, ray.d);
+    double c = Dot(oc, oc) - double(s.radius) * s.radius;
+    double disc = b * b - a * c;
+    if (disc < 0 || a == 0) return false;
+    double q = -(b + std::copysign(std::sqrt(disc), b));
+    double t0 = q / a, t1 = q != 0 ? c / q : t0;
+    double t = std::abs(t0 - ray.tHit) < std::abs(t1 - ray.tHit) ? t0 : t1;
+    return t > 0 && t < ray.tMax;
+}
+
+/// Embree filter for meshes (intersection and occlusion); see CrossesTrianglePlane.
+void FilterTriangleHits(const RTCFilterFunctionNArguments* args) {
+    const TriangleMesh& mesh = static_cast<const Shape*>(args->geometryUserPtr)->Mesh();
+    for (unsigned i = 0; i < args->N; ++i)
+        if (args->valid[i] != 0 &&
+            !CrossesTrianglePlane(mesh, RTCHitN_primID(args->hit, args->N, i),
+                                  GetFilterRay(args, i)))
+            args->valid[i] = 0;
+}
+
+/// Embree filter for spheres (intersection and occlusion); see ReachesSphereRoot.
+void FilterSphereHits(const RTCFilterFunctionNArguments* args) {
+    const Sphere& sphere = static_cast<const Shape*>(args->geometryUserPtr)->GetSphere();
+    for (unsigned i = 0; i < args->N; ++i)
+        if (args->valid[i] != 0 && !ReachesSphereRoot(sphere, GetFilterRay(args, i)))
+            args->valid[i] = 0;
+}
 
 }  // namespace
 
@@ -65,17 +155,54 @@ struct RayCaster::Impl {
         throw std::runtime_error("Embree error " + std::to_string(int(code)) + " while " +
                                  what + ": " + errors.last);
     }
-    void Attach(RTCGeometry geometry, uint32_t shapeId) {
-        rtcCommitGeometry(geometry);
-        unsigned geomId = rtcAttachGeometry(scene.get(), geometry);
-        rtcReleaseGeometry(geometry);
-        ThrowIfError("attaching a geometry");
-        if (shapeOfGeometry.size() <= geomId) shapeOfGeometry.resize(geomId + 1);
-        shapeOfGeometry[geomId] = shapeId;
-    }
     void AddMesh(const Shape& shape, uint32_t shapeId);
-    void AddSphere(const Sphere& sphere, uint32_t shapeId);
+    void AddSphere(const Shape& shape, uint32_t shapeId);
+    void Attach(RTCGeometry geometry, const Shape& shape, RTCFilterFunctionN filter,
+                uint32_t shapeId);
 };
+
+void RayCaster::Impl::Attach(RTCGeometry geometry, const Shape& shape,
+                             RTCFilterFunctionN filter, uint32_t shapeId) {
+    rtcSetGeometryUserData(geometry, const_cast<Shape*>(&shape));
+    rtcSetGeometryIntersectFilterFunction(geometry, filter);
+    rtcSetGeometryOccludedFilterFunction(geometry, filter);
+    rtcCommitGeometry(geometry);
+    unsigned geomId = rtcAttachGeometry(scene.get(), geometry);
+    rtcReleaseGeometry(geometry);
+    ThrowIfError("attaching a geometry");
+    if (shapeOfGeometry.size() <= geomId) shapeOfGeometry.resize(geomId + 1);
+    shapeOfGeometry[geomId] = shapeId;
+}
+
+void RayCaster::Impl::AddMesh(const Shape& shape, uint32_t shapeId) {
+    const TriangleMesh& mesh = shape.Mesh();
+    RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    // New (Embree-owned) buffers are padded by Embree for its 16-byte loads.
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+        mesh.positions.size()));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+        mesh.TriangleCount()));
+    ThrowIfError("allocating a triangle mesh");
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.positions[i][k];
+    for (size_t i = 0; i < mesh.indices.size(); ++i) idx[i] = mesh.indices[i];
+    Attach(g, shape, FilterTriangleHits, shapeId);
+}
+
+void RayCaster::Impl::AddSphere(const Shape& shape, uint32_t shapeId) {
+    const Sphere& sphere = shape.GetSphere();
+    RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+    ThrowIfError("allocating a sphere");
+    v[0] = sphere.center.x;
+    v[1] = sphere.center.y;
+    v[2] = sphere.center.z;
+    v[3] = sphere.radius;
+    Attach(g, shape, FilterSphereHits, shapeId);
+}
 
 namespace {
 
@@ -102,27 +229,32 @@ RTCRayHit MakeRayHit(const Ray& ray) {
     return rh;
 }
 
+QueryContext MakeContext(const Ray& ray) {
+    QueryContext context;
+    rtcInitIntersectContext(&context.embree);
+    context.tMax = ray.tMax;
+    return context;
+}
+
 /// The hit point recomputed from the primitive, more precise than o + t d: the
 /// barycentric interpolation of the triangle's vertices (Embree's u, v weigh v1, v2),
 /// or the projection of o + t d onto the sphere. Computed in double, rounded once.
 Vec3 RefineHit(const Shape& shape, uint32_t prim, float u, float v, const Ray& ray, float t) {
-    if (shape.IsSphere()) {
-        const Sphere& s = shape.GetSphere();
-        double dx = double(ray.o.x) + double(t) * ray.d.x - s.center.x;
-        double dy = double(ray.o.y) + double(t) * ray.d.y - s.center.y;
-        double dz = double(ray.o.z) + double(t) * ray.d.z - s.center.z;
-        double k = double(s.radius) / std::sqrt(dx * dx + dy * dy + dz * dz);
-        return {float(s.center.x + k * dx), float(s.center.y + k * dy),
-                float(s.center.z + k * dz)};
-    }
-    return shape.PointOnTriangle(prim, u, v);
+    if (!shape.IsSphere()) return shape.PointOnTriangle(prim, u, v);
+    const Sphere& s = shape.GetSphere();
+    Vec3d c = ToDouble(s.center);
+    Vec3d w = Sub({ray.o.x + double(t) * ray.d.x, ray.o.y + double(t) * ray.d.y,
+                   ray.o.z + double(t) * ray.d.z}, c);
+    double k = double(s.radius) / std::sqrt(Dot(w, w));
+    return {float(c.x + k * w.x), float(c.y + k * w.y), float(c.z + k * w.z)};
 }
 
 /// Distance by which a point leaves a surface: 2^-18 of its largest coordinate. The
 /// point itself is only known to ~2^-24 of that (float rounding, and the rounding of
-/// the vertices that define the surface), and Embree's single-precision plane test
-/// errs by a few times 2^-24 of the coordinates; 2^-18 leaves a margin of 16 or more
-/// over both while staying under 4 ppm of the scene's distance from the origin.
+/// the vertices that define the surface), and Embree's single-precision tests err by
+/// a few times 2^-24 of the coordinates. Measured with test/stat/ray_robustness_test:
+/// 2^-20 still passes, 2^-22 does not (Embree's sphere test), so 2^-18 keeps a factor
+/// of 4 or more while staying under 4 ppm of the distance from the origin.
 float OffsetDistance(const Vec3& p) {
     return kOffsetScale * std::max(MaxComponent(Abs(p)), kMinMagnitude);
 }
@@ -134,76 +266,7 @@ Vec3 OffsetOrigin(const Vec3& p, const Vec3& ng, const Vec3& towards) {
     return p + ng * (Dot(ng, towards) < 0 ? -delta : delta);
 }
 
-/// Whether a ray from `o` along `d` (world space) crosses the plane of triangle `prim`,
-/// decided in double from the vertices: false when it starts on the plane or on the
-/// side that it moves away from, so that it cannot hit the triangle.
-bool CrossesPlane(const TriangleMesh& m, uint32_t prim, const double o[3], const double d[3]) {
-    double v[3][3];
-    for (int k = 0; k < 3; ++k)
-        for (int j = 0; j < 3; ++j) v[k][j] = m.positions[m.indices[3 * prim + k]][j];
-    double e1[3], e2[3], q[3];
-    for (int j = 0; j < 3; ++j) {
-        e1[j] = v[1][j] - v[0][j];
-        e2[j] = v[2][j] - v[0][j];
-        q[j] = o[j] - v[0][j];
-    }
-    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                   e1[0] * e2[1] - e1[1] * e2[0]};
-    double side = q[0] * n[0] + q[1] * n[1] + q[2] * n[2];
-    double towards = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
-    return (side > 0 && towards < 0) || (side < 0 && towards > 0);
-}
-
-/// Embree filter for triangle meshes (intersection and occlusion): rejects the hits
-/// that CrossesPlane rules out. Embree's single-precision plane test errs by a few
-/// ulps of the vertices' distance from the ray origin, which near the origin can exceed
-/// an offset relative to |p|; this makes a ray leaving a planar triangle (or a coplanar
-/// neighbour) unable to hit it again, whatever the offset.
-void RejectImpossibleTriangleHits(const RTCFilterFunctionNArguments* args) {
-    const TriangleMesh& mesh = static_cast<const Shape*>(args->geometryUserPtr)->Mesh();
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] == 0) continue;
-        double o[3] = {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
-                       RTCRayN_org_z(args->ray, args->N, i)};
-        double d[3] = {RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
-                       RTCRayN_dir_z(args->ray, args->N, i)};
-        if (!CrossesPlane(mesh, RTCHitN_primID(args->hit, args->N, i), o, d)) args->valid[i] = 0;
-    }
-}
-
 }  // namespace
-
-void RayCaster::Impl::AddMesh(const Shape& shape, uint32_t shapeId) {
-    const TriangleMesh& mesh = shape.Mesh();
-    RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetGeometryUserData(g, const_cast<Shape*>(&shape));
-    rtcSetGeometryIntersectFilterFunction(g, RejectImpossibleTriangleHits);
-    rtcSetGeometryOccludedFilterFunction(g, RejectImpossibleTriangleHits);
-    // New (Embree-owned) buffers are padded by Embree for its 16-byte loads.
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.positions.size()));
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-        mesh.TriangleCount()));
-    ThrowIfError("allocating a triangle mesh");
-    for (size_t i = 0; i < mesh.positions.size(); ++i)
-        for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.positions[i][k];
-    for (size_t i = 0; i < mesh.indices.size(); ++i) idx[i] = mesh.indices[i];
-    Attach(g, shapeId);
-}
-
-void RayCaster::Impl::AddSphere(const Sphere& sphere, uint32_t shapeId) {
-    RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
-    ThrowIfError("allocating a sphere");
-    v[0] = sphere.center.x;
-    v[1] = sphere.center.y;
-    v[2] = sphere.center.z;
-    v[3] = sphere.radius;
-    Attach(g, shapeId);
-}
 
 RayCaster::RayCaster(const std::vector<const Shape*>& shapes)
     : impl_(std::make_unique<Impl>()), shapes_(shapes) {
@@ -211,7 +274,7 @@ RayCaster::RayCaster(const std::vector<const Shape*>& shapes)
         const Shape& s = *shapes_[id];
         bounds_.Expand(s.Bounds());
         if (s.IsSphere())
-            impl_->AddSphere(s.GetSphere(), id);
+            impl_->AddSphere(s, id);
         else if (s.Mesh().TriangleCount() > 0)
             impl_->AddMesh(s, id);
     }
@@ -223,9 +286,8 @@ RayCaster::~RayCaster() = default;
 
 std::optional<SurfaceHit> RayCaster::Intersect(const Ray& ray) const {
     RTCRayHit rh = MakeRayHit(ray);
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    rtcIntersect1(impl_->scene.get(), &context, &rh);
+    QueryContext context = MakeContext(ray);
+    rtcIntersect1(impl_->scene.get(), &context.embree, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
     SurfaceHit hit;
     hit.t = rh.ray.tfar;
@@ -239,9 +301,8 @@ std::optional<SurfaceHit> RayCaster::Intersect(const Ray& ray) const {
 
 bool RayCaster::Occluded(const Ray& ray) const {
     RTCRayHit rh = MakeRayHit(ray);
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    rtcOccluded1(impl_->scene.get(), &context, &rh.ray);
+    QueryContext context = MakeContext(ray);
+    rtcOccluded1(impl_->scene.get(), &context.embree, &rh.ray);
     return rh.ray.tfar == -kInfinity;
 }
 

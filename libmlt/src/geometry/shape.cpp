@@ -80,8 +80,15 @@ AreaSample Shape::SampleArea(Vec2 u, float uPrim) const {
     MLT_CHECK(area_ > 0);
     if (IsSphere()) {
         const Sphere& s = GetSphere();
+        // In double, with w renormalised, so that points near the world origin are
+        // on the sphere to their own precision rather than to that of the centre.
         Vec3 w = SampleUniformSphere(u);
-        return {s.center + w * s.radius, s.flipNormals ? -w : w, 1 / area_};
+        Vec3d wd = ToDouble(w);
+        double k = double(s.radius) / Length(wd);
+        Vec3 p(float(s.center.x + k * wd.x), float(s.center.y + k * wd.y),
+               float(s.center.z + k * wd.z));
+        w = Normalize(w);
+        return {p, s.flipNormals ? -w : w, 1 / area_};
     }
     uint32_t tri = uint32_t(triangleAreas_.Sample(uPrim));
     Vec2 b = SampleUniformTriangle(u);  // weights of v0 and v1
