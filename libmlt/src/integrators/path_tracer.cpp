@@ -9,22 +9,38 @@ namespace {
 /// How the previous vertex chose the current direction, for MIS on emitters hit.
 struct PrevVertex {
     Vec3 p;
-    float pdf = 0;       // solid-angle density of the BSDF sample
+    float pdf = 0;        // solid-angle density of the BSDF or phase sample
     bool singular = true; // camera ray or a delta lobe: no light sampling competed
 };
 
-float LightPdf(const Scene& scene, int lightIndex, const PrevVertex& prev, const Vec3& wi,
-               const Vec3& pLight, const Vec3& nLight) {
-    const Light& light = *scene.Lights()[lightIndex];
-    return scene.GetLightSampler().Pmf(lightIndex) * light.PdfLi(prev.p, wi, pLight, nLight);
-}
+/// A scattering vertex for next-event estimation: on a surface (si) or in a medium (mp).
+struct ScatterVertex {
+    Vec3 p, ng;  // ng is zero in a medium
+    Vec3 wo;     // world, unit, towards the previous vertex
+    const SurfaceInteraction* si = nullptr;
+    const MediumPoint* mp = nullptr;
 
-/// Emission reached by a BSDF-sampled ray, MIS-weighted against light sampling.
+    RGB F(const Scene& scene, const Vec3& wi) const {
+        if (mp) return scene.Media().ScatterEval(*mp, wo, wi);
+        Vec3 wiLocal = si->frame.ToLocal(wi);
+        return si->bsdf->Eval(si->frame.ToLocal(wo), wiLocal, TransportMode::Radiance) *
+               std::abs(wiLocal.z);
+    }
+    float Pdf(const Scene& scene, const Vec3& wi) const {
+        if (mp) return scene.Media().ScatterPdf(*mp, wo, wi);
+        return si->bsdf->Pdf(si->frame.ToLocal(wo), si->frame.ToLocal(wi),
+                             TransportMode::Radiance);
+    }
+};
+
+/// Emission reached by a sampled direction, MIS-weighted against light sampling.
 RGB WeightedEmission(const Scene& scene, const RGB& Le, int lightIndex, const PrevVertex& prev,
                      const Vec3& wi, const Vec3& pLight, const Vec3& nLight) {
     if (Le.IsBlack()) return RGB(0);
     if (prev.singular) return Le;
-    float pdfLight = LightPdf(scene, lightIndex, prev, wi, pLight, nLight);
+    const Light& light = *scene.Lights()[lightIndex];
+    float pdfLight = scene.GetLightSampler().Pmf(lightIndex) *
+                     light.PdfLi(prev.p, wi, pLight, nLight);
     return Le * PowerHeuristic(1, prev.pdf, 1, pdfLight);
 }
 
@@ -37,55 +53,94 @@ RGB EscapedRadiance(const Scene& scene, const Ray& ray, const PrevVertex& prev) 
     return L;
 }
 
+/// Visibility times transmittance from the vertex to the light sample.
+RGB ShadowTransmittance(const Scene& scene, const ScatterVertex& v, const LightLiSample& ls,
+                        Rng& rng, SampleCounters& counters) {
+    ++counters.rays;
+    bool infinite = std::isinf(ls.distance);
+    bool visible = infinite ? !scene.Occluded(SpawnRay(v.p, v.ng, ls.wi))
+                            : scene.Unoccluded(v.p, v.ng, ls.pLight, ls.nLight);
+    if (!visible) return RGB(0);
+    if (!scene.HasMedia()) return RGB(1);
+    return scene.Media().Transmittance(Ray(v.p, ls.wi), ls.distance, rng);
+}
+
 /// Next-event estimation: one light chosen by power, one point or direction on it,
-/// MIS-weighted against BSDF sampling unless the light is a delta.
-RGB SampleDirect(const Scene& scene, const SurfaceInteraction& si, const Vec3& woLocal,
-                 Rng& rng, SampleCounters& counters) {
+/// MIS-weighted against BSDF or phase sampling unless the light is a delta.
+RGB SampleDirect(const Scene& scene, const ScatterVertex& v, Rng& rng,
+                 SampleCounters& counters) {
     LightSampler::Choice choice = scene.GetLightSampler().Sample(rng.Uniform());
     Vec2 u = rng.Uniform2();
     float uc = rng.Uniform();
     if (choice.index < 0 || choice.pmf == 0) return RGB(0);
     const Light& light = *scene.Lights()[choice.index];
-    std::optional<LightLiSample> ls = light.SampleLi(si.p, u, uc);
+    std::optional<LightLiSample> ls = light.SampleLi(v.p, u, uc);
     if (!ls || ls->pdf == 0 || ls->L.IsBlack()) return RGB(0);
-    Vec3 wiLocal = si.frame.ToLocal(ls->wi);
-    RGB f = si.bsdf->Eval(woLocal, wiLocal, TransportMode::Radiance) * std::abs(wiLocal.z);
+    RGB f = v.F(scene, ls->wi);
     if (f.IsBlack()) return RGB(0);
-    ++counters.rays;
-    bool visible = std::isinf(ls->distance)
-                       ? !scene.Occluded(SpawnRay(si.p, si.ng, ls->wi))
-                       : scene.Unoccluded(si.p, si.ng, ls->pLight, ls->nLight);
-    if (!visible) return RGB(0);
+    RGB Tr = ShadowTransmittance(scene, v, *ls, rng, counters);
+    if (Tr.IsBlack()) return RGB(0);
     float pdfLight = choice.pmf * ls->pdf;
-    float w = light.IsDelta()
-                  ? 1.0f
-                  : PowerHeuristic(1, pdfLight, 1,
-                                   si.bsdf->Pdf(woLocal, wiLocal, TransportMode::Radiance));
-    return f * ls->L * (w / pdfLight);
+    float w = light.IsDelta() ? 1.0f : PowerHeuristic(1, pdfLight, 1, v.Pdf(scene, ls->wi));
+    return f * Tr * ls->L * (w / pdfLight);
+}
+
+/// Russian roulette after three scattering events, on the throughput's largest channel.
+bool SurvivesRoulette(int depth, RGB* beta, Rng& rng) {
+    if (depth < 3) return true;
+    float q = std::max(0.05f, 1 - beta->MaxComponent());
+    if (rng.Uniform() < q) return false;
+    *beta *= 1 / (1 - q);
+    return true;
 }
 
 }  // namespace
 
 RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counters) {
     const int maxDepth = scene.Render().maxDepth;
+    const MediaSet& media = scene.Media();
     RGB L(0), beta(1);
     PrevVertex prev{ray.o, 0, true};
     for (int depth = 0;; ++depth) {
         ++counters.rays;
         std::optional<SurfaceInteraction> si = scene.Intersect(ray);
+        Vec3 wo = -ray.d;
+
+        // Propagation: a medium interaction before the surface, or passing through.
+        if (scene.HasMedia()) {
+            FreeFlight ff = media.SampleFreeFlight(ray, si ? si->t : kInfinity, rng);
+            beta *= ff.weight;
+            if (beta.IsBlack() || !beta.IsFinite()) break;
+            if (ff.scattered) {
+                Vec3 p = ray(ff.t);
+                L += beta * ff.point.Le;
+                if (depth >= maxDepth) break;
+                ScatterVertex v{p, Vec3(0), wo, nullptr, &ff.point};
+                L += beta * SampleDirect(scene, v, rng, counters);
+                float uc = rng.Uniform();
+                std::optional<MediumScatter> ms = media.SampleScatter(ff.point, wo, uc, rng.Uniform2());
+                if (!ms) break;
+                beta *= ms->f / ms->pdf;
+                prev = PrevVertex{p, ms->pdf, false};
+                if (!SurvivesRoulette(depth, &beta, rng)) break;
+                ray = Ray(p, ms->wi);
+                continue;
+            }
+        }
         if (!si) {
             L += beta * EscapedRadiance(scene, ray, prev);
             break;
         }
-        Vec3 wo = -ray.d;
         if (si->light)
             L += beta * WeightedEmission(scene, si->light->L(si->ng, wo), si->lightIndex, prev,
                                          ray.d, si->p, si->ng);
         if (depth >= maxDepth) break;
 
         Vec3 woLocal = si->frame.ToLocal(wo);
-        if (!si->bsdf->IsSingular()) L += beta * SampleDirect(scene, *si, woLocal, rng, counters);
-
+        if (!si->bsdf->IsSingular()) {
+            ScatterVertex v{si->p, si->ng, wo, &*si, nullptr};
+            L += beta * SampleDirect(scene, v, rng, counters);
+        }
         float uLobe = rng.Uniform();
         std::optional<BsdfSample> bs =
             si->bsdf->Sample(woLocal, uLobe, rng.Uniform2(), TransportMode::Radiance);
@@ -93,15 +148,8 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
         beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
         if (beta.IsBlack() || !beta.IsFinite()) break;
         prev = PrevVertex{si->p, bs->pdf, bs->singular};
-
-        // Russian roulette after three bounces, on the throughput's largest channel.
-        if (depth >= 3) {
-            float q = std::max(0.05f, 1 - beta.MaxComponent());
-            if (rng.Uniform() < q) break;
-            beta *= 1 / (1 - q);
-        }
-        ray = SpawnRay(si->p, si->ng, si->frame.ToWorld(bs->wi));
-        ray.d = Normalize(ray.d);
+        if (!SurvivesRoulette(depth, &beta, rng)) break;
+        ray = SpawnRay(si->p, si->ng, Normalize(si->frame.ToWorld(bs->wi)));
     }
     return L;
 }

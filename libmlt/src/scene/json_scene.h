@@ -28,6 +28,10 @@ std::vector<ShapeDesc> ParseShapes(const Value& value,
 /// `lights`: an array (scene_parser_lights.cpp).
 std::vector<LightDesc> ParseLights(const Value& value);
 
+/// `media`: an array of homogeneous and vdb media (scene_parser_media.cpp). Relative
+/// `file` paths are resolved against `directory`.
+std::vector<MediumDesc> ParseMedia(const Value& value, const std::string& directory);
+
 /// A `transform` object: scale, rotate, translate, or a 4x4 row-major `matrix`
 /// (scene_parser_transform.cpp).
 Transform ParseTransform(const Value& value);

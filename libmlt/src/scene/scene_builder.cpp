@@ -5,6 +5,7 @@
 #include "mlt/core/error.h"
 #include "mlt/lights/lights.h"
 #include "mlt/materials/materials.h"
+#include "mlt/media/media.h"
 #include "mlt/scene/obj_loader.h"
 #include "mlt/scene/scene.h"
 
@@ -19,6 +20,9 @@ private:
     BsdfPtr MakeMaterial(const MaterialDesc& m) const;
     Shape MakeShape(const ShapeDesc& s) const;
     std::unique_ptr<Light> MakeLight(const LightDesc& l) const;
+    PhasePtr MakePhase(const PhaseDesc& p) const;
+    MediumPtr MakeMedium(const MediumDesc& m) const;
+    MediaSet MakeMedia() const;
 
     const SceneDesc& desc_;
 };
@@ -90,6 +94,70 @@ std::unique_ptr<Light> SceneBuilder::MakeLight(const LightDesc& l) const {
     throw InputError(l.loc.file, l.loc.path + "/type", "unknown light type '" + l.type + "'");
 }
 
+PhasePtr SceneBuilder::MakePhase(const PhaseDesc& p) const {
+    if (p.type == "isotropic") return std::make_shared<IsotropicPhase>();
+    if (p.type == "hg") return std::make_shared<HenyeyGreenstein>(p.g);
+    if (p.type == "schlick") return std::make_shared<SchlickPhase>(p.k);
+    if (p.type == "schlick_mix") {
+        std::vector<SchlickLobe> lobes;
+        for (const PhaseDesc::Lobe& l : p.lobes) lobes.push_back({l.k, l.weight});
+        return std::make_shared<SchlickMix>(lobes);
+    }
+    throw InputError(p.loc.file, p.loc.path + "/type", "unknown phase function '" + p.type + "'");
+}
+
+MediumPtr SceneBuilder::MakeMedium(const MediumDesc& m) const {
+    PhasePtr phase = MakePhase(m.phase);
+    if (m.type == "homogeneous") {
+        std::optional<AABB> box;
+        if (m.bounds) box = AABB(m.bounds->first, m.bounds->second);
+        return std::make_shared<HomogeneousMedium>(m.sigma_a, m.sigma_s, m.emission, phase,
+                                                   box, m.transform);
+    }
+    VdbMediumParams v;
+    v.file = m.file;
+    v.grid = m.grid;
+    v.densityScale = m.densityScale;
+    v.sigmaAMul = m.sigma_a;
+    v.sigmaSMul = m.sigma_s;
+    v.emissionGrid = m.emissionGrid;
+    v.emissionScale = m.emissionScale;
+    v.emissionColor = m.emission;
+    v.sceneTransform = m.transform;
+    if (m.bounds) v.clipBounds = AABB(m.bounds->first, m.bounds->second);
+    v.levelSetToFog = m.levelSetToFog;
+    v.phase = phase;
+    v.sceneFile = m.loc.file;
+    v.jsonPath = m.loc.path;
+    return VdbMedium::Load(v);
+}
+
+MediaSet SceneBuilder::MakeMedia() const {
+    if (desc_.media.empty()) return MediaSet();
+    std::vector<MediumPtr> media;
+    for (const MediumDesc& m : desc_.media) media.push_back(MakeMedium(m));
+    // A point can hold at most MediumPoint::kMaxMedia scattering media at once.
+    for (size_t i = 0; i < media.size(); ++i) {
+        size_t overlapping = 0;
+        for (const MediumPtr& other : media) {
+            AABB a = media[i]->Bounds(), b = other->Bounds();
+            overlapping += a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y &&
+                           b.lo.y <= a.hi.y && a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+        }
+        if (overlapping > size_t(MediumPoint::kMaxMedia) || media.size() > 32)
+            throw InputError(desc_.media[i].loc.file, desc_.media[i].loc.path,
+                             "more than 8 media overlap here (at most 8, and 32 in all)");
+    }
+    MarchSettings ms;
+    const MarcherDesc& md = desc_.render.marcher;
+    if (!ParseMarchMethod(md.method, &ms.method))
+        throw InputError(md.loc.file, md.loc.path + "/method", "unknown marcher '" + md.method + "'");
+    ms.stepVoxels = md.step;
+    ms.stepGrowth = md.stepGrowth;
+    ms.eye = desc_.camera.eye;
+    return MediaSet(std::move(media), ms);
+}
+
 std::unique_ptr<const Scene> SceneBuilder::Build() {
     std::unique_ptr<Scene> scene(new Scene());
     scene->desc_ = desc_;
@@ -134,6 +202,7 @@ std::unique_ptr<const Scene> SceneBuilder::Build() {
         if (scene->lights_[i]->IsInfinite()) scene->infiniteLights_.push_back(int(i));
     }
     scene->lightSampler_ = LightSampler(scene->lights_);
+    scene->media_ = MakeMedia();
     return scene;
 }
 

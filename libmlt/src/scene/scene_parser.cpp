@@ -70,7 +70,7 @@ SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel
     if (materials) scene.materials = json::ParseMaterials(*materials);
     if (shapes) scene.shapes = json::ParseShapes(*shapes, scene.materials, directory);
     if (lights) scene.lights = json::ParseLights(*lights);
-    if (media) media->Fail("media are not supported yet");
+    if (media) scene.media = json::ParseMedia(*media, directory);
     return scene;
 }
 

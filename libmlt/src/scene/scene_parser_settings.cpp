@@ -31,6 +31,7 @@ MarcherDesc ParseMarcher(const Value& value) {
                         {"equidistant", "stratified", "random_offset", "delta"},
                         "marcher method");
     m.step = float(o.Number("step", m.step, Range::Above(0)));
+    m.stepGrowth = float(o.Number("step_growth", m.stepGrowth, Range::AtLeast(0)));
     o.RejectUnknownKeys();
     return m;
 }

@@ -13,6 +13,7 @@
 #include "mlt/lights/light.h"
 #include "mlt/lights/light_sampler.h"
 #include "mlt/materials/bsdf.h"
+#include "mlt/media/media_set.h"
 #include "mlt/scene/camera.h"
 #include "mlt/scene/scene_desc.h"
 
@@ -51,6 +52,9 @@ public:
     const LightSampler& GetLightSampler() const { return lightSampler_; }
     const std::vector<Shape>& Shapes() const { return shapes_; }
     AABB Bounds() const { return bounds_; }
+    /// The participating media; empty when the scene has none (and then costs nothing).
+    const MediaSet& Media() const { return media_; }
+    bool HasMedia() const { return !media_.Empty(); }
 
 private:
     Scene() = default;
@@ -64,6 +68,7 @@ private:
     LightSampler lightSampler_;
     std::unique_ptr<RayCaster> caster_;
     AABB bounds_;
+    MediaSet media_;
     friend class SceneBuilder;
 };
 

@@ -39,6 +39,7 @@ struct MarcherDesc {
     SourceLoc loc;
     std::string method = "random_offset";  ///< equidistant | stratified | random_offset | delta
     float step = 0.5f;                     ///< base step, in voxels
+    float stepGrowth = 0;  ///< step grows by this fraction per unit of distance to the camera
 };
 
 /// The `render` block; command-line flags override it (see RenderOptions).
@@ -100,6 +101,40 @@ struct LightDesc {
     RGB radiance{1};       ///< environment
 };
 
+/// A phase function: isotropic | hg (g) | schlick (k) | schlick_mix (lobes).
+struct PhaseDesc {
+    SourceLoc loc;
+    std::string type = "isotropic";
+    float g = 0;  ///< hg
+    float k = 0;  ///< schlick (given as k, or as g converted by k = 1.55 g - 0.55 g^3)
+    struct Lobe {
+        float k, weight;
+    };
+    std::vector<Lobe> lobes;  ///< schlick_mix, weights normalised to sum 1
+};
+
+/// One entry of `media`.
+struct MediumDesc {
+    SourceLoc loc;
+    std::string type;  ///< homogeneous | vdb
+    /// homogeneous: the coefficients (per scene unit). vdb: multipliers of
+    /// density_scale * density, derived from `albedo` when that is given.
+    RGB sigma_a{0}, sigma_s{0};
+    RGB emission{0};  ///< homogeneous: Le per unit length; vdb: colour of the emission grid
+    std::optional<std::pair<Vec3, Vec3>> bounds;  ///< homogeneous: object-space box;
+                                                  ///< vdb: world-space clip box
+    Transform transform;
+    PhaseDesc phase;
+    // vdb only
+    std::string file;  ///< resolved against the scene file's folder
+    SourceLoc fileLoc;
+    std::string grid = "density";
+    float densityScale = 1;
+    std::string emissionGrid;  ///< empty: no emission
+    float emissionScale = 1;
+    bool levelSetToFog = false;
+};
+
 struct SceneDesc {
     std::string file;      ///< the scene file as given
     std::string directory; ///< its folder, for relative paths
@@ -109,7 +144,7 @@ struct SceneDesc {
     std::map<std::string, MaterialDesc> materials;
     std::vector<ShapeDesc> shapes;
     std::vector<LightDesc> lights;
-    // Media (`media` array) are added by a later issue.
+    std::vector<MediumDesc> media;
 };
 
 }  // namespace mlt

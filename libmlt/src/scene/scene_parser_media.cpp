@@ -1,0 +1,115 @@
+// The `media` section: homogeneous fog and OpenVDB density grids, with phase functions.
+
+#include <filesystem>
+
+#include "json_scene.h"
+
+namespace mlt::json {
+namespace {
+
+const Range kNonNegative = Range::AtLeast(0);
+const Range kAsymmetry = Range::Open(-1, 1);
+
+float SchlickK(Object& o, const Value& self) {
+    std::optional<Value> k = o.Find("k"), g = o.Find("g");
+    if (k && g) self.Fail("give either 'k' or 'g', not both");
+    if (k) return float(k->Number(kAsymmetry));
+    if (g) {
+        double gv = g->Number(kAsymmetry);
+        return float(1.55 * gv - 0.55 * gv * gv * gv);
+    }
+    return 0;
+}
+
+PhaseDesc ParsePhase(const Value& value) {
+    Object o(value);
+    PhaseDesc p;
+    p.loc = value.Loc();
+    p.type = o.Require("type").Choice({"isotropic", "hg", "schlick", "schlick_mix"},
+                                      "phase function type");
+    if (p.type == "hg") p.g = float(o.Number("g", 0, kAsymmetry));
+    if (p.type == "schlick") p.k = SchlickK(o, value);
+    if (p.type == "schlick_mix") {
+        Value lobes = o.Require("lobes");
+        double total = 0;
+        for (const Value& l : lobes.Elements()) {
+            Object lo(l);
+            float k = SchlickK(lo, l);
+            float w = float(lo.Require("weight").Number(Range::Above(0)));
+            lo.RejectUnknownKeys();
+            p.lobes.push_back({k, w});
+            total += w;
+        }
+        if (p.lobes.empty()) lobes.Fail("needs at least one lobe");
+        for (PhaseDesc::Lobe& l : p.lobes) l.weight = float(l.weight / total);
+    }
+    o.RejectUnknownKeys();
+    return p;
+}
+
+std::optional<std::pair<Vec3, Vec3>> ParseBounds(Object& o) {
+    std::optional<Value> b = o.Find("bounds");
+    if (!b) return std::nullopt;
+    Object bo(*b);
+    Value lo = bo.Require("min"), hi = bo.Require("max");
+    Vec3 a = lo.Vector3(), c = hi.Vector3();
+    bo.RejectUnknownKeys();
+    if (!(a.x < c.x && a.y < c.y && a.z < c.z)) hi.Fail("must be above 'min' on every axis");
+    return std::make_pair(a, c);
+}
+
+void ParseHomogeneous(Object& o, MediumDesc* m) {
+    m->sigma_a = o.Colour("sigma_a", RGB(0), kNonNegative);
+    m->sigma_s = o.Colour("sigma_s", RGB(0), kNonNegative);
+    m->emission = o.Colour("emission", RGB(0), kNonNegative);
+}
+
+void ParseVdb(Object& o, const Value& self, const std::string& directory, MediumDesc* m) {
+    Value file = o.Require("file");
+    m->fileLoc = file.Loc();
+    std::filesystem::path path(file.String());
+    m->file = path.is_absolute() || directory.empty() ? path.string()
+                                                      : (directory / path).string();
+    if (std::optional<Value> g = o.Find("grid")) m->grid = g->String();
+    m->densityScale = float(o.Number("density_scale", 1, kNonNegative));
+    std::optional<Value> albedo = o.Find("albedo"), sa = o.Find("sigma_a"),
+                         ss = o.Find("sigma_s");
+    if (albedo && (sa || ss)) self.Fail("give either 'albedo' or 'sigma_a'/'sigma_s', not both");
+    if (sa || ss) {
+        m->sigma_a = sa ? sa->Colour(kNonNegative) : RGB(0);
+        m->sigma_s = ss ? ss->Colour(kNonNegative) : RGB(0);
+    } else {
+        RGB a = albedo ? albedo->Colour(Range::Closed(0, 1)) : RGB(1);
+        m->sigma_s = a;
+        m->sigma_a = RGB(1) - a;
+    }
+    if (std::optional<Value> eg = o.Find("emission_grid")) m->emissionGrid = eg->String();
+    m->emissionScale = float(o.Number("emission_scale", 1, kNonNegative));
+    m->emission = o.Colour("emission", RGB(1), kNonNegative);
+    m->levelSetToFog = o.Bool("level_set_to_fog", false);
+}
+
+}  // namespace
+
+std::vector<MediumDesc> ParseMedia(const Value& value, const std::string& directory) {
+    std::vector<MediumDesc> media;
+    for (const Value& element : value.Elements()) {
+        Object o(element);
+        MediumDesc m;
+        m.loc = element.Loc();
+        m.type = o.Require("type").Choice({"homogeneous", "vdb"}, "medium type");
+        if (m.type == "homogeneous")
+            ParseHomogeneous(o, &m);
+        else
+            ParseVdb(o, element, directory, &m);
+        m.bounds = ParseBounds(o);
+        if (std::optional<Value> p = o.Find("phase")) m.phase = ParsePhase(*p);
+        else m.phase.loc = {element.File(), element.ChildPath("phase")};
+        if (std::optional<Value> t = o.Find("transform")) m.transform = ParseTransform(*t);
+        o.RejectUnknownKeys();
+        media.push_back(m);
+    }
+    return media;
+}
+
+}  // namespace mlt::json
