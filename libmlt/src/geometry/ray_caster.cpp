@@ -84,14 +84,31 @@ FilterRay GetFilterRay(const RTCFilterFunctionNArguments* args, unsigned i) {
             reinterpret_cast<const QueryContext*>(args->context)->tMax};
 }
 
-/// Whether the segment crosses the plane of triangle `prim`, decided in double from
-/// the float vertices: the origin strictly on one side, the crossing before tMax.
-bool CrossesTrianglePlane(const TriangleMesh& m, uint32_t prim, const FilterRay& ray) {
-    Vec3d v0 = ToDouble(m.positions[m.indices[3 * prim]]);
-    Vec3d v1 = ToDouble(m.positions[m.indices[3 * prim + 1]]);
-    Vec3d v2 = ToDouble(m.positions[m.indices[3 * prim + 2]]);
-    Vec3d n = Cross(Sub(v1, v0), Sub(v2, v0));
-    double side = Dot(Sub(ray.o, v0), n), towards = Dot(ray.d, n);
+/// The plane of a triangle in double, from its float vertices: n . x = offset, with
+/// n = (v1 - v0) x (v2 - v0) unnormalised.
+struct TrianglePlane {
+    Vec3d n;
+    double offset;
+};
+
+/// What the triangle filter reads for one mesh: its planes, precomputed.
+struct MeshFilterData {
+    std::vector<TrianglePlane> planes;
+    explicit MeshFilterData(const TriangleMesh& m) : planes(m.TriangleCount()) {
+        for (size_t t = 0; t < planes.size(); ++t) {
+            Vec3d v0 = ToDouble(m.positions[m.indices[3 * t]]);
+            Vec3d v1 = ToDouble(m.positions[m.indices[3 * t + 1]]);
+            Vec3d v2 = ToDouble(m.positions[m.indices[3 * t + 2]]);
+            Vec3d n = Cross(Sub(v1, v0), Sub(v2, v0));
+            planes[t] = {n, Dot(n, v0)};
+        }
+    }
+};
+
+/// Whether the segment crosses the plane, decided in double: the origin strictly on
+/// one side, the crossing before tMax.
+bool CrossesPlane(const TrianglePlane& plane, const FilterRay& ray) {
+    double side = Dot(ray.o, plane.n) - plane.offset, towards = Dot(ray.d, plane.n);
     if (side == 0 || towards == 0 || (side > 0) == (towards > 0)) return false;
     return -side / towards < ray.tMax;
 }
@@ -111,13 +128,12 @@ bool ReachesSphereRoot(const Sphere& s, const FilterRay& ray) {
     return t > 0 && t < ray.tMax;
 }
 
-/// Embree filter for meshes (intersection and occlusion); see CrossesTrianglePlane.
+/// Embree filter for meshes (intersection and occlusion); see CrossesPlane.
 void FilterTriangleHits(const RTCFilterFunctionNArguments* args) {
-    const TriangleMesh& mesh = static_cast<const Shape*>(args->geometryUserPtr)->Mesh();
+    const auto& planes = static_cast<const MeshFilterData*>(args->geometryUserPtr)->planes;
     for (unsigned i = 0; i < args->N; ++i)
         if (args->valid[i] != 0 &&
-            !CrossesTrianglePlane(mesh, RTCHitN_primID(args->hit, args->N, i),
-                                  GetFilterRay(args, i)))
+            !CrossesPlane(planes[RTCHitN_primID(args->hit, args->N, i)], GetFilterRay(args, i)))
             args->valid[i] = 0;
 }
 
@@ -136,6 +152,7 @@ struct RayCaster::Impl {
     std::unique_ptr<RTCDeviceTy, DeviceDeleter> device;
     std::unique_ptr<RTCSceneTy, SceneDeleter> scene;
     std::vector<uint32_t> shapeOfGeometry;  ///< Embree geomID -> shapeId
+    std::vector<std::unique_ptr<MeshFilterData>> meshFilterData;
 
     Impl() : device(rtcNewDevice(nullptr)) {
         if (!device)
@@ -157,13 +174,13 @@ struct RayCaster::Impl {
     }
     void AddMesh(const Shape& shape, uint32_t shapeId);
     void AddSphere(const Shape& shape, uint32_t shapeId);
-    void Attach(RTCGeometry geometry, const Shape& shape, RTCFilterFunctionN filter,
+    void Attach(RTCGeometry geometry, void* filterData, RTCFilterFunctionN filter,
                 uint32_t shapeId);
 };
 
-void RayCaster::Impl::Attach(RTCGeometry geometry, const Shape& shape,
+void RayCaster::Impl::Attach(RTCGeometry geometry, void* filterData,
                              RTCFilterFunctionN filter, uint32_t shapeId) {
-    rtcSetGeometryUserData(geometry, const_cast<Shape*>(&shape));
+    rtcSetGeometryUserData(geometry, filterData);
     rtcSetGeometryIntersectFilterFunction(geometry, filter);
     rtcSetGeometryOccludedFilterFunction(geometry, filter);
     rtcCommitGeometry(geometry);
@@ -188,7 +205,8 @@ void RayCaster::Impl::AddMesh(const Shape& shape, uint32_t shapeId) {
     for (size_t i = 0; i < mesh.positions.size(); ++i)
         for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.positions[i][k];
     for (size_t i = 0; i < mesh.indices.size(); ++i) idx[i] = mesh.indices[i];
-    Attach(g, shape, FilterTriangleHits, shapeId);
+    meshFilterData.push_back(std::make_unique<MeshFilterData>(mesh));
+    Attach(g, meshFilterData.back().get(), FilterTriangleHits, shapeId);
 }
 
 void RayCaster::Impl::AddSphere(const Shape& shape, uint32_t shapeId) {
@@ -201,7 +219,7 @@ void RayCaster::Impl::AddSphere(const Shape& shape, uint32_t shapeId) {
     v[1] = sphere.center.y;
     v[2] = sphere.center.z;
     v[3] = sphere.radius;
-    Attach(g, shape, FilterSphereHits, shapeId);
+    Attach(g, const_cast<Shape*>(&shape), FilterSphereHits, shapeId);
 }
 
 namespace {
@@ -250,11 +268,13 @@ Vec3 RefineHit(const Shape& shape, uint32_t prim, float u, float v, const Ray& r
 }
 
 /// Distance by which a point leaves a surface: 2^-18 of its largest coordinate. The
-/// point itself is only known to ~2^-24 of that (float rounding, and the rounding of
-/// the vertices that define the surface), and Embree's single-precision tests err by
-/// a few times 2^-24 of the coordinates. Measured with test/stat/ray_robustness_test:
-/// 2^-20 still passes, 2^-22 does not (Embree's sphere test), so 2^-18 keeps a factor
-/// of 4 or more while staying under 4 ppm of the distance from the origin.
+/// point is only known to ~2^-24 of that (float rounding of it and of the vertices),
+/// and the neighbours of a flat triangle are coplanar with it only to that order, so a
+/// ray grazing a wall must pass a few times 2^-24 |p| above it. Measured with
+/// test/stat/ray_robustness_test: 2^-20 passes, 2^-22 lets 7 in 1e5 shadow rays
+/// between points of one rotated wall hit its other triangle (without the filters,
+/// 2^-22 also fails on spheres). 2^-18 keeps a factor of 4 over the last passing value
+/// and stays under 4 ppm of the distance from the origin.
 float OffsetDistance(const Vec3& p) {
     return kOffsetScale * std::max(MaxComponent(Abs(p)), kMinMagnitude);
 }
