@@ -1,12 +1,17 @@
 #pragma once
 /// Ray casting: the closest hit h(x, w) and visibility V(x <-> y), through Embree
-/// (included only in src/geometry/). Offsets that avoid self-intersection scale with
-/// the magnitude of the coordinates, so they hold from millimetre to kilometre scenes.
-/// Build once, then Intersect/Occluded are thread-safe.
+/// (included only in src/geometry/ray_caster.cpp). Offsets that avoid
+/// self-intersection scale with the magnitude of the coordinates, and every hit that
+/// Embree reports is confirmed in double precision, so rays leave surfaces cleanly
+/// from millimetre to kilometre scenes and far from the origin
+/// (test/stat/ray_robustness_test.cpp). Build once, then Intersect/Occluded are
+/// thread-safe. Rendering threads should call EnableFlushToZero() (parallel.h) once,
+/// as Embree asks; ThreadPool does it for its tasks.
 
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <vector>
 
 #include "mlt/core/aabb.h"
@@ -20,12 +25,19 @@ struct SurfaceHit {
     Vec3 ng;           ///< unit geometric normal, as the shape defines it (not flipped)
     float t = 0;       ///< ray parameter of the hit
     uint32_t shapeId = 0;
-    uint32_t primId = 0;
+    uint32_t primId = 0;  ///< triangle index in the shape's mesh; 0 for a sphere
 };
+
+inline std::ostream& operator<<(std::ostream& os, const SurfaceHit& h) {
+    return os << "SurfaceHit{p=" << h.p << " ng=" << h.ng << " t=" << h.t
+              << " shape=" << h.shapeId << " prim=" << h.primId << "}";
+}
 
 class RayCaster {
 public:
-    /// Builds the acceleration structure over `shapes` (shape i gets shapeId i).
+    /// Builds the acceleration structure over `shapes` (shape i gets shapeId i). The
+    /// shapes must outlive the caster and not change. Throws std::runtime_error on an
+    /// Embree error, with Embree's message.
     explicit RayCaster(const std::vector<const Shape*>& shapes);
     ~RayCaster();
     RayCaster(const RayCaster&) = delete;
@@ -45,11 +57,12 @@ private:
 };
 
 /// A ray leaving `p` (on a surface with unit geometric normal `ng`, or in a medium
-/// when `ng` is zero) in direction `d`, its origin offset off the surface on the side
-/// of `d` by an amount relative to |p|.
+/// when `ng` is zero) in direction `d`, its origin offset along ng, on the side of
+/// `d`, by 2^-18 max(|p.x|, |p.y|, |p.z|); no offset in a medium. tMax = infinity.
 Ray SpawnRay(const Vec3& p, const Vec3& ng, const Vec3& d);
 /// A shadow ray from `p0` to `p1` (normals as for SpawnRay; zero in a medium), offset
-/// at both ends; d = p1' - p0', so tMax < 1 stops just short of the far end.
+/// at both ends towards each other; d = p1' - p0' (not unit), and tMax = 1 - 2^-16
+/// stops just short of the far end.
 Ray SpawnRayTo(const Vec3& p0, const Vec3& n0, const Vec3& p1, const Vec3& n1);
 
 }  // namespace mlt

@@ -33,6 +33,10 @@ struct AreaSample {
     float pdfArea;   ///< density with respect to area, 1 / total area
 };
 
+inline std::ostream& operator<<(std::ostream& os, const AreaSample& a) {
+    return os << "AreaSample{p=" << a.p << " n=" << a.n << " pdfArea=" << a.pdfArea << "}";
+}
+
 class Shape {
 public:
     explicit Shape(TriangleMesh mesh);  ///< drops degenerate (zero-area) triangles
@@ -43,14 +47,17 @@ public:
     const Sphere& GetSphere() const { return std::get<Sphere>(data_); }
     float Area() const { return area_; }
     AABB Bounds() const;
-    /// Uniform point on the surface (density 1 / Area()).
+    /// Uniform point on the surface (density 1 / Area()): `uPrim` picks a triangle in
+    /// proportion to its area (unused for spheres), `u` the point within it.
+    /// Precondition: Area() > 0 (MLT_CHECK).
     AreaSample SampleArea(Vec2 u, float uPrim) const;
     /// Unit geometric normal of triangle `prim` (ignored for spheres) at `p`.
     Vec3 Normal(uint32_t prim, const Vec3& p) const;
     /// The point (1 - b1 - b2) v0 + b1 v1 + b2 v2 of triangle `prim` of a mesh,
     /// computed in double and moved inside the triangle by a few ulps of its vertices'
     /// coordinates, so that rounding to float never takes it past an edge (onto or
-    /// beyond a neighbouring wall). Precondition: a mesh, b1, b2 >= 0, b1 + b2 <= 1.
+    /// beyond a neighbouring wall). Precondition: a mesh; b1, b2 >= 0 and
+    /// b1 + b2 <= 1 up to rounding (they are clamped).
     Vec3 PointOnTriangle(uint32_t prim, float b1, float b2) const;
 
 private:
@@ -62,6 +69,9 @@ private:
 std::ostream& operator<<(std::ostream& os, const Shape& s);
 
 /// Builders for the scene file's primitive shapes (before any transform).
+/// A sizeU x sizeV rectangle centred at `center` in the plane of unit `normal`: sides
+/// along `u` (made orthogonal to `normal`) and `normal` x `u`. Two counter-clockwise
+/// triangles whose geometric normal is `normal`.
 TriangleMesh MakeQuad(const Vec3& center, const Vec3& normal, const Vec3& u, float sizeU,
                       float sizeV);
 /// Box of 12 triangles with outward normals (inward when `flipNormals`).
