@@ -1,0 +1,44 @@
+#pragma once
+/// What a .vdb file holds: one description per grid (for mlt-vdbinfo and tests).
+/// No OpenVDB types; the implementation is in libmlt/src/media/vdb_file.cpp.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mlt/core/aabb.h"
+#include "mlt/core/vec.h"
+
+namespace mlt {
+
+enum class VdbGridClass { FogVolume, LevelSet, Unknown };
+
+/// "fog volume", "level set" or "unknown".
+std::string ToString(VdbGridClass c);
+
+struct VdbGridInfo {
+    std::string name;
+    VdbGridClass gridClass = VdbGridClass::Unknown;
+    std::string valueType;  ///< OpenVDB's name: "float", "double", "vec3s", ...
+    Vec3 voxelSize;         ///< world length of a voxel's edge along each index axis
+    uint64_t activeVoxelCount = 0;  ///< active voxels, tiles counted by their voxels
+    /// Index-space bounding box of the active values (inclusive voxel coordinates);
+    /// meaningless when activeVoxelCount is 0.
+    std::array<int, 3> indexMin{}, indexMax{};
+    /// World box of the index box's eight corners (voxel centres) under the grid's
+    /// own transform (no scene transform).
+    AABB worldBounds;
+    /// Smallest and largest active value; only for scalar (float, double) grids with
+    /// active values.
+    std::optional<std::array<double, 2>> valueRange;
+    bool affine = true;  ///< false for a frustum transform
+};
+
+/// Reads every grid of `path` (trees included: counts and ranges need them).
+/// Throws InputError(path, "", ...) when the file is missing or not a readable VDB
+/// file. Thread-safe.
+std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path);
+
+}  // namespace mlt

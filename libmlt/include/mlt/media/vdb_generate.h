@@ -1,0 +1,42 @@
+#pragma once
+/// Writing .vdb files: deterministic procedural fog volumes (the shipped assets in
+/// vdb_assets/) and grids from a function (tests). No OpenVDB types; the
+/// implementation is in libmlt/src/media/vdb_generate.cpp.
+
+#include <array>
+#include <functional>
+#include <string>
+
+#include "mlt/core/transform.h"
+
+namespace mlt {
+
+/// - Cloud: a noise-displaced sphere with a soft edge, world box [-1, 1]^3.
+/// - Plume: a rising, widening, twisting column of smoke, world box [-0.5, 0.5] x
+///   [0, 2] x [-0.5, 0.5].
+/// - Box: density 1 in every voxel of the cube [-0.5, 0.5]^3.
+/// - Slab: density growing linearly with y from 0 (y = -0.5) to 1 (y = 0.5) in the
+///   cube [-0.5, 0.5]^3.
+enum class ProceduralVolume { Cloud, Plume, Box, Slab };
+
+/// Writes a FloatGrid "density" (class fog volume, values in [0, 1], background 0)
+/// of kind `kind` with `resolution` voxels along the longest side of its world box
+/// (voxel size = side / resolution), saved as half floats, atomically (a reader never
+/// sees a half-written file). The same arguments always give the same values.
+/// Throws std::invalid_argument for resolution outside [2, 1024]; InputError naming
+/// `path` when it cannot be written. Thread-safe for distinct paths.
+void WriteProceduralVolume(ProceduralVolume kind, int resolution, const std::string& path);
+
+/// Writes a FloatGrid `gridName` with voxels (i, j, k) in [0, dims) set to
+/// value(i, j, k) (zero values left out, so that the tree stays sparse), saved in full
+/// float precision with the affine index-to-world map `indexToWorld` (its last row
+/// must be 0 0 0 1). With `asLevelSet` the values are signed distances in world
+/// units: only those within 3 voxels of zero are stored, the inside is flood-filled and
+/// the class is level set. NaN and negative values are written as they are (for tests
+/// of the loaders' checks). Throws InputError naming `path` when it cannot be written.
+void WriteVdbFromFunction(const std::string& path, const std::string& gridName,
+                          const std::array<int, 3>& dims, const Transform& indexToWorld,
+                          const std::function<float(int i, int j, int k)>& value,
+                          bool asLevelSet = false);
+
+}  // namespace mlt

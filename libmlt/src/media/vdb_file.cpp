@@ -1,0 +1,91 @@
+// DescribeVdbFile: grid-by-grid summary of a .vdb file (OpenVDB stays in this folder).
+
+#include "mlt/media/vdb_file.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Count.h>
+
+#include <filesystem>
+
+#include "mlt/core/error.h"
+
+namespace mlt {
+namespace {
+
+VdbGridClass ClassOf(const openvdb::GridBase& grid) {
+    switch (grid.getGridClass()) {
+        case openvdb::GRID_FOG_VOLUME: return VdbGridClass::FogVolume;
+        case openvdb::GRID_LEVEL_SET: return VdbGridClass::LevelSet;
+        default: return VdbGridClass::Unknown;
+    }
+}
+
+/// The active value range of a scalar grid, if it is one and has active values.
+template <typename GridT>
+bool ScalarRange(const openvdb::GridBase& base, VdbGridInfo* info) {
+    const auto* grid = dynamic_cast<const GridT*>(&base);
+    if (!grid) return false;
+    if (grid->tree().activeVoxelCount() > 0) {
+        const auto mm = openvdb::tools::minMax(grid->tree());
+        info->valueRange = std::array<double, 2>{double(mm.min()), double(mm.max())};
+    }
+    return true;
+}
+
+VdbGridInfo Describe(const openvdb::GridBase& grid) {
+    VdbGridInfo info;
+    info.name = grid.getName();
+    info.gridClass = ClassOf(grid);
+    info.valueType = grid.valueType();
+    const openvdb::Vec3d vs = grid.voxelSize();
+    info.voxelSize = Vec3(float(vs[0]), float(vs[1]), float(vs[2]));
+    info.activeVoxelCount = grid.activeVoxelCount();
+    info.affine = grid.transform().isLinear();
+    const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+    for (int a = 0; a < 3; ++a) {
+        info.indexMin[a] = box.min()[a];
+        info.indexMax[a] = box.max()[a];
+    }
+    if (info.activeVoxelCount > 0) {
+        for (int i = 0; i < 8; ++i) {
+            const openvdb::Vec3d c((i & 1) ? box.max()[0] : box.min()[0],
+                                   (i & 2) ? box.max()[1] : box.min()[1],
+                                   (i & 4) ? box.max()[2] : box.min()[2]);
+            const openvdb::Vec3d w = grid.indexToWorld(c);
+            info.worldBounds.Expand(Vec3(float(w[0]), float(w[1]), float(w[2])));
+        }
+    }
+    if (!ScalarRange<openvdb::FloatGrid>(grid, &info))
+        ScalarRange<openvdb::DoubleGrid>(grid, &info);
+    return info;
+}
+
+}  // namespace
+
+std::string ToString(VdbGridClass c) {
+    switch (c) {
+        case VdbGridClass::FogVolume: return "fog volume";
+        case VdbGridClass::LevelSet: return "level set";
+        default: return "unknown";
+    }
+}
+
+std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path) {
+    openvdb::initialize();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw InputError(path, "", "no such file");
+    std::vector<VdbGridInfo> infos;
+    try {
+        openvdb::io::File file(path);
+        file.open(/*delayLoad=*/false);
+        const openvdb::GridPtrVecPtr grids = file.getGrids();
+        for (const openvdb::GridBase::Ptr& grid : *grids) infos.push_back(Describe(*grid));
+        file.close();
+    } catch (const std::exception& e) {
+        throw InputError(path, "", std::string("not a readable VDB file: ") + e.what());
+    }
+    return infos;
+}
+
+}  // namespace mlt

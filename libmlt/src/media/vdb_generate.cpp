@@ -1,0 +1,207 @@
+// Writing .vdb files: procedural fog volumes and grids from a function.
+// One of the few translation units that include OpenVDB (see STYLE.md, principle 2).
+
+#include "mlt/media/vdb_generate.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/SignedFloodFill.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+#include "mlt/core/error.h"
+#include "mlt/io/atomic_file.h"
+
+namespace mlt {
+namespace {
+
+using openvdb::FloatGrid;
+using openvdb::Vec3d;
+
+//////////////////////////////////////// Deterministic noise
+
+/// A well-mixed 32-bit hash of a lattice point (murmur3's finaliser over a linear mix).
+uint32_t HashLattice(int x, int y, int z, uint32_t seed) {
+    uint32_t h = seed ^ (uint32_t(x) * 0x8da6b343u) ^ (uint32_t(y) * 0xd8163841u) ^
+                 (uint32_t(z) * 0xcb1ab31fu);
+    h ^= h >> 16;
+    h *= 0x85ebca6bu;
+    h ^= h >> 13;
+    h *= 0xc2b2ae35u;
+    h ^= h >> 16;
+    return h;
+}
+
+/// Value noise in [-1, 1]: random lattice values, quintic (C2) interpolation.
+double ValueNoise(const Vec3d& p, uint32_t seed) {
+    const int x0 = int(std::floor(p[0])), y0 = int(std::floor(p[1])),
+              z0 = int(std::floor(p[2]));
+    double w[3];
+    for (int a = 0; a < 3; ++a) {
+        const double f = p[a] - std::floor(p[a]);
+        w[a] = f * f * f * (f * (f * 6 - 15) + 10);
+    }
+    double sum = 0;
+    for (int c = 0; c < 8; ++c) {
+        const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
+        const double v = HashLattice(x0 + dx, y0 + dy, z0 + dz, seed) * (2.0 / 4294967295.0) - 1;
+        sum += v * (dx ? w[0] : 1 - w[0]) * (dy ? w[1] : 1 - w[1]) * (dz ? w[2] : 1 - w[2]);
+    }
+    return sum;
+}
+
+/// Fractal sum of `octaves` noise layers (lacunarity 2.03, gain 0.5), in [-1, 1].
+double Fbm(const Vec3d& p, int octaves, uint32_t seed) {
+    double sum = 0, amplitude = 1, norm = 0, frequency = 1;
+    for (int o = 0; o < octaves; ++o) {
+        sum += amplitude * ValueNoise(p * frequency, seed + 101 * o);
+        norm += amplitude;
+        amplitude *= 0.5;
+        frequency *= 2.03;
+    }
+    return sum / norm;
+}
+
+double SmoothStep(double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3 - 2 * x);
+}
+
+constexpr uint32_t kSeed = 0x6d6c7431u;  // fixed: the assets must not change
+
+//////////////////////////////////////// The volumes (world point -> density)
+
+double CloudDensity(const Vec3d& p) {
+    const double radius = 0.62 + 0.22 * Fbm(p * 2.5, 5, kSeed);
+    const double edge = SmoothStep((radius - p.length()) / 0.12);
+    if (edge <= 0) return 0;
+    return edge * (0.75 + 0.25 * Fbm(p * 7 + Vec3d(3.1, 1.7, 5.3), 3, kSeed + 7));
+}
+
+double PlumeDensity(const Vec3d& p) {
+    const double h = p[1] / 2;  // height in [0, 1]
+    const double angle = 2 * M_PI * 1.3 * h;
+    const double cx = 0.1 * h * std::sin(angle), cz = 0.1 * h * std::cos(angle);
+    // Turbulence grows with height.
+    const double turbulence = 0.02 + 0.06 * h;
+    const double qx = p[0] + turbulence * Fbm(p * 3, 4, kSeed + 11);
+    const double qz = p[2] + turbulence * Fbm(p * 3, 4, kSeed + 23);
+    const double radius = 0.05 + 0.18 * h;
+    const double dist = std::hypot(qx - cx, qz - cz);
+    const double core = SmoothStep((radius - dist) / (0.6 * radius));
+    if (core <= 0) return 0;
+    const double fade = SmoothStep(h / 0.03) * SmoothStep((1 - h) / 0.2);
+    return core * fade * (1 - 0.6 * h) * (0.7 + 0.3 * Fbm(p * 9, 3, kSeed + 37));
+}
+
+/// The world box of each kind; its longest side holds `resolution` voxels.
+void WorldBox(ProceduralVolume kind, Vec3d* lo, Vec3d* hi) {
+    switch (kind) {
+        case ProceduralVolume::Cloud: *lo = Vec3d(-1), *hi = Vec3d(1); return;
+        case ProceduralVolume::Plume: *lo = {-0.5, 0, -0.5}, *hi = {0.5, 2, 0.5}; return;
+        default: *lo = Vec3d(-0.5), *hi = Vec3d(0.5); return;
+    }
+}
+
+double Density(ProceduralVolume kind, const Vec3d& p, const Vec3d& lo, const Vec3d& hi) {
+    switch (kind) {
+        case ProceduralVolume::Cloud: return CloudDensity(p);
+        case ProceduralVolume::Plume: return PlumeDensity(p);
+        case ProceduralVolume::Box: return 1;
+        case ProceduralVolume::Slab: return (p[1] - lo[1]) / (hi[1] - lo[1]);
+    }
+    return 0;
+}
+
+const char* KindName(ProceduralVolume kind) {
+    switch (kind) {
+        case ProceduralVolume::Cloud: return "cloud";
+        case ProceduralVolume::Plume: return "plume";
+        case ProceduralVolume::Box: return "box";
+        default: return "slab";
+    }
+}
+
+//////////////////////////////////////// Writing
+
+/// Writes `grid` to `path` atomically; OpenVDB errors become InputError naming `path`.
+void WriteGrid(const std::string& path, const FloatGrid::Ptr& grid) {
+    openvdb::initialize();
+    openvdb::MetaMap fileMeta;
+    fileMeta.insertMeta("creator", openvdb::StringMetadata("mlt"));
+    WriteFileAtomically(path, [&](const std::string& tmpPath) {
+        try {
+            openvdb::io::File file(tmpPath);
+            file.write({grid}, fileMeta);
+            file.close();
+        } catch (const openvdb::Exception& e) {
+            throw InputError(path, "", std::string("cannot write VDB file: ") + e.what());
+        }
+    });
+}
+
+openvdb::math::Transform::Ptr ToVdbTransform(const Transform& t) {
+    if (t.m(3, 0) != 0 || t.m(3, 1) != 0 || t.m(3, 2) != 0 || t.m(3, 3) != 1)
+        throw std::invalid_argument("WriteVdbFromFunction: the transform is not affine");
+    openvdb::Mat4d m;  // OpenVDB multiplies row vectors: the transpose
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) m(r, c) = t.m(c, r);
+    return openvdb::math::Transform::createLinearTransform(m);
+}
+
+}  // namespace
+
+void WriteProceduralVolume(ProceduralVolume kind, int resolution, const std::string& path) {
+    if (resolution < 2 || resolution > 1024)
+        throw std::invalid_argument("resolution must be in [2, 1024]");
+    Vec3d lo, hi;
+    WorldBox(kind, &lo, &hi);
+    const Vec3d size = hi - lo;
+    const double voxel = std::max({size[0], size[1], size[2]}) / resolution;
+    int dims[3];
+    for (int a = 0; a < 3; ++a) dims[a] = int(std::lround((hi[a] - lo[a]) / voxel));
+
+    FloatGrid::Ptr grid = FloatGrid::create(0.0f);
+    auto acc = grid->getAccessor();
+    for (int k = 0; k < dims[2]; ++k)
+        for (int j = 0; j < dims[1]; ++j)
+            for (int i = 0; i < dims[0]; ++i) {
+                const Vec3d p = lo + Vec3d(i + 0.5, j + 0.5, k + 0.5) * voxel;
+                const float v = float(std::clamp(Density(kind, p, lo, hi), 0.0, 1.0));
+                if (v > 0) acc.setValueOn(openvdb::Coord(i, j, k), v);
+            }
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(voxel));
+    grid->transform().postTranslate(lo + Vec3d(0.5 * voxel));
+    grid->setName("density");
+    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    grid->setSaveFloatAsHalf(true);
+    grid->insertMeta("mlt_kind", openvdb::StringMetadata(KindName(kind)));
+    grid->insertMeta("mlt_resolution", openvdb::Int32Metadata(resolution));
+    WriteGrid(path, grid);
+}
+
+void WriteVdbFromFunction(const std::string& path, const std::string& gridName,
+                          const std::array<int, 3>& dims, const Transform& indexToWorld,
+                          const std::function<float(int i, int j, int k)>& value,
+                          bool asLevelSet) {
+    openvdb::math::Transform::Ptr xform = ToVdbTransform(indexToWorld);
+    const float band = asLevelSet ? float(3 * std::cbrt(xform->voxelVolume())) : 0.0f;
+    FloatGrid::Ptr grid = FloatGrid::create(band);
+    auto acc = grid->getAccessor();
+    for (int k = 0; k < dims[2]; ++k)
+        for (int j = 0; j < dims[1]; ++j)
+            for (int i = 0; i < dims[0]; ++i) {
+                const float v = value(i, j, k);
+                const bool keep = asLevelSet ? std::abs(v) < band : v != 0;
+                if (keep) acc.setValueOn(openvdb::Coord(i, j, k), v);
+            }
+    if (asLevelSet) openvdb::tools::signedFloodFill(grid->tree());
+    grid->setTransform(xform);
+    grid->setName(gridName);
+    grid->setGridClass(asLevelSet ? openvdb::GRID_LEVEL_SET : openvdb::GRID_FOG_VOLUME);
+    WriteGrid(path, grid);
+}
+
+}  // namespace mlt

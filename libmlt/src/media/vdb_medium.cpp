@@ -1,0 +1,539 @@
+// VdbMedium: loading and validation, the majorant grid and its DDA, trilinear look-ups.
+// One of the few translation units that include OpenVDB (see STYLE.md, principle 2).
+
+#include "mlt/media/vdb_medium.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/LevelSetUtil.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "mlt/core/error.h"
+
+namespace mlt {
+namespace {
+
+using openvdb::CoordBBox;
+using openvdb::FloatGrid;
+using openvdb::FloatTree;
+using openvdb::Vec3d;
+/// Unregistered: the tree does not know about it, so it may outlive the tree.
+using Accessor = openvdb::tree::ValueAccessor<const FloatTree, /*IsSafe=*/false>;
+
+//////////////////////////////////////// Affine maps in double
+
+/// The top three rows of an affine 4x4 (column vectors: p' = M p).
+struct Affine {
+    double m[3][4];
+
+    static Affine From(const Transform& t) {
+        Affine a;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) a.m[r][c] = t.m(r, c);
+        return a;
+    }
+    Vec3d Point(double x, double y, double z) const {
+        return {m[0][0] * x + m[0][1] * y + m[0][2] * z + m[0][3],
+                m[1][0] * x + m[1][1] * y + m[1][2] * z + m[1][3],
+                m[2][0] * x + m[2][1] * y + m[2][2] * z + m[2][3]};
+    }
+    Vec3d Point(const Vec3& p) const { return Point(p.x, p.y, p.z); }
+    Vec3d Vector(const Vec3& v) const {
+        return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+                m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+                m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+    }
+    double Determinant() const {
+        return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+               m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+               m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    }
+};
+
+/// The grid's index-to-world map as an mlt::Transform. OpenVDB multiplies row vectors
+/// (p' = p M), so the column-vector matrix is the transpose. Precondition: linear.
+Transform GridWorldFromIndex(const openvdb::math::Transform& xform) {
+    const openvdb::Mat4d m = xform.baseMap()->getAffineMap()->getMat4();
+    std::array<double, 16> rowMajor;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) rowMajor[r * 4 + c] = m(c, r);
+    return Transform(rowMajor);
+}
+
+/// Clips [*t0, *t1] to the parametric overlap of o + t d with the box [lo, hi].
+/// Returns false when nothing of positive length is left.
+bool ClipToBox(const Vec3d& o, const Vec3d& d, const Vec3d& lo, const Vec3d& hi,
+               double* t0, double* t1) {
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0) {
+            if (o[a] < lo[a] || o[a] > hi[a]) return false;
+            continue;
+        }
+        const double inv = 1.0 / d[a];
+        double tn = (lo[a] - o[a]) * inv, tf = (hi[a] - o[a]) * inv;
+        if (tn > tf) std::swap(tn, tf);
+        *t0 = std::max(*t0, tn);
+        *t1 = std::min(*t1, tf);
+    }
+    return *t1 > *t0;
+}
+
+Vec3d ToVec3d(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+//////////////////////////////////////// Per-thread accessors
+
+/// A few accessors per thread, keyed by grid id (ids are never reused, so an entry of
+/// a destroyed grid is never matched again; it is dropped when its slot is reused).
+struct AccessorCache {
+    static constexpr int kSlots = 4;
+    uint64_t ids[kSlots] = {};
+    std::optional<Accessor> accessors[kSlots];
+    int next = 0;
+};
+
+thread_local AccessorCache tAccessorCache;
+std::atomic<uint64_t> gNextGridId{1};
+
+/// Trilinear sampling of one float grid in index space. Thread-safe.
+class GridSampler {
+public:
+    explicit GridSampler(FloatGrid::ConstPtr grid)
+        : grid_(std::move(grid)), id_(gNextGridId.fetch_add(1)) {}
+    /// Trilinear value at the index-space point `x` (OpenVDB BoxSampler).
+    float Sample(const Vec3d& x) const {
+        return openvdb::tools::BoxSampler::sample(ThreadAccessor(), x);
+    }
+    const FloatGrid& Grid() const { return *grid_; }
+
+private:
+    const Accessor& ThreadAccessor() const {
+        AccessorCache& cache = tAccessorCache;
+        for (int i = 0; i < AccessorCache::kSlots; ++i)
+            if (cache.ids[i] == id_) return *cache.accessors[i];
+        const int slot = cache.next;
+        cache.next = (slot + 1) % AccessorCache::kSlots;
+        cache.accessors[slot].emplace(grid_->tree());
+        cache.ids[slot] = id_;
+        return *cache.accessors[slot];
+    }
+
+    FloatGrid::ConstPtr grid_;
+    uint64_t id_;
+};
+
+//////////////////////////////////////// Scanning and validating a grid
+
+/// What one pass over every value of a tree (voxels and tiles, active or not) finds.
+struct GridScan {
+    uint64_t nonFinite = 0, negative = 0;  ///< counts of voxels (a tile counts its voxels)
+    float mostNegative = 0;
+    CoordBBox support;  ///< index bbox of the voxels with a non-zero value
+    float activeMin = std::numeric_limits<float>::infinity();
+    float activeMax = -std::numeric_limits<float>::infinity();
+};
+
+GridScan ScanTree(const FloatTree& tree) {
+    GridScan s;
+    for (auto it = tree.cbeginValueAll(); it; ++it) {
+        const float v = *it;
+        if (!std::isfinite(v)) {
+            s.nonFinite += it.getVoxelCount();
+            continue;
+        }
+        if (v < 0) {
+            s.negative += it.getVoxelCount();
+            s.mostNegative = std::min(s.mostNegative, v);
+            continue;
+        }
+        if (it.isValueOn()) {
+            s.activeMin = std::min(s.activeMin, v);
+            s.activeMax = std::max(s.activeMax, v);
+        }
+        if (v != 0) s.support.expand(it.getBoundingBox());
+    }
+    return s;
+}
+
+/// Where errors about one grid go: the scene file and the JSON field.
+struct ErrorSite {
+    std::string file, field;
+    [[noreturn]] void Fail(const std::string& message) const {
+        throw InputError(file, field, message);
+    }
+};
+
+std::string Quoted(const std::string& s) { return "'" + s + "'"; }
+
+void CheckValues(const GridScan& s, const FloatTree& tree, const std::string& what,
+                 const ErrorSite& site) {
+    if (s.nonFinite > 0)
+        site.Fail(what + " has " + std::to_string(s.nonFinite) +
+                  " NaN or infinite voxel values; a density must be finite");
+    if (s.negative > 0) {
+        std::ostringstream os;
+        os << what << " has " << s.negative << " negative voxel values (down to "
+           << s.mostNegative << "); a density must be >= 0";
+        site.Fail(os.str());
+    }
+    if (tree.background() != 0) {
+        std::ostringstream os;
+        os << what << " has background value " << tree.background()
+           << ", not 0, so it would fill all space (a level set without its class? "
+              "convert it to a fog volume)";
+        site.Fail(os.str());
+    }
+    if (s.support.empty()) site.Fail(what + " is empty: it has no non-zero values");
+}
+
+//////////////////////////////////////// Reading a grid
+
+openvdb::io::File OpenVdbFile(const std::string& path, const ErrorSite& site) {
+    openvdb::initialize();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+        site.Fail("cannot open VDB file " + Quoted(path) + ": no such file");
+    openvdb::io::File file(path);
+    try {
+        file.open(/*delayLoad=*/false);
+    } catch (const std::exception& e) {
+        site.Fail("cannot read VDB file " + Quoted(path) + ": " + e.what());
+    }
+    return file;
+}
+
+std::string ClassName(openvdb::GridClass c) {
+    switch (c) {
+        case openvdb::GRID_LEVEL_SET: return "level set";
+        case openvdb::GRID_FOG_VOLUME: return "fog volume";
+        case openvdb::GRID_STAGGERED: return "staggered";
+        default: return "unknown class";
+    }
+}
+
+/// "a (float, fog volume), b (vec3s, unknown class)": the grids of an open file.
+std::string ListGrids(openvdb::io::File& file) {
+    std::string list;
+    const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
+    for (const openvdb::GridBase::Ptr& g : *grids) {
+        if (!list.empty()) list += ", ";
+        list += Quoted(g->getName()) + " (" + g->valueType() + ", " +
+                ClassName(g->getGridClass()) + ")";
+    }
+    return list.empty() ? "no grids" : "the grids " + list;
+}
+
+/// Reads the FloatGrid `name`, converting a level set when asked. Throws InputError.
+FloatGrid::Ptr ReadFloatGrid(openvdb::io::File& file, const std::string& name,
+                             bool levelSetToFog, const ErrorSite& site) {
+    const std::string what = "grid " + Quoted(name) + " of " + Quoted(file.filename());
+    if (!file.hasGrid(name))
+        site.Fail("no grid named " + Quoted(name) + " in " + Quoted(file.filename()) +
+                  "; the file has " + ListGrids(file));
+    openvdb::GridBase::Ptr base;
+    try {
+        base = file.readGrid(name);
+    } catch (const std::exception& e) {
+        site.Fail("cannot read " + what + ": " + e.what());
+    }
+    FloatGrid::Ptr grid = openvdb::gridPtrCast<FloatGrid>(base);
+    if (!grid)
+        site.Fail(what + " holds " + base->valueType() +
+                  " values; only float grids are supported");
+    if (!grid->transform().isLinear())
+        site.Fail(what + " has a frustum (non-affine) transform; only affine "
+                         "index-to-world maps are supported");
+    if (grid->getGridClass() == openvdb::GRID_LEVEL_SET) {
+        if (!levelSetToFog)
+            site.Fail(what + " is a level set (signed distance), not a density; "
+                             "convert it to a fog volume, or set \"level_set_to_fog\": "
+                             "true");
+        openvdb::tools::sdfToFogVolume(*grid);  // the interior becomes tiles of 1
+    }
+    return grid;
+}
+
+//////////////////////////////////////// The majorant grid
+
+int FloorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int CeilDiv(int a, int b) { return -FloorDiv(-a, b); }
+
+/// Dense macro cells of S^3 voxels (S = 1 << shift), cell c covering the index-space
+/// interval [c S, c S + S) along each axis. A cell holds the largest voxel value over
+/// [c S - 1, c S + S + 1]: the trilinear support of the cell dilated by one voxel, so
+/// that points rounded slightly outside their cell are still bounded.
+class MacroGrid {
+public:
+    MacroGrid() = default;
+    MacroGrid(const CoordBBox& support, bool withEmission) {
+        while (true) {
+            const int s = 1 << shift_;
+            for (int a = 0; a < 3; ++a) {
+                lo_[a] = CeilDiv(support.min()[a] - s - 1, s);
+                dims_[a] = FloorDiv(support.max()[a] + 1, s) - lo_[a] + 1;
+            }
+            if (CellCount() <= (size_t(1) << 24) || shift_ >= 20) break;
+            ++shift_;
+        }
+        maxDensity_.assign(CellCount(), 0.0f);
+        if (withEmission) emissive_.assign(CellCount(), 0);
+    }
+
+    size_t CellCount() const { return size_t(dims_[0]) * dims_[1] * dims_[2]; }
+    int CellVoxels() const { return 1 << shift_; }
+
+    /// Raises the cells influenced by the index box `voxels` to `v` (density) or marks
+    /// them emissive.
+    void Splat(const CoordBBox& voxels, float v, bool emission) {
+        const int s = 1 << shift_;
+        int c0[3], c1[3];
+        for (int a = 0; a < 3; ++a) {
+            c0[a] = std::max(CeilDiv(voxels.min()[a] - s - 1, s) - lo_[a], 0);
+            c1[a] = std::min(FloorDiv(voxels.max()[a] + 1, s) - lo_[a], dims_[a] - 1);
+        }
+        for (int z = c0[2]; z <= c1[2]; ++z)
+            for (int y = c0[1]; y <= c1[1]; ++y)
+                for (int x = c0[0]; x <= c1[0]; ++x) {
+                    const size_t i = Index(x, y, z);
+                    if (emission) emissive_[i] = 1;
+                    else maxDensity_[i] = std::max(maxDensity_[i], v);
+                }
+    }
+
+    void SplatTree(const FloatTree& tree, bool emission) {
+        for (auto it = tree.cbeginValueAll(); it; ++it)
+            if (*it > 0) Splat(it.getBoundingBox(), *it, emission);
+    }
+
+    /// Spans of the index-space ray o + t d, t in [t0, t1] (inside the grid's support),
+    /// with majorant = scale * cell value, appended to `spans` (3D DDA).
+    void March(const Vec3d& o, const Vec3d& d, double t0, double t1, float scale,
+               std::vector<MediumSpan>* spans) const;
+
+private:
+    size_t Index(int x, int y, int z) const {
+        return (size_t(z) * dims_[1] + y) * dims_[0] + x;
+    }
+    bool Empty(size_t i) const {
+        return maxDensity_[i] == 0 && (emissive_.empty() || !emissive_[i]);
+    }
+
+    int shift_ = 3;
+    int lo_[3] = {0, 0, 0};    ///< cell coordinates of cell (0, 0, 0)
+    int dims_[3] = {0, 0, 0};  ///< cells along x, y, z
+    std::vector<float> maxDensity_;
+    std::vector<uint8_t> emissive_;
+};
+
+/// Appends [t0, t1] with `majorant`, merging it into the previous span (appended by
+/// the same march, from index `first` on) when they touch and share the majorant.
+void PushSpan(std::vector<MediumSpan>* spans, size_t first, float t0, float t1,
+              float majorant) {
+    if (!(t1 > t0)) return;
+    if (spans->size() > first && spans->back().t1 == t0 &&
+        spans->back().majorant == majorant) {
+        spans->back().t1 = t1;
+        return;
+    }
+    spans->push_back({t0, t1, majorant, false});
+}
+
+void MacroGrid::March(const Vec3d& o, const Vec3d& d, double t0, double t1, float scale,
+                      std::vector<MediumSpan>* spans) const {
+    // Set-up (Amanatides & Woo 1987): the start cell, the t of the next cell boundary
+    // along each axis and the t between boundaries.
+    const double s = CellVoxels();
+    const double inf = std::numeric_limits<double>::infinity();
+    int cell[3], step[3], stop[3];
+    double tNext[3], tDelta[3];
+    for (int a = 0; a < 3; ++a) {
+        const double x = (o[a] + d[a] * t0) / s;
+        cell[a] = std::clamp(int(std::floor(x)) - lo_[a], 0, dims_[a] - 1);
+        const double lower = (cell[a] + lo_[a]) * s;
+        step[a] = d[a] > 0 ? 1 : (d[a] < 0 ? -1 : 0);
+        stop[a] = d[a] > 0 ? dims_[a] : -1;
+        tNext[a] = d[a] > 0 ? (lower + s - o[a]) / d[a]
+                            : (d[a] < 0 ? (lower - o[a]) / d[a] : inf);
+        tDelta[a] = d[a] != 0 ? s / std::abs(d[a]) : inf;
+    }
+    // Walk: one step per cell; non-empty cells become spans.
+    const size_t first = spans->size();
+    double t = t0;
+    while (t < t1) {
+        const int a = tNext[0] < tNext[1] ? (tNext[0] < tNext[2] ? 0 : 2)
+                                          : (tNext[1] < tNext[2] ? 1 : 2);
+        const double tExit = std::min(tNext[a], t1);
+        const size_t i = Index(cell[0], cell[1], cell[2]);
+        if (!Empty(i)) PushSpan(spans, first, float(t), float(tExit), maxDensity_[i] * scale);
+        t = std::max(t, tExit);
+        cell[a] += step[a];
+        if (cell[a] == stop[a]) break;
+        tNext[a] += tDelta[a];
+    }
+}
+
+}  // namespace
+
+//////////////////////////////////////// VdbMedium::Impl
+
+struct VdbMedium::Impl {
+    VdbMediumParams params;
+    std::optional<GridSampler> density, emission;
+    Affine worldFromIndex, indexFromWorld;
+    RGB sigmaAPerDensity, sigmaSPerDensity, LePerEmission;
+    float majorantPerDensity = 0;
+    Vec3d supportLo, supportHi;  ///< index space, continuous: non-zero bbox +- 1 voxel
+    AABB worldBounds;
+    float voxelSize = 0;
+    MacroGrid macro;
+    GridScan densityScan;
+};
+
+namespace {
+
+/// The emission grid must share the density grid's index space (one DDA serves both).
+FloatGrid::Ptr ReadEmissionGrid(openvdb::io::File& file, const VdbMediumParams& p,
+                                const FloatGrid& density, GridScan* scan) {
+    const ErrorSite site{p.sceneFile, p.jsonPath + "/emission_grid"};
+    FloatGrid::Ptr grid = ReadFloatGrid(file, p.emissionGrid, false, site);
+    const std::string what = "emission grid " + Quoted(p.emissionGrid);
+    if (grid->transform() != density.transform())
+        site.Fail(what + " has a different transform from density grid " +
+                  Quoted(p.grid) + "; both must share one index space");
+    *scan = ScanTree(grid->tree());
+    CheckValues(*scan, grid->tree(), what, site);
+    return grid;
+}
+
+/// Transforms, coefficients, support and world bounds from the validated grids.
+void SetGeometry(VdbMedium::Impl* m, const CoordBBox& support) {
+    const VdbMediumParams& p = m->params;
+    const Transform worldFromIndex =
+        p.sceneTransform * GridWorldFromIndex(m->density->Grid().transform());
+    m->worldFromIndex = Affine::From(worldFromIndex);
+    m->indexFromWorld = Affine::From(worldFromIndex.Inverse());
+    m->voxelSize = float(std::cbrt(std::abs(m->worldFromIndex.Determinant())));
+    m->sigmaAPerDensity = p.sigmaAMul * p.densityScale;
+    m->sigmaSPerDensity = p.sigmaSMul * p.densityScale;
+    m->LePerEmission = p.emissionColor * p.emissionScale;
+    // Slack of 1e-5 against float rounding in trilinear interpolation and products.
+    m->majorantPerDensity =
+        p.densityScale * (p.sigmaAMul + p.sigmaSMul).MaxComponent() * (1 + 1e-5f);
+    for (int a = 0; a < 3; ++a) {
+        m->supportLo[a] = support.min()[a] - 1.0;
+        m->supportHi[a] = support.max()[a] + 1.0;
+    }
+    for (int i = 0; i < 8; ++i) {
+        const Vec3d c((i & 1) ? m->supportHi[0] : m->supportLo[0],
+                      (i & 2) ? m->supportHi[1] : m->supportLo[1],
+                      (i & 4) ? m->supportHi[2] : m->supportLo[2]);
+        const Vec3d w = m->worldFromIndex.Point(c[0], c[1], c[2]);
+        m->worldBounds.Expand(Vec3(float(w[0]), float(w[1]), float(w[2])));
+    }
+    if (p.clipBounds) {
+        m->worldBounds.lo = Max(m->worldBounds.lo, p.clipBounds->lo);
+        m->worldBounds.hi = Min(m->worldBounds.hi, p.clipBounds->hi);
+    }
+}
+
+}  // namespace
+
+//////////////////////////////////////// VdbMedium
+
+std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
+    MLT_CHECK(params.phase != nullptr);
+    auto m = std::make_unique<Impl>();
+    m->params = params;
+    openvdb::io::File file = OpenVdbFile(params.file, {params.sceneFile, params.jsonPath + "/file"});
+    const ErrorSite gridSite{params.sceneFile, params.jsonPath + "/grid"};
+    FloatGrid::Ptr density = ReadFloatGrid(file, params.grid, params.levelSetToFog, gridSite);
+    m->densityScan = ScanTree(density->tree());
+    CheckValues(m->densityScan, density->tree(), "grid " + Quoted(params.grid), gridSite);
+    CoordBBox support = m->densityScan.support;
+    FloatGrid::Ptr emission;
+    if (!params.emissionGrid.empty()) {
+        GridScan emissionScan;
+        emission = ReadEmissionGrid(file, params, *density, &emissionScan);
+        support.expand(emissionScan.support);
+    }
+    file.close();
+
+    m->density.emplace(density);
+    SetGeometry(m.get(), support);
+    m->macro = MacroGrid(support, emission != nullptr);
+    m->macro.SplatTree(density->tree(), false);
+    if (emission) {
+        m->emission.emplace(emission);
+        m->macro.SplatTree(emission->tree(), true);
+    }
+    return std::unique_ptr<VdbMedium>(new VdbMedium(std::move(m)));
+}
+
+VdbMedium::VdbMedium(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+VdbMedium::~VdbMedium() = default;
+
+AABB VdbMedium::Bounds() const { return impl_->worldBounds; }
+
+MediumCoefficients VdbMedium::At(const Vec3& p) const {
+    const Impl& m = *impl_;
+    if (m.params.clipBounds && !m.params.clipBounds->Contains(p)) return {};
+    const Vec3d x = m.indexFromWorld.Point(p);
+    const float d = m.density->Sample(x);
+    MediumCoefficients c;
+    c.sigma_a = m.sigmaAPerDensity * d;
+    c.sigma_s = m.sigmaSPerDensity * d;
+    if (m.emission) c.Le = m.LePerEmission * m.emission->Sample(x);
+    return c;
+}
+
+void VdbMedium::AppendSpans(const Ray& ray, float tMin, float tMax,
+                            std::vector<MediumSpan>* spans) const {
+    const Impl& m = *impl_;
+    double t0 = tMin, t1 = tMax;
+    if (m.params.clipBounds &&
+        !ClipToBox(ToVec3d(ray.o), ToVec3d(ray.d), ToVec3d(m.params.clipBounds->lo),
+                   ToVec3d(m.params.clipBounds->hi), &t0, &t1))
+        return;
+    // Index space keeps the ray's parameter t: the direction is not renormalised.
+    const Vec3d o = m.indexFromWorld.Point(ray.o), d = m.indexFromWorld.Vector(ray.d);
+    if (!ClipToBox(o, d, m.supportLo, m.supportHi, &t0, &t1)) return;
+    const size_t first = spans->size();
+    m.macro.March(o, d, t0, t1, m.majorantPerDensity, spans);
+    if (spans->size() == first) return;
+    // Widen the outer ends by one float ulp against the rounding of t to float.
+    MediumSpan& front = (*spans)[first];
+    front.t0 = std::max(std::nextafter(front.t0, -kInfinity), tMin);
+    spans->back().t1 = std::min(std::nextafter(spans->back().t1, kInfinity), tMax);
+}
+
+const PhaseFunction& VdbMedium::Phase() const { return *impl_->params.phase; }
+
+float VdbMedium::VoxelSize() const { return impl_->voxelSize; }
+
+bool VdbMedium::Emits() const { return impl_->emission.has_value(); }
+
+int VdbMedium::MacroCellVoxels() const { return impl_->macro.CellVoxels(); }
+
+size_t VdbMedium::MacroCellCount() const { return impl_->macro.CellCount(); }
+
+std::string VdbMedium::ToString() const {
+    const Impl& m = *impl_;
+    std::ostringstream os;
+    os << "VdbMedium{file=" << m.params.file << " grid=" << m.params.grid
+       << " voxel_size=" << m.voxelSize
+       << " active_voxels=" << m.density->Grid().activeVoxelCount() << " value_range=["
+       << m.densityScan.activeMin << ", " << m.densityScan.activeMax << "]"
+       << " density_scale=" << m.params.densityScale << " sigma_a_mul=" << m.params.sigmaAMul
+       << " sigma_s_mul=" << m.params.sigmaSMul;
+    if (m.emission)
+        os << " emission_grid=" << m.params.emissionGrid
+           << " emission_scale=" << m.params.emissionScale;
+    os << " bounds=" << m.worldBounds << " phase=" << m.params.phase->ToString() << "}";
+    return os.str();
+}
+
+}  // namespace mlt
