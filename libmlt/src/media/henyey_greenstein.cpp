@@ -1,0 +1,77 @@
+#include "mlt/media/henyey_greenstein.h"
+
+#include <sstream>
+
+#include "mlt/core/error.h"
+#include "mlt/core/frame.h"
+#include "mlt/core/math.h"
+#include "mlt/core/sampling.h"
+
+namespace mlt {
+namespace {
+
+/// 1 - cos theta and 1 + cos theta, cos theta = -dot(wo, wi), as |wo + wi|^2 / 2 and
+/// |wo - wi|^2 / 2: accurate near both poles, where 1 + dot(wo, wi) would cancel, and
+/// symmetric in wo and wi bit for bit.
+struct AngleCosines {
+    float oneMinus, onePlus;
+};
+
+AngleCosines CosinesOf(const Vec3& wo, const Vec3& wi) {
+    return {std::min(2.0f, 0.5f * LengthSquared(wo + wi)),
+            std::min(2.0f, 0.5f * LengthSquared(wo - wi))};
+}
+
+/// The wi at angle theta (given by 1 -+ cos theta) from -wo, at azimuth 2 pi uPhi.
+Vec3 IncidentDirection(const Vec3& wo, AngleCosines c, float uPhi) {
+    float cosTheta = c.oneMinus < 1 ? 1 - c.oneMinus : c.onePlus - 1;
+    float sinTheta = SafeSqrt(c.oneMinus * c.onePlus);
+    Vec3 local = SphericalDirection(sinTheta, cosTheta, 2 * kPi * uPhi);
+    return Frame::FromZ(-wo).ToWorld(local);
+}
+
+}  // namespace
+
+HenyeyGreenstein::HenyeyGreenstein(float g) : g_(g) {
+    MLT_CHECK(std::isfinite(g) && g > -1 && g < 1);
+}
+
+float HenyeyGreenstein::Eval(const Vec3& wo, const Vec3& wi) const {
+    // 1 + g^2 - 2 g cos theta as a sum of non-negative terms: (1 - g)^2 + 2 g (1 - cos)
+    // for g >= 0, (1 + g)^2 + 2 |g| (1 + cos) for g < 0.
+    AngleCosines c = CosinesOf(wo, wi);
+    float denominator =
+        g_ >= 0 ? Sqr(1 - g_) + 2 * g_ * c.oneMinus : Sqr(1 + g_) - 2 * g_ * c.onePlus;
+    return kInv4Pi * (1 - g_) * (1 + g_) / (denominator * std::sqrt(denominator));
+}
+
+std::optional<PhaseSample> HenyeyGreenstein::Sample(const Vec3& wo, Vec2 u) const {
+    // The CDF of mu = cos theta, F(mu) = (1 - g^2) / (2 g) ((1 + g^2 - 2 g mu)^(-1/2) -
+    // 1 / (1 + g)), inverts to mu = (1 + g^2 - ((1 - g^2) / D)^2) / (2 g) with
+    // D = 1 - g + 2 g u. Expanded, the factor g cancels and
+    //   1 - mu = 2 (1 - g)^2 (1 - u) (1 + g u) / D^2,
+    //   1 + mu = 2 (1 + g)^2 u (1 - g + g u) / D^2,
+    // exact at g = 0 (mu = 2 u - 1). Every factor is written as a sum of non-negative
+    // terms, so nothing cancels as |g| -> 1.
+    float g = g_, v = u.x, vc = 1 - u.x;
+    float d = g >= 0 ? (1 - g) + 2 * g * v : (1 + g) - 2 * g * vc;
+    float a = g >= 0 ? 1 + g * v : (1 + g) - g * vc;
+    float b = g >= 0 ? (1 - g) + g * v : 1 - g * vc;
+    float invD2 = 1 / Sqr(d);
+    AngleCosines c{2 * Sqr(1 - g) * vc * a * invD2, 2 * Sqr(1 + g) * v * b * invD2};
+    PhaseSample s;
+    s.wi = IncidentDirection(wo, c, u.y);
+    s.p = Eval(wo, s.wi);
+    s.pdf = s.p;
+    return s;
+}
+
+float HenyeyGreenstein::Pdf(const Vec3& wo, const Vec3& wi) const { return Eval(wo, wi); }
+
+std::string HenyeyGreenstein::ToString() const {
+    std::ostringstream os;
+    os << "HenyeyGreenstein{g=" << g_ << "}";
+    return os.str();
+}
+
+}  // namespace mlt
