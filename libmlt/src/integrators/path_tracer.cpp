@@ -86,9 +86,13 @@ RGB SampleDirect(const Scene& scene, const ScatterVertex& v, Rng& rng,
 }
 
 /// Russian roulette after three scattering events, on the throughput's largest channel.
+/// A path that still carries full throughput (albedo-1 media, white walls) is never
+/// killed: a fixed minimum kill rate would weight the survivors of long random walks
+/// in dense media by 1/0.95^n.
 bool SurvivesRoulette(int depth, RGB* beta, Rng& rng) {
     if (depth < 3) return true;
-    float q = std::max(0.05f, 1 - beta->MaxComponent());
+    float q = std::max(0.0f, 1 - beta->MaxComponent());
+    if (q == 0) return true;
     if (rng.Uniform() < q) return false;
     *beta *= 1 / (1 - q);
     return true;

@@ -1,0 +1,226 @@
+// Propagation through media: transmittance and free-flight sampling by every strategy,
+// against closed forms (homogeneous, constant and linear VDB grids) and against each
+// other; unbiasedness of tracking within four standard errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "support/chi2.h"
+#include "support/media.h"
+
+namespace mlt {
+namespace {
+
+constexpr MarchMethod kMarching[] = {MarchMethod::Equidistant, MarchMethod::Stratified,
+                                     MarchMethod::RandomOffset};
+constexpr MarchMethod kAll[] = {MarchMethod::Equidistant, MarchMethod::Stratified,
+                                MarchMethod::RandomOffset, MarchMethod::Delta};
+
+struct Estimate {
+    double sum = 0, sum2 = 0;
+    int n = 0;
+    void Add(double v) { sum += v; sum2 += v * v; ++n; }
+    double Mean() const { return sum / n; }
+    double StdErr() const { return std::sqrt(std::max(0.0, sum2 / n - Mean() * Mean()) / n); }
+};
+
+// A ray that stays inside the interior of the unit cube, where trilinear interpolation
+// of a linear function of j is exact.
+const Ray kRay(Vec3(0.2f, 0.15f, 0.3f), Normalize(Vec3(0.3f, 1.0f, 0.2f)));
+float RayLength() { return 0.7f / kRay.d.y; }
+
+// Density (j + 1) / n: linear in the index y; world y = (y_index + 0.5) / n.
+constexpr int kN = 32;
+float Gradient(int, int j, int) { return float(j + 1) / kN; }
+double GradientDepth(double scale, double t) {
+    double y0 = kRay.o.y * kN - 0.5, dy = kRay.d.y * kN;  // index y along the ray
+    return scale * ((y0 + 1) * t + dy * t * t / 2) / kN;
+}
+
+TEST(Transmittance, HomogeneousIsExactForEveryStrategy) {
+    RGB sigma_a(0.2f, 0.5f, 1.0f), sigma_s(0.3f, 0.1f, 2.0f);
+    for (MarchMethod m : kAll) {
+        MediaSet set = test::HomogeneousSet(sigma_a, sigma_s, test::March(m));
+        Rng rng(1);
+        RGB T = set.Transmittance(Ray(Vec3(0), Vec3(0, 0, 1)), 1.7f, rng);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(T[c], std::exp(-(sigma_a[c] + sigma_s[c]) * 1.7), 1e-6) << ToString(m);
+        // A box: only the part of the ray inside counts.
+        MediaSet boxed = test::HomogeneousSet(sigma_a, sigma_s, test::March(m),
+                                              AABB(Vec3(-1, -1, 0.5f), Vec3(1, 1, 1.0f)));
+        RGB Tb = boxed.Transmittance(Ray(Vec3(0), Vec3(0, 0, 1)), 10, rng);
+        EXPECT_NEAR(Tb.b, std::exp(-3.0 * 0.5), 1e-6) << ToString(m);
+    }
+}
+
+TEST(Transmittance, ConstantVdbBoxIsExactForMarching) {
+    MediumPtr cube = test::VdbCube(kN, [](int, int, int) { return 1.0f; }, 3.0f);
+    for (MarchMethod m : kMarching) {
+        MediaSet set = test::SetOf(cube, test::March(m, 0.7f));
+        Rng rng(2);
+        RGB T = set.Transmittance(kRay, RayLength(), rng);
+        EXPECT_NEAR(T.g, std::exp(-3.0 * RayLength()), 2e-5) << ToString(m);
+    }
+}
+
+TEST(Transmittance, LinearVdbGradientMatchesTheClosedForm) {
+    const float scale = 4;
+    MediumPtr slab = test::VdbCube(kN, Gradient, scale);
+    double exact = std::exp(-GradientDepth(scale, RayLength()));
+    // The midpoint rule integrates a linear function exactly.
+    MediaSet eq = test::SetOf(slab, test::March(MarchMethod::Equidistant, 1.0f));
+    Rng rng(3);
+    EXPECT_NEAR(eq.Transmittance(kRay, RayLength(), rng).g, exact, 2e-5);
+}
+
+// Each marching strategy converges as the step shrinks; the measured order is printed.
+TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
+    // A quadratic density: trilinear interpolation makes it piecewise linear between voxel
+    // centres, so no step is exact; the reference integrates that interpolant finely.
+    auto quad = [](int, int j, int) { return float((j + 1) * (j + 1)) / (kN * kN); };
+    const float scale = 6;
+    MediumPtr medium = test::VdbCube(kN, quad, scale);
+    const int fine = 400000;
+    double depth = 0, len = RayLength();
+    for (int i = 0; i < fine; ++i) {
+        double t = (i + 0.5) * len / fine;
+        double yi = (kRay.o.y + t * kRay.d.y) * kN - 0.5;
+        int j = int(std::floor(yi));
+        double f = yi - j;
+        depth += scale * ((1 - f) * quad(0, j, 0) + f * quad(0, j + 1, 0)) * len / fine;
+    }
+    double exact = std::exp(-depth);
+    for (MarchMethod m : kMarching) {
+        std::vector<double> errors;
+        for (float step : {4.0f, 2.0f, 1.0f, 0.5f, 0.25f}) {
+            MediaSet set = test::SetOf(medium, test::March(m, step));
+            double sq = 0;
+            const int runs = m == MarchMethod::Equidistant ? 1 : 200;
+            for (int r = 0; r < runs; ++r) {
+                Rng rng(100 + r);
+                double e = set.Transmittance(kRay, RayLength(), rng).g - exact;
+                sq += e * e;
+            }
+            errors.push_back(std::sqrt(sq / runs));
+        }
+        std::printf("%-13s RMS error of T by step (voxels) 4, 2, 1, 0.5, 0.25:", ToString(m).c_str());
+        for (double e : errors) std::printf(" %.2e", e);
+        std::printf("   orders:");
+        for (size_t i = 1; i < errors.size(); ++i)
+            std::printf(" %.2f", std::log2(errors[i - 1] / std::max(errors[i], 1e-12)));
+        std::printf("\n");
+        // Expected orders: the midpoint rule 2; fresh offsets per segment average their
+        // O(step^2) errors over O(1/step) segments, 1.5; one offset per ray makes them
+        // add up coherently, 1 (random offset trades per-ray error for no aliasing).
+        double expected = m == MarchMethod::Equidistant ? 2.0
+                          : m == MarchMethod::Stratified ? 1.5 : 1.0;
+        double order = std::log2(errors.front() / errors.back()) / (errors.size() - 1);
+        EXPECT_GT(order, expected - 0.3) << ToString(m);
+    }
+}
+
+TEST(Transmittance, RatioTrackingIsUnbiased) {
+    const float scale = 4;
+    MediumPtr slab = test::VdbCube(kN, Gradient, scale, 0.7f);
+    MediaSet set = test::SetOf(slab, test::March(MarchMethod::Delta));
+    double exact = std::exp(-GradientDepth(scale, RayLength()));
+    Rng rng(4);
+    Estimate e;
+    for (int i = 0; i < 20000; ++i) e.Add(set.Transmittance(kRay, RayLength(), rng).r);
+    EXPECT_NEAR(e.Mean(), exact, 4 * e.StdErr()) << "exact " << exact;
+    EXPECT_LT(e.StdErr(), 0.01);
+}
+
+// Histogram of sampled distances against sigma_t T, plus the discrete mass of passing.
+void CheckFreeFlightHistogram(const MediaSet& set, const Ray& ray, float tMax,
+                              const std::function<double(double)>& T, const char* what) {
+    const int bins = 25, n = 100000;
+    std::vector<double> observed(bins + 1, 0), expected(bins + 1, 0);
+    Rng rng(5);
+    for (int i = 0; i < n; ++i) {
+        FreeFlight ff = set.SampleFreeFlight(ray, tMax, rng);
+        int b = ff.scattered ? std::min(bins - 1, int(ff.t / tMax * bins)) : bins;
+        observed[b] += 1;
+    }
+    for (int b = 0; b < bins; ++b)
+        expected[b] = n * (T(double(b) / bins * tMax) - T(double(b + 1) / bins * tMax));
+    expected[bins] = n * T(tMax);
+    test::Chi2Result r = test::Chi2FromCounts(observed, expected, 0.01 / 8);
+    EXPECT_TRUE(r.Passed()) << what << ": " << r.details;
+}
+
+TEST(FreeFlight, HomogeneousHistogramForEveryStrategy) {
+    for (MarchMethod m : kAll) {
+        MediaSet set = test::HomogeneousSet(RGB(0.5f), RGB(1.5f), test::March(m));
+        CheckFreeFlightHistogram(set, Ray(Vec3(0), Vec3(1, 0, 0)), 0.8f,
+                                 [](double t) { return std::exp(-2.0 * t); },
+                                 ToString(m).c_str());
+    }
+}
+
+TEST(FreeFlight, GradientHistogram) {
+    const float scale = 3;
+    MediumPtr slab = test::VdbCube(kN, Gradient, scale);
+    for (MarchMethod m : {MarchMethod::Delta, MarchMethod::RandomOffset}) {
+        MediaSet set = test::SetOf(slab, test::March(m, 0.25f));
+        CheckFreeFlightHistogram(set, kRay, RayLength(),
+                                 [&](double t) { return std::exp(-GradientDepth(scale, t)); },
+                                 ToString(m).c_str());
+    }
+}
+
+// Chromatic media: the weights make every channel's expectations right. Passing
+// estimates T_c(tMax); scattering before t estimates 1 - T_c(t) once weighted by
+// sigma_t,c (the vertex's factor).
+TEST(FreeFlight, ChromaticWeightsAreUnbiased) {
+    RGB sigma_s(1, 2, 4);
+    const float tMax = 0.6f;
+    for (MarchMethod m : {MarchMethod::RandomOffset, MarchMethod::Delta}) {
+        MediaSet set = test::HomogeneousSet(RGB(0), sigma_s, test::March(m));
+        Rng rng(6);
+        Estimate pass[3], scatter[3];
+        for (int i = 0; i < 100000; ++i) {
+            FreeFlight ff = set.SampleFreeFlight(Ray(Vec3(0), Vec3(0, 1, 0)), tMax, rng);
+            for (int c = 0; c < 3; ++c) {
+                pass[c].Add(ff.scattered ? 0 : ff.weight[c]);
+                scatter[c].Add(ff.scattered ? ff.weight[c] * ff.point.sigma_t[c] : 0);
+            }
+        }
+        for (int c = 0; c < 3; ++c) {
+            double T = std::exp(-sigma_s[c] * tMax);
+            EXPECT_NEAR(pass[c].Mean(), T, 4 * pass[c].StdErr() + 1e-6) << ToString(m) << c;
+            EXPECT_NEAR(scatter[c].Mean(), 1 - T, 4 * scatter[c].StdErr() + 1e-6)
+                << ToString(m) << c;
+        }
+    }
+}
+
+TEST(MediaSet, OverlappingMediaAddAndMixTheirPhaseFunctions) {
+    auto a = std::make_shared<HomogeneousMedium>(RGB(0.1f), RGB(1), RGB(0),
+                                                 std::make_shared<IsotropicPhase>(),
+                                                 std::nullopt, Transform());
+    auto b = std::make_shared<HomogeneousMedium>(
+        RGB(0), RGB(3), RGB(0), std::make_shared<HenyeyGreenstein>(0.8f),
+        AABB(Vec3(0), Vec3(1)), Transform());
+    MediaSet set({a, b}, test::March(MarchMethod::RandomOffset));
+    MediumPoint inside = set.At(Vec3(0.5f));
+    EXPECT_EQ(inside.count, 2);
+    EXPECT_NEAR(inside.sigma_t.g, 4.1f, 1e-6);
+    Rng rng(7);
+    RGB T = set.Transmittance(Ray(Vec3(-1, 0.5f, 0.5f), Vec3(1, 0, 0)), 3, rng);
+    EXPECT_NEAR(T.r, std::exp(-1.1 * 3 - 3.0 * 1), 1e-6);
+    // The mixture's density integrates to one and matches its sampling.
+    Vec3 wo = Normalize(Vec3(0.2f, 0.5f, -1));
+    for (int i = 0; i < 1000; ++i) {
+        float uc = rng.Uniform();
+        auto s = set.SampleScatter(inside, wo, uc, rng.Uniform2());
+        ASSERT_TRUE(s);
+        EXPECT_NEAR(s->pdf, set.ScatterPdf(inside, wo, s->wi), 1e-4 * s->pdf);
+        RGB f = set.ScatterEval(inside, wo, s->wi);
+        EXPECT_NEAR(s->f.g, f.g, 1e-4 * f.g);
+    }
+}
+
+}  // namespace
+}  // namespace mlt
