@@ -21,13 +21,14 @@ namespace {
 enum class RoomKind { kBox, kRotatedBox, kSphere };
 
 const char* Name(RoomKind k) {
-    return k == RoomKind::kBox ? "box" : (k == RoomKind::kRotatedBox ? "rotated box" : "sphere");
+    return k == RoomKind::kBox ? "box"
+                               : (k == RoomKind::kRotatedBox ? "rotated box" : "sphere");
 }
 
 struct Config {
     RoomKind kind;
-    float size;    ///< edge of the box, diameter of the sphere
-    Vec3 offset;   ///< centre of the room
+    float size;   ///< edge of the box, diameter of the sphere
+    Vec3 offset;  ///< centre of the room
 };
 
 std::ostream& operator<<(std::ostream& os, const Config& c) {
@@ -38,7 +39,9 @@ struct Plane {  // in double: the reference against which Embree is judged
     double p[3], n[3];
 };
 
-double Dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double Dot3(const double* a, const double* b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 /// A closed room with inward normals and the exact geometry of its walls.
 struct Room {
@@ -58,7 +61,8 @@ struct Room {
                     Transform::RotateAxis(2, 13);
             for (Vec3& p : m.positions) p = t.ApplyPoint(p);
             shape = std::make_unique<Shape>(m);
-            for (uint32_t i = 0; i < m.TriangleCount(); ++i) planes.push_back(PlaneOf(m, i));
+            for (uint32_t i = 0; i < m.TriangleCount(); ++i)
+                planes.push_back(PlaneOf(m, i));
         }
         caster = std::make_unique<RayCaster>(std::vector<const Shape*>{shape.get()});
     }
@@ -127,7 +131,8 @@ bool CheckBounce(const Room& room, const Vec3& p, const Vec3& n, Rng& rng, Count
         ++c->selfHits;
         return false;
     }
-    double tol = 1e-4 * room.config.size + 4.0 * Delta(p) * (1 + 1 / std::max(cosExit, 1e-3));
+    double tol =
+        1e-4 * room.config.size + 4.0 * Delta(p) * (1 + 1 / std::max(cosExit, 1e-3));
     if (std::abs(got - expected) > tol) ++c->mismatches;
     *pNext = hit->p;
     *nNext = hit->ng;
@@ -162,9 +167,10 @@ TEST_P(RayRobustness, NoSelfHitsNoLeaksNoBlockedShadowRays) {
     Room room(GetParam());
     Counts c = RunWalks(room, 100000, 17);
     RunShadowRays(room, 100000, 23, &c);
-    std::cout << "[robustness] " << GetParam() << ": rays=" << c.rays << " leaks=" << c.leaks
-              << " selfHits=" << c.selfHits << " mismatches=" << c.mismatches
-              << " shadowRays=" << c.shadowRays << " blocked=" << c.blocked << "\n";
+    std::cout << "[robustness] " << GetParam() << ": rays=" << c.rays
+              << " leaks=" << c.leaks << " selfHits=" << c.selfHits
+              << " mismatches=" << c.mismatches << " shadowRays=" << c.shadowRays
+              << " blocked=" << c.blocked << "\n";
     EXPECT_EQ(c.leaks, 0);
     EXPECT_EQ(c.selfHits, 0);
     EXPECT_EQ(c.mismatches, 0);
@@ -202,7 +208,8 @@ void PointNearOrigin(const Shape& shape, float size, Rng& rng, Vec3* p, Vec3* ng
         const Sphere& s = shape.GetSphere();
         double d[3], len = 0;
         for (int k = 0; k < 3; ++k) d[k] = double(q[k]) - s.center[k], len += d[k] * d[k];
-        for (int k = 0; k < 3; ++k) (*p)[k] = float(s.center[k] + s.radius * d[k] / std::sqrt(len));
+        for (int k = 0; k < 3; ++k)
+            (*p)[k] = float(s.center[k] + s.radius * d[k] / std::sqrt(len));
     } else {  // on the square's diagonal (through the origin) and an in-plane axis
         const TriangleMesh& m = shape.Mesh();
         Vec3 diagonal = Normalize(m.positions[2]), side = Normalize(m.positions[1]);
@@ -220,13 +227,16 @@ OriginCounts RunNearOrigin(const Shape& shape, float size) {
         Vec3 p, ng;
         PointNearOrigin(shape, size, rng, &p, &ng);
         bool inward = rng.Uniform() < 0.5f;  // into the sphere, or below the square
-        Vec3 d = Frame::FromZ(inward ? -ng : ng).ToWorld(SampleCosineHemisphere(rng.Uniform2()));
+        Vec3 d = Frame::FromZ(inward ? -ng : ng)
+                     .ToWorld(SampleCosineHemisphere(rng.Uniform2()));
         ++c.rays;
         auto hit = caster.Intersect(SpawnRay(p, ng, d));
         if (shape.IsSphere() && inward) {  // must reach the far side, 2 r cos(theta) away
             float chord = 2 * shape.GetSphere().radius * Dot(d, -ng);
-            if (!hit) ++c.misses;
-            else if (Distance(hit->p, p) < 0.5f * chord) ++c.selfHits;
+            if (!hit)
+                ++c.misses;
+            else if (Distance(hit->p, p) < 0.5f * chord)
+                ++c.selfHits;
         } else if (hit) {
             ++c.selfHits;
         }
@@ -251,7 +261,8 @@ TEST(RayRobustness, SurfacesThroughTheOrigin) {
             std::cout << "[robustness] " << (kind == 0 ? "tilted square" : "sphere")
                       << " through the origin, size=" << size << ": rays=" << c.rays
                       << " selfHits=" << c.selfHits << " misses=" << c.misses
-                      << " shadowRays=" << c.shadowRays << " blocked=" << c.blocked << "\n";
+                      << " shadowRays=" << c.shadowRays << " blocked=" << c.blocked
+                      << "\n";
             EXPECT_EQ(c.selfHits, 0) << shape;
             EXPECT_EQ(c.misses, 0) << shape;
             EXPECT_EQ(c.blocked, 0) << shape;

@@ -1,9 +1,10 @@
+#include "mlt/scene/obj_loader.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "mlt/core/error.h"
-#include "mlt/scene/obj_loader.h"
 #include "support/paths.h"
 
 namespace mlt {
@@ -41,7 +42,8 @@ TEST(ObjLoader, MergesShapesTriangulatesAndTransforms) {
     ASSERT_EQ(m.positions.size(), 7u);
     EXPECT_EQ(m.positions[2], Vec3(12, 2, 0));
     EXPECT_EQ(m.positions[4], Vec3(10, 0, 2));
-    for (size_t t = 0; t < 3; ++t) EXPECT_NEAR(Distance(FaceNormal(m, t), Vec3(0, 0, 1)), 0, 1e-6);
+    for (size_t t = 0; t < 3; ++t)
+        EXPECT_NEAR(Distance(FaceNormal(m, t), Vec3(0, 0, 1)), 0, 1e-6);
     Shape s(m);
     EXPECT_NEAR(s.Area(), 4 + 2, 1e-5);
 }
@@ -51,7 +53,8 @@ TEST(ObjLoader, MirrorTransformKeepsFrontFaces) {
     std::string path = WriteFile(dir, "two.obj", kTwoObjects);
     TriangleMesh m = LoadObj(path, Transform::Scale(Vec3(1, 1, -1)));
     // The square faced +z, the way the mirror now maps to -z.
-    for (size_t t = 0; t < 3; ++t) EXPECT_NEAR(Distance(FaceNormal(m, t), Vec3(0, 0, -1)), 0, 1e-6);
+    for (size_t t = 0; t < 3; ++t)
+        EXPECT_NEAR(Distance(FaceNormal(m, t), Vec3(0, 0, -1)), 0, 1e-6);
 }
 
 TEST(ObjLoader, MissingFileThrowsInputErrorNamingIt) {
@@ -77,10 +80,19 @@ TEST(ObjLoader, EmptyMeshThrowsInputError) {
     }
 }
 
-TEST(ObjLoader, FaceWithMissingVertexThrowsInputError) {
-    std::string dir = test::TempDir("obj_loader_bad_index");
-    std::string path = WriteFile(dir, "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-    EXPECT_THROW(LoadObj(path, Transform()), InputError);
+TEST(ObjLoader, FaceWithMissingVertexOrParseErrorThrowsInputError) {
+    std::string dir = test::TempDir("obj_loader_bad");
+    for (const char* face : {"f 1 2 9\n", "f 1 2 abc\n"}) {
+        std::string path =
+            WriteFile(dir, "bad.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\n") + face);
+        try {
+            LoadObj(path, Transform());
+            FAIL() << "no exception for " << face;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.file(), path);
+            EXPECT_FALSE(e.message().empty());
+        }
+    }
 }
 
 }  // namespace

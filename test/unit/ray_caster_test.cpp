@@ -1,10 +1,11 @@
+#include "mlt/geometry/ray_caster.h"
+
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
-#include "mlt/geometry/ray_caster.h"
 
 namespace mlt {
 namespace {
@@ -14,7 +15,8 @@ void ExpectNear(const Vec3& a, const Vec3& b, float tol) {
 }
 
 /// Shape 0: a 2 x 2 quad in z = 0 facing +z. Shape 1: a box [4, 6]^3, outward.
-/// Shape 2: a sphere of radius 2 at (0, 10, 0). Shape 3: the same, flipped, at (0, -10, 0).
+/// Shape 2: a sphere of radius 2 at (0, 10, 0). Shape 3: the same, flipped, at (0, -10,
+/// 0).
 struct TestScene {
     std::vector<Shape> shapes;
     std::unique_ptr<RayCaster> caster;
@@ -156,7 +158,8 @@ TEST(SpawnRay, ToEndsJustShortOfTheTarget) {
 TEST(SpawnRay, ShadowRaysAreBlockedOnlyByWhatLiesBetween) {
     TestScene scene;
     // Quad (z = 0) to the box bottom (z = 4): unblocked; through the quad: blocked.
-    Ray clear = SpawnRayTo(Vec3(0.5f, 0.5f, 0), Vec3(0, 0, 1), Vec3(5, 5, 4), Vec3(0, 0, -1));
+    Ray clear =
+        SpawnRayTo(Vec3(0.5f, 0.5f, 0), Vec3(0, 0, 1), Vec3(5, 5, 4), Vec3(0, 0, -1));
     EXPECT_FALSE(scene.caster->Occluded(clear));
     Ray blocked = SpawnRayTo(Vec3(0.5f, 0.5f, -1), Vec3(0), Vec3(0.5f, 0.5f, 1), Vec3(0));
     EXPECT_TRUE(scene.caster->Occluded(blocked));

@@ -1,10 +1,11 @@
+#include "mlt/geometry/shape.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
 #include "mlt/core/rng.h"
-#include "mlt/geometry/shape.h"
 
 namespace mlt {
 namespace {
@@ -17,7 +18,8 @@ Vec3 TriangleNormal(const TriangleMesh& m, size_t t) {
 
 Vec3 TriangleCentroid(const TriangleMesh& m, size_t t) {
     return (m.positions[m.indices[3 * t]] + m.positions[m.indices[3 * t + 1]] +
-            m.positions[m.indices[3 * t + 2]]) / 3.0f;
+            m.positions[m.indices[3 * t + 2]]) /
+           3.0f;
 }
 
 TEST(Shape, QuadAreaNormalAndExtents) {

@@ -130,10 +130,12 @@ bool ReachesSphereRoot(const Sphere& s, const FilterRay& ray) {
 
 /// Embree filter for meshes (intersection and occlusion); see CrossesPlane.
 void FilterTriangleHits(const RTCFilterFunctionNArguments* args) {
-    const auto& planes = static_cast<const MeshFilterData*>(args->geometryUserPtr)->planes;
+    const auto& planes =
+        static_cast<const MeshFilterData*>(args->geometryUserPtr)->planes;
     for (unsigned i = 0; i < args->N; ++i)
         if (args->valid[i] != 0 &&
-            !CrossesPlane(planes[RTCHitN_primID(args->hit, args->N, i)], GetFilterRay(args, i)))
+            !CrossesPlane(planes[RTCHitN_primID(args->hit, args->N, i)],
+                          GetFilterRay(args, i)))
             args->valid[i] = 0;
 }
 
@@ -157,7 +159,8 @@ struct RayCaster::Impl {
     Impl() : device(rtcNewDevice(nullptr)) {
         if (!device)
             throw std::runtime_error("Embree: cannot create a device (error " +
-                                     std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+                                     std::to_string(int(rtcGetDeviceError(nullptr))) +
+                                     ")");
         rtcSetDeviceErrorFunction(device.get(), RecordError, &errors);
         scene.reset(rtcNewScene(device.get()));
         ThrowIfError("creating the scene");
@@ -195,12 +198,12 @@ void RayCaster::Impl::AddMesh(const Shape& shape, uint32_t shapeId) {
     const TriangleMesh& mesh = shape.Mesh();
     RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     // New (Embree-owned) buffers are padded by Embree for its 16-byte loads.
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.positions.size()));
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-        mesh.TriangleCount()));
+    auto* v = static_cast<float*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.positions.size()));
+    auto* idx = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), mesh.TriangleCount()));
     ThrowIfError("allocating a triangle mesh");
     for (size_t i = 0; i < mesh.positions.size(); ++i)
         for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.positions[i][k];
@@ -257,12 +260,14 @@ QueryContext MakeContext(const Ray& ray) {
 /// The hit point recomputed from the primitive, more precise than o + t d: the
 /// barycentric interpolation of the triangle's vertices (Embree's u, v weigh v1, v2),
 /// or the projection of o + t d onto the sphere. Computed in double, rounded once.
-Vec3 RefineHit(const Shape& shape, uint32_t prim, float u, float v, const Ray& ray, float t) {
+Vec3 RefineHit(const Shape& shape, uint32_t prim, float u, float v, const Ray& ray,
+               float t) {
     if (!shape.IsSphere()) return shape.PointOnTriangle(prim, u, v);
     const Sphere& s = shape.GetSphere();
     Vec3d c = ToDouble(s.center);
     Vec3d w = Sub({ray.o.x + double(t) * ray.d.x, ray.o.y + double(t) * ray.d.y,
-                   ray.o.z + double(t) * ray.d.z}, c);
+                   ray.o.z + double(t) * ray.d.z},
+                  c);
     double k = double(s.radius) / std::sqrt(Dot(w, w));
     return {float(c.x + k * w.x), float(c.y + k * w.y), float(c.z + k * w.z)};
 }

@@ -119,8 +119,8 @@ Vec3 Shape::PointOnTriangle(uint32_t prim, float b1, float b2) const {
         vmax = std::max(vmax, double(MaxComponent(Abs(p))));
     }
     // Clamped, for barycentrics that rounding has taken slightly outside.
-    double b[3] = {std::max(0.0, 1.0 - double(b1) - double(b2)), std::max(0.0, double(b1)),
-                   std::max(0.0, double(b2))};
+    double b[3] = {std::max(0.0, 1.0 - double(b1) - double(b2)),
+                   std::max(0.0, double(b1)), std::max(0.0, double(b2))};
     double sum = b[0] + b[1] + b[2];
     for (double& bk : b) bk /= sum;
     // Weight b[k] is the distance to the opposite edge over the height h_k = 2A / |e_k|.
@@ -162,7 +162,8 @@ TriangleMesh MakeQuad(const Vec3& center, const Vec3& normal, const Vec3& u, flo
     Vec3 dv = Normalize(Cross(n, du)) * (0.5f * sizeV);
     TriangleMesh mesh;
     // Counter-clockwise seen from the side `n` points to: (du x dv) is along n.
-    mesh.positions = {center - du - dv, center + du - dv, center + du + dv, center - du + dv};
+    mesh.positions = {center - du - dv, center + du - dv, center + du + dv,
+                      center - du + dv};
     mesh.indices = {0, 1, 2, 0, 2, 3};
     return mesh;
 }
@@ -171,7 +172,8 @@ TriangleMesh MakeBox(const Vec3& lo, const Vec3& hi, bool flipNormals) {
     Vec3 a = Min(lo, hi), b = Max(lo, hi);
     TriangleMesh mesh;
     for (int i = 0; i < 8; ++i)  // corner i has bit k set when coordinate k is `b`
-        mesh.positions.emplace_back(i & 1 ? b.x : a.x, i & 2 ? b.y : a.y, i & 4 ? b.z : a.z);
+        mesh.positions.emplace_back(i & 1 ? b.x : a.x, i & 2 ? b.y : a.y,
+                                    i & 4 ? b.z : a.z);
     for (int axis = 0; axis < 3; ++axis) {
         int ax1 = (axis + 1) % 3, ax2 = (axis + 2) % 3;
         for (int side = 0; side < 2; ++side) {
@@ -180,7 +182,8 @@ TriangleMesh MakeBox(const Vec3& lo, const Vec3& hi, bool flipNormals) {
             std::array<uint32_t, 4> c;
             const int steps[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
             for (int k = 0; k < 4; ++k)
-                c[k] = uint32_t((side << axis) | (steps[k][0] << ax1) | (steps[k][1] << ax2));
+                c[k] = uint32_t((side << axis) | (steps[k][0] << ax1) |
+                                (steps[k][1] << ax2));
             if ((side == 0) != flipNormals) std::swap(c[1], c[3]);
             mesh.indices.insert(mesh.indices.end(), {c[0], c[1], c[2], c[0], c[2], c[3]});
         }

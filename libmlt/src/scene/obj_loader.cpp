@@ -18,14 +18,16 @@ std::string FirstLine(const std::string& text) {
 /// Appends the triangles of `shape` to `mesh`, checking every vertex index.
 void AppendTriangles(const tinyobj::shape_t& shape, size_t vertexCount,
                      const std::string& path, TriangleMesh* mesh) {
+    std::string where = shape.name.empty() ? "" : "object '" + shape.name + "': ";
     const auto& ids = shape.mesh.indices;
     if (ids.size() % 3 != 0)
-        throw InputError(path, "", "shape '" + shape.name + "' is not triangulated");
+        throw InputError(path, "", where + "faces are not triangulated");
     for (const tinyobj::index_t& id : ids) {
         if (id.vertex_index < 0 || size_t(id.vertex_index) >= vertexCount)
-            throw InputError(path, "", "shape '" + shape.name + "': a face refers to vertex " +
-                                           std::to_string(id.vertex_index + 1) + " of " +
-                                           std::to_string(vertexCount));
+            throw InputError(path, "",
+                             where + "a face refers to vertex " +
+                                 std::to_string(id.vertex_index + 1) +
+                                 " but the file has " + std::to_string(vertexCount));
         mesh->indices.push_back(uint32_t(id.vertex_index));
     }
 }
@@ -37,7 +39,8 @@ TriangleMesh LoadObj(const std::string& path, const Transform& toWorld) {
     config.triangulate = true;
     config.vertex_color = false;
     tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(path, config)) throw InputError(path, "", FirstLine(reader.Error()));
+    if (!reader.ParseFromFile(path, config))
+        throw InputError(path, "", FirstLine(reader.Error()));
 
     const std::vector<tinyobj::real_t>& v = reader.GetAttrib().vertices;
     TriangleMesh mesh;

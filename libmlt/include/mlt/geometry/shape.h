@@ -34,7 +34,8 @@ struct AreaSample {
 };
 
 inline std::ostream& operator<<(std::ostream& os, const AreaSample& a) {
-    return os << "AreaSample{p=" << a.p << " n=" << a.n << " pdfArea=" << a.pdfArea << "}";
+    return os << "AreaSample{p=" << a.p << " n=" << a.n << " pdfArea=" << a.pdfArea
+              << "}";
 }
 
 class Shape {
