@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -64,14 +65,19 @@ PeakWidths MixWidths(const std::vector<SchlickLobe>& lobes) {
     return w;
 }
 
+/// "Schlick_neg0_3" for ("Schlick_", -0.3): a test name may hold no '-' or '.'.
 std::string ParameterName(const std::string& prefix, float g) {
-    return prefix + (g < 0 ? "neg" : "") + std::to_string(std::lround(std::abs(g) * 100));
+    std::ostringstream os;
+    os << prefix << (g < 0 ? "neg" : "") << std::abs(g);
+    std::string name = os.str();
+    std::replace(name.begin(), name.end(), '.', '_');
+    return name;
 }
 
 std::vector<PhaseCase> Cases() {
     std::vector<PhaseCase> cases;
     cases.push_back({"Isotropic", std::make_shared<IsotropicPhase>(), {}, 0.0});
-    for (float g : {-0.9f, -0.3f, 0.0f, 0.3f, 0.9f, 0.99f}) {
+    for (float g : {-0.999f, -0.9f, -0.3f, 0.0f, 0.3f, 0.9f, 0.99f, 0.999f}) {
         cases.push_back({ParameterName("HenyeyGreenstein_", g),
                          std::make_shared<HenyeyGreenstein>(g), HgWidths(g), double(g)});
         cases.push_back({ParameterName("Schlick_", g), std::make_shared<SchlickPhase>(g),

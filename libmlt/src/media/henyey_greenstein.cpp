@@ -55,10 +55,11 @@ std::optional<PhaseSample> HenyeyGreenstein::Sample(const Vec3& wo, Vec2 u) cons
     // terms, so nothing cancels as |g| -> 1.
     float g = g_, v = u.x, vc = 1 - u.x;
     float d = g >= 0 ? (1 - g) + 2 * g * v : (1 + g) - 2 * g * vc;
-    float a = g >= 0 ? 1 + g * v : (1 + g) - g * vc;
-    float b = g >= 0 ? (1 - g) + g * v : 1 - g * vc;
+    float onePlusGu = g >= 0 ? 1 + g * v : (1 + g) - g * vc;
+    float oneMinusGPlusGu = g >= 0 ? (1 - g) + g * v : 1 - g * vc;
     float invD2 = 1 / Sqr(d);
-    AngleCosines c{2 * Sqr(1 - g) * vc * a * invD2, 2 * Sqr(1 + g) * v * b * invD2};
+    AngleCosines c{2 * Sqr(1 - g) * vc * onePlusGu * invD2,
+                   2 * Sqr(1 + g) * v * oneMinusGPlusGu * invD2};
     PhaseSample s;
     s.wi = IncidentDirection(wo, c, u.y);
     s.p = Eval(wo, s.wi);
