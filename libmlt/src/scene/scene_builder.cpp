@@ -60,7 +60,14 @@ Vec3 QuadAxis(const ShapeDesc& s) {
 }  // namespace
 
 Shape SceneBuilder::MakeShape(const ShapeDesc& s) const {
-    if (s.type == "obj") return Shape(LoadObj(s.file, s.transform));
+    if (s.type == "obj") {
+        try {
+            return Shape(LoadObj(s.file, s.transform));
+        } catch (const InputError& e) {
+            // Name the scene entry too, not only the mesh file.
+            throw InputError(s.fileLoc.file, s.fileLoc.path, e.what());
+        }
+    }
     if (s.type == "quad") {
         Vec3 n = Normalize(s.normal), u = QuadAxis(s);
         return Shape(TransformMesh(MakeQuad(s.center, n, u, s.size.x, s.size.y), s.transform));

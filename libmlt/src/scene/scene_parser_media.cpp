@@ -3,6 +3,8 @@
 #include <filesystem>
 
 #include "json_scene.h"
+#include "mlt/core/math.h"
+#include "mlt/media/schlick_phase.h"
 
 namespace mlt::json {
 namespace {
@@ -15,8 +17,10 @@ float SchlickK(Object& o, const Value& self) {
     if (k && g) self.Fail("give either 'k' or 'g', not both");
     if (k) return float(k->Number(kAsymmetry));
     if (g) {
-        double gv = g->Number(kAsymmetry);
-        return float(1.55 * gv - 0.55 * gv * gv * gv);
+        // Blasi et al.'s fit exceeds 1 for |g| > 0.938 (peak 1.0017): clamp into the
+        // valid range, where the lobe is already as forward as the grid can show.
+        float k = SchlickPhase::SchlickKFromG(float(g->Number(kAsymmetry)));
+        return Clamp(k, -0.999f, 0.999f);
     }
     return 0;
 }
