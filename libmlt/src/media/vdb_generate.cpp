@@ -126,15 +126,15 @@ const char* KindName(ProceduralVolume kind) {
 
 //////////////////////////////////////// Writing
 
-/// Writes `grid` to `path` atomically; OpenVDB errors become InputError naming `path`.
-void WriteGrid(const std::string& path, const FloatGrid::Ptr& grid) {
+/// Writes `grids` to `path` atomically; OpenVDB errors become InputError naming `path`.
+void WriteGrids(const std::string& path, const openvdb::GridPtrVec& grids) {
     openvdb::initialize();
     openvdb::MetaMap fileMeta;
     fileMeta.insertMeta("creator", openvdb::StringMetadata("mlt"));
     WriteFileAtomically(path, [&](const std::string& tmpPath) {
         try {
             openvdb::io::File file(tmpPath);
-            file.write({grid}, fileMeta);
+            file.write(grids, fileMeta);
             file.close();
         } catch (const openvdb::Exception& e) {
             throw InputError(path, "", std::string("cannot write VDB file: ") + e.what());
@@ -149,6 +149,26 @@ openvdb::math::Transform::Ptr ToVdbTransform(const Transform& t) {
     for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) m(r, c) = t.m(c, r);
     return openvdb::math::Transform::createLinearTransform(m);
+}
+
+FloatGrid::Ptr GridFromFunction(const std::array<int, 3>& dims,
+                                const openvdb::math::Transform::Ptr& xform,
+                                const VdbGridSpec& spec) {
+    const float band = spec.asLevelSet ? float(3 * std::cbrt(xform->voxelVolume())) : 0.0f;
+    FloatGrid::Ptr grid = FloatGrid::create(band);
+    auto acc = grid->getAccessor();
+    for (int k = 0; k < dims[2]; ++k)
+        for (int j = 0; j < dims[1]; ++j)
+            for (int i = 0; i < dims[0]; ++i) {
+                const float v = spec.value(i, j, k);
+                const bool keep = spec.asLevelSet ? std::abs(v) < band : v != 0;
+                if (keep) acc.setValueOn(openvdb::Coord(i, j, k), v);
+            }
+    if (spec.asLevelSet) openvdb::tools::signedFloodFill(grid->tree());
+    grid->setTransform(xform->copy());
+    grid->setName(spec.name);
+    grid->setGridClass(spec.asLevelSet ? openvdb::GRID_LEVEL_SET : openvdb::GRID_FOG_VOLUME);
+    return grid;
 }
 
 }  // namespace
@@ -179,29 +199,23 @@ void WriteProceduralVolume(ProceduralVolume kind, int resolution, const std::str
     grid->setSaveFloatAsHalf(true);
     grid->insertMeta("mlt_kind", openvdb::StringMetadata(KindName(kind)));
     grid->insertMeta("mlt_resolution", openvdb::Int32Metadata(resolution));
-    WriteGrid(path, grid);
+    WriteGrids(path, {grid});
+}
+
+void WriteVdbFromFunctions(const std::string& path, const std::array<int, 3>& dims,
+                           const Transform& indexToWorld,
+                           const std::vector<VdbGridSpec>& grids) {
+    const openvdb::math::Transform::Ptr xform = ToVdbTransform(indexToWorld);
+    openvdb::GridPtrVec vdbGrids;
+    for (const VdbGridSpec& spec : grids) vdbGrids.push_back(GridFromFunction(dims, xform, spec));
+    WriteGrids(path, vdbGrids);
 }
 
 void WriteVdbFromFunction(const std::string& path, const std::string& gridName,
                           const std::array<int, 3>& dims, const Transform& indexToWorld,
                           const std::function<float(int i, int j, int k)>& value,
                           bool asLevelSet) {
-    openvdb::math::Transform::Ptr xform = ToVdbTransform(indexToWorld);
-    const float band = asLevelSet ? float(3 * std::cbrt(xform->voxelVolume())) : 0.0f;
-    FloatGrid::Ptr grid = FloatGrid::create(band);
-    auto acc = grid->getAccessor();
-    for (int k = 0; k < dims[2]; ++k)
-        for (int j = 0; j < dims[1]; ++j)
-            for (int i = 0; i < dims[0]; ++i) {
-                const float v = value(i, j, k);
-                const bool keep = asLevelSet ? std::abs(v) < band : v != 0;
-                if (keep) acc.setValueOn(openvdb::Coord(i, j, k), v);
-            }
-    if (asLevelSet) openvdb::tools::signedFloodFill(grid->tree());
-    grid->setTransform(xform);
-    grid->setName(gridName);
-    grid->setGridClass(asLevelSet ? openvdb::GRID_LEVEL_SET : openvdb::GRID_FOG_VOLUME);
-    WriteGrid(path, grid);
+    WriteVdbFromFunctions(path, dims, indexToWorld, {{gridName, value, asLevelSet}});
 }
 
 }  // namespace mlt

@@ -6,6 +6,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "mlt/core/transform.h"
 
@@ -27,13 +28,26 @@ enum class ProceduralVolume { Cloud, Plume, Box, Slab };
 /// `path` when it cannot be written. Thread-safe for distinct paths.
 void WriteProceduralVolume(ProceduralVolume kind, int resolution, const std::string& path);
 
-/// Writes a FloatGrid `gridName` with voxels (i, j, k) in [0, dims) set to
+/// One grid for WriteVdbFromFunctions.
+struct VdbGridSpec {
+    std::string name;
+    std::function<float(int i, int j, int k)> value;
+    /// The values are signed distances in world units: only those within 3 voxels of
+    /// zero are stored, the inside is flood-filled and the class is level set.
+    bool asLevelSet = false;
+};
+
+/// Writes one FloatGrid per spec, each with voxels (i, j, k) in [0, dims) set to
 /// value(i, j, k) (zero values left out, so that the tree stays sparse), saved in full
 /// float precision with the affine index-to-world map `indexToWorld` (its last row
-/// must be 0 0 0 1). With `asLevelSet` the values are signed distances in world
-/// units: only those within 3 voxels of zero are stored, the inside is flood-filled and
-/// the class is level set. NaN and negative values are written as they are (for tests
-/// of the loaders' checks). Throws InputError naming `path` when it cannot be written.
+/// must be 0 0 0 1; std::invalid_argument otherwise). NaN and negative values are
+/// written as they are (for tests of the loaders' checks). Throws InputError naming
+/// `path` when it cannot be written. Thread-safe for distinct paths.
+void WriteVdbFromFunctions(const std::string& path, const std::array<int, 3>& dims,
+                           const Transform& indexToWorld,
+                           const std::vector<VdbGridSpec>& grids);
+
+/// WriteVdbFromFunctions with the single grid {gridName, value, asLevelSet}.
 void WriteVdbFromFunction(const std::string& path, const std::string& gridName,
                           const std::array<int, 3>& dims, const Transform& indexToWorld,
                           const std::function<float(int i, int j, int k)>& value,

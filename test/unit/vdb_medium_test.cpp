@@ -1,0 +1,462 @@
+#include "mlt/media/vdb_medium.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "mlt/core/error.h"
+#include "mlt/core/rng.h"
+#include "mlt/media/isotropic_phase.h"
+#include "mlt/media/vdb_generate.h"
+#include "support/paths.h"
+
+namespace mlt {
+namespace {
+
+using VoxelFn = std::function<float(int, int, int)>;
+
+/// A grid written by WriteVdbFromFunction, with what an independent reference needs.
+struct TestGrid {
+    std::array<int, 3> dims;
+    Transform gridTransform;  ///< index -> grid world
+    VoxelFn value;            ///< voxel values inside dims (zero outside)
+
+    float Voxel(int i, int j, int k) const {
+        if (i < 0 || j < 0 || k < 0 || i >= dims[0] || j >= dims[1] || k >= dims[2])
+            return 0;
+        return value(i, j, k);
+    }
+};
+
+std::string WriteGrid(const TestGrid& g, const std::string& dirName,
+                      const std::string& gridName = "density") {
+    const std::string path = test::TempDir(dirName) + "/grid.vdb";
+    WriteVdbFromFunction(path, gridName, g.dims, g.gridTransform, g.value);
+    return path;
+}
+
+VdbMediumParams Params(const std::string& file) {
+    VdbMediumParams p;
+    p.file = file;
+    p.phase = std::make_shared<IsotropicPhase>();
+    p.sceneFile = "scene.json";
+    p.jsonPath = "/media/0";
+    return p;
+}
+
+/// Own trilinear interpolation of the voxel values at the world point p, given
+/// worldFromIndex (double precision, voxel centres at integer index coordinates).
+float ReferenceDensity(const TestGrid& g, const Transform& worldFromIndex, const Vec3& p) {
+    const Transform inv = worldFromIndex.Inverse();
+    double x[3];
+    for (int r = 0; r < 3; ++r)
+        x[r] = inv.m(r, 0) * p.x + inv.m(r, 1) * p.y + inv.m(r, 2) * p.z + inv.m(r, 3);
+    const int i = int(std::floor(x[0])), j = int(std::floor(x[1])), k = int(std::floor(x[2]));
+    const double u = x[0] - i, v = x[1] - j, w = x[2] - k;
+    double sum = 0;
+    for (int c = 0; c < 8; ++c) {
+        const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+        sum += g.Voxel(i + di, j + dj, k + dk) * (di ? u : 1 - u) * (dj ? v : 1 - v) *
+               (dk ? w : 1 - w);
+    }
+    return float(sum);
+}
+
+Vec3 RandomPoint(Rng& rng, const AABB& box) {
+    return box.lo + Vec3(rng.Uniform(), rng.Uniform(), rng.Uniform()) * box.Extent();
+}
+
+AABB Grown(const AABB& b, float f) {
+    const Vec3 e = b.Extent() * f;
+    return AABB(b.lo - e, b.hi + e);
+}
+
+/// A smooth positive field with zero regions: two blobs far apart.
+float TwoBlobs(int i, int j, int k) {
+    auto blob = [](double x, double y, double z, double r) {
+        const double d2 = x * x + y * y + z * z;
+        return d2 < r * r ? 1.5 * (1 - d2 / (r * r)) : 0.0;
+    };
+    return float(blob(i - 10, j - 12, k - 9, 7) + blob(i - 40, j - 38, k - 36, 9));
+}
+
+void ExpectTrilinearMatches(const TestGrid& g, const Transform& sceneTransform,
+                            const std::string& dirName) {
+    VdbMediumParams p = Params(WriteGrid(g, dirName));
+    p.sceneTransform = sceneTransform;
+    p.densityScale = 2;
+    p.sigmaAMul = RGB(0.1f, 0.2f, 0.3f);
+    p.sigmaSMul = RGB(0.9f, 0.8f, 0.7f);
+    const auto m = VdbMedium::Load(p);
+    const Transform worldFromIndex = sceneTransform * g.gridTransform;
+    Rng rng(7);
+    int nonZero = 0;
+    for (int n = 0; n < 4000; ++n) {
+        const Vec3 x = RandomPoint(rng, Grown(m->Bounds(), 0.1f));
+        const float ref = ReferenceDensity(g, worldFromIndex, x);
+        const MediumCoefficients c = m->At(x);
+        const float tol = 1e-4f * (1 + ref);
+        ASSERT_NEAR(c.sigma_a.r, 2 * 0.1f * ref, tol) << x;
+        ASSERT_NEAR(c.sigma_s.g, 2 * 0.8f * ref, tol) << x;
+        ASSERT_NEAR(c.sigma_a.b, 2 * 0.3f * ref, tol) << x;
+        EXPECT_TRUE(c.Le.IsBlack());
+        nonZero += ref > 0;
+    }
+    EXPECT_GT(nonZero, 400);  // the test looked at the grid, not only around it
+}
+
+TEST(VdbMedium, TrilinearMatchesReferenceForNonUnitVoxels) {
+    TestGrid g{{20, 16, 12},
+               Transform::Translate(Vec3(0.3f, -0.2f, 1)) *
+                   Transform::Scale(Vec3(0.2f, 0.3f, 0.25f)),
+               [](int i, int j, int k) {
+                   return float(0.6 + 0.5 * std::sin(0.7 * i) * std::cos(0.3 * j) + 0.1 * k);
+               }};
+    ExpectTrilinearMatches(g, Transform(), "vdb_trilinear_scaled");
+    const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_voxel_size")));
+    EXPECT_NEAR(m->VoxelSize(), std::cbrt(0.2 * 0.3 * 0.25), 1e-6);
+}
+
+TEST(VdbMedium, TrilinearMatchesReferenceForRotatedGridAndScene) {
+    TestGrid g{{24, 20, 18},
+               Transform::Translate(Vec3(1, 2, 3)) * Transform::RotateAxis(1, 30) *
+                   Transform::Scale(Vec3(0.1f)),
+               [](int i, int j, int k) {
+                   return float(1 + std::sin(0.5 * i + 0.2 * j) * std::cos(0.4 * k));
+               }};
+    const Transform scene = Transform::Translate(Vec3(-2, 0, 1)) *
+                            Transform::RotateAxis(2, 45) * Transform::RotateAxis(0, 20) *
+                            Transform::Scale(Vec3(1.5f));
+    ExpectTrilinearMatches(g, scene, "vdb_trilinear_rotated");
+}
+
+TEST(VdbMedium, BoundsAreTheSupportOneVoxelWide) {
+    TestGrid g{{10, 8, 6}, Transform::Translate(Vec3(1, 0, 0)) * Transform::Scale(Vec3(0.5f)),
+               [](int, int, int) { return 1.0f; }};
+    VdbMediumParams p = Params(WriteGrid(g, "vdb_bounds"));
+    const auto m = VdbMedium::Load(p);
+    // Voxel centres 0..9 (index) -> support (-1, 10) -> world 1 + 0.5 * [-1, 10].
+    EXPECT_NEAR(m->Bounds().lo.x, 0.5f, 1e-5);
+    EXPECT_NEAR(m->Bounds().hi.x, 6.0f, 1e-5);
+    EXPECT_NEAR(m->Bounds().lo.y, -0.5f, 1e-5);
+    EXPECT_NEAR(m->Bounds().hi.z, 3.0f, 1e-5);
+    p.clipBounds = AABB(Vec3(-10, 0, -10), Vec3(2, 10, 10));
+    const auto clipped = VdbMedium::Load(p);
+    EXPECT_NEAR(clipped->Bounds().lo.y, 0.0f, 1e-6);
+    EXPECT_NEAR(clipped->Bounds().hi.x, 2.0f, 1e-6);
+    EXPECT_EQ(clipped->At(Vec3(2.5f, 1, 1)).SigmaT().MaxComponent(), 0);
+    EXPECT_GT(clipped->At(Vec3(1.5f, 1, 1)).SigmaT().MaxComponent(), 0);
+}
+
+/// Checks the span contract along `ray` on [tMin, tMax]: sorted, disjoint, inside
+/// the interval; every densely sampled point with sigma_t > 0 lies in a span whose
+/// majorant bounds it. Returns the number of spans.
+size_t CheckSpans(const Medium& m, const Ray& ray, float tMin, float tMax) {
+    std::vector<MediumSpan> spans;
+    m.AppendSpans(ray, tMin, tMax, &spans);
+    for (size_t s = 0; s < spans.size(); ++s) {
+        EXPECT_LT(spans[s].t0, spans[s].t1) << ray;
+        EXPECT_GE(spans[s].t0, tMin) << ray;
+        EXPECT_LE(spans[s].t1, tMax) << ray;
+        if (s > 0) {
+            EXPECT_LE(spans[s - 1].t1, spans[s].t0) << ray;
+        }
+    }
+    const int n = 3000;
+    for (int i = 0; i <= n; ++i) {
+        const float t = std::min(tMax, tMin + (tMax - tMin) * i / n);
+        const float sigma = m.At(ray(t)).SigmaT().MaxComponent();
+        if (sigma == 0) continue;
+        const MediumSpan* in = nullptr;
+        for (const MediumSpan& s : spans)
+            if (t >= s.t0 && t <= s.t1) in = &s;
+        if (in == nullptr) {
+            std::ostringstream os;
+            for (const MediumSpan& s : spans)
+                os << " [" << s.t0 << ", " << s.t1 << "] " << s.majorant;
+            ADD_FAILURE() << "sigma_t " << sigma << " at t " << t << " outside all spans "
+                          << ray << " on [" << tMin << ", " << tMax << "]; spans" << os.str();
+            return spans.size();
+        }
+        if (sigma > in->majorant) {
+            ADD_FAILURE() << "sigma_t " << sigma << " > majorant " << in->majorant
+                          << " at t " << t << " " << ray;
+            return spans.size();
+        }
+    }
+    return spans.size();
+}
+
+/// Random rays through (and around) the medium, non-unit directions.
+void CheckRandomRays(const Medium& m, uint64_t seed, int rays) {
+    Rng rng(seed);
+    const AABB box = Grown(m.Bounds(), 0.3f);
+    for (int r = 0; r < rays; ++r) {
+        const Vec3 o = RandomPoint(rng, box), target = RandomPoint(rng, m.Bounds());
+        const Vec3 d = (target - o) * (0.3f + 3 * rng.Uniform());
+        const float tMin = 0.2f * rng.Uniform(), tMax = 1 + 2 * rng.Uniform();
+        CheckSpans(m, Ray(o, d), tMin, tMax);
+        if (::testing::Test::HasFailure()) return;
+    }
+}
+
+TEST(VdbMedium, SpansCoverTheMediumAndMajorantsBoundIt) {
+    TestGrid g{{52, 50, 48},
+               Transform::Translate(Vec3(-1, 0.5f, 0)) * Transform::RotateAxis(0, 25) *
+                   Transform::Scale(Vec3(0.04f)),
+               TwoBlobs};
+    VdbMediumParams p = Params(WriteGrid(g, "vdb_spans"));
+    p.sceneTransform = Transform::RotateAxis(1, -40) * Transform::Scale(Vec3(1.3f));
+    p.densityScale = 3;
+    p.sigmaAMul = RGB(0.2f, 0.1f, 0.5f);
+    p.sigmaSMul = RGB(0.8f, 0.5f, 0.6f);
+    CheckRandomRays(*VdbMedium::Load(p), 11, 300);
+    p.clipBounds = AABB(Vec3(-1, 0, -1), Vec3(0.5f, 3, 0.5f));
+    CheckRandomRays(*VdbMedium::Load(p), 12, 300);
+}
+
+TEST(VdbMedium, EmptyRegionGivesNoSpan) {
+    TestGrid g{{52, 50, 48}, Transform::Scale(Vec3(0.1f)), TwoBlobs};
+    const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_empty_region")));
+    std::vector<MediumSpan> spans;
+    // Through the middle of the bounding box, far from both blobs (index (10, 40, z)).
+    m->AppendSpans(Ray(Vec3(1.0f, 4.0f, -5), Vec3(0, 0, 1)), 0, 20, &spans);
+    EXPECT_TRUE(spans.empty()) << spans.size() << " spans, first [" << spans[0].t0 << ", "
+                               << spans[0].t1 << "]";
+    // Missing the box altogether, and a ray along an axis with zero components.
+    m->AppendSpans(Ray(Vec3(-3, 4, 2), Vec3(0, 1, 0)), 0, 100, &spans);
+    EXPECT_TRUE(spans.empty());
+    // Through the first blob's centre: spans, with the centre inside one.
+    m->AppendSpans(Ray(Vec3(1.0f, 1.2f, -5), Vec3(0, 0, 2)), 0, 20, &spans);
+    ASSERT_FALSE(spans.empty());
+    EXPECT_LT(spans.size(), 4u);  // majorant cells merged when equal
+    EXPECT_LE(spans.front().t0, 2.95f);
+    EXPECT_GE(spans.back().t1, 2.95f);
+}
+
+TEST(VdbMedium, MajorantGridIsLeafAligned) {
+    TestGrid g{{52, 50, 48}, Transform::Scale(Vec3(0.1f)), TwoBlobs};
+    const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_macro")));
+    EXPECT_EQ(m->MacroCellVoxels(), 8);
+    // Non-zero voxels span index [3, 49] x [5, 47] x [2, 45]: 7 to 8 cells per axis.
+    EXPECT_LE(m->MacroCellCount(), 8u * 8u * 8u);
+}
+
+TEST(VdbMedium, EmissionGridGivesLeAndSpansWhereDensityIsZero) {
+    const std::string path = test::TempDir("vdb_emission") + "/grid.vdb";
+    const std::array<int, 3> dims{40, 20, 20};
+    WriteVdbFromFunctions(path, dims, Transform::Scale(Vec3(0.1f)),
+                          {{"density", [](int i, int, int) { return i < 20 ? 1.0f : 0; }},
+                           {"heat", [](int i, int, int) { return i >= 10 ? 2.0f : 0; }}});
+    VdbMediumParams p = Params(path);
+    p.emissionGrid = "heat";
+    p.emissionScale = 3;
+    p.emissionColor = RGB(1, 0.5f, 0.25f);
+    const auto m = VdbMedium::Load(p);
+    EXPECT_TRUE(m->Emits());
+    const MediumCoefficients c = m->At(Vec3(3.0f, 1, 1));  // index (30, 10, 10)
+    EXPECT_NEAR(c.Le.r, 6, 1e-5);
+    EXPECT_NEAR(c.Le.b, 1.5f, 1e-5);
+    EXPECT_EQ(c.SigmaT().MaxComponent(), 0);
+    std::vector<MediumSpan> spans;
+    m->AppendSpans(Ray(Vec3(-1, 1, 1), Vec3(1, 0, 0)), 0, 10, &spans);
+    ASSERT_FALSE(spans.empty());
+    EXPECT_LE(spans.front().t0, 1.0f);
+    EXPECT_GE(spans.back().t1, 4.9f);  // the emission reaches index 40
+    EXPECT_FALSE(VdbMedium::Load(Params(path))->Emits());
+}
+
+//////////////////////////////////////// Errors
+
+InputError LoadError(const VdbMediumParams& p) {
+    try {
+        VdbMedium::Load(p);
+    } catch (const InputError& e) {
+        return e;
+    }
+    ADD_FAILURE() << "no InputError for " << p.file;
+    return InputError("", "", "");
+}
+
+TEST(VdbMediumErrors, MissingFile) {
+    const InputError e = LoadError(Params("/nonexistent/cloud.vdb"));
+    EXPECT_EQ(e.file(), "scene.json");
+    EXPECT_EQ(e.field(), "/media/0/file");
+    EXPECT_NE(e.message().find("/nonexistent/cloud.vdb"), std::string::npos) << e.what();
+}
+
+TEST(VdbMediumErrors, NotAVdbFile) {
+    const std::string path = test::TempDir("vdb_junk") + "/junk.vdb";
+    std::ofstream(path) << "not a vdb file";
+    const InputError e = LoadError(Params(path));
+    EXPECT_EQ(e.field(), "/media/0/file");
+}
+
+TEST(VdbMediumErrors, MissingGridListsTheGrids) {
+    TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 1.0f; }};
+    const InputError e = LoadError(Params(WriteGrid(g, "vdb_missing_grid", "smoke")));
+    EXPECT_EQ(e.field(), "/media/0/grid");
+    EXPECT_NE(e.message().find("'density'"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("'smoke' (float, fog volume)"), std::string::npos)
+        << e.what();
+}
+
+TEST(VdbMediumErrors, LevelSetIsRefusedWithAHint) {
+    const std::string path = test::TempDir("vdb_level_set") + "/ls.vdb";
+    WriteVdbFromFunction(path, "density", {16, 16, 16}, Transform::Scale(Vec3(0.1f)),
+                         [](int i, int j, int k) {
+                             return float(0.1 * std::hypot(i - 8, j - 8, k - 8) - 0.5);
+                         },
+                         /*asLevelSet=*/true);
+    const InputError e = LoadError(Params(path));
+    EXPECT_EQ(e.field(), "/media/0/grid");
+    EXPECT_NE(e.message().find("is a level set (signed distance), not a density"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(e.message().find("\"level_set_to_fog\": true"), std::string::npos) << e.what();
+}
+
+TEST(VdbMediumErrors, NanVoxelsAreCounted) {
+    TestGrid g{{8, 8, 8}, Transform(), [](int i, int j, int k) {
+                   return i == 2 && k < 3 && j == 1 ? std::nanf("") : 1.0f;
+               }};
+    const InputError e = LoadError(Params(WriteGrid(g, "vdb_nan")));
+    EXPECT_EQ(e.field(), "/media/0/grid");
+    EXPECT_NE(e.message().find("3 NaN or infinite voxel values"), std::string::npos)
+        << e.what();
+}
+
+TEST(VdbMediumErrors, NegativeVoxelsAreCounted) {
+    TestGrid g{{8, 8, 8}, Transform(),
+               [](int i, int, int) { return i < 2 ? -0.5f : 1.0f; }};
+    const InputError e = LoadError(Params(WriteGrid(g, "vdb_negative")));
+    EXPECT_EQ(e.field(), "/media/0/grid");
+    EXPECT_NE(e.message().find("128 negative voxel values"), std::string::npos) << e.what();
+}
+
+TEST(VdbMediumErrors, EmptyGrid) {
+    TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 0.0f; }};
+    const InputError e = LoadError(Params(WriteGrid(g, "vdb_empty")));
+    EXPECT_EQ(e.field(), "/media/0/grid");
+    EXPECT_NE(e.message().find("empty"), std::string::npos) << e.what();
+}
+
+TEST(VdbMediumErrors, MissingEmissionGrid) {
+    TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 1.0f; }};
+    VdbMediumParams p = Params(WriteGrid(g, "vdb_no_emission"));
+    p.emissionGrid = "temperature";
+    EXPECT_EQ(LoadError(p).field(), "/media/0/emission_grid");
+}
+
+//////////////////////////////////////// Level set conversion
+
+TEST(VdbMedium, LevelSetToFogFillsTheInterior) {
+    // A sphere of radius 0.8 (40 voxels of 0.02): the interior becomes tiles of 1.
+    const std::string path = test::TempDir("vdb_ls_fog") + "/ls.vdb";
+    WriteVdbFromFunction(path, "density", {100, 100, 100},
+                         Transform::Translate(Vec3(-1)) * Transform::Scale(Vec3(0.02f)),
+                         [](int i, int j, int k) {
+                             return float(0.02 * std::hypot(i - 50, j - 50, k - 50) - 0.8);
+                         },
+                         /*asLevelSet=*/true);
+    VdbMediumParams p = Params(path);
+    p.levelSetToFog = true;
+    const auto m = VdbMedium::Load(p);
+    EXPECT_NEAR(m->At(Vec3(0.0f)).SigmaT().r, 1.0f, 1e-6);
+    EXPECT_NEAR(m->At(Vec3(0.3f, -0.4f, 0.2f)).SigmaT().r, 1.0f, 1e-6);
+    EXPECT_EQ(m->At(Vec3(0.9f, 0, 0)).SigmaT().r, 0);
+    EXPECT_NEAR(m->Bounds().hi.x, 0.8f, 0.05f);
+    CheckRandomRays(*m, 21, 100);
+}
+
+//////////////////////////////////////// Threads and lifetime
+
+TEST(VdbMedium, ManyMediaAndThreadsAgree) {
+    TestGrid a{{20, 20, 20}, Transform::Scale(Vec3(0.1f)), [](int i, int, int) {
+                   return 1.0f + i;
+               }};
+    TestGrid b{{20, 20, 20}, Transform::Scale(Vec3(0.1f)), [](int, int j, int) {
+                   return 2.0f + j;
+               }};
+    const std::string pathA = WriteGrid(a, "vdb_threads_a"), pathB = WriteGrid(b, "vdb_threads_b");
+    auto check = [&](uint64_t seed) {
+        // More media than a thread's accessor cache has slots, created and destroyed
+        // while the thread runs.
+        for (int round = 0; round < 3; ++round) {
+            std::vector<std::unique_ptr<VdbMedium>> media;
+            for (int n = 0; n < 6; ++n) media.push_back(VdbMedium::Load(Params(n % 2 ? pathB : pathA)));
+            Rng rng(seed, round);
+            for (int n = 0; n < 2000; ++n) {
+                const int which = int(rng.UniformInt(6));
+                const Vec3 x = RandomPoint(rng, AABB(Vec3(0.05f), Vec3(1.85f)));
+                const float ref = ReferenceDensity(which % 2 ? b : a, b.gridTransform, x);
+                const float got = media[which]->At(x).sigma_s.r;
+                if (std::abs(got - ref) > 1e-4f * (1 + ref)) {
+                    ADD_FAILURE() << "medium " << which << " at " << x << ": " << got
+                                  << " != " << ref;
+                    return;
+                }
+            }
+        }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t) threads.emplace_back(check, 100 + t);
+    for (std::thread& t : threads) t.join();
+}
+
+TEST(VdbMedium, ToStringNamesFileAndGrid) {
+    TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 0.5f; }};
+    const std::string path = WriteGrid(g, "vdb_tostring");
+    const std::string s = VdbMedium::Load(Params(path))->ToString();
+    EXPECT_NE(s.find(path), std::string::npos) << s;
+    EXPECT_NE(s.find("grid=density"), std::string::npos) << s;
+    EXPECT_NE(s.find("active_voxels=512"), std::string::npos) << s;
+    EXPECT_NE(s.find("value_range=[0.5, 0.5]"), std::string::npos) << s;
+}
+
+//////////////////////////////////////// Throughput (printed, not checked)
+
+TEST(VdbMediumPerf, LookupsAndEmptyDda) {
+    TestGrid g{{128, 128, 128}, Transform::Scale(Vec3(1.0f / 128)), [](int i, int j, int k) {
+                   return float(1 + std::sin(0.1 * i) * std::cos(0.13 * j) * std::sin(0.07 * k));
+               }};
+    const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_perf")));
+    using Clock = std::chrono::steady_clock;
+    Rng rng(5);
+    std::vector<Vec3> points(1 << 20);
+    for (Vec3& x : points) x = RandomPoint(rng, AABB(Vec3(0), Vec3(1)));
+    float sum = 0;
+    auto start = Clock::now();
+    for (const Vec3& x : points) sum += m->At(x).sigma_s.r;
+    const double lookups = points.size() / std::chrono::duration<double>(Clock::now() - start).count();
+    // Marching along a ray: 0.5-voxel steps.
+    start = Clock::now();
+    const int steps = 1 << 20;
+    for (int i = 0; i < steps; ++i) sum += m->At(Vec3(0.5f, 0.3f, (i % 256) / 256.0f)).sigma_s.r;
+    const double marching = steps / std::chrono::duration<double>(Clock::now() - start).count();
+    // Empty rays: a grid of two blobs, rays through the empty middle of its bbox.
+    TestGrid e{{52, 50, 48}, Transform::Scale(Vec3(0.1f)), TwoBlobs};
+    const auto empty = VdbMedium::Load(Params(WriteGrid(e, "vdb_perf_empty")));
+    std::vector<MediumSpan> spans;
+    const int rays = 200000;
+    start = Clock::now();
+    for (int i = 0; i < rays; ++i) {
+        spans.clear();
+        empty->AppendSpans(Ray(Vec3(1.0f, 4.0f, -5), Vec3(0, 0.001f * (i % 7), 1)), 0, 20, &spans);
+    }
+    const double rayRate = rays / std::chrono::duration<double>(Clock::now() - start).count();
+    std::cout << "[ perf     ] At(): " << lookups / 1e6 << " M random lookups/s, "
+              << marching / 1e6 << " M coherent lookups/s; empty ray (6 cells): "
+              << 1e9 / rayRate << " ns/ray (checksum " << sum << ", spans " << spans.size()
+              << ")\n";
+    EXPECT_TRUE(spans.empty());
+}
+
+}  // namespace
+}  // namespace mlt
