@@ -1,0 +1,117 @@
+// mlt-vdbgen and mlt-vdbinfo as a user runs them.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "support/paths.h"
+
+#if defined(MLT_VDBGEN_EXE) && defined(MLT_VDBINFO_EXE)
+
+namespace mlt {
+namespace {
+
+struct RunResult {
+    int exitCode = -1;
+    std::string out, err;
+};
+
+std::string Quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+/// Runs `exe` with `args` (already quoted), capturing stdout and stderr.
+RunResult RunTool(const std::string& exe, const std::string& dir, const std::string& args) {
+    const std::string errPath = dir + "/stderr.txt";
+    const std::string cmd = Quote(exe) + " " + args + " 2>" + Quote(errPath);
+    RunResult r;
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    char buf[4096];
+    for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
+    const int status = pclose(pipe);
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream in(errPath);
+    r.err.assign(std::istreambuf_iterator<char>(in), {});
+    std::filesystem::remove(errPath);
+    return r;
+}
+
+/// The value of "key: value" in `text` (first occurrence), or "<missing>".
+std::string Value(const std::string& text, const std::string& key) {
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind(key + ": ", 0) == 0) return line.substr(key.size() + 2);
+    return "<missing>";
+}
+
+TEST(VdbTools, GeneratedFileIsDescribed) {
+    const std::string dir = test::TempDir("vdb_tools_gen");
+    for (const char* kind : {"cloud", "plume", "box", "slab"}) {
+        const std::string file = dir + "/" + kind + ".vdb";
+        const RunResult gen =
+            RunTool(MLT_VDBGEN_EXE, dir, std::string(kind) + " --resolution 24 -o " + Quote(file));
+        ASSERT_EQ(gen.exitCode, 0) << gen.err;
+        EXPECT_EQ(gen.err, "");
+        const RunResult info = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
+        ASSERT_EQ(info.exitCode, 0) << info.err;
+        EXPECT_EQ(Value(info.out, "name"), "density") << info.out;
+        EXPECT_EQ(Value(info.out, "class"), "fog volume") << info.out;
+        EXPECT_EQ(Value(info.out, "value_type"), "float") << info.out;
+        EXPECT_GT(std::stoll(Value(info.out, "active_voxels")), 0) << info.out;
+        EXPECT_NE(Value(info.out, "world_bbox"), "<missing>") << info.out;
+    }
+}
+
+TEST(VdbTools, BoxHasEveryVoxelAtOne) {
+    const std::string dir = test::TempDir("vdb_tools_box");
+    const std::string file = dir + "/box.vdb";
+    ASSERT_EQ(RunTool(MLT_VDBGEN_EXE, dir, "box --resolution 16 -o " + Quote(file)).exitCode, 0);
+    const RunResult info = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
+    EXPECT_EQ(Value(info.out, "active_voxels"), "4096") << info.out;
+    EXPECT_EQ(Value(info.out, "value_range"), "1 1") << info.out;
+    EXPECT_EQ(Value(info.out, "voxel_size"), "0.0625 0.0625 0.0625") << info.out;
+}
+
+TEST(VdbTools, InfoOnMissingFileIsOneLine) {
+    const std::string dir = test::TempDir("vdb_tools_missing");
+    const std::string file = dir + "/nothing here.vdb";
+    const RunResult r = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "mlt-vdbinfo: " + file + ": no such file\n");
+}
+
+TEST(VdbTools, InfoOnJunkIsOneLine) {
+    const std::string dir = test::TempDir("vdb_tools_junk");
+    const std::string file = dir + "/junk.vdb";
+    std::ofstream(file) << "junk";
+    const RunResult r = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(r.err.rfind("mlt-vdbinfo: " + file + ": ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(VdbTools, GenRejectsUnknownKindAndDocumentsAll) {
+    const std::string dir = test::TempDir("vdb_tools_usage");
+    const RunResult bad = RunTool(MLT_VDBGEN_EXE, dir, "fog -o " + Quote(dir + "/x.vdb"));
+    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_EQ(bad.err.rfind("mlt-vdbgen: ", 0), 0u) << bad.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/x.vdb"));
+    const RunResult help = RunTool(MLT_VDBGEN_EXE, dir, "--help");
+    EXPECT_EQ(help.exitCode, 0);
+    for (const char* word : {"cloud", "plume", "box", "slab", "--resolution", "-o"})
+        EXPECT_NE(help.out.find(word), std::string::npos) << word << "\n" << help.out;
+}
+
+}  // namespace
+}  // namespace mlt
+
+#endif
