@@ -35,6 +35,9 @@ struct Options {
     std::optional<double> timeLimit;
     std::optional<uint64_t> seed;
     std::optional<float> exposure;
+    std::optional<std::string> marcher;
+    std::optional<float> step;
+    std::vector<std::string> sets;
     bool quiet = false;
 };
 
@@ -52,6 +55,12 @@ void AddOptions(CLI::App& app, Options& o) {
     app.add_option("--width", o.width, "Image width in pixels (film.width)");
     app.add_option("--height", o.height, "Image height in pixels (film.height)");
     app.add_option("--exposure", o.exposure, "PNG exposure in stops (film.exposure)");
+    app.add_option("--marcher", o.marcher,
+                   "equidistant, stratified, random_offset or delta (render.marcher.method)");
+    app.add_option("--step", o.step, "Marching step in voxels (render.marcher.step)");
+    app.add_option("--set", o.sets,
+                   "POINTER=VALUE: replace a value of the scene file before parsing, e.g. "
+                   "--set /media/0/file=/data/smoke.vdb (VALUE is JSON, or else a string)");
     app.add_flag("-q,--quiet", o.quiet, "No progress output");
 }
 
@@ -79,6 +88,17 @@ void ApplyOverrides(const Options& o, mlt::SceneDesc& desc) {
     }
     if (o.threads) { Require(*o.threads >= 0, "--threads", *o.threads, ">= 0"); r.threads = *o.threads; }
     if (o.seed) r.seed = *o.seed;
+    if (o.marcher) {
+        mlt::MarchMethod m;
+        if (!mlt::ParseMarchMethod(*o.marcher, &m))
+            throw mlt::InputError("", "--marcher", "unknown marcher '" + *o.marcher +
+                                  "' (equidistant, stratified, random_offset, delta)");
+        r.marcher.method = *o.marcher;
+    }
+    if (o.step) {
+        Require(*o.step > 0 && std::isfinite(*o.step), "--step", *o.step, "> 0");
+        r.marcher.step = *o.step;
+    }
     if (o.width) { Require(*o.width > 0, "--width", *o.width, "> 0"); desc.film.width = *o.width; }
     if (o.height) { Require(*o.height > 0, "--height", *o.height, "> 0"); desc.film.height = *o.height; }
     if (o.exposure) {
@@ -97,6 +117,10 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
     m["mlt/spp"] = std::to_string(desc.render.spp);
     m["mlt/spp_done"] = std::to_string(st.sppDone);
     m["mlt/max_depth"] = std::to_string(desc.render.maxDepth);
+    if (!desc.media.empty()) {
+        m["mlt/marcher"] = desc.render.marcher.method;
+        m["mlt/marcher_step"] = std::to_string(desc.render.marcher.step);
+    }
     m["mlt/render_time_s"] = std::to_string(st.seconds);
     m["mlt/threads"] = std::to_string(threads);
     m["mlt/rays"] = std::to_string(st.rays);
@@ -115,7 +139,14 @@ void CheckOutputFolder(const std::string& path, const std::string& flag) {
 }
 
 int Run(const Options& o) {
-    mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene);
+    std::vector<mlt::SceneOverride> overrides;
+    for (const std::string& s : o.sets) {
+        size_t eq = s.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw mlt::InputError("", "--set", "expected POINTER=VALUE, got '" + s + "'");
+        overrides.push_back({s.substr(0, eq), s.substr(eq + 1)});
+    }
+    mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene, overrides);
     ApplyOverrides(o, desc);
     std::string field = o.integrator ? "--integrator" : "/render/integrator";
     auto integrator = mlt::MakeIntegrator(desc.render.integrator,

@@ -36,15 +36,38 @@ std::string ReadFile(const std::string& path) {
 
 }  // namespace
 
-SceneDesc ParseSceneFile(const std::string& path) {
+SceneDesc ParseSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides) {
     std::string text = ReadFile(path);
-    return ParseSceneString(text, path,
-                            std::filesystem::path(path).parent_path().string());
+    return ParseSceneString(text, path, std::filesystem::path(path).parent_path().string(),
+                            overrides);
 }
 
+namespace {
+
+void ApplyOverride(json::Json& document, const SceneOverride& o) {
+    json::Json value;
+    try {
+        value = json::Json::parse(o.value);
+    } catch (const json::Json::parse_error&) {
+        value = o.value;  // not JSON: a plain string, such as a file path
+    }
+    try {
+        json::Json::json_pointer pointer(o.pointer);
+        if (!pointer.empty() && !document.contains(pointer.parent_pointer()))
+            throw InputError("", "--set", "'" + o.pointer + "' has no parent in the scene");
+        document[pointer] = value;
+    } catch (const json::Json::exception& e) {
+        throw InputError("", "--set", "bad JSON pointer '" + o.pointer + "': " + e.what());
+    }
+}
+
+}  // namespace
+
 SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel,
-                           const std::string& directory) {
+                           const std::string& directory,
+                           const std::vector<SceneOverride>& overrides) {
     json::Json document = json::ParseText(text, fileLabel);
+    for (const SceneOverride& o : overrides) ApplyOverride(document, o);
     json::Object root(json::Value(document, "", fileLabel));
 
     // Look every section up first, so that a misspelt section name is reported before

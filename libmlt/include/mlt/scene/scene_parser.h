@@ -6,10 +6,18 @@
 /// (no shared state).
 
 #include <string>
+#include <vector>
 
 #include "mlt/scene/scene_desc.h"
 
 namespace mlt {
+
+/// A command-line edit of the scene document before it is parsed (`--set`): the value
+/// at JSON pointer `pointer` (e.g. "/media/0/file") is replaced by `value`, read as JSON
+/// when it is valid JSON and as a string otherwise. Parents must exist.
+struct SceneOverride {
+    std::string pointer, value;
+};
 
 /// Reads and parses the scene file at `path`; relative asset paths are resolved against
 /// the file's folder. Throws InputError(path, jsonPointer, message) when the file cannot
@@ -17,12 +25,15 @@ namespace mlt {
 /// and column), and for an unknown key (suggesting the closest known one), a wrong type,
 /// a value out of range, an unknown `type` or material name, a missing required key or a
 /// degenerate camera (pointer of the offending value, e.g. "/shapes/2/material").
-SceneDesc ParseSceneFile(const std::string& path);
+/// `overrides` are applied in order first; a bad pointer is InputError("", "--set", ...).
+SceneDesc ParseSceneFile(const std::string& path,
+                         const std::vector<SceneOverride>& overrides = {});
 
 /// As ParseSceneFile, for JSON text in memory: `fileLabel` names it in errors and in
 /// SceneDesc::file; relative asset paths are resolved against `directory` (left relative
 /// to the working folder when `directory` is empty).
 SceneDesc ParseSceneString(const std::string& json, const std::string& fileLabel,
-                           const std::string& directory);
+                           const std::string& directory,
+                           const std::vector<SceneOverride>& overrides = {});
 
 }  // namespace mlt
