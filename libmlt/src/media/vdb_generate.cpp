@@ -70,25 +70,30 @@ double SmoothStep(double x) {
 }
 
 constexpr uint32_t kSeed = 0x6d6c7431u;  // fixed: the assets must not change
+/// Smaller values are left out (as half floats they would round to almost nothing).
+constexpr float kMinDensity = 1.0f / 1024;
 
 //////////////////////////////////////// The volumes (world point -> density)
 
+/// A cumulus: a sphere displaced by low-frequency noise, soft edge, flattened base.
 double CloudDensity(const Vec3d& p) {
-    const double radius = 0.62 + 0.22 * Fbm(p * 2.5, 5, kSeed);
-    const double edge = SmoothStep((radius - p.length()) / 0.12);
-    if (edge <= 0) return 0;
-    return edge * (0.75 + 0.25 * Fbm(p * 7 + Vec3d(3.1, 1.7, 5.3), 3, kSeed + 7));
+    const double radius = 0.6 + 0.28 * Fbm(p * 1.7, 5, kSeed);
+    const double edge = SmoothStep((radius - p.length()) / 0.18);
+    const double base = SmoothStep((p[1] + 0.35) / 0.15);
+    if (edge * base <= 0) return 0;
+    return edge * base * (0.6 + 0.4 * Fbm(p * 5 + Vec3d(3.1, 1.7, 5.3), 3, kSeed + 7));
 }
 
+/// A column rising along y from y = 0, widening, its axis twisting about y, with
+/// turbulence that grows with height and density that falls with it.
 double PlumeDensity(const Vec3d& p) {
     const double h = p[1] / 2;  // height in [0, 1]
     const double angle = 2 * M_PI * 1.3 * h;
-    const double cx = 0.1 * h * std::sin(angle), cz = 0.1 * h * std::cos(angle);
-    // Turbulence grows with height.
-    const double turbulence = 0.02 + 0.06 * h;
+    const double cx = 0.08 * h * std::sin(angle), cz = 0.08 * h * std::cos(angle);
+    const double turbulence = 0.03 + 0.12 * h;
     const double qx = p[0] + turbulence * Fbm(p * 3, 4, kSeed + 11);
     const double qz = p[2] + turbulence * Fbm(p * 3, 4, kSeed + 23);
-    const double radius = 0.05 + 0.18 * h;
+    const double radius = 0.05 + 0.25 * h;
     const double dist = std::hypot(qx - cx, qz - cz);
     const double core = SmoothStep((radius - dist) / (0.6 * radius));
     if (core <= 0) return 0;
@@ -190,7 +195,7 @@ void WriteProceduralVolume(ProceduralVolume kind, int resolution, const std::str
             for (int i = 0; i < dims[0]; ++i) {
                 const Vec3d p = lo + Vec3d(i + 0.5, j + 0.5, k + 0.5) * voxel;
                 const float v = float(std::clamp(Density(kind, p, lo, hi), 0.0, 1.0));
-                if (v > 0) acc.setValueOn(openvdb::Coord(i, j, k), v);
+                if (v >= kMinDensity) acc.setValueOn(openvdb::Coord(i, j, k), v);
             }
     grid->setTransform(openvdb::math::Transform::createLinearTransform(voxel));
     grid->transform().postTranslate(lo + Vec3d(0.5 * voxel));
