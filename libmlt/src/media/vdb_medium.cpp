@@ -104,9 +104,22 @@ class GridSampler {
 public:
     explicit GridSampler(FloatGrid::ConstPtr grid)
         : grid_(std::move(grid)), id_(gNextGridId.fetch_add(1)) {}
-    /// Trilinear value at the index-space point `x` (OpenVDB BoxSampler).
+    /// Trilinear value at the index-space point `x`: OpenVDB's BoxSampler, with a fast
+    /// path (same arithmetic) when the eight voxels lie in one leaf node.
     float Sample(const Vec3d& x) const {
-        return openvdb::tools::BoxSampler::sample(ThreadAccessor(), x);
+        const Accessor& acc = ThreadAccessor();
+        const openvdb::Coord ijk = openvdb::Coord::floor(x);
+        const int lx = ijk.x() & 7, ly = ijk.y() & 7, lz = ijk.z() & 7;
+        if (lx == 7 || ly == 7 || lz == 7) return openvdb::tools::BoxSampler::sample(acc, x);
+        const FloatTree::LeafNodeType* leaf = acc.probeConstLeaf(ijk);
+        // No leaf: the eight voxels share one tile (or the background): a constant.
+        if (leaf == nullptr) return acc.getValue(ijk);
+        const float* v = leaf->buffer().data() + ((lx << 6) | (ly << 3) | lz);
+        const Vec3d w = x - ijk.asVec3d();
+        // BoxSampler::trilinearInterpolation's order and rounding.
+        auto lerp = [](float a, float b, double t) { return float(a + float((b - a) * t)); };
+        return lerp(lerp(lerp(v[0], v[1], w[2]), lerp(v[8], v[9], w[2]), w[1]),
+                    lerp(lerp(v[64], v[65], w[2]), lerp(v[72], v[73], w[2]), w[1]), w[0]);
     }
     const FloatGrid& Grid() const { return *grid_; }
 
