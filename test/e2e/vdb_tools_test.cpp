@@ -28,7 +28,8 @@ std::string Quote(const std::string& s) {
 }
 
 /// Runs `exe` with `args` (already quoted), capturing stdout and stderr.
-RunResult RunTool(const std::string& exe, const std::string& dir, const std::string& args) {
+RunResult RunTool(const std::string& exe, const std::string& dir,
+                  const std::string& args) {
     const std::string errPath = dir + "/stderr.txt";
     const std::string cmd = Quote(exe) + " " + args + " 2>" + Quote(errPath);
     RunResult r;
@@ -57,7 +58,8 @@ TEST(VdbTools, GeneratedFileIsDescribed) {
     for (const char* kind : {"cloud", "plume", "box", "slab"}) {
         const std::string file = dir + "/" + kind + ".vdb";
         const RunResult gen =
-            RunTool(MLT_VDBGEN_EXE, dir, std::string(kind) + " --resolution 24 -o " + Quote(file));
+            RunTool(MLT_VDBGEN_EXE, dir,
+                    std::string(kind) + " --resolution 24 -o " + Quote(file));
         ASSERT_EQ(gen.exitCode, 0) << gen.err;
         EXPECT_EQ(gen.err, "");
         const RunResult info = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
@@ -73,7 +75,9 @@ TEST(VdbTools, GeneratedFileIsDescribed) {
 TEST(VdbTools, BoxHasEveryVoxelAtOne) {
     const std::string dir = test::TempDir("vdb_tools_box");
     const std::string file = dir + "/box.vdb";
-    ASSERT_EQ(RunTool(MLT_VDBGEN_EXE, dir, "box --resolution 16 -o " + Quote(file)).exitCode, 0);
+    ASSERT_EQ(
+        RunTool(MLT_VDBGEN_EXE, dir, "box --resolution 16 -o " + Quote(file)).exitCode,
+        0);
     const RunResult info = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
     EXPECT_EQ(Value(info.out, "active_voxels"), "4096") << info.out;
     EXPECT_EQ(Value(info.out, "value_range"), "1 1") << info.out;

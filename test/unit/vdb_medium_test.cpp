@@ -52,12 +52,14 @@ VdbMediumParams Params(const std::string& file) {
 
 /// Own trilinear interpolation of the voxel values at the world point p, given
 /// worldFromIndex (double precision, voxel centres at integer index coordinates).
-float ReferenceDensity(const TestGrid& g, const Transform& worldFromIndex, const Vec3& p) {
+float ReferenceDensity(const TestGrid& g, const Transform& worldFromIndex,
+                       const Vec3& p) {
     const Transform inv = worldFromIndex.Inverse();
     double x[3];
     for (int r = 0; r < 3; ++r)
         x[r] = inv.m(r, 0) * p.x + inv.m(r, 1) * p.y + inv.m(r, 2) * p.z + inv.m(r, 3);
-    const int i = int(std::floor(x[0])), j = int(std::floor(x[1])), k = int(std::floor(x[2]));
+    const int i = int(std::floor(x[0])), j = int(std::floor(x[1])),
+              k = int(std::floor(x[2]));
     const double u = x[0] - i, v = x[1] - j, w = x[2] - k;
     double sum = 0;
     for (int c = 0; c < 8; ++c) {
@@ -112,12 +114,13 @@ void ExpectTrilinearMatches(const TestGrid& g, const Transform& sceneTransform,
 }
 
 TEST(VdbMedium, TrilinearMatchesReferenceForNonUnitVoxels) {
-    TestGrid g{{20, 16, 12},
-               Transform::Translate(Vec3(0.3f, -0.2f, 1)) *
-                   Transform::Scale(Vec3(0.2f, 0.3f, 0.25f)),
-               [](int i, int j, int k) {
-                   return float(0.6 + 0.5 * std::sin(0.7 * i) * std::cos(0.3 * j) + 0.1 * k);
-               }};
+    TestGrid g{
+        {20, 16, 12},
+        Transform::Translate(Vec3(0.3f, -0.2f, 1)) *
+            Transform::Scale(Vec3(0.2f, 0.3f, 0.25f)),
+        [](int i, int j, int k) {
+            return float(0.6 + 0.5 * std::sin(0.7 * i) * std::cos(0.3 * j) + 0.1 * k);
+        }};
     ExpectTrilinearMatches(g, Transform(), "vdb_trilinear_scaled");
     const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_voxel_size")));
     EXPECT_NEAR(m->VoxelSize(), std::cbrt(0.2 * 0.3 * 0.25), 1e-6);
@@ -137,7 +140,8 @@ TEST(VdbMedium, TrilinearMatchesReferenceForRotatedGridAndScene) {
 }
 
 TEST(VdbMedium, BoundsAreTheSupportOneVoxelWide) {
-    TestGrid g{{10, 8, 6}, Transform::Translate(Vec3(1, 0, 0)) * Transform::Scale(Vec3(0.5f)),
+    TestGrid g{{10, 8, 6},
+               Transform::Translate(Vec3(1, 0, 0)) * Transform::Scale(Vec3(0.5f)),
                [](int, int, int) { return 1.0f; }};
     VdbMediumParams p = Params(WriteGrid(g, "vdb_bounds"));
     const auto m = VdbMedium::Load(p);
@@ -181,7 +185,8 @@ size_t CheckSpans(const Medium& m, const Ray& ray, float tMin, float tMax) {
             for (const MediumSpan& s : spans)
                 os << " [" << s.t0 << ", " << s.t1 << "] " << s.majorant;
             ADD_FAILURE() << "sigma_t " << sigma << " at t " << t << " outside all spans "
-                          << ray << " on [" << tMin << ", " << tMax << "]; spans" << os.str();
+                          << ray << " on [" << tMin << ", " << tMax << "]; spans"
+                          << os.str();
             return spans.size();
         }
         if (sigma > in->majorant) {
@@ -309,17 +314,19 @@ TEST(VdbMediumErrors, MissingGridListsTheGrids) {
 
 TEST(VdbMediumErrors, LevelSetIsRefusedWithAHint) {
     const std::string path = test::TempDir("vdb_level_set") + "/ls.vdb";
-    WriteVdbFromFunction(path, "density", {16, 16, 16}, Transform::Scale(Vec3(0.1f)),
-                         [](int i, int j, int k) {
-                             return float(0.1 * std::hypot(i - 8, j - 8, k - 8) - 0.5);
-                         },
-                         /*asLevelSet=*/true);
+    WriteVdbFromFunction(
+        path, "density", {16, 16, 16}, Transform::Scale(Vec3(0.1f)),
+        [](int i, int j, int k) {
+            return float(0.1 * std::hypot(i - 8, j - 8, k - 8) - 0.5);
+        },
+        /*asLevelSet=*/true);
     const InputError e = LoadError(Params(path));
     EXPECT_EQ(e.field(), "/media/0/grid");
     EXPECT_NE(e.message().find("is a level set (signed distance), not a density"),
               std::string::npos)
         << e.what();
-    EXPECT_NE(e.message().find("\"level_set_to_fog\": true"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("\"level_set_to_fog\": true"), std::string::npos)
+        << e.what();
 }
 
 TEST(VdbMediumErrors, NanVoxelsAreCounted) {
@@ -333,11 +340,12 @@ TEST(VdbMediumErrors, NanVoxelsAreCounted) {
 }
 
 TEST(VdbMediumErrors, NegativeVoxelsAreCounted) {
-    TestGrid g{{8, 8, 8}, Transform(),
-               [](int i, int, int) { return i < 2 ? -0.5f : 1.0f; }};
+    TestGrid g{
+        {8, 8, 8}, Transform(), [](int i, int, int) { return i < 2 ? -0.5f : 1.0f; }};
     const InputError e = LoadError(Params(WriteGrid(g, "vdb_negative")));
     EXPECT_EQ(e.field(), "/media/0/grid");
-    EXPECT_NE(e.message().find("128 negative voxel values"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("128 negative voxel values"), std::string::npos)
+        << e.what();
 }
 
 TEST(VdbMediumErrors, EmptyGrid) {
@@ -359,12 +367,13 @@ TEST(VdbMediumErrors, MissingEmissionGrid) {
 TEST(VdbMedium, LevelSetToFogFillsTheInterior) {
     // A sphere of radius 0.8 (40 voxels of 0.02): the interior becomes tiles of 1.
     const std::string path = test::TempDir("vdb_ls_fog") + "/ls.vdb";
-    WriteVdbFromFunction(path, "density", {100, 100, 100},
-                         Transform::Translate(Vec3(-1)) * Transform::Scale(Vec3(0.02f)),
-                         [](int i, int j, int k) {
-                             return float(0.02 * std::hypot(i - 50, j - 50, k - 50) - 0.8);
-                         },
-                         /*asLevelSet=*/true);
+    WriteVdbFromFunction(
+        path, "density", {100, 100, 100},
+        Transform::Translate(Vec3(-1)) * Transform::Scale(Vec3(0.02f)),
+        [](int i, int j, int k) {
+            return float(0.02 * std::hypot(i - 50, j - 50, k - 50) - 0.8);
+        },
+        /*asLevelSet=*/true);
     VdbMediumParams p = Params(path);
     p.levelSetToFog = true;
     const auto m = VdbMedium::Load(p);
@@ -384,13 +393,15 @@ TEST(VdbMedium, ManyMediaAndThreadsAgree) {
     TestGrid b{{20, 20, 20}, Transform::Scale(Vec3(0.1f)), [](int, int j, int) {
                    return 2.0f + j;
                }};
-    const std::string pathA = WriteGrid(a, "vdb_threads_a"), pathB = WriteGrid(b, "vdb_threads_b");
+    const std::string pathA = WriteGrid(a, "vdb_threads_a"),
+                      pathB = WriteGrid(b, "vdb_threads_b");
     auto check = [&](uint64_t seed) {
         // More media than a thread's accessor cache has slots, created and destroyed
         // while the thread runs.
         for (int round = 0; round < 3; ++round) {
             std::vector<std::unique_ptr<VdbMedium>> media;
-            for (int n = 0; n < 6; ++n) media.push_back(VdbMedium::Load(Params(n % 2 ? pathB : pathA)));
+            for (int n = 0; n < 6; ++n)
+                media.push_back(VdbMedium::Load(Params(n % 2 ? pathB : pathA)));
             Rng rng(seed, round);
             for (int n = 0; n < 2000; ++n) {
                 const int which = int(rng.UniformInt(6));
@@ -423,9 +434,10 @@ TEST(VdbMedium, ToStringNamesFileAndGrid) {
 //////////////////////////////////////// Throughput (printed, not checked)
 
 TEST(VdbMediumPerf, LookupsAndEmptyDda) {
-    TestGrid g{{128, 128, 128}, Transform::Scale(Vec3(1.0f / 128)), [](int i, int j, int k) {
-                   return float(1 + std::sin(0.1 * i) * std::cos(0.13 * j) * std::sin(0.07 * k));
-               }};
+    TestGrid g{
+        {128, 128, 128}, Transform::Scale(Vec3(1.0f / 128)), [](int i, int j, int k) {
+            return float(1 + std::sin(0.1 * i) * std::cos(0.13 * j) * std::sin(0.07 * k));
+        }};
     const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_perf")));
     using Clock = std::chrono::steady_clock;
     Rng rng(5);
@@ -434,27 +446,37 @@ TEST(VdbMediumPerf, LookupsAndEmptyDda) {
     float sum = 0;
     auto start = Clock::now();
     for (const Vec3& x : points) sum += m->At(x).sigma_s.r;
-    const double lookups = points.size() / std::chrono::duration<double>(Clock::now() - start).count();
+    const double lookups =
+        points.size() / std::chrono::duration<double>(Clock::now() - start).count();
     // Marching along a ray: 0.5-voxel steps.
     start = Clock::now();
     const int steps = 1 << 20;
-    for (int i = 0; i < steps; ++i) sum += m->At(Vec3(0.5f, 0.3f, (i % 256) / 256.0f)).sigma_s.r;
-    const double marching = steps / std::chrono::duration<double>(Clock::now() - start).count();
-    // Empty rays: a grid of two blobs, rays through the empty middle of its bbox.
-    TestGrid e{{52, 50, 48}, Transform::Scale(Vec3(0.1f)), TwoBlobs};
+    for (int i = 0; i < steps; ++i)
+        sum += m->At(Vec3(0.5f, 0.3f, (i % 256) / 256.0f)).sigma_s.r;
+    const double marching =
+        steps / std::chrono::duration<double>(Clock::now() - start).count();
+    // Empty rays: two voxels at opposite corners of a 256^3 box, rays along z through
+    // its empty middle: 6 or 33 macro cells, each one DDA step.
+    TestGrid e{{256, 256, 256}, Transform(), [](int i, int j, int k) {
+                   return i + j + k == 0 || i + j + k == 3 * 255 ? 1.0f : 0.0f;
+               }};
     const auto empty = VdbMedium::Load(Params(WriteGrid(e, "vdb_perf_empty")));
     std::vector<MediumSpan> spans;
-    const int rays = 200000;
-    start = Clock::now();
-    for (int i = 0; i < rays; ++i) {
-        spans.clear();
-        empty->AppendSpans(Ray(Vec3(1.0f, 4.0f, -5), Vec3(0, 0.001f * (i % 7), 1)), 0, 20, &spans);
-    }
-    const double rayRate = rays / std::chrono::duration<double>(Clock::now() - start).count();
+    auto nsPerRay = [&](float zEnd) {
+        const int rays = 200000;
+        const auto t0 = Clock::now();
+        for (int i = 0; i < rays; ++i) {
+            spans.clear();
+            empty->AppendSpans(Ray(Vec3(128, 100 + 0.001f * (i % 7), -10), Vec3(0, 0, 1)),
+                               0, zEnd + 10, &spans);
+        }
+        return 1e9 * std::chrono::duration<double>(Clock::now() - t0).count() / rays;
+    };
+    const double short6 = nsPerRay(40), long33 = nsPerRay(300);
     std::cout << "[ perf     ] At(): " << lookups / 1e6 << " M random lookups/s, "
-              << marching / 1e6 << " M coherent lookups/s; empty ray (6 cells): "
-              << 1e9 / rayRate << " ns/ray (checksum " << sum << ", spans " << spans.size()
-              << ")\n";
+              << marching / 1e6 << " M coherent lookups/s (checksum " << sum << ")\n"
+              << "[ perf     ] empty ray: " << short6 << " ns for 6 cells, " << long33
+              << " ns for 33 cells: " << (long33 - short6) / 27 << " ns per empty cell\n";
     EXPECT_TRUE(spans.empty());
 }
 

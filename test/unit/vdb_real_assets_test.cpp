@@ -17,9 +17,9 @@
 namespace mlt {
 namespace {
 
-#define MLT_REQUIRE_SHARED(rel)                                                       \
-    if (!test::SharedAvailable(rel))                                                  \
-    GTEST_SKIP() << test::SharedPath(rel)                                             \
+#define MLT_REQUIRE_SHARED(rel)                                                        \
+    if (!test::SharedAvailable(rel))                                                   \
+    GTEST_SKIP() << test::SharedPath(rel)                                              \
                  << " is absent: the real VDB assets live in ../shared/assets beside " \
                     "the source tree and are not shipped with the project"
 
@@ -38,7 +38,8 @@ Vec3 RandomPoint(Rng& rng, const AABB& box) {
 
 TEST(VdbRealAssets, SmokeIsDescribedAsInTheReadme) {
     MLT_REQUIRE_SHARED("assets/smoke.vdb");
-    const std::vector<VdbGridInfo> grids = DescribeVdbFile(test::SharedPath("assets/smoke.vdb"));
+    const std::vector<VdbGridInfo> grids =
+        DescribeVdbFile(test::SharedPath("assets/smoke.vdb"));
     ASSERT_EQ(grids.size(), 1u);
     const VdbGridInfo& g = grids[0];
     EXPECT_EQ(g.name, "density");

@@ -14,9 +14,12 @@ namespace {
 
 VdbGridClass ClassOf(const openvdb::GridBase& grid) {
     switch (grid.getGridClass()) {
-        case openvdb::GRID_FOG_VOLUME: return VdbGridClass::FogVolume;
-        case openvdb::GRID_LEVEL_SET: return VdbGridClass::LevelSet;
-        default: return VdbGridClass::Unknown;
+        case openvdb::GRID_FOG_VOLUME:
+            return VdbGridClass::FogVolume;
+        case openvdb::GRID_LEVEL_SET:
+            return VdbGridClass::LevelSet;
+        default:
+            return VdbGridClass::Unknown;
     }
 }
 
@@ -64,9 +67,12 @@ VdbGridInfo Describe(const openvdb::GridBase& grid) {
 
 std::string ToString(VdbGridClass c) {
     switch (c) {
-        case VdbGridClass::FogVolume: return "fog volume";
-        case VdbGridClass::LevelSet: return "level set";
-        default: return "unknown";
+        case VdbGridClass::FogVolume:
+            return "fog volume";
+        case VdbGridClass::LevelSet:
+            return "level set";
+        default:
+            return "unknown";
     }
 }
 
@@ -80,7 +86,8 @@ std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path) {
         openvdb::io::File file(path);
         file.open(/*delayLoad=*/false);
         const openvdb::GridPtrVecPtr grids = file.getGrids();
-        for (const openvdb::GridBase::Ptr& grid : *grids) infos.push_back(Describe(*grid));
+        for (const openvdb::GridBase::Ptr& grid : *grids)
+            infos.push_back(Describe(*grid));
         file.close();
     } catch (const std::exception& e) {
         throw InputError(path, "", std::string("not a readable VDB file: ") + e.what());

@@ -46,8 +46,10 @@ double ValueNoise(const Vec3d& p, uint32_t seed) {
     double sum = 0;
     for (int c = 0; c < 8; ++c) {
         const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
-        const double v = HashLattice(x0 + dx, y0 + dy, z0 + dz, seed) * (2.0 / 4294967295.0) - 1;
-        sum += v * (dx ? w[0] : 1 - w[0]) * (dy ? w[1] : 1 - w[1]) * (dz ? w[2] : 1 - w[2]);
+        const double v =
+            HashLattice(x0 + dx, y0 + dy, z0 + dz, seed) * (2.0 / 4294967295.0) - 1;
+        sum +=
+            v * (dx ? w[0] : 1 - w[0]) * (dy ? w[1] : 1 - w[1]) * (dz ? w[2] : 1 - w[2]);
     }
     return sum;
 }
@@ -104,28 +106,42 @@ double PlumeDensity(const Vec3d& p) {
 /// The world box of each kind; its longest side holds `resolution` voxels.
 void WorldBox(ProceduralVolume kind, Vec3d* lo, Vec3d* hi) {
     switch (kind) {
-        case ProceduralVolume::Cloud: *lo = Vec3d(-1), *hi = Vec3d(1); return;
-        case ProceduralVolume::Plume: *lo = {-0.5, 0, -0.5}, *hi = {0.5, 2, 0.5}; return;
-        default: *lo = Vec3d(-0.5), *hi = Vec3d(0.5); return;
+        case ProceduralVolume::Cloud:
+            *lo = Vec3d(-1), *hi = Vec3d(1);
+            return;
+        case ProceduralVolume::Plume:
+            *lo = {-0.5, 0, -0.5}, *hi = {0.5, 2, 0.5};
+            return;
+        default:
+            *lo = Vec3d(-0.5), *hi = Vec3d(0.5);
+            return;
     }
 }
 
 double Density(ProceduralVolume kind, const Vec3d& p, const Vec3d& lo, const Vec3d& hi) {
     switch (kind) {
-        case ProceduralVolume::Cloud: return CloudDensity(p);
-        case ProceduralVolume::Plume: return PlumeDensity(p);
-        case ProceduralVolume::Box: return 1;
-        case ProceduralVolume::Slab: return (p[1] - lo[1]) / (hi[1] - lo[1]);
+        case ProceduralVolume::Cloud:
+            return CloudDensity(p);
+        case ProceduralVolume::Plume:
+            return PlumeDensity(p);
+        case ProceduralVolume::Box:
+            return 1;
+        case ProceduralVolume::Slab:
+            return (p[1] - lo[1]) / (hi[1] - lo[1]);
     }
     return 0;
 }
 
 const char* KindName(ProceduralVolume kind) {
     switch (kind) {
-        case ProceduralVolume::Cloud: return "cloud";
-        case ProceduralVolume::Plume: return "plume";
-        case ProceduralVolume::Box: return "box";
-        default: return "slab";
+        case ProceduralVolume::Cloud:
+            return "cloud";
+        case ProceduralVolume::Plume:
+            return "plume";
+        case ProceduralVolume::Box:
+            return "box";
+        default:
+            return "slab";
     }
 }
 
@@ -159,7 +175,8 @@ openvdb::math::Transform::Ptr ToVdbTransform(const Transform& t) {
 FloatGrid::Ptr GridFromFunction(const std::array<int, 3>& dims,
                                 const openvdb::math::Transform::Ptr& xform,
                                 const VdbGridSpec& spec) {
-    const float band = spec.asLevelSet ? float(3 * std::cbrt(xform->voxelVolume())) : 0.0f;
+    const float band =
+        spec.asLevelSet ? float(3 * std::cbrt(xform->voxelVolume())) : 0.0f;
     FloatGrid::Ptr grid = FloatGrid::create(band);
     auto acc = grid->getAccessor();
     for (int k = 0; k < dims[2]; ++k)
@@ -172,13 +189,15 @@ FloatGrid::Ptr GridFromFunction(const std::array<int, 3>& dims,
     if (spec.asLevelSet) openvdb::tools::signedFloodFill(grid->tree());
     grid->setTransform(xform->copy());
     grid->setName(spec.name);
-    grid->setGridClass(spec.asLevelSet ? openvdb::GRID_LEVEL_SET : openvdb::GRID_FOG_VOLUME);
+    grid->setGridClass(spec.asLevelSet ? openvdb::GRID_LEVEL_SET
+                                       : openvdb::GRID_FOG_VOLUME);
     return grid;
 }
 
 }  // namespace
 
-void WriteProceduralVolume(ProceduralVolume kind, int resolution, const std::string& path) {
+void WriteProceduralVolume(ProceduralVolume kind, int resolution,
+                           const std::string& path) {
     if (resolution < 2 || resolution > 1024)
         throw std::invalid_argument("resolution must be in [2, 1024]");
     Vec3d lo, hi;
@@ -212,7 +231,8 @@ void WriteVdbFromFunctions(const std::string& path, const std::array<int, 3>& di
                            const std::vector<VdbGridSpec>& grids) {
     const openvdb::math::Transform::Ptr xform = ToVdbTransform(indexToWorld);
     openvdb::GridPtrVec vdbGrids;
-    for (const VdbGridSpec& spec : grids) vdbGrids.push_back(GridFromFunction(dims, xform, spec));
+    for (const VdbGridSpec& spec : grids)
+        vdbGrids.push_back(GridFromFunction(dims, xform, spec));
     WriteGrids(path, vdbGrids);
 }
 

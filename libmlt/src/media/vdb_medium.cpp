@@ -110,14 +110,17 @@ public:
         const Accessor& acc = ThreadAccessor();
         const openvdb::Coord ijk = openvdb::Coord::floor(x);
         const int lx = ijk.x() & 7, ly = ijk.y() & 7, lz = ijk.z() & 7;
-        if (lx == 7 || ly == 7 || lz == 7) return openvdb::tools::BoxSampler::sample(acc, x);
+        if (lx == 7 || ly == 7 || lz == 7)
+            return openvdb::tools::BoxSampler::sample(acc, x);
         const FloatTree::LeafNodeType* leaf = acc.probeConstLeaf(ijk);
         // No leaf: the eight voxels share one tile (or the background): a constant.
         if (leaf == nullptr) return acc.getValue(ijk);
         const float* v = leaf->buffer().data() + ((lx << 6) | (ly << 3) | lz);
         const Vec3d w = x - ijk.asVec3d();
         // BoxSampler::trilinearInterpolation's order and rounding.
-        auto lerp = [](float a, float b, double t) { return float(a + float((b - a) * t)); };
+        auto lerp = [](float a, float b, double t) {
+            return float(a + float((b - a) * t));
+        };
         return lerp(lerp(lerp(v[0], v[1], w[2]), lerp(v[8], v[9], w[2]), w[1]),
                     lerp(lerp(v[64], v[65], w[2]), lerp(v[72], v[73], w[2]), w[1]), w[0]);
     }
@@ -143,7 +146,8 @@ private:
 
 /// What one pass over every value of a tree (voxels and tiles, active or not) finds.
 struct GridScan {
-    uint64_t nonFinite = 0, negative = 0;  ///< counts of voxels (a tile counts its voxels)
+    uint64_t nonFinite = 0,
+             negative = 0;  ///< counts of voxels (a tile counts its voxels)
     float mostNegative = 0;
     CoordBBox support;  ///< index bbox of the voxels with a non-zero value
     float activeMin = std::numeric_limits<float>::infinity();
@@ -221,10 +225,14 @@ openvdb::io::File OpenVdbFile(const std::string& path, const ErrorSite& site) {
 
 std::string ClassName(openvdb::GridClass c) {
     switch (c) {
-        case openvdb::GRID_LEVEL_SET: return "level set";
-        case openvdb::GRID_FOG_VOLUME: return "fog volume";
-        case openvdb::GRID_STAGGERED: return "staggered";
-        default: return "unknown class";
+        case openvdb::GRID_LEVEL_SET:
+            return "level set";
+        case openvdb::GRID_FOG_VOLUME:
+            return "fog volume";
+        case openvdb::GRID_STAGGERED:
+            return "staggered";
+        default:
+            return "unknown class";
     }
 }
 
@@ -258,13 +266,15 @@ FloatGrid::Ptr ReadFloatGrid(openvdb::io::File& file, const std::string& name,
         site.Fail(what + " holds " + base->valueType() +
                   " values; only float grids are supported");
     if (!grid->transform().isLinear())
-        site.Fail(what + " has a frustum (non-affine) transform; only affine "
-                         "index-to-world maps are supported");
+        site.Fail(what +
+                  " has a frustum (non-affine) transform; only affine "
+                  "index-to-world maps are supported");
     if (grid->getGridClass() == openvdb::GRID_LEVEL_SET) {
         if (!levelSetToFog)
-            site.Fail(what + " is a level set (signed distance), not a density; "
-                             "convert it to a fog volume, or set \"level_set_to_fog\": "
-                             "true");
+            site.Fail(what +
+                      " is a level set (signed distance), not a density; "
+                      "convert it to a fog volume, or set \"level_set_to_fog\": "
+                      "true");
         openvdb::tools::sdfToFogVolume(*grid);  // the interior becomes tiles of 1
     }
     return grid;
@@ -312,8 +322,10 @@ public:
             for (int y = c0[1]; y <= c1[1]; ++y)
                 for (int x = c0[0]; x <= c1[0]; ++x) {
                     const size_t i = Index(x, y, z);
-                    if (emission) emissive_[i] = 1;
-                    else maxDensity_[i] = std::max(maxDensity_[i], v);
+                    if (emission)
+                        emissive_[i] = 1;
+                    else
+                        maxDensity_[i] = std::max(maxDensity_[i], v);
                 }
     }
 
@@ -381,7 +393,8 @@ void MacroGrid::March(const Vec3d& o, const Vec3d& d, double t0, double t1, floa
                                           : (tNext[1] < tNext[2] ? 1 : 2);
         const double tExit = std::min(tNext[a], t1);
         const size_t i = Index(cell[0], cell[1], cell[2]);
-        if (!Empty(i)) PushSpan(spans, first, float(t), float(tExit), maxDensity_[i] * scale);
+        if (!Empty(i))
+            PushSpan(spans, first, float(t), float(tExit), maxDensity_[i] * scale);
         t = std::max(t, tExit);
         cell[a] += step[a];
         if (cell[a] == stop[a]) break;
@@ -461,9 +474,11 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     MLT_CHECK(params.phase != nullptr);
     auto m = std::make_unique<Impl>();
     m->params = params;
-    openvdb::io::File file = OpenVdbFile(params.file, {params.sceneFile, params.jsonPath + "/file"});
+    openvdb::io::File file =
+        OpenVdbFile(params.file, {params.sceneFile, params.jsonPath + "/file"});
     const ErrorSite gridSite{params.sceneFile, params.jsonPath + "/grid"};
-    FloatGrid::Ptr density = ReadFloatGrid(file, params.grid, params.levelSetToFog, gridSite);
+    FloatGrid::Ptr density =
+        ReadFloatGrid(file, params.grid, params.levelSetToFog, gridSite);
     m->densityScan = ScanTree(density->tree());
     CheckValues(m->densityScan, density->tree(), "grid " + Quoted(params.grid), gridSite);
     CoordBBox support = m->densityScan.support;
@@ -506,6 +521,7 @@ MediumCoefficients VdbMedium::At(const Vec3& p) const {
 void VdbMedium::AppendSpans(const Ray& ray, float tMin, float tMax,
                             std::vector<MediumSpan>* spans) const {
     const Impl& m = *impl_;
+    if (!IsFinite(ray.o) || !IsFinite(ray.d)) return;  // the DDA needs finite rays
     double t0 = tMin, t1 = tMax;
     if (m.params.clipBounds &&
         !ClipToBox(ToVec3d(ray.o), ToVec3d(ray.d), ToVec3d(m.params.clipBounds->lo),
@@ -540,8 +556,8 @@ std::string VdbMedium::ToString() const {
        << " voxel_size=" << m.voxelSize
        << " active_voxels=" << m.density->Grid().activeVoxelCount() << " value_range=["
        << m.densityScan.activeMin << ", " << m.densityScan.activeMax << "]"
-       << " density_scale=" << m.params.densityScale << " sigma_a_mul=" << m.params.sigmaAMul
-       << " sigma_s_mul=" << m.params.sigmaSMul;
+       << " density_scale=" << m.params.densityScale
+       << " sigma_a_mul=" << m.params.sigmaAMul << " sigma_s_mul=" << m.params.sigmaSMul;
     if (m.emission)
         os << " emission_grid=" << m.params.emissionGrid
            << " emission_scale=" << m.params.emissionScale;

@@ -26,7 +26,8 @@ enum class ProceduralVolume { Cloud, Plume, Box, Slab };
 /// sees a half-written file). The same arguments always give the same values.
 /// Throws std::invalid_argument for resolution outside [2, 1024]; InputError naming
 /// `path` when it cannot be written. Thread-safe for distinct paths.
-void WriteProceduralVolume(ProceduralVolume kind, int resolution, const std::string& path);
+void WriteProceduralVolume(ProceduralVolume kind, int resolution,
+                           const std::string& path);
 
 /// One grid for WriteVdbFromFunctions.
 struct VdbGridSpec {

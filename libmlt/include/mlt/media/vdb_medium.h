@@ -32,11 +32,11 @@ struct VdbMediumParams {
     std::string emissionGrid;  ///< FloatGrid of emission in the same file; empty = none
     float emissionScale = 1;
     RGB emissionColor{1};
-    Transform sceneTransform;        ///< world from the grid's own world space
-    std::optional<AABB> clipBounds;  ///< world box; the medium is zero outside it
-    bool levelSetToFog = false;      ///< convert a level set with sdfToFogVolume
-    PhasePtr phase;                  ///< must not be null
-    std::string sceneFile, jsonPath; ///< for error messages: file and JSON path
+    Transform sceneTransform;         ///< world from the grid's own world space
+    std::optional<AABB> clipBounds;   ///< world box; the medium is zero outside it
+    bool levelSetToFog = false;       ///< convert a level set with sdfToFogVolume
+    PhasePtr phase;                   ///< must not be null
+    std::string sceneFile, jsonPath;  ///< for error messages: file and JSON path
 };
 
 /// An OpenVDB density grid as a Medium. Immutable after Load.
