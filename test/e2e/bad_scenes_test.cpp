@@ -50,8 +50,9 @@ TEST(BadScenes, EachFailsWithOneLineAndNoOutput) {
                             : c.file == "missing_obj.json" ? ".obj"
                                                            : c.file;
         EXPECT_NE(out.find(named), std::string::npos) << c.file << ": " << out;
-        if (!c.field.empty())
+        if (!c.field.empty()) {
             EXPECT_NE(out.find(": " + c.field + ": "), std::string::npos) << c.file << ": " << out;
+        }
         EXPECT_NE(out.find(c.message), std::string::npos) << c.file << ": " << out;
         EXPECT_FALSE(std::filesystem::exists(exr)) << c.file;
         EXPECT_FALSE(std::filesystem::exists(png)) << c.file;

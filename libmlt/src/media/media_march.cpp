@@ -21,18 +21,19 @@ float Exponential(Rng& rng) { return -std::log1p(-rng.Uniform()); }
 
 }  // namespace
 
-// Walks the marching segments [a, b] of all spans in order, with the coefficients of
-// each segment's sample point, until `visit(a, b, point)` returns false. Constant
+// Walks the marching segments [a, b] of all spans in order, with each segment's sample
+// point x and sigma_t there, until `visit(a, b, x, sigma_t)` returns false. Constant
 // spans are one exact segment. The lattice starts where the ray enters the media.
-template <typename Eval, typename Visit>
+template <typename SigmaT, typename Visit>
 static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& spans,
-                           float step, MarchMethod method, Rng& rng, const Eval& eval,
+                           float step, MarchMethod method, Rng& rng, const SigmaT& sigmaAt,
                            Visit&& visit) {
     const float tEntry = spans.front().t0;
     const float offset = method == MarchMethod::RandomOffset ? rng.Uniform() : 0.5f;
     for (const MediaSet::Span& s : spans) {
         if (s.constant) {
-            if (!visit(s.t0, s.t1, eval(ray(0.5f * (s.t0 + s.t1)), s.mask))) return;
+            float x = 0.5f * (s.t0 + s.t1);
+            if (!visit(s.t0, s.t1, x, sigmaAt(ray(x), s.mask), s.mask)) return;
             continue;
         }
         for (double i = std::floor((s.t0 - tEntry) / step);; i += 1) {
@@ -41,7 +42,8 @@ static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& sp
             if (a >= s.t1) break;
             if (b <= a) continue;
             float u = method == MarchMethod::Stratified ? rng.Uniform() : offset;
-            if (!visit(a, b, eval(ray(a + u * (b - a)), s.mask))) return;
+            float x = a + u * (b - a);
+            if (!visit(a, b, x, sigmaAt(ray(x), s.mask), s.mask)) return;
         }
     }
 }
@@ -54,20 +56,21 @@ FreeFlight MediaSet::MarchFreeFlight(const Ray& ray, const std::vector<Span>& sp
     const float threshold = Exponential(rng);
     FreeFlight ff;
     RGB tau(0);
-    auto eval = [this](const Vec3& p, uint32_t mask) { return Evaluate(p, mask); };
-    ForEachSegment(ray, spans, StepLength(ray), settings_.method, rng, eval,
-                   [&](float a, float b, const MediumPoint& mp) {
-                       float sc = mp.sigma_t[c];
+    auto sigmaAt = [this](const Vec3& p, uint32_t mask) { return SigmaT(p, mask); };
+    ForEachSegment(ray, spans, StepLength(ray), settings_.method, rng, sigmaAt,
+                   [&](float a, float b, float x, const RGB& sigma_t, uint32_t mask) {
+                       float sc = sigma_t[c];
                        if (sc > 0 && tau[c] + sc * (b - a) >= threshold) {
                            float t = Clamp(a + (threshold - tau[c]) / sc, a, b);
                            ff.scattered = true;
                            ff.t = t;
-                           ff.T = ExpNeg(tau + Depth(mp.sigma_t, t - a));
-                           ff.pdf = (mp.sigma_t * ff.T).Average();
-                           ff.point = mp;
+                           ff.T = ExpNeg(tau + Depth(sigma_t, t - a));
+                           ff.pdf = (sigma_t * ff.T).Average();
+                           // The segment's coefficients, from its sample point.
+                           ff.point = Evaluate(ray(x), mask);
                            return false;
                        }
-                       tau += Depth(mp.sigma_t, b - a);
+                       tau += Depth(sigma_t, b - a);
                        return true;
                    });
     if (ff.scattered) {
@@ -84,10 +87,10 @@ FreeFlight MediaSet::MarchFreeFlight(const Ray& ray, const std::vector<Span>& sp
 RGB MediaSet::MarchTransmittance(const Ray& ray, const std::vector<Span>& spans,
                                  Rng& rng) const {
     RGB tau(0);
-    auto eval = [this](const Vec3& p, uint32_t mask) { return Evaluate(p, mask); };
-    ForEachSegment(ray, spans, StepLength(ray), settings_.method, rng, eval,
-                   [&](float a, float b, const MediumPoint& mp) {
-                       tau += Depth(mp.sigma_t, b - a);
+    auto sigmaAt = [this](const Vec3& p, uint32_t mask) { return SigmaT(p, mask); };
+    ForEachSegment(ray, spans, StepLength(ray), settings_.method, rng, sigmaAt,
+                   [&](float a, float b, float, const RGB& sigma_t, uint32_t) {
+                       tau += Depth(sigma_t, b - a);
                        return std::min(tau.r, std::min(tau.g, tau.b)) < kOpaqueDepth;
                    });
     return ExpNeg(tau);
@@ -107,16 +110,16 @@ FreeFlight MediaSet::TrackFreeFlight(const Ray& ray, const std::vector<Span>& sp
         for (float t = s.t0;;) {
             t += Exponential(rng) / s.majorant;
             if (t >= s.t1) break;
-            MediumPoint mp = Evaluate(ray(t), s.mask);
-            float pReal = std::min(1.0f, mp.sigma_t.Average() / s.majorant);
+            RGB sigma_t = SigmaT(ray(t), s.mask);
+            float pReal = std::min(1.0f, sigma_t.Average() / s.majorant);
             if (rng.Uniform() < pReal) {
                 ff.scattered = true;
                 ff.t = t;
                 ff.weight = w / (s.majorant * pReal);
-                ff.point = mp;
+                ff.point = Evaluate(ray(t), s.mask);
                 return ff;
             }
-            RGB sigmaN = RGB(s.majorant) - mp.sigma_t;
+            RGB sigmaN = RGB(s.majorant) - sigma_t;
             for (int k = 0; k < 3; ++k) sigmaN[k] = std::max(0.0f, sigmaN[k]);
             w *= sigmaN / (s.majorant * (1 - pReal));
         }
@@ -134,13 +137,13 @@ RGB MediaSet::RatioTrackTransmittance(const Ray& ray, const std::vector<Span>& s
     for (const Span& s : spans) {
         if (s.majorant <= 0) continue;
         if (s.constant) {
-            T *= ExpNeg(Depth(Evaluate(ray(0.5f * (s.t0 + s.t1)), s.mask).sigma_t, s.t1 - s.t0));
+            T *= ExpNeg(Depth(SigmaT(ray(0.5f * (s.t0 + s.t1)), s.mask), s.t1 - s.t0));
             continue;
         }
         for (float t = s.t0;;) {
             t += Exponential(rng) / s.majorant;
             if (t >= s.t1) break;
-            RGB sigmaT = Evaluate(ray(t), s.mask).sigma_t;
+            RGB sigmaT = SigmaT(ray(t), s.mask);
             for (int k = 0; k < 3; ++k) T[k] *= std::max(0.0f, 1 - sigmaT[k] / s.majorant);
             if (T.MaxComponent() < 0.1f) {
                 if (rng.Uniform() < 0.5f) return RGB(0);

@@ -59,6 +59,14 @@ MediumPoint MediaSet::Evaluate(const Vec3& p, uint32_t mask) const {
     return mp;
 }
 
+RGB MediaSet::SigmaT(const Vec3& p, uint32_t mask) const {
+    if (mask == 1u) return media_[0]->At(p).SigmaT();
+    RGB sigma_t(0);
+    for (uint32_t bits = mask; bits; bits &= bits - 1)
+        sigma_t += media_[__builtin_ctz(bits)]->At(p).SigmaT();
+    return sigma_t;
+}
+
 MediumPoint MediaSet::At(const Vec3& p) const {
     uint32_t mask = 0;
     for (size_t i = 0; i < media_.size(); ++i)

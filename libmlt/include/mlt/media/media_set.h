@@ -113,6 +113,8 @@ public:
 
 private:
     MediumPoint Evaluate(const Vec3& p, uint32_t mask) const;
+    /// Total sigma_t only: the marchers' inner loop.
+    RGB SigmaT(const Vec3& p, uint32_t mask) const;
     float StepLength(const Ray& ray) const;
     FreeFlight MarchFreeFlight(const Ray& ray, const std::vector<Span>& spans, float tMax,
                                Rng& rng) const;
