@@ -39,7 +39,7 @@ std::vector<std::pair<int, int>> MakePasses(int spp) {
 }  // namespace
 
 RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderControl& control,
-                          const PixelSampleFn& fn) {
+                          const PixelSampleFn& fn, const PixelLoopOptions& options) {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     const RenderDesc& rd = scene.Render();
@@ -64,39 +64,51 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderCont
         return false;
     };
 
+    const int64_t batch =
+        options.tilesPerBatch > 0 ? options.tilesPerBatch : int64_t(tiles.size());
     for (auto [s0, s1] : MakePasses(rd.spp)) {
-        pool.ParallelFor(int64_t(tiles.size()), [&](int64_t ti) {
-            const Tile& t = tiles[ti];
-            SampleCounters& counters = tileCounters[ti];
-            for (int y = t.y0; y < t.y1; ++y)
-                for (int x = t.x0; x < t.x1; ++x) {
-                    if (shouldStop()) return;
-                    uint64_t pixel = uint64_t(y) * width + x;
-                    for (int s = s0; s < s1; ++s) {
-                        Rng rng(HashSeed(rd.seed, pixel, uint64_t(s)));
-                        RGB L = fn(x, y, rng, counters);
-                        if (!L.IsFinite() || L.HasNegative()) {
-                            ++counters.bad;
-                            L = RGB(0);
+        for (int64_t b0 = 0; b0 < int64_t(tiles.size()) && !stop; b0 += batch) {
+            const int64_t b1 = std::min(int64_t(tiles.size()), b0 + batch);
+            pool.ParallelFor(b1 - b0, [&](int64_t bi) {
+                const int64_t ti = b0 + bi;
+                const Tile& t = tiles[ti];
+                SampleCounters& counters = tileCounters[ti];
+                for (int y = t.y0; y < t.y1; ++y)
+                    for (int x = t.x0; x < t.x1; ++x) {
+                        if (shouldStop()) return;
+                        uint64_t pixel = uint64_t(y) * width + x;
+                        for (int s = s0; s < s1; ++s) {
+                            Rng rng(HashSeed(rd.seed, pixel, uint64_t(s)));
+                            RGB L = fn(x, y, rng, counters);
+                            if (!L.IsFinite() || L.HasNegative()) {
+                                ++counters.bad;
+                                L = RGB(0);
+                            }
+                            film.AddSample(x, y, L);
                         }
-                        film.AddSample(x, y, L);
+                        uint64_t done = pixelSamplesDone.fetch_add(s1 - s0) + (s1 - s0);
+                        if (control.progress && (x == t.x1 - 1))
+                            control.progress(double(done) / totalPixelSamples);
                     }
-                    uint64_t done = pixelSamplesDone.fetch_add(s1 - s0) + (s1 - s0);
-                    if (control.progress && (x == t.x1 - 1))
-                        control.progress(double(done) / totalPixelSamples);
-                }
-        });
+            });
+            // Splats in tile order, whatever thread made them.
+            for (int64_t ti = b0; ti < b1; ++ti) {
+                for (const Splat& sp : tileCounters[ti].splats) film.AddSplat(sp.p, sp.value);
+                std::vector<Splat>().swap(tileCounters[ti].splats);
+            }
+        }
         if (stop) break;
     }
 
     RenderResult result;
-    result.image = film.Resolve();
+    const uint64_t taken = film.TotalSamples();
+    result.image = film.Resolve(taken ? double(width) * height / double(taken) : 0.0);
     RenderStats& st = result.stats;
     for (const SampleCounters& c : tileCounters) {
         st.rays += c.rays;
         st.badSamples += c.bad;
     }
-    st.samples = film.TotalSamples();
+    st.samples = taken;
     st.sppDone = double(st.samples) / (double(width) * height);
     st.interrupted = stop.load();
     st.seconds = std::chrono::duration<double>(Clock::now() - start).count();

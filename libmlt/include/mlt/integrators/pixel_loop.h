@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "mlt/core/rng.h"
 #include "mlt/integrators/integrator.h"
@@ -14,10 +15,28 @@
 
 namespace mlt {
 
-/// Per-task counters, summed into RenderStats.
+/// A contribution to the raster point `p` rather than to the sample's own pixel (the
+/// light-tracing strategies of BDPT). Must be finite and non-negative.
+struct Splat {
+    Vec2 p;
+    RGB value;
+};
+
+/// Per-task counters, summed into RenderStats, and the task's splats.
 struct SampleCounters {
     uint64_t rays = 0;
     uint64_t bad = 0;
+    /// Splats of this task's samples, in sample order. RenderPixels adds them to the film
+    /// in tile order (so the image does not depend on the thread count) and scales them
+    /// by (pixel count / samples taken): the splats of one sample estimate the whole image.
+    std::vector<Splat> splats;
+};
+
+/// How the tile loop runs. Integrators without splats need none of it.
+struct PixelLoopOptions {
+    /// Tiles rendered between two merges of their splats into the film; bounds the
+    /// memory splats take. 0 = a whole pass. Does not change the image.
+    int tilesPerBatch = 0;
 };
 
 /// One camera sample: returns the radiance for the raster point it chooses itself
@@ -27,6 +46,6 @@ using PixelSampleFn = std::function<RGB(int x, int y, Rng& rng, SampleCounters& 
 /// Runs `spp` samples per pixel of `fn` into a film and returns the resolved image
 /// with stats. Non-finite or negative results are counted as bad and replaced by 0.
 RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderControl& control,
-                          const PixelSampleFn& fn);
+                          const PixelSampleFn& fn, const PixelLoopOptions& options = {});
 
 }  // namespace mlt
