@@ -431,54 +431,5 @@ TEST(VdbMedium, ToStringNamesFileAndGrid) {
     EXPECT_NE(s.find("value_range=[0.5, 0.5]"), std::string::npos) << s;
 }
 
-//////////////////////////////////////// Throughput (printed, not checked)
-
-TEST(VdbMediumPerf, LookupsAndEmptyDda) {
-    TestGrid g{
-        {128, 128, 128}, Transform::Scale(Vec3(1.0f / 128)), [](int i, int j, int k) {
-            return float(1 + std::sin(0.1 * i) * std::cos(0.13 * j) * std::sin(0.07 * k));
-        }};
-    const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_perf")));
-    using Clock = std::chrono::steady_clock;
-    Rng rng(5);
-    std::vector<Vec3> points(1 << 20);
-    for (Vec3& x : points) x = RandomPoint(rng, AABB(Vec3(0), Vec3(1)));
-    float sum = 0;
-    auto start = Clock::now();
-    for (const Vec3& x : points) sum += m->At(x).sigma_s.r;
-    const double lookups =
-        points.size() / std::chrono::duration<double>(Clock::now() - start).count();
-    // Marching along a ray: 0.5-voxel steps.
-    start = Clock::now();
-    const int steps = 1 << 20;
-    for (int i = 0; i < steps; ++i)
-        sum += m->At(Vec3(0.5f, 0.3f, (i % 256) / 256.0f)).sigma_s.r;
-    const double marching =
-        steps / std::chrono::duration<double>(Clock::now() - start).count();
-    // Empty rays: two voxels at opposite corners of a 256^3 box, rays along z through
-    // its empty middle: 6 or 33 macro cells, each one DDA step.
-    TestGrid e{{256, 256, 256}, Transform(), [](int i, int j, int k) {
-                   return i + j + k == 0 || i + j + k == 3 * 255 ? 1.0f : 0.0f;
-               }};
-    const auto empty = VdbMedium::Load(Params(WriteGrid(e, "vdb_perf_empty")));
-    std::vector<MediumSpan> spans;
-    auto nsPerRay = [&](float zEnd) {
-        const int rays = 200000;
-        const auto t0 = Clock::now();
-        for (int i = 0; i < rays; ++i) {
-            spans.clear();
-            empty->AppendSpans(Ray(Vec3(128, 100 + 0.001f * (i % 7), -10), Vec3(0, 0, 1)),
-                               0, zEnd + 10, &spans);
-        }
-        return 1e9 * std::chrono::duration<double>(Clock::now() - t0).count() / rays;
-    };
-    const double short6 = nsPerRay(40), long33 = nsPerRay(300);
-    std::cout << "[ perf     ] At(): " << lookups / 1e6 << " M random lookups/s, "
-              << marching / 1e6 << " M coherent lookups/s (checksum " << sum << ")\n"
-              << "[ perf     ] empty ray: " << short6 << " ns for 6 cells, " << long33
-              << " ns for 33 cells: " << (long33 - short6) / 27 << " ns per empty cell\n";
-    EXPECT_TRUE(spans.empty());
-}
-
 }  // namespace
 }  // namespace mlt

@@ -94,21 +94,6 @@ TEST(VdbRealAssets, SmokeLoadsWithFiniteValuesAndValidSpans) {
     }
 }
 
-TEST(VdbRealAssets, SmokeLookupThroughput) {
-    MLT_REQUIRE_SHARED("assets/smoke.vdb");
-    const auto m = VdbMedium::Load(Params("assets/smoke.vdb"));
-    Rng rng(4);
-    std::vector<Vec3> points(1 << 20);
-    for (Vec3& p : points) p = RandomPoint(rng, m->Bounds());
-    const auto start = std::chrono::steady_clock::now();
-    float sum = 0;
-    for (const Vec3& p : points) sum += m->At(p).sigma_s.r;
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << "[ perf     ] smoke.vdb At(): " << points.size() / s / 1e6
-              << " M random lookups/s (checksum " << sum << ")\n";
-}
-
 TEST(VdbRealAssets, SphereIsALevelSetAndConvertsBehindTheOption) {
     MLT_REQUIRE_SHARED("assets/sphere.vdb");
     VdbMediumParams p = Params("assets/sphere.vdb");
