@@ -7,8 +7,9 @@ namespace mlt {
 std::unique_ptr<Integrator> MakeIntegrator(const std::string& name, const std::string& file,
                                            const std::string& field) {
     if (name == "pt") return std::make_unique<PathTracer>();
-    if (name == "bdpt" || name == "mlt")
-        throw InputError(file, field, "integrator '" + name + "' is not implemented yet; use 'pt'");
+    if (name == "bdpt") return std::make_unique<Bdpt>();
+    if (name == "mlt")
+        throw InputError(file, field, "integrator '" + name + "' is not implemented yet; use 'pt' or 'bdpt'");
     throw InputError(file, field, "unknown integrator '" + name + "' (known: pt, bdpt, mlt)");
 }
 

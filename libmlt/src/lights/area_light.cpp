@@ -2,7 +2,9 @@
 
 #include <sstream>
 
+#include "mlt/core/frame.h"
 #include "mlt/core/math.h"
+#include "mlt/core/sampling.h"
 
 namespace mlt {
 
@@ -32,6 +34,32 @@ float AreaLight::PdfLi(const Vec3& ref, const Vec3& wi, const Vec3& pLight,
     float cosLight = AbsDot(nLight, wi);
     if (cosLight == 0) return 0;
     return DistanceSquared(ref, pLight) / (shape_->Area() * cosLight);
+}
+
+// Uniform by area, then cosine-weighted about the emitting side (either side with
+// probability 1/2 when two-sided; uc picks the side, then is reused for the triangle).
+std::optional<LightLeSample> AreaLight::SampleLe(Vec2 uPos, Vec2 uDir, float uc) const {
+    float side = 1, sidePmf = 1;
+    if (twoSided_) {
+        side = uc < 0.5f ? 1.0f : -1.0f;
+        uc = uc < 0.5f ? 2 * uc : 2 * uc - 1;
+        sidePmf = 0.5f;
+    }
+    AreaSample s = shape_->SampleArea(uPos, std::min(uc, kOneMinusEpsilon));
+    Vec3 local = SampleCosineHemisphere(uDir);
+    if (local.z <= 0) return std::nullopt;
+    Vec3 d = Normalize(Frame::FromZ(s.n * side).ToWorld(local));
+    float pdfDir = sidePmf * CosineHemispherePdf(local.z);
+    return LightLeSample{Ray(s.p, d), Le_, s.n, s.pdfArea, pdfDir};
+}
+
+LightLePdf AreaLight::PdfLe(const Ray& ray, const Vec3& n) const {
+    float cosTheta = Dot(n, ray.d);
+    LightLePdf pdf;
+    pdf.pdfPos = 1 / shape_->Area();
+    pdf.pdfDir = twoSided_ ? 0.5f * CosineHemispherePdf(std::abs(cosTheta))
+                           : CosineHemispherePdf(cosTheta);
+    return pdf;
 }
 
 RGB AreaLight::Power() const { return Le_ * (kPi * shape_->Area() * (twoSided_ ? 2 : 1)); }

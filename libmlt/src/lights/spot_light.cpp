@@ -2,7 +2,9 @@
 
 #include <sstream>
 
+#include "mlt/core/frame.h"
 #include "mlt/core/math.h"
+#include "mlt/core/sampling.h"
 
 namespace mlt {
 
@@ -26,6 +28,18 @@ std::optional<LightLiSample> SpotLight::SampleLi(const Vec3& ref, Vec2, float) c
     RGB L = Intensity(-wi) / dist2;
     if (L.IsBlack()) return std::nullopt;
     return LightLiSample{L, wi, p_, Vec3(0), dist, 1.0f};
+}
+
+// Uniform in the outer cone; the smoothstep fall-off is left to the weight I(d) / pdf.
+std::optional<LightLeSample> SpotLight::SampleLe(Vec2, Vec2 uDir, float) const {
+    Vec3 d = Normalize(Frame::FromZ(axis_).ToWorld(SampleUniformCone(uDir, cosCone_)));
+    RGB I = Intensity(d);
+    if (I.IsBlack()) return std::nullopt;
+    return LightLeSample{Ray(p_, d), I, Vec3(0), 1.0f, UniformConePdf(cosCone_)};
+}
+
+LightLePdf SpotLight::PdfLe(const Ray& ray, const Vec3&) const {
+    return LightLePdf{1.0f, Dot(ray.d, axis_) >= cosCone_ ? UniformConePdf(cosCone_) : 0.0f};
 }
 
 RGB SpotLight::Power() const {

@@ -18,8 +18,8 @@ SunLight::SunLight(const Vec3& direction, const RGB& irradiance, float angularRa
 }
 
 void SunLight::Preprocess(const AABB& b) {
-    sceneCenter_ = b.Center();
-    sceneRadius_ = std::max(1e-6f, Length(b.Extent()) * 0.5f);
+    disk_.center = b.Center();
+    disk_.radius = std::max(1e-6f, Length(b.Extent()) * 0.5f);
 }
 
 std::optional<LightLiSample> SunLight::SampleLi(const Vec3& ref, Vec2 u, float) const {
@@ -31,7 +31,7 @@ std::optional<LightLiSample> SunLight::SampleLi(const Vec3& ref, Vec2 u, float) 
         pdf = UniformConePdf(cosThetaMax_);
         L = L_;
     }
-    Vec3 pFar = ref + wi * (2 * sceneRadius_ + Length(ref - sceneCenter_));
+    Vec3 pFar = ref + wi * (2 * disk_.radius + Length(ref - disk_.center));
     return LightLiSample{L, wi, pFar, Vec3(0), kInfinity, pdf};
 }
 
@@ -45,7 +45,36 @@ RGB SunLight::Le(const Vec3& dir) const {
     return L_;
 }
 
-RGB SunLight::Power() const { return E_ * (kPi * sceneRadius_ * sceneRadius_); }
+// A direction in the cone (the same density as SampleLi), then a point on the disk
+// perpendicular to it.
+std::optional<LightLeSample> SunLight::SampleLe(Vec2 uPos, Vec2 uDir, float) const {
+    Vec3 d = -toSun_;
+    float pdfDir = 1;
+    if (!IsDelta()) {
+        d = -Normalize(Frame::FromZ(toSun_).ToWorld(SampleUniformCone(uDir, cosThetaMax_)));
+        pdfDir = UniformConePdf(cosThetaMax_);
+    }
+    return LightLeSample{Ray(disk_.Origin(d, uPos), d), IsDelta() ? E_ : L_, d, disk_.Pdf(),
+                         pdfDir};
+}
+
+LightLePdf SunLight::PdfLe(const Ray& ray, const Vec3&) const {
+    LightLePdf pdf;
+    pdf.pdfDir = IsDelta() ? 1.0f
+                           : (Dot(-ray.d, toSun_) >= cosThetaMax_ ? UniformConePdf(cosThetaMax_)
+                                                                  : 0.0f);
+    pdf.pdfPos = disk_.Reaches(ray.o, ray.d) ? disk_.Pdf() : 0.0f;
+    return pdf;
+}
+
+// Power into the scene's bounding sphere: its cross-section pi r^2 times the radiance
+// integrated over the cone of directions (E itself for the delta sun). Differs from
+// E pi r^2 by 2 / (1 + cos theta_max): each direction sees its own disk.
+RGB SunLight::Power() const {
+    float area = kPi * disk_.radius * disk_.radius;
+    if (IsDelta()) return E_ * area;
+    return L_ * (area * 2 * kPi * (1 - cosThetaMax_));
+}
 
 std::string SunLight::ToString() const {
     std::ostringstream os;

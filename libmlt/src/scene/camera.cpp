@@ -36,8 +36,13 @@ std::optional<Vec2> Camera::RasterPosition(const Vec3& w) const {
 float Camera::DirectionPdf(const Vec3& w) const {
     float cosTheta = Dot(w, frame_.n);
     if (cosTheta <= 0 || !RasterPosition(w)) return 0;
-    float area = 4 * tanHalfX_ * tanHalfY_;
-    return 1.0f / (area * cosTheta * cosTheta * cosTheta);
+    return 1.0f / (ImagePlaneArea() * cosTheta * cosTheta * cosTheta);
+}
+
+float Camera::We(const Vec3& w) const {
+    float cosTheta = Dot(w, frame_.n);
+    if (cosTheta <= 0 || !RasterPosition(w)) return 0;
+    return 1.0f / (ImagePlaneArea() * Sqr(Sqr(cosTheta)));
 }
 
 std::ostream& operator<<(std::ostream& os, const Camera& c) {

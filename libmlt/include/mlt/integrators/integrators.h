@@ -2,4 +2,5 @@
 /// The list of integrators. Adding one touches: its class, this list, MakeIntegrator in
 /// src/integrators/integrators.cpp, and its tests.
 
+#include "mlt/integrators/bdpt.h"
 #include "mlt/integrators/path_tracer.h"

@@ -16,7 +16,10 @@ public:
     std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u, float uc) const override;
     float PdfLi(const Vec3& ref, const Vec3& wi, const Vec3& pLight,
                 const Vec3& nLight) const override;
+    std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir, float uc) const override;
+    LightLePdf PdfLe(const Ray& ray, const Vec3& n) const override;
     RGB L(const Vec3& n, const Vec3& w) const override;
+    RGB Emission(const Vec3& n, const Vec3& w) const override { return L(n, w); }
     RGB Power() const override;
     bool IsDelta() const override { return false; }
     std::string ToString() const override;

@@ -1,6 +1,7 @@
 #pragma once
 /// Constant radiance arriving from every direction at infinity.
 
+#include "mlt/lights/emission_disk.h"
 #include "mlt/lights/light.h"
 
 namespace mlt {
@@ -11,7 +12,10 @@ public:
     void Preprocess(const AABB& sceneBounds) override;
     std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u, float uc) const override;
     float PdfLi(const Vec3&, const Vec3&, const Vec3&, const Vec3&) const override;
+    std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir, float uc) const override;
+    LightLePdf PdfLe(const Ray& ray, const Vec3& n) const override;
     RGB Le(const Vec3&) const override { return L_; }
+    RGB Emission(const Vec3&, const Vec3&) const override { return L_; }
     RGB Power() const override;
     bool IsDelta() const override { return false; }
     bool IsInfinite() const override { return true; }
@@ -19,7 +23,7 @@ public:
 
 private:
     RGB L_;
-    float sceneRadius_ = 1;
+    EmissionDisk disk_;
 };
 
 }  // namespace mlt

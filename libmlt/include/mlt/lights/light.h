@@ -11,6 +11,7 @@
 #include <string>
 
 #include "mlt/core/aabb.h"
+#include "mlt/core/ray.h"
 #include "mlt/core/spectrum.h"
 #include "mlt/core/vec.h"
 
@@ -27,6 +28,23 @@ struct LightLiSample {
     float pdf;       ///< solid angle density at the reference point; 1 for delta lights
 };
 
+/// An emitted ray sampled from the light itself (the light subpaths of BDPT).
+struct LightLeSample {
+    Ray ray;        ///< unit direction of travel; origin on the light, not offset (on the
+                    ///< emission disk for infinite lights, see lights/emission_disk.h)
+    RGB L;          ///< radiance (area, environment, sun disk), intensity (point, spot) or
+                    ///< irradiance (delta sun) carried along the ray
+    Vec3 n;         ///< normal at the origin: the surface's (area), ray.d (infinite
+                    ///< lights' disk); zero for point and spot lights
+    float pdfPos;   ///< area density of the origin; 1 for a point light's delta position
+    float pdfDir;   ///< solid-angle density of ray.d; 1 for the delta sun's direction
+};
+
+/// Densities of Light::SampleLe producing a given ray.
+struct LightLePdf {
+    float pdfPos = 0, pdfDir = 0;
+};
+
 class Light {
 public:
     virtual ~Light() = default;
@@ -41,6 +59,21 @@ public:
     /// `wi` for infinite lights. Zero for delta lights.
     virtual float PdfLi(const Vec3& ref, const Vec3& wi, const Vec3& pLight,
                         const Vec3& nLight) const = 0;
+    /// Samples an emitted ray: `uPos` for the origin, `uDir` for the direction, `uc` for
+    /// a discrete choice (a triangle, the side of a two-sided light). Empty when nothing
+    /// is emitted. The estimate L |cos| / (pdfPos pdfDir) of the ray has mean Power().
+    virtual std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir, float uc) const = 0;
+    /// Densities of SampleLe producing `ray` (unit direction of travel), `n` being the
+    /// light's normal at ray.o (area lights). For infinite lights ray.o is any point of
+    /// the ray, and pdfPos is zero when no ray from the emission disk passes through it.
+    /// Delta parts (a point light's position, the delta sun's direction) are reported as
+    /// 1, as in SampleLe: the caller knows that the ray came from the light.
+    virtual LightLePdf PdfLe(const Ray& ray, const Vec3& n) const = 0;
+    /// What leaves the light along the unit direction of travel `w` (from a point of
+    /// normal `n`, area lights): radiance (area, environment, sun disk), intensity
+    /// (point, spot) or irradiance (delta sun, whose direction is not checked). The
+    /// Le(x0 -> x1) of the path integral (path/measurement.h).
+    virtual RGB Emission(const Vec3& n, const Vec3& w) const = 0;
     /// Radiance leaving an emitting surface point with normal `n` in direction `w`
     /// (area lights only; zero otherwise).
     virtual RGB L(const Vec3& n, const Vec3& w) const { (void)n; (void)w; return RGB(0); }

@@ -25,6 +25,13 @@ public:
     /// Solid-angle density of GenerateRay's direction for a uniformly chosen raster
     /// point: 1 / (A cos^3 theta), with A the image area on the plane at distance 1.
     float DirectionPdf(const Vec3& w) const;
+    /// Importance emitted along the unit world direction `w` from the eye (Veach 1997,
+    /// sec. 10.3; pbrt-v3 16.1.1): 1 / (A cos^4 theta) inside the image, 0 outside, so
+    /// that integrating We cos theta against radiance over directions gives the image
+    /// mean. Each pixel's value is (width * height) times that integral restricted to it.
+    float We(const Vec3& w) const;
+    /// A, the area of the image on the plane at distance 1 in front of the eye.
+    float ImagePlaneArea() const { return 4 * tanHalfX_ * tanHalfY_; }
 
     const Vec3& Eye() const { return eye_; }
     const Vec3& Forward() const { return frame_.n; }

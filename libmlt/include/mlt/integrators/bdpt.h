@@ -1,0 +1,35 @@
+#pragma once
+/// Bidirectional path tracing (`bdpt`, Veach 1997 ch. 10) with multiple importance
+/// sampling (power heuristic) over all strategies (s, t), through surfaces and
+/// participating media: light subpaths from every light type, camera subpaths, light
+/// tracing onto the film (t = 1), emitters hit (s = 0), next-event estimation (s = 1)
+/// and inner connections. The pieces live in path/: vertices and densities
+/// (vertex.h), f(x) (measurement.h), random walks (subpath.h), strategies (connect.h),
+/// weights (mis.h).
+///
+/// Each camera sample traces one camera and one light subpath and evaluates every
+/// strategy whose path has at most `max_depth` scattering events. Light-tracing splats
+/// are merged in tile order (integrators/pixel_loop.h), so images are bit-identical
+/// for any thread count. With `--marcher delta` the MIS densities use a deterministic
+/// equidistant march of the same media (path/subpath.h: PdfTransmittance).
+/// Emission of media is collected where camera subpaths scatter, as pt does (no other
+/// strategy samples it).
+
+#include "mlt/integrators/integrator.h"
+#include "mlt/integrators/pixel_loop.h"
+#include "mlt/path/subpath.h"
+
+namespace mlt {
+
+class Bdpt : public Integrator {
+  public:
+    RenderResult Render(const Scene& scene, ThreadPool& pool,
+                        const RenderControl& control) override;
+
+    /// One camera sample in pixel (x, y): returns what goes to that pixel and appends
+    /// the light-tracing splats to `counters.splats`.
+    static RGB SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
+                           Rng& rng, SampleCounters& counters);
+};
+
+}  // namespace mlt

@@ -1,0 +1,52 @@
+#pragma once
+/// The strategies (s, t) of bidirectional path tracing: join the first s vertices of a
+/// light subpath to the first t of a camera subpath (path/subpath.h) and weight the
+/// result by multiple importance sampling (path/mis.h).
+///
+/// - s = 0: the camera subpath ends on an emitter (an area light, or at infinity).
+/// - s = 1: next-event estimation: a light vertex sampled afresh from x_{t-1}
+///   (Light::SampleLi); with t = 1 that is from the eye, and the result is a splat.
+/// - t = 1: light tracing: the light vertex x_{s-1} seen by the eye, a splat.
+/// - otherwise a connection edge between two non-singular vertices.
+///
+/// The unweighted contribution is f(x) / p_{s,t}(x), made of the subpaths' throughputs
+/// and the factors of path/measurement.h at the connection. Transmittance along the
+/// connection edge is estimated by the scene's marcher (MediaSet::Transmittance), the
+/// same that sampled the subpaths.
+
+#include <optional>
+#include <vector>
+
+#include "mlt/path/mis.h"
+#include "mlt/path/subpath.h"
+
+namespace mlt {
+
+struct Contribution {
+    RGB L;               ///< unweighted: f(x) / p_{s,t}(x)
+    double weight = 0;   ///< MIS weight of the strategy for this path
+    bool splat = false;  ///< t = 1: belongs at pRaster, not at the sample's pixel
+    Vec2 pRaster;
+    RGB Tconn{1};  ///< transmittance estimate of the connection edge
+    /// The light vertex of s = 1 (sampled by the connection itself).
+    std::optional<Vertex> sampledLight;
+};
+
+/// Strategy (s, t) for light[0 .. s-1] and camera[0 .. t-1]. For s = 0 on a camera
+/// vertex at infinity, `infiniteLight` names which infinite light (an index into
+/// Scene::Lights()) is evaluated: each is a strategy of its own. Empty when the
+/// strategy does not apply or carries nothing. `densities`, when given, receives the
+/// full path's densities used for the weight.
+std::optional<Contribution> Connect(const WalkContext& ctx,
+                                    const std::vector<Vertex>& light, int s,
+                                    const std::vector<Vertex>& camera, int t,
+                                    int infiniteLight = -1,
+                                    PathDensities* densities = nullptr);
+
+/// The full path of a strategy, light to camera (for tests, and MLT): light[0 .. s-1]
+/// (or the contribution's sampled light when s = 1), then camera[t-1 .. 0].
+std::vector<Vertex> FullPath(const std::vector<Vertex>& light, int s,
+                             const std::vector<Vertex>& camera, int t,
+                             const Contribution& c);
+
+}  // namespace mlt

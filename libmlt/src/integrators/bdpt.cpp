@@ -1,0 +1,77 @@
+#include "mlt/integrators/bdpt.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "mlt/path/connect.h"
+
+namespace mlt {
+namespace {
+
+/// Adds a weighted contribution to the pixel sum or, for t = 1, to the splats.
+void Deposit(const Contribution& c, RGB* L, SampleCounters& counters) {
+    RGB v = c.L * float(c.weight);
+    if (v.IsBlack()) return;
+    if (!c.splat) {
+        *L += v;
+        return;
+    }
+    if (!v.IsFinite() || v.HasNegative()) {
+        ++counters.bad;
+        return;
+    }
+    counters.splats.push_back({c.pRaster, v});
+}
+
+/// Every strategy (s, t) of one pair of subpaths with at most maxDepth scattering events.
+RGB AllStrategies(const WalkContext& ctx, const std::vector<Vertex>& light,
+                  const std::vector<Vertex>& camera, SampleCounters& counters) {
+    const int maxDepth = ctx.scene.Render().maxDepth;
+    RGB L(0);
+    for (int t = 1; t <= int(camera.size()); ++t) {
+        for (int s = 0; s <= int(light.size()); ++s) {
+            int depth = s + t - 2;
+            if (depth < 0 || depth > maxDepth) continue;
+            if (s == 0 && camera[size_t(t - 1)].infinite) {
+                for (int i : ctx.scene.InfiniteLights())
+                    if (auto c = Connect(ctx, light, 0, camera, t, i))
+                        Deposit(*c, &L, counters);
+                continue;
+            }
+            if (auto c = Connect(ctx, light, s, camera, t)) Deposit(*c, &L, counters);
+        }
+    }
+    return L;
+}
+
+}  // namespace
+
+RGB Bdpt::SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
+                      Rng& rng, SampleCounters& counters) {
+    thread_local std::vector<Vertex> camera, light;
+    const int maxDepth = scene.Render().maxDepth;
+    WalkContext ctx{scene, pdfT, rng, counters.rays};
+    Vec2 jitter = rng.Uniform2();
+    CameraSubpath(ctx, Vec2(x + jitter.x, y + jitter.y), maxDepth + 2, &camera);
+    LightSubpath(ctx, maxDepth + 1, &light);
+    RGB L(0);
+    // Emission of media where the camera subpath scattered: no other strategy has it.
+    for (size_t j = 1; j < camera.size(); ++j)
+        if (camera[j].type == VertexType::Medium) L += camera[j].beta * camera[j].mp.Le;
+    return L + AllStrategies(ctx, light, camera, counters);
+}
+
+RenderResult Bdpt::Render(const Scene& scene, ThreadPool& pool,
+                          const RenderControl& control) {
+    PdfTransmittance pdfT(scene);
+    PixelLoopOptions options;
+    options.tilesPerBatch = std::max(16, 4 * pool.Threads());
+    return RenderPixels(
+        scene, pool, control,
+        [&](int x, int y, Rng& rng, SampleCounters& counters) {
+            return SamplePixel(scene, pdfT, x, y, rng, counters);
+        },
+        options);
+}
+
+}  // namespace mlt
