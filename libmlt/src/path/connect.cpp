@@ -30,12 +30,11 @@ RGB PdfT(const WalkContext& ctx, const Vertex& a, const Vertex& b, const RGB& es
     return ctx.pdfT.Edge(a.p, b.p, estimate);
 }
 
-/// The densities of the full path of strategy (s, t): the subpaths' own, then the four
-/// that the connection changes (pbrt-v3 16.3.4), for qs = x_{s-1} and pt = x_s.
-void FillDensities(const WalkContext& ctx, const std::vector<Vertex>& light, int s,
-                   const Vertex* qs, const std::vector<Vertex>& camera, int t,
-                   const Vertex& pt, const RGB& Tc, PathDensities* d) {
-    const Scene& scene = ctx.scene;
+}  // namespace
+
+void ConnectionDensities(const Scene& scene, const std::vector<Vertex>& light, int s,
+                         const Vertex* qs, const std::vector<Vertex>& camera, int t,
+                         const Vertex& pt, const RGB& Tc, PathDensities* d) {
     const int n = s + t;
     d->Resize(n);
     for (int i = 0; i < s; ++i) {
@@ -72,6 +71,8 @@ void FillDensities(const WalkContext& ctx, const std::vector<Vertex>& light, int
     d->delta[0] = 0;           // x_0 emits; how the subpath went on from it is no matter
 }
 
+namespace {
+
 /// s = 0: the camera subpath's last vertex emits.
 std::optional<Contribution> ConnectEmitter(const WalkContext& ctx,
                                            const std::vector<Vertex>& camera, int t,
@@ -87,7 +88,7 @@ std::optional<Contribution> ConnectEmitter(const WalkContext& ctx,
     Contribution c;
     c.L = pt.beta * EmissionFactor(pt, camera[size_t(t - 2)]);
     if (c.L.IsBlack()) return std::nullopt;
-    FillDensities(ctx, {}, 0, nullptr, camera, t, pt, RGB(1), d);
+    ConnectionDensities(ctx.scene, {}, 0, nullptr, camera, t, pt, RGB(1), d);
     c.weight = MisWeight(*d, 0);
     if (pt.infinite) c.sampledLight = pt;
     return c;
@@ -118,7 +119,8 @@ std::optional<Contribution> ConnectEye(const WalkContext& ctx,
     c.Tconn = ConnectionTransmittance(ctx, eye, qs);
     c.L = L * c.Tconn;
     if (c.L.IsBlack()) return std::nullopt;
-    FillDensities(ctx, light, s, &qs, camera, 1, eye, PdfT(ctx, eye, qs, c.Tconn), d);
+    ConnectionDensities(ctx.scene, light, s, &qs, camera, 1, eye,
+                        PdfT(ctx, eye, qs, c.Tconn), d);
     c.weight = MisWeight(*d, s);
     c.splat = true;
     c.pRaster = *raster;
@@ -149,7 +151,8 @@ std::optional<Contribution> ConnectInner(const WalkContext& ctx,
     c.Tconn = ConnectionTransmittance(ctx, pt, qs);
     c.L = L * c.Tconn;
     if (c.L.IsBlack()) return std::nullopt;
-    FillDensities(ctx, light, s, &qs, camera, t, pt, PdfT(ctx, pt, qs, c.Tconn), d);
+    ConnectionDensities(ctx.scene, light, s, &qs, camera, t, pt,
+                        PdfT(ctx, pt, qs, c.Tconn), d);
     c.weight = MisWeight(*d, s);
     return c;
 }

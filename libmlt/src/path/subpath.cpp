@@ -55,58 +55,68 @@ struct Walk {
     Ray ray;
     RGB beta;
     RGB throughput{1};
-    double pdfDir;   // solid-angle density of ray.d at the vertex it leaves
     RGB tPrefix{1};  // transmittance before ray.o (behind an infinite light's disk)
     TransportMode mode;
 };
 
 /// Scatters at the last vertex of `path` (a surface or medium vertex): samples the
-/// next direction, updates the walk, and sets the previous vertex's reverse density.
+/// next direction and updates the walk. Densities wait for the next vertex.
 bool Scatter(const WalkContext& ctx, Walk* walk, std::vector<Vertex>* path) {
     Vertex& v = path->back();
-    const Vertex& prev = (*path)[path->size() - 2];
     Vec3 wo = -walk->ray.d;
     float uc = ctx.rng.Uniform();
     Vec2 u = ctx.rng.Uniform2();
-    double pdfRevDir;
-    Vec3 wi;
+    RGB weight;
     if (v.type == VertexType::Medium) {
-        const MediaSet& media = ctx.scene.Media();
-        std::optional<MediumScatter> ms = media.SampleScatter(v.mp, wo, uc, u);
+        std::optional<MediumScatter> ms =
+            ctx.scene.Media().SampleScatter(v.mp, wo, uc, u);
         if (!ms) return false;
-        RGB w = ms->f / ms->pdf;
-        walk->beta *= w;
-        walk->throughput *= w;
-        walk->pdfDir = ms->pdf;
-        pdfRevDir = media.ScatterPdf(v.mp, ms->wi, wo);
-        wi = ms->wi;
-        walk->ray = Ray(v.p, wi);
+        weight = ms->f / ms->pdf;
+        walk->ray = Ray(v.p, ms->wi);
     } else {
-        Vec3 woLocal = v.frame.ToLocal(wo);
-        std::optional<BsdfSample> bs = v.bsdf->Sample(woLocal, uc, u, walk->mode);
+        std::optional<BsdfSample> bs =
+            v.bsdf->Sample(v.frame.ToLocal(wo), uc, u, walk->mode);
         if (!bs || bs->pdf == 0) return false;
-        RGB w = bs->f * (std::abs(bs->wi.z) / bs->pdf);
-        walk->beta *= w;
-        walk->throughput *= w;
-        walk->pdfDir = bs->pdf;
+        weight = bs->f * (std::abs(bs->wi.z) / bs->pdf);
         if (bs->singular) {
             v.delta = true;
             v.fDelta = bs->f;
             v.deltaPdf = bs->pdf;
-            pdfRevDir = bs->pdf;  // Fresnel terms are the same both ways
-        } else {
-            TransportMode adjoint = walk->mode == TransportMode::Radiance
-                                        ? TransportMode::Importance
-                                        : TransportMode::Radiance;
-            pdfRevDir = v.bsdf->Pdf(bs->wi, woLocal, adjoint);
         }
-        wi = Normalize(v.frame.ToWorld(bs->wi));
-        walk->ray = SpawnRay(v.p, v.ng, wi);
+        walk->ray = SpawnRay(v.p, v.ng, Normalize(v.frame.ToWorld(bs->wi)));
     }
-    if (walk->beta.IsBlack() || !walk->beta.IsFinite()) return false;
-    if (prev.type != VertexType::Camera)
-        (*path)[path->size() - 2].pdfRev = ConvertDensity(pdfRevDir, v, prev, v.T);
-    return true;
+    walk->beta *= weight;
+    walk->throughput *= weight;
+    return !walk->beta.IsBlack() && walk->beta.IsFinite();
+}
+
+/// Densities between the new last vertex of `path` and the two before it, from their
+/// positions (not from the offset ray), so that they are a function of the path alone:
+/// pdfFwd of the new vertex, and pdfRev of the one two back (sampled from the middle
+/// one coming from the new one). Singular scattering counts its lobe probability both
+/// ways (Fresnel terms are the same in both directions).
+void LinkDensities(const WalkContext& ctx, TransportMode mode,
+                   std::vector<Vertex>* path) {
+    const size_t k = path->size() - 1;
+    Vertex& v = (*path)[k];
+    Vertex& mid = (*path)[k - 1];
+    Vertex* back = k >= 2 ? &(*path)[k - 2] : nullptr;
+    TransportMode adjoint = mode == TransportMode::Radiance ? TransportMode::Importance
+                                                            : TransportMode::Radiance;
+    if (mid.delta) {
+        // Each way with its own Fresnel term (equal in exact arithmetic).
+        if (back) {
+            Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
+            mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
+            back->pdfRev = ConvertDensity(SingularLobePdf(mid, toNew, toBack, adjoint), mid,
+                                          *back, mid.T);
+        }
+        v.pdfFwd = ConvertDensity(mid.deltaPdf, mid, v, v.T);
+        return;
+    }
+    v.pdfFwd = PdfTo(ctx.scene, mid, back, v, v.T, mode);
+    if (back && back->type != VertexType::Camera)
+        back->pdfRev = PdfTo(ctx.scene, mid, &v, *back, mid.T, adjoint);
 }
 
 /// Appends the light vertex at infinity that an escaping camera ray reaches.
@@ -118,9 +128,9 @@ void AddEscapeVertex(const WalkContext& ctx, const Walk& walk, const RGB& T,
     v.wInf = -walk.ray.d;
     v.p = walk.ray.o + walk.ray.d * (2 * Length(ctx.scene.Bounds().Extent()) + 1);
     v.beta = walk.beta;
-    v.T = ctx.pdfT.ToInfinity(walk.ray.o, walk.ray.d, T);
-    v.pdfFwd = ConvertDensity(walk.pdfDir, path->back(), v, v.T);
+    v.T = ctx.pdfT.ToInfinity(path->back().p, walk.ray.d, T);
     path->push_back(v);
+    LinkDensities(ctx, walk.mode, path);
 }
 
 /// Extends `path` by free flights and scattering until it has `maxVertices` vertices,
@@ -151,8 +161,8 @@ void RandomWalk(const WalkContext& ctx, Walk walk, size_t maxVertices,
         RGB T = walk.tPrefix * ff.T;
         v.T = prev.infinite ? ctx.pdfT.ToInfinity(v.p, -walk.ray.d, T)
                             : ctx.pdfT.Edge(prev.p, v.p, T);
-        v.pdfFwd = ConvertDensity(walk.pdfDir, prev, v, v.T);
         path->push_back(v);
+        LinkDensities(ctx, walk.mode, path);
         walk.tPrefix = RGB(1);
         if (path->size() >= maxVertices) return;
         if (!Scatter(ctx, &walk, path)) return;
@@ -171,9 +181,9 @@ int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
     Walk walk;
     walk.ray = camera.GenerateRay(pRaster);
     walk.beta = RGB(1);
-    walk.pdfDir = camera.DirectionPdf(walk.ray.d);
     walk.mode = TransportMode::Radiance;
-    if (walk.pdfDir > 0) RandomWalk(ctx, walk, size_t(maxVertices), path);
+    if (camera.DirectionPdf(walk.ray.d) > 0)
+        RandomWalk(ctx, walk, size_t(maxVertices), path);
     return int(path->size());
 }
 
@@ -202,7 +212,6 @@ std::optional<Walk> StartLightSubpath(const WalkContext& ctx, std::vector<Vertex
 
     Walk walk;
     walk.mode = TransportMode::Importance;
-    walk.pdfDir = le->pdfDir;
     walk.beta = le->L * (CosAt(v, le->ray.d) / (choice.pmf * le->pdfPos * le->pdfDir));
     walk.ray = v.infinite ? le->ray : SpawnRay(v.p, v.ng, le->ray.d);
     if (v.infinite && ctx.scene.HasMedia()) {

@@ -84,6 +84,18 @@ double ScatterPdf(const Scene& scene, const Vertex& v, const Vec3& wo, const Vec
 
 }  // namespace
 
+float SingularLobePdf(const Vertex& v, const Vec3& wo, const Vec3& wi,
+                      TransportMode mode) {
+    Vec3 woLocal = v.frame.ToLocal(wo), wiLocal = v.frame.ToLocal(wi);
+    // uLobe = 0 takes the first lobe (reflection), the largest uLobe the last one.
+    for (float uLobe : {0.0f, kOneMinusEpsilon}) {
+        std::optional<BsdfSample> bs =
+            v.bsdf->Sample(woLocal, uLobe, Vec2(0.5f, 0.5f), mode);
+        if (bs && bs->wi.z * wiLocal.z > 0) return bs->pdf;
+    }
+    return 0;
+}
+
 double PdfTo(const Scene& scene, const Vertex& v, const Vertex* prev, const Vertex& next,
              const RGB& T, TransportMode mode) {
     if (v.type == VertexType::Camera) {

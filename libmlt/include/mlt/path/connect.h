@@ -43,6 +43,15 @@ std::optional<Contribution> Connect(const WalkContext& ctx,
                                     int infiniteLight = -1,
                                     PathDensities* densities = nullptr);
 
+/// The densities of the full path of strategy (s, t) that joins qs = x_{s-1} (the
+/// last of light[0 .. s-1], or a light vertex sampled for s = 1; null for s = 0) to
+/// pt = x_s (the last of camera[0 .. t-1]): the subpaths' own pdfFwd and pdfRev, then
+/// the four densities the connection changes (pbrt-v3 16.3.4), with `Tc` the
+/// transmittance of the connection edge for densities (PdfTransmittance).
+void ConnectionDensities(const Scene& scene, const std::vector<Vertex>& light, int s,
+                         const Vertex* qs, const std::vector<Vertex>& camera, int t,
+                         const Vertex& pt, const RGB& Tc, PathDensities* d);
+
 /// The full path of a strategy, light to camera (for tests, and MLT): light[0 .. s-1]
 /// (or the contribution's sampled light when s = 1), then camera[t-1 .. 0].
 std::vector<Vertex> FullPath(const std::vector<Vertex>& light, int s,

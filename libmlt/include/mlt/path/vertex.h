@@ -79,6 +79,11 @@ double PropagationDensity(const Vertex& to, const RGB& T);
 /// when `to` is a delta light.
 double ConvertDensity(double pdfDir, const Vertex& from, const Vertex& to, const RGB& T);
 
+/// Probability of the singular lobe of the surface vertex `v` that scatters the unit
+/// world direction wo into wi (the lobe on wi's side): Fresnel reflectance or
+/// transmittance for glass, 1 for a mirror; 0 when no lobe goes that way.
+float SingularLobePdf(const Vertex& v, const Vec3& wo, const Vec3& wi,
+                      TransportMode mode);
 /// Density with which `v` (reached from `prev`; null for the first vertex of a
 /// subpath) samples `next` through an edge of transmittance T: the camera's ray
 /// density, a light's emission density, a BSDF or phase density; `mode` says which
