@@ -5,7 +5,8 @@
 //   relative); the brute force multiplies, vertex by vertex, the light pmf, the
 //   emission, camera, BSDF and phase densities, |cos| / d^2 and the closed-form
 //   propagation densities avg(sigma_t T) and avg(T);
-// - BDPT's MIS weight equals the power heuristic of the brute-force densities;
+// - BDPT's MIS weight equals the power heuristic of the brute-force densities, and
+//   its O(1) evaluation (subpath partial sums) equals the plain loop of path/mis.h;
 // - the MIS weights BDPT computes for one path, split in turn at each of its
 //   strategies, sum to 1;
 // - f(x) / p_{s,t}(x) (path/measurement.h with brute-force densities) equals BDPT's
@@ -225,6 +226,7 @@ double ResplitWeight(const Scene& scene, const BruteForce& bf,
 
 struct Stats {
     double maxPdfError = 0, maxWeightError = 0, maxSumError = 0, maxFError = 0;
+    double maxFastError = 0;
     std::map<std::string, int> counts;
     bool printed = false;
 };
@@ -252,6 +254,11 @@ void CheckPath(const Scene& scene, const BruteForce& bf, const std::vector<Verte
                       << bf.LightSide(x, i) << "   pE " << d.pE[i] << " vs "
                       << bf.CameraSide(x, i) << "\n";
     }
+    // BDPT's O(1) weight (subpath partial sums) against the plain O(n) loop.
+    double wLoop = MisWeight(d, s);
+    st->maxFastError = std::max(st->maxFastError, std::abs(c.weight - wLoop));
+    EXPECT_NEAR(c.weight, wLoop, 1e-9 + 1e-9 * wLoop)
+        << "(s=" << s << ", t=" << n - s << ")";
     double wBrute = brute[s] * brute[s] / sum2;
     st->maxWeightError = std::max(st->maxWeightError, std::abs(c.weight - wBrute));
     EXPECT_NEAR(c.weight, wBrute, 1e-4) << "(s=" << s << ", t=" << n - s << ")";
@@ -320,7 +327,8 @@ TEST(BdptPdf, StrategyDensitiesMatchBruteForceAndWeightsSumToOne) {
     std::cout << "[bdpt pdf] max relative density error " << st.maxPdfError
               << ", max weight error " << st.maxWeightError
               << ", max |sum of weights - 1| " << st.maxSumError
-              << ", max relative f/p error " << st.maxFError << "\n";
+              << ", max relative f/p error " << st.maxFError
+              << ", max |O(1) weight - loop weight| " << st.maxFastError << "\n";
     for (auto& [k, v] : st.counts) std::cout << "[bdpt pdf]   " << k << ": " << v << "\n";
     for (const char* k :
          {"light: area", "light: point", "light: spot", "light: environment",

@@ -32,6 +32,85 @@ RGB PdfT(const WalkContext& ctx, const Vertex& a, const Vertex& b, const RGB& es
 
 }  // namespace
 
+namespace {
+
+/// The densities a connection changes (pbrt-v3 16.3.4), for qs = x_{s-1}, pt = x_s.
+struct ConnectionChange {
+    double qsE = 0;       // pE[s-1]: qs sampled from the camera side (s >= 1)
+    double qsMinusE = 0;  // pE[s-2] (s >= 2)
+    double ptL = 0;       // pL[s]: pt from the light side (for s = 0 its origin density)
+    double ptMinusL = 0;  // pL[s+1] (t >= 2)
+};
+
+ConnectionChange ChangedDensities(const Scene& scene, const std::vector<Vertex>& light,
+                                  int s, const Vertex* qs,
+                                  const std::vector<Vertex>& camera, int t,
+                                  const Vertex& pt, const RGB& Tc) {
+    ConnectionChange c;
+    const Vertex* ptMinus = t >= 2 ? &camera[size_t(t - 2)] : nullptr;
+    if (s >= 1) {
+        c.qsE = PdfTo(scene, pt, ptMinus, *qs, Tc, TransportMode::Radiance);
+        if (s >= 2)
+            c.qsMinusE = PdfTo(scene, *qs, &pt, light[size_t(s - 2)], qs->T,
+                               TransportMode::Radiance);
+    }
+    if (s == 0) {
+        c.ptL = LightOriginDensity(scene, pt);
+        if (ptMinus) c.ptMinusL = LightDensityOfNext(scene, pt, *ptMinus, pt.T);
+    } else {
+        const Vertex* qsMinus = s >= 2 ? &light[size_t(s - 2)] : nullptr;
+        c.ptL = PdfTo(scene, *qs, qsMinus, pt, Tc, TransportMode::Importance);
+        if (ptMinus)
+            c.ptMinusL = PdfTo(scene, pt, qs, *ptMinus, pt.T, TransportMode::Importance);
+    }
+    if (t == 1) c.ptL = 0;  // the pinhole cannot be hit
+    if (t == 2) c.ptMinusL = 0;
+    return c;
+}
+
+/// r^2 (possible + inner): one more strategy nested around the ones further out.
+double Nest(double num, double den, bool possible, double inner) {
+    if (num == 0) return 0;
+    if (!(den > 0)) return kInfinity;
+    double r = num / den;
+    return r * r * ((possible ? 1 : 0) + inner);
+}
+
+/// The power-heuristic weight of strategy (s, t) from the changed densities and the
+/// subpaths' partial sums (Vertex::misSum), in O(1). Equals MisWeight (path/mis.h).
+double FastMisWeight(const std::vector<Vertex>& light, int s, const Vertex* qs,
+                     const std::vector<Vertex>& camera, int t, const Vertex& pt,
+                     const ConnectionChange& c) {
+    // Light side: strategies s-1, s-2, then those the light subpath summed already.
+    // x0 counts as non-singular (it emits); qs and pt are non-singular by now.
+    auto singular = [&](int k) { return k > 0 && light[size_t(k)].delta; };
+    double lightSum = 0, cameraSum = 0;
+    if (s >= 1) {
+        double inner = 0;
+        if (s >= 2) {
+            bool possible = !singular(s - 2) && (s == 2 || !singular(s - 3));
+            double further = s >= 3 ? light[size_t(s - 3)].misSum : 0;
+            inner = Nest(c.qsMinusE, light[size_t(s - 2)].pdfFwd, possible, further);
+        }
+        lightSum = Nest(c.qsE, qs->pdfFwd, s == 1 || !singular(s - 2), inner);
+    }
+    // Camera side: strategies s+1, s+2, then the camera subpath's sums.
+    if (t >= 2) {
+        const Vertex& ptMinus = camera[size_t(t - 2)];
+        double inner = 0;
+        if (t >= 3) {
+            bool possible = !ptMinus.delta && !camera[size_t(t - 3)].delta;
+            inner =
+                Nest(c.ptMinusL, ptMinus.pdfFwd, possible, camera[size_t(t - 3)].misSum);
+        }
+        cameraSum = Nest(c.ptL, pt.pdfFwd, !ptMinus.delta, inner);
+    }
+    double sum = 1 + lightSum + cameraSum;
+    return std::isfinite(sum) ? 1 / sum : 0;
+}
+
+}  // namespace
+
 void ConnectionDensities(const Scene& scene, const std::vector<Vertex>& light, int s,
                          const Vertex* qs, const std::vector<Vertex>& camera, int t,
                          const Vertex& pt, const RGB& Tc, PathDensities* d) {
@@ -49,29 +128,26 @@ void ConnectionDensities(const Scene& scene, const std::vector<Vertex>& light, i
         d->pL[size_t(n - 1 - j)] = v.pdfRev;
         d->delta[size_t(n - 1 - j)] = v.delta;
     }
-    const Vertex* ptMinus = t >= 2 ? &camera[size_t(t - 2)] : nullptr;
-    if (s >= 1) {
-        d->pE[size_t(s - 1)] =
-            PdfTo(scene, pt, ptMinus, *qs, Tc, TransportMode::Radiance);
-        if (s >= 2)
-            d->pE[size_t(s - 2)] = PdfTo(scene, *qs, &pt, light[size_t(s - 2)], qs->T,
-                                         TransportMode::Radiance);
-    }
-    if (s == 0) {
-        d->pL[0] = LightOriginDensity(scene, pt);
-        if (ptMinus) d->pL[1] = LightDensityOfNext(scene, pt, *ptMinus, pt.T);
-    } else {
-        const Vertex* qsMinus = s >= 2 ? &light[size_t(s - 2)] : nullptr;
-        d->pL[size_t(s)] = PdfTo(scene, *qs, qsMinus, pt, Tc, TransportMode::Importance);
-        if (ptMinus)
-            d->pL[size_t(s + 1)] =
-                PdfTo(scene, pt, qs, *ptMinus, pt.T, TransportMode::Importance);
-    }
+    ConnectionChange c = ChangedDensities(scene, light, s, qs, camera, t, pt, Tc);
+    if (s >= 1) d->pE[size_t(s - 1)] = c.qsE;
+    if (s >= 2) d->pE[size_t(s - 2)] = c.qsMinusE;
+    d->pL[size_t(s)] = c.ptL;
+    if (t >= 2) d->pL[size_t(s + 1)] = c.ptMinusL;
     d->pL[size_t(n - 1)] = 0;  // the pinhole cannot be hit
     d->delta[0] = 0;           // x_0 emits; how the subpath went on from it is no matter
 }
 
 namespace {
+
+/// The MIS weight of strategy (s, t) in O(1); the full path's densities too when `d`
+/// is given (tests).
+double Weigh(const Scene& scene, const std::vector<Vertex>& light, int s,
+             const Vertex* qs, const std::vector<Vertex>& camera, int t, const Vertex& pt,
+             const RGB& Tc, PathDensities* d) {
+    if (d) ConnectionDensities(scene, light, s, qs, camera, t, pt, Tc, d);
+    ConnectionChange c = ChangedDensities(scene, light, s, qs, camera, t, pt, Tc);
+    return FastMisWeight(light, s, qs, camera, t, pt, c);
+}
 
 /// s = 0: the camera subpath's last vertex emits.
 std::optional<Contribution> ConnectEmitter(const WalkContext& ctx,
@@ -88,8 +164,7 @@ std::optional<Contribution> ConnectEmitter(const WalkContext& ctx,
     Contribution c;
     c.L = pt.beta * EmissionFactor(pt, camera[size_t(t - 2)]);
     if (c.L.IsBlack()) return std::nullopt;
-    ConnectionDensities(ctx.scene, {}, 0, nullptr, camera, t, pt, RGB(1), d);
-    c.weight = MisWeight(*d, 0);
+    c.weight = Weigh(ctx.scene, {}, 0, nullptr, camera, t, pt, RGB(1), d);
     if (pt.infinite) c.sampledLight = pt;
     return c;
 }
@@ -119,9 +194,8 @@ std::optional<Contribution> ConnectEye(const WalkContext& ctx,
     c.Tconn = ConnectionTransmittance(ctx, eye, qs);
     c.L = L * c.Tconn;
     if (c.L.IsBlack()) return std::nullopt;
-    ConnectionDensities(ctx.scene, light, s, &qs, camera, 1, eye,
-                        PdfT(ctx, eye, qs, c.Tconn), d);
-    c.weight = MisWeight(*d, s);
+    c.weight =
+        Weigh(ctx.scene, light, s, &qs, camera, 1, eye, PdfT(ctx, eye, qs, c.Tconn), d);
     c.splat = true;
     c.pRaster = *raster;
     return c;
@@ -151,9 +225,8 @@ std::optional<Contribution> ConnectInner(const WalkContext& ctx,
     c.Tconn = ConnectionTransmittance(ctx, pt, qs);
     c.L = L * c.Tconn;
     if (c.L.IsBlack()) return std::nullopt;
-    ConnectionDensities(ctx.scene, light, s, &qs, camera, t, pt,
-                        PdfT(ctx, pt, qs, c.Tconn), d);
-    c.weight = MisWeight(*d, s);
+    c.weight =
+        Weigh(ctx.scene, light, s, &qs, camera, t, pt, PdfT(ctx, pt, qs, c.Tconn), d);
     return c;
 }
 
@@ -163,8 +236,7 @@ std::optional<Contribution> Connect(const WalkContext& ctx,
                                     const std::vector<Vertex>& light, int s,
                                     const std::vector<Vertex>& camera, int t,
                                     int infiniteLight, PathDensities* densities) {
-    thread_local PathDensities scratch;
-    PathDensities* d = densities ? densities : &scratch;
+    PathDensities* d = densities;
     if (t < 1 || s < 0 || t > int(camera.size()) || s > int(light.size()))
         return std::nullopt;
     if (s == 0)

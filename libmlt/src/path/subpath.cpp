@@ -108,8 +108,8 @@ void LinkDensities(const WalkContext& ctx, TransportMode mode,
         if (back) {
             Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
             mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
-            back->pdfRev = ConvertDensity(SingularLobePdf(mid, toNew, toBack, adjoint), mid,
-                                          *back, mid.T);
+            back->pdfRev = ConvertDensity(SingularLobePdf(mid, toNew, toBack, adjoint),
+                                          mid, *back, mid.T);
         }
         v.pdfFwd = ConvertDensity(mid.deltaPdf, mid, v, v.T);
         return;
@@ -184,6 +184,7 @@ int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
     walk.mode = TransportMode::Radiance;
     if (camera.DirectionPdf(walk.ray.d) > 0)
         RandomWalk(ctx, walk, size_t(maxVertices), path);
+    AccumulateMisSums(true, path);
     return int(path->size());
 }
 
@@ -231,13 +232,37 @@ int LightSubpath(const WalkContext& ctx, int maxVertices, std::vector<Vertex>* p
     if (maxVertices < 1) return 0;
     std::optional<Walk> walk = StartLightSubpath(ctx, path);
     if (!walk) return 0;
-    if (walk->beta.IsBlack()) return 1;
+    if (walk->beta.IsBlack()) {
+        AccumulateMisSums(false, path);
+        return 1;
+    }
     RandomWalk(ctx, *walk, size_t(maxVertices), path);
     // From a light at infinity the next vertex is a disk point, then straight on.
     if (path->size() > 1 && (*path)[0].infinite)
         (*path)[1].pdfFwd =
             LightDensityOfNext(ctx.scene, (*path)[0], (*path)[1], (*path)[1].T);
+    AccumulateMisSums(false, path);
     return int(path->size());
+}
+
+void AccumulateMisSums(bool cameraSubpath, std::vector<Vertex>* path) {
+    double sum = 0;
+    for (size_t k = 0; k < path->size(); ++k) {
+        Vertex& v = (*path)[k];
+        if (cameraSubpath && k == 0) {
+            v.misSum = 0;  // the pinhole cannot be hit
+            continue;
+        }
+        bool previousDelta = k > 0 && (*path)[k - 1].delta && (cameraSubpath || k > 1);
+        bool possible = (k == 0 || !v.delta) && !previousDelta;
+        if (!(v.pdfFwd > 0)) {
+            sum = kInfinity;
+        } else {
+            double r = v.pdfRev / v.pdfFwd;
+            sum = r == 0 ? 0 : r * r * ((possible ? 1 : 0) + sum);
+        }
+        v.misSum = sum;
+    }
 }
 
 std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref) {

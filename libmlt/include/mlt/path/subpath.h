@@ -52,6 +52,14 @@ int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
 /// number of vertices (0 when the light emits nothing).
 int LightSubpath(const WalkContext& ctx, int maxVertices, std::vector<Vertex>* path);
 
+/// Fills Vertex::misSum along a subpath once its densities are final (both subpath
+/// functions call it): with r_k = pdfRev_k / pdfFwd_k and c_k whether a connection
+/// between vertex k and the one before it is possible (light subpaths: x0 counts as
+/// non-singular, and k = 0 stands for hitting x0; the camera's k = 0 is the pinhole,
+/// misSum 0), misSum_k = r_k^2 (c_k + misSum_{k-1}). The power heuristic of a
+/// connection then costs O(1) instead of O(path length) (path/connect.cpp).
+void AccumulateMisSums(bool cameraSubpath, std::vector<Vertex>* path);
+
 /// The light subpath vertex x0 for a light sampled from `ref` (Light::SampleLi), as
 /// next-event estimation picks it; its beta is Le / (pmf * solid-angle density), the
 /// emission towards `ref` included. Empty when nothing arrives.

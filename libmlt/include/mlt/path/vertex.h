@@ -45,6 +45,10 @@ struct Vertex {
                          ///< previous vertex of its subpath
     double pdfFwd = 0;   ///< density of this vertex as its subpath sampled it
     double pdfRev = 0;   ///< density of this vertex sampled from the other side
+    /// The subpath's partial MIS sum up to this vertex (AccumulateMisSums in
+    /// path/subpath.h): what the strategies that move this vertex and those before it
+    /// to the other side add to the power heuristic's denominator, relative to p_s.
+    double misSum = 0;
 
     bool IsOnSurface() const {
         return type == VertexType::Surface || LengthSquared(ng) > 0;
