@@ -30,16 +30,23 @@ static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& sp
                            Visit&& visit) {
     const float tEntry = spans.front().t0;
     const float offset = method == MarchMethod::RandomOffset ? rng.Uniform() : 0.5f;
-    for (const MediaSet::Span& s : spans) {
+    for (size_t k = 0; k < spans.size(); ++k) {
+        const MediaSet::Span& s = spans[k];
         if (s.constant) {
             float x = 0.5f * (s.t0 + s.t1);
             if (!visit(s.t0, s.t1, x, sigmaAt(ray(x), s.mask), s.mask)) return;
             continue;
         }
+        // Marching needs no majorants: touching spans of the same media are one run, so
+        // that span ends (one per macro cell) do not split segments.
+        float t1 = s.t1;
+        while (k + 1 < spans.size() && !spans[k + 1].constant && spans[k + 1].mask == s.mask &&
+               spans[k + 1].t0 <= t1)
+            t1 = spans[++k].t1;
         for (double i = std::floor((s.t0 - tEntry) / step);; i += 1) {
             float a = std::max(s.t0, float(tEntry + i * step));
-            float b = std::min(s.t1, float(tEntry + (i + 1) * step));
-            if (a >= s.t1) break;
+            float b = std::min(t1, float(tEntry + (i + 1) * step));
+            if (a >= t1) break;
             if (b <= a) continue;
             float u = method == MarchMethod::Stratified ? rng.Uniform() : offset;
             float x = a + u * (b - a);
