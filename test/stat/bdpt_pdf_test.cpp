@@ -73,7 +73,8 @@ const std::vector<MediumBox> kMedia = {
 /// The densities of a light-to-camera path from first principles.
 class BruteForce {
   public:
-    explicit BruteForce(const Scene& scene) : scene_(scene) {}
+    BruteForce(const Scene& scene, std::vector<MediumBox> media)
+        : scene_(scene), media_(std::move(media)) {}
 
     /// Closed-form transmittance of the edge (to infinity when b is at infinity).
     RGB Tr(const Vertex& a, const Vertex& b) const {
@@ -82,7 +83,7 @@ class BruteForce {
         Vec3 d = other.infinite ? -other.wInf : other.p - o;
         float tMax = other.infinite ? kInfinity : 1.0f;
         RGB tau(0);
-        for (const MediumBox& m : kMedia) {
+        for (const MediumBox& m : media_) {
             float t0, t1;
             if (m.box.Intersect(Ray(o, d, tMax), &t0, &t1)) {
                 float len = (t1 - t0) * Length(d);
@@ -136,7 +137,7 @@ class BruteForce {
     }
     double SigmaTAvg(const Vertex& v, const RGB& T) const {
         RGB s(0);
-        for (const MediumBox& m : kMedia)
+        for (const MediumBox& m : media_)
             if (m.box.Contains(v.p)) s += m.sigma_t;
         return double((s * T).Average());
     }
@@ -187,6 +188,7 @@ class BruteForce {
         return 0;
     }
     const Scene& scene_;
+    std::vector<MediumBox> media_;
 };
 
 std::string LightName(const Vertex& x0) {
@@ -293,19 +295,21 @@ void Count(const std::vector<Vertex>& x, int s, Stats* st) {
     if (singular) st->counts["singular vertices"]++;
 }
 
-TEST(BdptPdf, StrategyDensitiesMatchBruteForceAndWeightsSumToOne) {
-    SceneDesc desc = ParseSceneString(kScene, "bdpt_pdf_test.json", ".");
+/// Samples subpaths in the scene, checks every strategy of every pair.
+Stats CheckScene(const char* json, std::vector<MediumBox> media, int samples) {
+    SceneDesc desc = ParseSceneString(json, "bdpt_pdf_test.json", ".");
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
     PdfTransmittance pdfT(*scene);
-    BruteForce bf(*scene);
+    BruteForce bf(*scene, std::move(media));
     Stats st;
     std::vector<Vertex> camera, light;
     const int maxDepth = scene->Render().maxDepth;
-    for (int sample = 0; sample < 4000; ++sample) {
+    const Camera& cam = scene->GetCamera();
+    for (int sample = 0; sample < samples; ++sample) {
         Rng rng(HashSeed(17, uint64_t(sample)));
         uint64_t rays = 0;
         WalkContext ctx{*scene, pdfT, rng, rays};
-        Vec2 raster(rng.Uniform() * 64, rng.Uniform() * 48);
+        Vec2 raster(rng.Uniform() * cam.Width(), rng.Uniform() * cam.Height());
         CameraSubpath(ctx, raster, maxDepth + 2, &camera);
         LightSubpath(ctx, maxDepth + 1, &light);
         for (int t = 1; t <= int(camera.size()); ++t)
@@ -322,19 +326,44 @@ TEST(BdptPdf, StrategyDensitiesMatchBruteForceAndWeightsSumToOne) {
                     Count(x, s, &st);
                 }
             }
-        if (HasFailure()) break;
+        if (::testing::Test::HasFailure()) break;
     }
+    return st;
+}
+
+void Print(const Stats& st) {
     std::cout << "[bdpt pdf] max relative density error " << st.maxPdfError
               << ", max weight error " << st.maxWeightError
               << ", max |sum of weights - 1| " << st.maxSumError
               << ", max relative f/p error " << st.maxFError
               << ", max |O(1) weight - loop weight| " << st.maxFastError << "\n";
     for (auto& [k, v] : st.counts) std::cout << "[bdpt pdf]   " << k << ": " << v << "\n";
+}
+
+TEST(BdptPdf, StrategyDensitiesMatchBruteForceAndWeightsSumToOne) {
+    Stats st = CheckScene(kScene, kMedia, 4000);
+    Print(st);
     for (const char* k :
          {"light: area", "light: point", "light: spot", "light: environment",
           "light: sun (delta)", "light: sun (disk)", "s = 0", "s = 1", "t = 1", "inner",
           "medium vertices", "singular vertices"})
         EXPECT_GE(st.counts[k], 20) << k;
+}
+
+// Long paths in a dense medium: the medium furnace of medium_furnace_test.cpp.
+TEST(BdptPdf, LongPathsInADenseMedium) {
+    const char* json = R"({
+      "camera": { "eye": [0.1, 0.2, -0.1], "look_at": [1, 0.3, 0.5], "up": [0, 1, 0], "fov": 70 },
+      "film": { "width": 24, "height": 24 },
+      "render": { "integrator": "bdpt", "spp": 1, "max_depth": 14, "seed": 3 },
+      "materials": { "black": { "type": "lambert", "albedo": 0 } },
+      "shapes": [ { "type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "flip_normals": true,
+                    "material": "black", "emission": 0.75 } ],
+      "media": [ { "type": "homogeneous", "sigma_s": 2, "phase": { "type": "hg", "g": -0.3 } } ]
+    })";
+    Stats st = CheckScene(json, {{AABB(Vec3(-1e30f), Vec3(1e30f)), RGB(2)}}, 1000);
+    Print(st);
+    EXPECT_GE(st.counts["inner"], 1000);
 }
 
 }  // namespace
