@@ -7,32 +7,18 @@
 #include "mlt/core/frame.h"
 #include "mlt/core/math.h"
 #include "mlt/core/sampling.h"
+#include "phase_angles.h"
 
 namespace mlt {
 namespace {
 
+using phase::AngleCosines;
+using phase::CosinesOf;
+using phase::IncidentDirection;
+
 /// Below this |k| the mean cosine is summed as a series: the closed form cancels.
 constexpr double kSeriesBelow = 0.05;
 
-/// 1 - cos theta and 1 + cos theta, cos theta = -dot(wo, wi), as |wo + wi|^2 / 2 and
-/// |wo - wi|^2 / 2: accurate near both poles, where 1 + dot(wo, wi) would cancel, and
-/// symmetric in wo and wi bit for bit.
-struct AngleCosines {
-    float oneMinus, onePlus;
-};
-
-AngleCosines CosinesOf(const Vec3& wo, const Vec3& wi) {
-    return {std::min(2.0f, 0.5f * LengthSquared(wo + wi)),
-            std::min(2.0f, 0.5f * LengthSquared(wo - wi))};
-}
-
-/// The wi at angle theta (given by 1 -+ cos theta) from -wo, at azimuth 2 pi uPhi.
-Vec3 IncidentDirection(const Vec3& wo, AngleCosines c, float uPhi) {
-    float cosTheta = c.oneMinus < 1 ? 1 - c.oneMinus : c.onePlus - 1;
-    float sinTheta = SafeSqrt(c.oneMinus * c.onePlus);
-    Vec3 local = SphericalDirection(sinTheta, cosTheta, 2 * kPi * uPhi);
-    return Frame::FromZ(-wo).ToWorld(local);
-}
 
 /// E[mu] = 2 pi int_{-1}^{1} mu p_k(mu) dmu. With s = 1 - k mu it is (1 - k^2) / (2 k^2)
 /// times int_{1-k}^{1+k} (1/s^2 - 1/s) ds, whence 1/k - (1 - k^2) atanh(k) / k^2; near
