@@ -52,10 +52,12 @@ TriangleMesh DropDegenerate(TriangleMesh mesh) {
 Shape::Shape(TriangleMesh mesh) : data_(DropDegenerate(std::move(mesh))) {
     const TriangleMesh& m = Mesh();
     std::vector<double> areas(m.TriangleCount());
+    triangles_.reserve(m.TriangleCount());
     double total = 0;
     for (size_t t = 0; t < areas.size(); ++t) {
         areas[t] = 0.5 * Length(TriangleCross(m, t));
         total += areas[t];
+        triangles_.push_back(MakeTriangleInfo(m, t));
     }
     if (!areas.empty()) triangleAreas_ = Distribution1D(areas);
     area_ = float(total);
@@ -102,46 +104,63 @@ Vec3 Shape::Normal(uint32_t prim, const Vec3& p) const {
         Vec3 n = Normalize(p - s.center);
         return s.flipNormals ? -n : n;
     }
-    MLT_DCHECK(prim < Mesh().TriangleCount());
-    Vec3d c = TriangleCross(Mesh(), prim);
-    double len = Length(c);
-    return Vec3(float(c.x / len), float(c.y / len), float(c.z / len));
+    MLT_DCHECK(prim < triangles_.size());
+    return TriangleNormal(prim);
+}
+
+Shape::TriangleInfo Shape::MakeTriangleInfo(const TriangleMesh& m, size_t tri) {
+    Vec3d v[3];
+    double vmax = 0;
+    for (int k = 0; k < 3; ++k) {
+        const Vec3& p = m.positions[m.indices[3 * tri + k]];
+        v[k] = ToDouble(p);
+        vmax = std::max(vmax, double(MaxComponent(Abs(p))));
+    }
+    Vec3d c = TriangleCross(m, tri);
+    double twiceArea = Length(c);
+    TriangleInfo info;
+    info.n = Vec3(float(c.x / twiceArea), float(c.y / twiceArea), float(c.z / twiceArea));
+    // Weight b_k is the distance to the opposite edge e_k over the height 2A / |e_k|.
+    // Keep every distance >= 4 ulps of the coordinates: 2 for rounding the point, 2
+    // for rounding the ray origin offset from it.
+    double margin = 0x1p-21 * vmax;
+    for (int k = 0; k < 3; ++k) {
+        const Vec3d& a = v[(k + 1) % 3];
+        const Vec3d& b = v[(k + 2) % 3];
+        info.minB[k] =
+            margin * Length(Vec3d{b.x - a.x, b.y - a.y, b.z - a.z}) / twiceArea;
+    }
+    // Else the triangle is too small for an inset: barycentrics are kept as they are.
+    info.inset = info.minB[0] + info.minB[1] + info.minB[2] < 0.5;
+    return info;
 }
 
 Vec3 Shape::PointOnTriangle(uint32_t prim, float b1, float b2) const {
     const TriangleMesh& m = Mesh();
-    MLT_DCHECK(prim < m.TriangleCount());
-    Vec3d v[3];
-    double vmax = 0;
-    for (int k = 0; k < 3; ++k) {
-        const Vec3& p = m.positions[m.indices[3 * prim + k]];
-        v[k] = ToDouble(p);
-        vmax = std::max(vmax, double(MaxComponent(Abs(p))));
+    MLT_DCHECK(prim < triangles_.size());
+    const TriangleInfo& info = triangles_[prim];
+    // Clamped, for barycentrics that rounding has taken slightly outside. (Scalars, not
+    // an array: packed reloads of scalar stores would stall store forwarding.)
+    double w0 = std::max(0.0, 1.0 - double(b1) - double(b2));
+    double w1 = std::max(0.0, double(b1)), w2 = std::max(0.0, double(b2));
+    double sum = w0 + w1 + w2;
+    if (sum != 1) {  // x / 1 == x: the usual case needs no division
+        w0 /= sum;
+        w1 /= sum;
+        w2 /= sum;
     }
-    // Clamped, for barycentrics that rounding has taken slightly outside.
-    double b[3] = {std::max(0.0, 1.0 - double(b1) - double(b2)),
-                   std::max(0.0, double(b1)), std::max(0.0, double(b2))};
-    double sum = b[0] + b[1] + b[2];
-    for (double& bk : b) bk /= sum;
-    // Weight b[k] is the distance to the opposite edge over the height h_k = 2A / |e_k|.
-    // Keep every distance >= 4 ulps of the coordinates: 2 for rounding this point, 2
-    // for rounding the ray origin offset from it.
-    double margin = 0x1p-21 * vmax, twiceArea = Length(TriangleCross(m, prim)), minB[3];
-    for (int k = 0; k < 3; ++k) {
-        const Vec3d& a = v[(k + 1) % 3];
-        const Vec3d& c = v[(k + 2) % 3];
-        minB[k] = margin * Length(Vec3d{c.x - a.x, c.y - a.y, c.z - a.z}) / twiceArea;
+    if (info.inset) {  // moved inside by the precomputed least weights
+        double keep = 1 - (info.minB[0] + info.minB[1] + info.minB[2]);
+        w0 = info.minB[0] + keep * w0;
+        w1 = info.minB[1] + keep * w1;
+        w2 = info.minB[2] + keep * w2;
     }
-    double minSum = minB[0] + minB[1] + minB[2];
-    if (minSum < 0.5)  // else the triangle is too small for an inset: keep b as is
-        for (int k = 0; k < 3; ++k) b[k] = minB[k] + (1 - minSum) * b[k];
-    Vec3d p{0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-        p.x += b[k] * v[k].x;
-        p.y += b[k] * v[k].y;
-        p.z += b[k] * v[k].z;
-    }
-    return Vec3(float(p.x), float(p.y), float(p.z));
+    const uint32_t* tri = &m.indices[3 * size_t(prim)];
+    Vec3d v0 = ToDouble(m.positions[tri[0]]), v1 = ToDouble(m.positions[tri[1]]),
+          v2 = ToDouble(m.positions[tri[2]]);
+    return Vec3(float(w0 * v0.x + w1 * v1.x + w2 * v2.x),
+                float(w0 * v0.y + w1 * v1.y + w2 * v2.y),
+                float(w0 * v0.z + w1 * v1.z + w2 * v2.z));
 }
 
 std::ostream& operator<<(std::ostream& os, const Shape& s) {

@@ -1,7 +1,9 @@
 #pragma once
 /// Shape data in world space, independent of the ray caster: triangle meshes (from
 /// OBJ files, quads and boxes) and analytic spheres. A shape can be sampled by area,
-/// which area lights use. Immutable after construction; thread-safe to read.
+/// which area lights use. Immutable after construction; thread-safe to read. A mesh
+/// keeps, per triangle, its unit normal and the inset of PointOnTriangle (48 bytes),
+/// so that hits and area samples cost no square root and usually no division.
 
 #include <cstdint>
 #include <ostream>
@@ -52,8 +54,11 @@ public:
     /// proportion to its area (unused for spheres), `u` the point within it.
     /// Precondition: Area() > 0 (MLT_CHECK).
     AreaSample SampleArea(Vec2 u, float uPrim) const;
-    /// Unit geometric normal of triangle `prim` (ignored for spheres) at `p`.
+    /// Unit geometric normal of triangle `prim` (ignored for spheres) at `p`: for a
+    /// mesh, (v1 - v0) x (v2 - v0) normalised in double, precomputed.
     Vec3 Normal(uint32_t prim, const Vec3& p) const;
+    /// Normal(prim, p) of a mesh, inline. Precondition: a mesh, prim in range.
+    const Vec3& TriangleNormal(uint32_t prim) const { return triangles_[prim].n; }
     /// The point (1 - b1 - b2) v0 + b1 v1 + b2 v2 of triangle `prim` of a mesh,
     /// computed in double and moved inside the triangle by a few ulps of its vertices'
     /// coordinates, so that rounding to float never takes it past an edge (onto or
@@ -62,7 +67,16 @@ public:
     Vec3 PointOnTriangle(uint32_t prim, float b1, float b2) const;
 
 private:
+    /// What PointOnTriangle and Normal need of one triangle, computed once.
+    struct TriangleInfo {
+        Vec3 n;          ///< unit geometric normal
+        double minB[3];  ///< least barycentric weight of each vertex (the inset)
+        bool inset;      ///< whether minB applies (false: triangle too small for it)
+    };
+    static TriangleInfo MakeTriangleInfo(const TriangleMesh& m, size_t tri);
+
     std::variant<TriangleMesh, Sphere> data_;
+    std::vector<TriangleInfo> triangles_;  ///< per triangle of a mesh; empty for spheres
     Distribution1D triangleAreas_;
     float area_ = 0;
 };
