@@ -44,9 +44,11 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderCont
     const auto start = Clock::now();
     const RenderDesc& rd = scene.Render();
     const int width = scene.GetCamera().Width(), height = scene.GetCamera().Height();
+    // The clock is read between pixels only when there is a time limit.
+    const bool hasDeadline = control.timeLimit > 0;
     const auto deadline =
         start + std::chrono::duration_cast<Clock::duration>(
-                    std::chrono::duration<double>(control.timeLimit > 0 ? control.timeLimit : 1e9));
+                    std::chrono::duration<double>(hasDeadline ? control.timeLimit : 0));
 
     Film film(width, height);
     std::vector<Tile> tiles = MakeTiles(width, height);
@@ -57,7 +59,8 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderCont
 
     auto shouldStop = [&] {
         if (stop.load(std::memory_order_relaxed)) return true;
-        if ((control.cancel && control.cancel->load()) || Clock::now() > deadline) {
+        if ((control.cancel && control.cancel->load()) ||
+            (hasDeadline && Clock::now() > deadline)) {
             stop = true;
             return true;
         }
@@ -72,10 +75,14 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderCont
             pool.ParallelFor(b1 - b0, [&](int64_t bi) {
                 const int64_t ti = b0 + bi;
                 const Tile& t = tiles[ti];
-                SampleCounters& counters = tileCounters[ti];
-                for (int y = t.y0; y < t.y1; ++y)
-                    for (int x = t.x0; x < t.x1; ++x) {
-                        if (shouldStop()) return;
+                // Counted in the task and added to the tile's at the end: the integrator
+                // bumps `rays` on every ray, and neighbouring tiles' counters share a
+                // cache line, which two threads would otherwise pass back and forth.
+                SampleCounters counters;
+                for (int y = t.y0; y < t.y1 && !stop.load(std::memory_order_relaxed);
+                     ++y) {
+                    int x = t.x0;
+                    for (; x < t.x1 && !shouldStop(); ++x) {
                         uint64_t pixel = uint64_t(y) * width + x;
                         for (int s = s0; s < s1; ++s) {
                             Rng rng(HashSeed(rd.seed, pixel, uint64_t(s)));
@@ -86,10 +93,22 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderCont
                             }
                             film.AddSample(x, y, L);
                         }
-                        uint64_t done = pixelSamplesDone.fetch_add(s1 - s0) + (s1 - s0);
-                        if (control.progress && (x == t.x1 - 1))
-                            control.progress(double(done) / totalPixelSamples);
                     }
+                    // The row's pixel samples counted at once (one atomic add per row,
+                    // not per pixel); progress after each whole row, as before.
+                    uint64_t rowSamples = uint64_t(x - t.x0) * uint64_t(s1 - s0);
+                    uint64_t done = pixelSamplesDone.fetch_add(rowSamples) + rowSamples;
+                    if (control.progress && x == t.x1)
+                        control.progress(double(done) / totalPixelSamples);
+                }
+                SampleCounters& tile = tileCounters[ti];
+                tile.rays += counters.rays;
+                tile.bad += counters.bad;
+                if (tile.splats.empty())
+                    tile.splats = std::move(counters.splats);
+                else
+                    tile.splats.insert(tile.splats.end(), counters.splats.begin(),
+                                       counters.splats.end());
             });
             // Splats in tile order, whatever thread made them.
             for (int64_t ti = b0; ti < b1; ++ti) {
