@@ -29,10 +29,12 @@ struct Config {
     RoomKind kind;
     float size;   ///< edge of the box, diameter of the sphere
     Vec3 offset;  ///< centre of the room
+    bool embreeSpheres = false;  ///< spheres through Embree, not the direct path
 };
 
 std::ostream& operator<<(std::ostream& os, const Config& c) {
-    return os << Name(c.kind) << " size=" << c.size << " centre=" << c.offset;
+    return os << Name(c.kind) << (c.embreeSpheres ? " (Embree)" : "") << " size=" << c.size
+              << " centre=" << c.offset;
 }
 
 struct Plane {  // in double: the reference against which Embree is judged
@@ -64,7 +66,9 @@ struct Room {
             for (uint32_t i = 0; i < m.TriangleCount(); ++i)
                 planes.push_back(PlaneOf(m, i));
         }
-        caster = std::make_unique<RayCaster>(std::vector<const Shape*>{shape.get()});
+        RayCasterOptions options;
+        if (c.embreeSpheres) options.maxDirectSpheres = 0;
+        caster = std::make_unique<RayCaster>(std::vector<const Shape*>{shape.get()}, options);
     }
 
     static Plane PlaneOf(const TriangleMesh& m, uint32_t tri) {
@@ -186,6 +190,8 @@ std::vector<Config> Configs() {
                              {RoomKind::kBox, 1e-3f, Vec3(0.5f, 1, -0.25f)}};
     for (RoomKind k : {RoomKind::kBox, RoomKind::kRotatedBox, RoomKind::kSphere})
         for (Config c : scales) v.push_back({k, c.size, c.offset});
+    // Scenes with many spheres hand them to Embree: the same checks on that path.
+    for (Config c : scales) v.push_back({RoomKind::kSphere, c.size, c.offset, true});
     return v;
 }
 
