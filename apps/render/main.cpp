@@ -45,7 +45,7 @@ void AddOptions(CLI::App& app, Options& o) {
     app.add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
     app.add_option("-o,--output", o.exr, "Output EXR (default: <scene name>.exr)");
     app.add_option("--png", o.png, "Also write an sRGB PNG preview here");
-    app.add_option("--integrator", o.integrator, "pt (overrides render.integrator)");
+    app.add_option("--integrator", o.integrator, "pt, bdpt or mlt (overrides render.integrator)");
     app.add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)");
     app.add_option("--max-depth", o.maxDepth, "Maximum scattering events (render.max_depth)");
     app.add_option("--time-limit", o.timeLimit,
