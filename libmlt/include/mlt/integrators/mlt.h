@@ -1,0 +1,30 @@
+#pragma once
+/// Metropolis light transport in path space, extended to participating media (`mlt`;
+/// Pauly, Kollig and Keller 2000; Veach 1997 ch. 11; paper-notes.md sections 4-5).
+///
+/// 1. Paths of one edge (emitters seen directly) are ray traced (RenderDirect).
+/// 2. A bidirectional bootstrap estimates b and fills a pool of weighted paths
+///    (integrators/mlt/bootstrap.h).
+/// 3. Independent chains (`chains`, one ThreadPool task each, Rng(HashSeed(seed, tag,
+///    chain))) start from pool paths drawn in proportion to weight and run their share
+///    of `mutations_per_pixel * pixels` mutations (integrators/mlt/chain.h), each into
+///    its own film; the films are summed in chain order, so an image is bit-identical
+///    for any thread count, and scaled by pixels * b / (mutations done).
+/// 4. A time limit or cancellation stops every chain; the scale uses the mutations done.
+///
+/// The media are the cell model of integrators/mlt/cell_media.h (exact densities).
+/// Refused (InputError): infinite lights and emitting media (not modelled yet).
+/// The statistics of the run (b, chains, mutations per second, acceptance per mutation
+/// type, rejected NaN/Inf contributions) go into the image metadata under "mlt/".
+
+#include "mlt/integrators/integrator.h"
+
+namespace mlt {
+
+class Mlt : public Integrator {
+public:
+    RenderResult Render(const Scene& scene, ThreadPool& pool,
+                        const RenderControl& control) override;
+};
+
+}  // namespace mlt

@@ -1,0 +1,68 @@
+#pragma once
+/// One Markov chain of Metropolis light transport (paper-notes.md section 4): mutations
+/// chosen by constant weights, accepted with a(x -> y), and expected-value splatting
+/// (Veach 1997, 11.5): each step deposits (1 - a) at x's image point and a at y's, each
+/// as f / luminance(f), so that the film sums to the number of steps; the integrator
+/// scales it by b / (number of steps). Not thread-safe: one chain per task.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "mlt/integrators/mlt/mutation.h"
+#include "mlt/scene/film.h"
+
+namespace mlt {
+
+/// Mutation weights, in MutationType order; need not sum to one.
+using MutationWeights = std::array<double, kMutationTypes>;
+
+/// The mutations of a render and the probabilities of choosing each. Immutable.
+class MutationSet {
+public:
+    /// The mutations with a positive weight (at least one).
+    explicit MutationSet(const MutationWeights& weights);
+    /// The mutation for a uniform `u` in [0, 1).
+    const Mutation& Choose(float u) const;
+    double Probability(MutationType t) const { return probability_[size_t(t)]; }
+
+private:
+    std::array<std::unique_ptr<Mutation>, kMutationTypes> mutations_;
+    std::array<double, kMutationTypes> probability_{};
+};
+
+/// Per mutation type: how often proposed (chosen), and accepted.
+struct MutationCounts {
+    uint64_t proposed = 0, accepted = 0;
+    double acceptanceSum = 0;  ///< sum of a over the proposals (0 for failed ones)
+};
+
+struct ChainStats {
+    std::array<MutationCounts, kMutationTypes> byType{};
+    uint64_t mutations = 0;
+    uint64_t bad = 0;   ///< NaN or infinite contributions rejected
+    uint64_t rays = 0;
+    void Add(const ChainStats& o);
+};
+
+class Chain {
+public:
+    Chain(const MltContext& ctx, const MutationSet& mutations, MltPath start, Rng rng);
+    /// One mutation; splats onto `film` when it is not null.
+    void Step(Film* film);
+    const MltPath& Current() const { return x_; }
+    const Rng& Random() const { return rng_; }
+    const ChainStats& Stats() const { return stats_; }
+
+private:
+    void Splat(const MltPath& p, double weight, Film* film);
+
+    const MltContext& ctx_;
+    const MutationSet& mutations_;
+    MltPath x_;
+    Rng rng_;
+    ChainStats stats_;
+};
+
+}  // namespace mlt

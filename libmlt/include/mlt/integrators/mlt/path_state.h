@@ -1,0 +1,79 @@
+#pragma once
+/// The state of a Metropolis chain: one full path x_0 (on a light) ... x_k (the eye)
+/// in path space (paper-notes.md section 2), with the transmittance of each edge in the
+/// cell model of the media (integrators/mlt/cell_media.h), its contribution f(x)
+/// (RGB, from path/measurement.h), the scalar f the chain targets (luminance) and its
+/// image point; and what every mutation needs around it: the context of a render, and
+/// the densities of sampling each vertex from either side (path/vertex.h).
+
+#include <cstdint>
+#include <ostream>
+#include <vector>
+
+#include "mlt/core/rng.h"
+#include "mlt/integrators/mlt/cell_media.h"
+#include "mlt/path/mis.h"
+#include "mlt/path/vertex.h"
+
+namespace mlt {
+
+/// Settings of a Metropolis render that the mutations read.
+struct MltSettings {
+    int maxVertices = 66;  ///< max_depth + 2: light, scattering events, eye
+    float dmin = 0.1f;     ///< smallest perturbation, pixels
+    float dmax = 30.0f;    ///< largest perturbation, pixels
+};
+
+/// What the sampling routines of a render share. Immutable; thread-safe to read.
+struct MltContext {
+    const Scene& scene;
+    const CellMedia& media;
+    MltSettings settings;
+    /// The angle one pixel subtends at the image centre (radians): the unit in which
+    /// the light perturbation measures its angles.
+    float PixelAngle() const;
+};
+
+/// The random stream and ray counter of one chain (or bootstrap sample).
+struct Sampler {
+    const MltContext& ctx;
+    Rng& rng;
+    uint64_t& rays;
+};
+
+struct MltPath {
+    std::vector<Vertex> v;  ///< v[0] emits, v.back() is the eye
+    std::vector<RGB> T;     ///< T[i]: edge v[i] - v[i+1]; zero when occluded
+    RGB f;                  ///< f(x), radiance sense, We included
+    float luminance = 0;    ///< the scalar f that the chain's target is proportional to
+    Vec2 pRaster;           ///< image point (raster coordinates)
+
+    int Vertices() const { return int(v.size()); }
+    int Edges() const { return int(v.size()) - 1; }
+    const Vertex& Eye() const { return v.back(); }
+};
+
+std::ostream& operator<<(std::ostream& os, const MltPath& x);
+
+/// Sets f, luminance and pRaster of a path whose vertices and edge transmittances are
+/// set (f = 0 when the eye does not see v[k-1], or when f is not finite: `bad` then
+/// counts it). Delta vertices must carry their lobe's fDelta.
+void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad = nullptr);
+
+/// The densities pL[i] (x_i sampled from x_i-1, x_i-2: light side) and pE[i] (from
+/// x_i+1, x_i+2: eye side) of every vertex, in area or volume measure with propagation,
+/// as path/vertex.h states them and the walks of integrators/mlt/walk.h sample them;
+/// delta[i] marks singular vertices. pL of the eye and pE of a delta light are 0.
+PathDensities FullPathDensities(const Scene& scene, const MltPath& x);
+
+/// Whether two vertices are the same point of path space (bitwise equal positions and
+/// the same kind).
+bool SameVertex(const Vertex& a, const Vertex& b);
+
+/// Whether the surface vertex v scatters by a singular lobe (its BSDF is singular).
+bool IsSingularSurface(const Vertex& v);
+
+/// A uniform double in [0, 1) from two 32-bit draws (for choices over long lists).
+double UniformDouble(Rng& rng);
+
+}  // namespace mlt

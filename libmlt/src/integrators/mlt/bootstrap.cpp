@@ -1,0 +1,303 @@
+#include "mlt/integrators/mlt/bootstrap.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "mlt/core/error.h"
+#include "mlt/geometry/ray_caster.h"
+#include "mlt/integrators/mlt/walk.h"
+#include "mlt/path/connect.h"
+#include "mlt/path/measurement.h"
+
+namespace mlt {
+namespace {
+
+constexpr uint64_t kBootstrapTag = 0x6d6c742d626f6f74ULL;  // "mlt-boot"
+constexpr uint64_t kDirectTag = 0x6d6c742d64697263ULL;     // "mlt-dirc"
+
+// ---- Subpaths ----------------------------------------------------------------------
+
+/// Densities between the new last vertex of `path` and the two before it, as
+/// path/subpath.cpp links them (pdfFwd of the new vertex, pdfRev of the one two back),
+/// with the cell model's transmittances (Vertex::T).
+void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* path) {
+    const size_t k = path->size() - 1;
+    Vertex& v = (*path)[k];
+    Vertex& mid = (*path)[k - 1];
+    Vertex* back = k >= 2 ? &(*path)[k - 2] : nullptr;
+    TransportMode adjoint = mode == TransportMode::Radiance ? TransportMode::Importance
+                                                            : TransportMode::Radiance;
+    if (mid.delta) {
+        if (back) {
+            Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
+            mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
+            back->pdfRev = ConvertDensity(SingularLobePdf(mid, toNew, toBack, adjoint), mid,
+                                          *back, mid.T);
+        }
+        v.pdfFwd = ConvertDensity(mid.deltaPdf, mid, v, v.T);
+        return;
+    }
+    v.pdfFwd = PdfTo(scene, mid, back, v, v.T, mode);
+    if (back && back->type != VertexType::Camera)
+        back->pdfRev = PdfTo(scene, mid, &v, *back, mid.T, adjoint);
+}
+
+/// Russian roulette as the path tracer plays it, on the walk's own throughput.
+bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
+    if (bounces < 3) return true;
+    float q = std::max(0.0f, 1 - throughput->MaxComponent());
+    if (q == 0) return true;
+    if (rng.Uniform() < q) return false;
+    *throughput *= 1 / (1 - q);
+    *beta *= 1 / (1 - q);
+    return true;
+}
+
+/// Walks from the last vertex of `path` along `w` until `maxVertices`, absorption or
+/// escape, with Russian roulette, filling beta, T and the densities of each vertex.
+void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode, size_t maxVertices,
+                std::vector<Vertex>* path) {
+    RGB throughput(1);
+    for (int bounces = 0; path->size() < maxVertices; ++bounces) {
+        std::optional<Hop> hop = Propagate(s, path->back(), w);
+        if (!hop) return;
+        beta *= hop->T / float(hop->pdf);
+        if (beta.IsBlack() || !beta.IsFinite()) return;
+        hop->v.beta = beta;
+        hop->v.T = hop->T;
+        path->push_back(hop->v);
+        LinkDensities(s.ctx.scene, mode, path);
+        if (path->size() >= maxVertices) return;
+        std::optional<ScatterSample> sc = ScatterAt(s, &path->back(), -w, mode);
+        if (!sc) return;
+        beta *= sc->weight;
+        throughput *= sc->weight;
+        w = sc->wi;
+        if (beta.IsBlack() || !beta.IsFinite()) return;
+        if (!SurvivesRoulette(bounces, &throughput, &beta, s.rng)) return;
+    }
+}
+
+void CameraWalk(const Sampler& s, std::vector<Vertex>* camera) {
+    const Scene& scene = s.ctx.scene;
+    camera->clear();
+    camera->push_back(CameraVertex(scene.GetCamera()));
+    Vec3 w = scene.GetCamera().GenerateRay(SampleRaster(s)).d;
+    if (!(scene.GetCamera().DirectionPdf(w) > 0)) return;
+    RandomWalk(s, w, RGB(1), TransportMode::Radiance,
+               size_t(s.ctx.settings.maxVertices), camera);
+}
+
+void LightWalk(const Sampler& s, std::vector<Vertex>* light) {
+    light->clear();
+    std::optional<LightStart> ls = SampleLightStart(s);
+    if (!ls) return;
+    ls->v.pdfFwd = ls->pdfPos;
+    ls->v.beta = ls->Le / float(ls->pdfPos);
+    light->push_back(ls->v);
+    RGB beta = ls->Le * (CosAt(ls->v, ls->w) / float(ls->pdfPos * ls->pdfDir));
+    RandomWalk(s, ls->w, beta, TransportMode::Importance,
+               size_t(s.ctx.settings.maxVertices - 1), light);
+}
+
+// ---- Strategies --------------------------------------------------------------------
+
+/// Visibility times the model's transmittance between two vertices.
+RGB ConnectionT(const Sampler& s, const Vertex& a, const Vertex& b) {
+    ++s.rays;
+    if (!s.ctx.scene.Unoccluded(a.p, a.ng, b.p, b.ng)) return RGB(0);
+    return s.ctx.media.Transmittance(a.p, b.p);
+}
+
+/// f / p of strategy (s, t) and the transmittance of its connection (s >= 1).
+struct Joined {
+    RGB L;
+    RGB Tc{1};
+};
+
+std::optional<Joined> Join(const Sampler& sm, const std::vector<Vertex>& light, int s,
+                           const std::vector<Vertex>& camera, int t) {
+    const Scene& scene = sm.ctx.scene;
+    const Vertex& pt = camera[size_t(t - 1)];
+    Joined j;
+    if (s == 0) {
+        if (!pt.light || pt.type != VertexType::Surface) return std::nullopt;
+        j.L = pt.beta * EmissionFactor(pt, camera[size_t(t - 2)]);
+        return j;
+    }
+    const Vertex& qs = light[size_t(s - 1)];
+    if (qs.delta || pt.delta) return std::nullopt;
+    RGB fq = s == 1 ? EmissionFactor(qs, pt) * float(1 / qs.pdfFwd)
+                    : ScatterFactor(scene, qs, light[size_t(s - 2)], pt) * qs.beta;
+    RGB fp = t == 1 ? ImportanceFactor(scene, pt, qs)
+                    : ScatterFactor(scene, pt, qs, camera[size_t(t - 2)]) * pt.beta;
+    j.L = fq * EdgeFactor(qs, pt, RGB(1)) * fp;
+    if (j.L.IsBlack()) return std::nullopt;
+    j.Tc = ConnectionT(sm, qs, pt);
+    j.L *= j.Tc;
+    if (j.L.IsBlack()) return std::nullopt;
+    return j;
+}
+
+double StrategyWeight(const Scene& scene, const std::vector<Vertex>& light, int s,
+                      const std::vector<Vertex>& camera, int t, const RGB& Tc) {
+    PathDensities d;
+    const Vertex* qs = s >= 1 ? &light[size_t(s - 1)] : nullptr;
+    ConnectionDensities(scene, light, s, qs, camera, t, camera[size_t(t - 1)], Tc, &d);
+    return MisWeight(d, s);
+}
+
+/// Whether strategy (s, t) belongs to the chains: two or more edges, at most max_depth
+/// scattering events, and a t = 1 connection that lands on the image.
+bool ChainStrategy(const MltContext& ctx, const std::vector<Vertex>& light, int s,
+                   const std::vector<Vertex>& camera, int t) {
+    int n = s + t;
+    if (n < 3 || n > ctx.settings.maxVertices) return false;
+    if (t == 1) {
+        const Vertex& qs = light[size_t(s - 1)];
+        return bool(ctx.scene.GetCamera().RasterPosition(DirectionTo(camera[0], qs)));
+    }
+    return true;
+}
+
+void TraceSample(const Sampler& s, std::vector<Vertex>* light, std::vector<Vertex>* camera) {
+    CameraWalk(s, camera);
+    LightWalk(s, light);
+}
+
+}  // namespace
+
+std::vector<StrategyResult> BootstrapSample(const MltContext& ctx, uint64_t seed,
+                                            uint64_t sample, uint64_t* rays) {
+    Rng rng(HashSeed(seed, kBootstrapTag, sample));
+    Sampler sm{ctx, rng, *rays};
+    thread_local std::vector<Vertex> light, camera;
+    TraceSample(sm, &light, &camera);
+    std::vector<StrategyResult> out;
+    for (int t = 1; t <= int(camera.size()); ++t) {
+        for (int s = 0; s <= int(light.size()); ++s) {
+            if ((s == 0 && t < 2) || !ChainStrategy(ctx, light, s, camera, t)) continue;
+            std::optional<Joined> j = Join(sm, light, s, camera, t);
+            if (!j || j->L.IsBlack()) continue;
+            double w = StrategyWeight(ctx.scene, light, s, camera, t, j->Tc);
+            if (w > 0) out.push_back({s, t, j->L, w});
+        }
+    }
+    return out;
+}
+
+namespace {
+
+/// The full path of strategy (s, t): light[0 .. s-1], then camera[t-1 .. 0].
+MltPath AssemblePath(const std::vector<Vertex>& light, int s,
+                     const std::vector<Vertex>& camera, int t, const RGB& Tc) {
+    MltPath x;
+    for (int i = 0; i < s; ++i) {
+        x.v.push_back(light[size_t(i)]);
+        if (i >= 1) x.T.push_back(light[size_t(i)].T);
+    }
+    if (s >= 1) x.T.push_back(Tc);
+    for (int j = t - 1; j >= 0; --j) {
+        x.v.push_back(camera[size_t(j)]);
+        if (j >= 1) x.T.push_back(camera[size_t(j)].T);
+    }
+    x.v.front().delta = false;
+    return x;
+}
+
+}  // namespace
+
+std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
+                                      uint64_t sample, int s, int t, uint64_t* rays) {
+    Rng rng(HashSeed(seed, kBootstrapTag, sample));
+    Sampler sm{ctx, rng, *rays};
+    std::vector<Vertex> light, camera;
+    TraceSample(sm, &light, &camera);
+    if (s > int(light.size()) || t > int(camera.size()) || t < 1) return std::nullopt;
+    if (!ChainStrategy(ctx, light, s, camera, t)) return std::nullopt;
+    std::optional<Joined> j = Join(sm, light, s, camera, t);
+    if (!j) return std::nullopt;
+    MltPath x = AssemblePath(light, s, camera, t, j->Tc);
+    EvaluatePath(ctx.scene, &x);
+    if (!(x.luminance > 0)) return std::nullopt;
+    return x;
+}
+
+Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
+                       ThreadPool& pool, const std::function<bool()>& stop) {
+    constexpr uint64_t kBatch = 256;
+    const int64_t batches = int64_t((samples + kBatch - 1) / kBatch);
+    struct BatchResult {
+        double b = 0;
+        uint64_t samples = 0, rays = 0;
+        std::vector<PoolEntry> pool;
+    };
+    std::vector<BatchResult> results(static_cast<size_t>(batches));
+    std::atomic<bool> stopped{false};
+    pool.ParallelFor(batches, [&](int64_t bi) {
+        if (stopped || (stop && stop())) {
+            stopped = true;
+            return;
+        }
+        BatchResult& r = results[size_t(bi)];
+        const uint64_t end = std::min(samples, uint64_t(bi + 1) * kBatch);
+        for (uint64_t i = uint64_t(bi) * kBatch; i < end; ++i, ++r.samples) {
+            for (const StrategyResult& sr : BootstrapSample(ctx, seed, i, &r.rays)) {
+                double w = sr.weight * double(sr.L.Luminance());
+                if (!(w > 0) || !std::isfinite(w)) continue;
+                r.b += w;
+                r.pool.push_back({uint32_t(i), uint8_t(sr.s), uint8_t(sr.t), w});
+            }
+        }
+    });
+    Bootstrap bs;
+    for (BatchResult& r : results) {  // in sample order, whatever thread ran them
+        bs.b += r.b;
+        bs.samples += r.samples;
+        bs.rays += r.rays;
+        bs.pool.insert(bs.pool.end(), r.pool.begin(), r.pool.end());
+    }
+    bs.b = bs.samples ? bs.b / double(bs.samples) : 0;
+    double sum = 0;
+    bs.cdf.reserve(bs.pool.size());
+    for (const PoolEntry& e : bs.pool) bs.cdf.push_back(sum += e.weight);
+    return bs;
+}
+
+const PoolEntry& ChoosePoolEntry(const Bootstrap& bs, double u) {
+    MLT_CHECK(!bs.pool.empty());
+    double target = u * bs.cdf.back();
+    size_t i = size_t(std::upper_bound(bs.cdf.begin(), bs.cdf.end(), target) - bs.cdf.begin());
+    return bs.pool[std::min(i, bs.pool.size() - 1)];
+}
+
+Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& pool,
+                   uint64_t* rays) {
+    const Camera& camera = ctx.scene.GetCamera();
+    const int width = camera.Width(), height = camera.Height();
+    Image img(width, height);
+    const int strata = std::max(1, int(std::ceil(std::sqrt(double(spp)))));
+    std::vector<uint64_t> rowRays(size_t(height), 0);
+    pool.ParallelFor(height, [&](int64_t y) {
+        for (int x = 0; x < width; ++x) {
+            uint64_t pixel = uint64_t(y) * uint64_t(width) + uint64_t(x);
+            Rng rng(HashSeed(seed, kDirectTag, pixel));
+            RGB sum(0);
+            for (int i = 0; i < strata * strata; ++i) {
+                Vec2 u = rng.Uniform2();
+                u = Vec2((float(i % strata) + u.x) / strata, (float(i / strata) + u.y) / strata);
+                Ray ray = camera.GenerateRay(Vec2(float(x) + u.x, float(y) + u.y));
+                ++rowRays[size_t(y)];
+                std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
+                if (!si || !si->light) continue;
+                sum += si->light->L(si->ng, -ray.d) * ctx.media.Transmittance(ray.o, si->p);
+            }
+            img.at(x, int(y)) = sum / float(strata * strata);
+        }
+    });
+    for (uint64_t r : rowRays) *rays += r;
+    return img;
+}
+
+}  // namespace mlt

@@ -1,0 +1,204 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "mlt/core/error.h"
+#include "mlt/integrators/mlt.h"
+#include "mlt/integrators/mlt/bootstrap.h"
+#include "mlt/integrators/mlt/chain.h"
+
+namespace mlt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr uint64_t kChainTag = 0x6d6c742d63686e73ULL;  // "mlt-chns"
+
+void CheckSupported(const Scene& scene) {
+    const std::string field = "/render/integrator";
+    if (!scene.InfiniteLights().empty())
+        throw InputError(scene.File(), field,
+                         "mlt does not support infinite lights (sun, environment) yet; "
+                         "use pt or bdpt");
+    if (scene.Media().AnyEmits())
+        throw InputError(scene.File(), field,
+                         "mlt does not support emitting media yet; use pt or bdpt");
+}
+
+MltSettings MakeSettings(const Scene& scene) {
+    const RenderDesc& rd = scene.Render();
+    const Camera& c = scene.GetCamera();
+    MltSettings s;
+    s.maxVertices = rd.maxDepth + 2;
+    s.dmin = rd.dmin;
+    s.dmax = rd.dmax > 0 ? rd.dmax : 0.05f * float(c.Width() + c.Height());
+    s.dmax = std::max(s.dmax, 2 * s.dmin);
+    return s;
+}
+
+MutationWeights Weights(const RenderDesc& rd) {
+    const MutationWeightsDesc& w = rd.mutationWeights;
+    return {w.bidirectional, w.sensor, w.light, w.propagation};
+}
+
+/// The number of chains: the scene's, or enough to keep every thread busy and each
+/// chain a few thousand mutations long. Never depends on the thread count.
+int ChainCount(const RenderDesc& rd, uint64_t mutations) {
+    if (rd.chains > 0) return int(std::min<uint64_t>(uint64_t(rd.chains), mutations));
+    uint64_t n = std::clamp<uint64_t>(mutations / 4096, 16, 1024);
+    return int(std::max<uint64_t>(1, std::min(n, mutations)));
+}
+
+struct ChainOutcome {
+    std::unique_ptr<Film> film;
+    ChainStats stats;
+};
+
+/// The inputs every chain task shares.
+struct ChainJob {
+    const MltContext& ctx;
+    const MutationSet& mutations;
+    const Bootstrap& bootstrap;
+    uint64_t seed;
+    uint64_t total;  // mutations over all chains
+    int chains;
+    std::function<bool()> stop;
+    std::atomic<uint64_t>* done;
+    const RenderControl* control;
+};
+
+/// Runs chain c: draws its start from the pool, then its share of the mutations.
+ChainOutcome RunChain(const ChainJob& job, int c) {
+    const Camera& camera = job.ctx.scene.GetCamera();
+    ChainOutcome out;
+    out.film = std::make_unique<Film>(camera.Width(), camera.Height());
+    Rng rng(HashSeed(job.seed, kChainTag, uint64_t(c)));
+    const PoolEntry& e = ChoosePoolEntry(job.bootstrap, UniformDouble(rng));
+    std::optional<MltPath> start =
+        ReplayStrategy(job.ctx, job.seed, e.sample, e.s, e.t, &out.stats.rays);
+    if (!start) return out;  // cannot happen for a pool entry; the chain is then empty
+    const uint64_t share = job.total / uint64_t(job.chains) +
+                           (uint64_t(c) < job.total % uint64_t(job.chains) ? 1 : 0);
+    Chain chain(job.ctx, job.mutations, std::move(*start), rng);
+    for (uint64_t i = 0; i < share; ++i) {
+        if (i % 256 == 0) {
+            if (i > 0) {
+                uint64_t d = job.done->fetch_add(256) + 256;
+                if (job.control->progress) job.control->progress(double(d) / job.total);
+            }
+            if (job.stop()) break;
+        }
+        chain.Step(out.film.get());
+    }
+    out.stats = [&] {
+        ChainStats s = chain.Stats();
+        s.rays += out.stats.rays;
+        return s;
+    }();
+    return out;
+}
+
+/// Runs every chain, in batches whose films fit in memory, and sums the films in
+/// chain order.
+void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
+    const Camera& camera = job.ctx.scene.GetCamera();
+    const double filmBytes = 56.0 * camera.Width() * camera.Height();
+    const int memoryCap = std::max(1, int(512e6 / filmBytes));
+    const int batch = std::max(1, std::min({job.chains, memoryCap, 8 * pool.Threads()}));
+    for (int c0 = 0; c0 < job.chains; c0 += batch) {
+        if (job.stop()) break;
+        const int c1 = std::min(job.chains, c0 + batch);
+        std::vector<ChainOutcome> outcomes(size_t(c1 - c0));
+        pool.ParallelFor(c1 - c0, [&](int64_t i) {
+            outcomes[size_t(i)] = RunChain(job, c0 + int(i));
+        });
+        for (ChainOutcome& o : outcomes) {
+            total->Merge(*o.film);
+            stats->Add(o.stats);
+        }
+    }
+}
+
+void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double chainSeconds,
+                 int directSpp, Image* img) {
+    auto& m = img->metadata;
+    auto num = [](double v) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.9g", v);
+        return std::string(buf);
+    };
+    m["mlt/b"] = num(bs.b);
+    m["mlt/bootstrap_samples"] = std::to_string(bs.samples);
+    m["mlt/pool_paths"] = std::to_string(bs.pool.size());
+    m["mlt/chains"] = std::to_string(chains);
+    m["mlt/mutations"] = std::to_string(st.mutations);
+    m["mlt/mutations_per_second"] = num(double(st.mutations) / std::max(1e-9, chainSeconds));
+    m["mlt/rejected_nan_inf"] = std::to_string(st.bad);
+    m["mlt/direct_spp"] = std::to_string(directSpp);
+    for (int t = 0; t < kMutationTypes; ++t) {
+        const MutationCounts& c = st.byType[size_t(t)];
+        std::string key = std::string("mlt/acceptance/") + ToString(MutationType(t));
+        m[key] = c.proposed ? num(double(c.accepted) / double(c.proposed)) : "n/a";
+        m[std::string("mlt/proposed/") + ToString(MutationType(t))] =
+            std::to_string(c.proposed);
+    }
+}
+
+}  // namespace
+
+RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderControl& control) {
+    CheckSupported(scene);
+    const auto start = Clock::now();
+    const RenderDesc& rd = scene.Render();
+    const Camera& camera = scene.GetCamera();
+    const double pixels = double(camera.Width()) * camera.Height();
+    const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(control.timeLimit));
+    std::atomic<bool> stopped{false};
+    auto stop = [&] {
+        if (stopped.load(std::memory_order_relaxed)) return true;
+        if ((control.cancel && control.cancel->load()) ||
+            (control.timeLimit > 0 && Clock::now() > deadline))
+            stopped = true;
+        return stopped.load();
+    };
+
+    CellMedia media(scene.Media(), rd.marcher.step);
+    MltContext ctx{scene, media, MakeSettings(scene)};
+    RenderResult result;
+    uint64_t rays = 0;
+    const int directSpp = std::clamp(int(rd.mutationsPerPixel / 8), 16, 256);
+    Image direct = RenderDirect(ctx, rd.seed, directSpp, pool, &rays);
+
+    Bootstrap bs = RunBootstrap(ctx, rd.seed, uint64_t(rd.bootstrapSamples), pool, stop);
+    const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
+    const int chains = ChainCount(rd, std::max<uint64_t>(1, total));
+    Film film(camera.Width(), camera.Height());
+    ChainStats st;
+    const auto chainStart = Clock::now();
+    if (bs.b > 0 && !bs.pool.empty() && total > 0) {
+        MutationSet mutations(Weights(rd));
+        std::atomic<uint64_t> done{0};
+        ChainJob job{ctx, mutations, bs, rd.seed, total, chains, stop, &done, &control};
+        RunChains(job, pool, &film, &st);
+    }
+    const double chainSeconds =
+        std::chrono::duration<double>(Clock::now() - chainStart).count();
+    const double scale = st.mutations ? pixels * bs.b / double(st.mutations) : 0.0;
+    result.image = film.Resolve(scale);
+    for (size_t i = 0; i < result.image.pixels.size(); ++i)
+        result.image.pixels[i] += direct.pixels[i];
+    AddMetadata(bs, chains, st, chainSeconds, directSpp, &result.image);
+
+    RenderStats& rs = result.stats;
+    rs.samples = st.mutations;
+    rs.sppDone = double(st.mutations) / pixels;
+    rs.rays = rays + bs.rays + st.rays;
+    rs.badSamples = st.bad;
+    rs.interrupted = stopped.load();
+    rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return result;
+}
+
+}  // namespace mlt

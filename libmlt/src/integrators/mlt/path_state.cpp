@@ -1,0 +1,105 @@
+#include "mlt/integrators/mlt/path_state.h"
+
+#include <cmath>
+
+#include "mlt/core/error.h"
+#include "mlt/path/measurement.h"
+
+namespace mlt {
+
+float MltContext::PixelAngle() const {
+    const Camera& c = scene.GetCamera();
+    // The image spans 2 tan(fov / 2) on the plane at distance 1, over Height() pixels.
+    float tanHalfY = std::sqrt(c.ImagePlaneArea() * float(c.Height()) / float(c.Width())) / 2;
+    return 2 * tanHalfY / float(c.Height());
+}
+
+std::ostream& operator<<(std::ostream& os, const MltPath& x) {
+    os << "MltPath{" << x.Vertices() << " vertices, f=" << x.f << " lum=" << x.luminance
+       << " raster=" << x.pRaster << "\n";
+    for (size_t i = 0; i < x.v.size(); ++i) {
+        os << "  [" << i << "] " << x.v[i];
+        if (i < x.T.size()) os << " T->next=" << x.T[i];
+        os << "\n";
+    }
+    return os << "}";
+}
+
+void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad) {
+    x->f = RGB(0);
+    x->luminance = 0;
+    MLT_CHECK(x->v.size() >= 2 && x->T.size() + 1 == x->v.size());
+    const Vertex& eye = x->Eye();
+    const Vertex& last = x->v[x->v.size() - 2];
+    std::optional<Vec2> raster = scene.GetCamera().RasterPosition(DirectionTo(eye, last));
+    if (!raster) return;
+    x->pRaster = *raster;
+    const Vertex* base = x->v.data();
+    const std::vector<RGB>& T = x->T;
+    RGB f = MeasurementContribution(scene, x->v, [base, &T](const Vertex& a, const Vertex&) {
+        return T[size_t(&a - base)];
+    });
+    float lum = f.Luminance();
+    if (!f.IsFinite() || f.HasNegative() || !std::isfinite(lum)) {
+        if (bad) ++*bad;
+        return;
+    }
+    x->f = f;
+    x->luminance = lum > 0 ? lum : 0;
+}
+
+namespace {
+
+/// Density of `to`, sampled at `at` (reached from `from`) by a walk in `mode`, through
+/// an edge of transmittance T: singular lobes by their probability (path/vertex.h).
+double WalkDensity(const Scene& scene, const Vertex& at, const Vertex& from,
+                   const Vertex& to, const RGB& T, TransportMode mode) {
+    if (at.delta) {
+        float lobe = SingularLobePdf(at, DirectionTo(at, from), DirectionTo(at, to), mode);
+        return ConvertDensity(lobe, at, to, T);
+    }
+    return PdfTo(scene, at, &from, to, T, mode);
+}
+
+}  // namespace
+
+PathDensities FullPathDensities(const Scene& scene, const MltPath& x) {
+    const int n = x.Vertices();
+    const std::vector<Vertex>& v = x.v;
+    PathDensities d;
+    d.Resize(n);
+    for (int i = 1; i + 1 < n; ++i) d.delta[size_t(i)] = v[size_t(i)].delta;
+    // Light side: x_0 from the light sampler, x_1 by emission, then scattering.
+    d.pL[0] = LightOriginDensity(scene, v[0]);
+    if (n >= 2) d.pL[1] = LightDensityOfNext(scene, v[0], v[1], x.T[0]);
+    for (int i = 2; i < n - 1; ++i)
+        d.pL[size_t(i)] = WalkDensity(scene, v[size_t(i - 1)], v[size_t(i - 2)],
+                                      v[size_t(i)], x.T[size_t(i - 1)],
+                                      TransportMode::Importance);
+    d.pL[size_t(n - 1)] = 0;  // the pinhole cannot be hit
+    // Eye side: the pinhole, a camera ray for a uniform raster point, then scattering.
+    d.pE[size_t(n - 1)] = 1;
+    if (n >= 2)
+        d.pE[size_t(n - 2)] = PdfTo(scene, v[size_t(n - 1)], nullptr, v[size_t(n - 2)],
+                                    x.T[size_t(n - 2)], TransportMode::Radiance);
+    for (int i = n - 3; i >= 0; --i)
+        d.pE[size_t(i)] = WalkDensity(scene, v[size_t(i + 1)], v[size_t(i + 2)], v[size_t(i)],
+                                      x.T[size_t(i)], TransportMode::Radiance);
+    return d;
+}
+
+bool SameVertex(const Vertex& a, const Vertex& b) {
+    return a.p == b.p && a.IsOnSurface() == b.IsOnSurface() &&
+           (a.type == VertexType::Camera) == (b.type == VertexType::Camera);
+}
+
+bool IsSingularSurface(const Vertex& v) {
+    return v.type == VertexType::Surface && v.bsdf && v.bsdf->IsSingular();
+}
+
+double UniformDouble(Rng& rng) {
+    uint64_t hi = rng.NextU32(), lo = rng.NextU32();
+    return double((hi << 21) ^ lo) * 0x1p-53;
+}
+
+}  // namespace mlt

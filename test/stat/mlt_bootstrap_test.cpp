@@ -1,0 +1,178 @@
+// The start-up of Metropolis light transport (integrators/mlt/bootstrap.h) and the path
+// state it produces (integrators/mlt/path_state.h), on small scenes with a chromatic
+// fog or a VDB blob, a glass sphere, a mirror, an area and a point light:
+// - FullPathDensities of a replayed bootstrap path reproduce the strategy's MIS weight
+//   (power heuristic over every strategy's density), so they agree with BDPT's
+//   connection densities (path/connect.h) vertex by vertex;
+// - f(x) / p_s(x) of a replayed path (path/measurement.h with the cell model) equals the
+//   strategy's unweighted contribution on paths too short for Russian roulette;
+// - replaying a sample reproduces the same path value;
+// - the cell model's transmittance is symmetric, exact for homogeneous media, and its
+//   free flights have the density it states (histogram);
+// - b plus the directly seen emitters equals the image mean of bdpt within four
+//   standard errors (and 1%).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mlt/integrators/mlt/bootstrap.h"
+#include "mlt/integrators/mlt/walk.h"
+#include "support/chi2.h"
+#include "support/mlt_scenes.h"
+#include "support/paths.h"
+#include "support/render.h"
+
+namespace mlt {
+namespace {
+
+double RelDiff(double a, double b) {
+    double m = std::max(std::abs(a), std::abs(b));
+    return m == 0 ? 0 : std::abs(a - b) / m;
+}
+
+double StrategyDensity(const PathDensities& d, int s) {
+    double p = 1;
+    for (int i = 0; i < d.Size(); ++i) p *= i < s ? d.pL[size_t(i)] : d.pE[size_t(i)];
+    return p;
+}
+
+void CheckReplayedStrategies(const std::string& json, const std::string& dir) {
+    test::MltFixture fx = test::MakeMltFixture(json, dir);
+    const MltContext& ctx = *fx.ctx;
+    uint64_t rays = 0;
+    int checked = 0, ratioChecked = 0;
+    double worstWeight = 0, worstRatio = 0;
+    for (uint64_t i = 0; i < 3000; ++i) {
+        for (const StrategyResult& r : BootstrapSample(ctx, 5, i, &rays)) {
+            std::optional<MltPath> x = ReplayStrategy(ctx, 5, i, r.s, r.t, &rays);
+            ASSERT_TRUE(x) << "sample " << i << " s=" << r.s << " t=" << r.t;
+            PathDensities d = FullPathDensities(*fx.scene, *x);
+            double w = MisWeight(d, r.s);
+            worstWeight = std::max(worstWeight, RelDiff(w, r.weight));
+            EXPECT_LT(RelDiff(w, r.weight), 1e-3) << *x << " s=" << r.s;
+            ++checked;
+            // Russian roulette starts at the fourth scattering event of a subpath.
+            if (r.s > 4 || r.t > 5) continue;
+            double fp = double(x->f.Luminance()) / StrategyDensity(d, r.s);
+            worstRatio = std::max(worstRatio, RelDiff(fp, r.L.Luminance()));
+            // Float arithmetic; paths into corners (vertices 1e-3 apart) lose digits.
+            EXPECT_LT(RelDiff(fp, r.L.Luminance()), 1e-2) << *x << " s=" << r.s;
+            ++ratioChecked;
+        }
+    }
+    EXPECT_GT(checked, 2000);
+    std::printf("%d strategies: worst MIS weight rel. error %.2g; %d f/p checks: worst %.2g\n",
+                checked, worstWeight, ratioChecked, worstRatio);
+}
+
+TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesFog) {
+    CheckReplayedStrategies(test::Sized(test::FogBoxScene(), 32, 24, ""), ".");
+}
+
+TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesVdb) {
+    std::string dir = test::TempDir("mlt-bootstrap-vdb");
+    CheckReplayedStrategies(test::Sized(test::VdbBoxScene(dir), 32, 24, ""), dir);
+}
+
+TEST(MltBootstrap, ReplayReproducesThePathValue) {
+    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
+    uint64_t rays = 0;
+    for (uint64_t i = 0; i < 200; ++i) {
+        for (const StrategyResult& r : BootstrapSample(*fx.ctx, 9, i, &rays)) {
+            std::optional<MltPath> a = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, &rays);
+            std::optional<MltPath> b = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, &rays);
+            ASSERT_TRUE(a && b);
+            EXPECT_EQ(a->f, b->f);
+            EXPECT_EQ(a->pRaster.x, b->pRaster.x);
+            EXPECT_EQ(a->Vertices(), b->Vertices());
+        }
+    }
+}
+
+TEST(MltCellMedia, TransmittanceIsSymmetricAndExactWhenHomogeneous) {
+    std::string dir = test::TempDir("mlt-cells");
+    test::MltFixture vdb = test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
+    test::MltFixture fog = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 8, 8, ""));
+    Rng rng(3);
+    double worst = 0;
+    for (int i = 0; i < 2000; ++i) {
+        Vec3 a(rng.Uniform() * 2 - 1, rng.Uniform() * 2, rng.Uniform() * 2 - 1);
+        Vec3 b(rng.Uniform() * 2 - 1, rng.Uniform() * 2, rng.Uniform() * 2 - 1);
+        RGB ab = vdb.media->Transmittance(a, b), ba = vdb.media->Transmittance(b, a);
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, RelDiff(ab[c], ba[c]));
+        // The fog fills the box: closed form along the part inside it (all of it here).
+        RGB T = fog.media->Transmittance(a, b);
+        float d = Distance(a, b);
+        RGB sigma_t(0.37f, 0.33f, 0.29f);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(T[c], std::exp(-sigma_t[c] * d), 1e-5f);
+    }
+    EXPECT_LT(worst, 1e-4);
+}
+
+TEST(MltCellMedia, FreeFlightsHaveTheStatedDensity) {
+    std::string dir = test::TempDir("mlt-cells-flight");
+    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
+    // A ray through the blob's centre; distances histogrammed against avg(sigma_t T),
+    // with the probability of passing tMax as its own bin.
+    Ray ray(Vec3(-0.6f, 1.0f, -0.3f), Normalize(Vec3(1, 0.15f, 0.1f)));
+    const float tMax = 1.6f;
+    const int bins = 40, n = 400000;
+    std::vector<double> observed(bins + 1, 0), expected(bins + 1, 0);
+    Rng rng(17);
+    for (int i = 0; i < n; ++i) {
+        CellFlight ff = fx.media->SampleFreeFlight(ray, tMax, rng.Uniform(), rng.Uniform());
+        observed[ff.scattered ? std::min(bins - 1, int(ff.t / tMax * bins)) : bins] += 1;
+    }
+    // Expected: integrate the stated density over each bin (fine midpoint rule).
+    const int sub = 400;
+    for (int b = 0; b < bins; ++b) {
+        for (int j = 0; j < sub; ++j) {
+            float t = (b + (j + 0.5f) / sub) * tMax / bins;
+            Vec3 p = ray(t);
+            RGB T = fx.media->Transmittance(ray.o, p);
+            expected[b] += double((fx.media->At(p).sigma_t * T).Average()) * tMax / bins / sub * n;
+        }
+    }
+    expected[bins] = double(fx.media->Transmittance(ray.o, ray(tMax)).Average()) * n;
+    test::Chi2Result chi = test::Chi2FromCounts(observed, expected, 1e-3);
+    EXPECT_TRUE(chi.Passed()) << chi.details;
+}
+
+TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {
+    const std::string scene = test::FogBoxScene(false);
+    test::MltFixture fx = test::MakeMltFixture(test::Sized(scene, 32, 24, ""));
+    // b and its standard error from the per-sample sums.
+    const uint64_t n = 100000;
+    double sum = 0, sum2 = 0;
+    uint64_t rays = 0;
+    for (uint64_t i = 0; i < n; ++i) {
+        double v = 0;
+        for (const StrategyResult& r : BootstrapSample(*fx.ctx, 21, i, &rays))
+            v += r.weight * r.L.Luminance();
+        sum += v;
+        sum2 += v * v;
+    }
+    double b = sum / n, bErr = std::sqrt((sum2 / n - b * b) / (n - 1));
+    ThreadPool pool(0);
+    Bootstrap bs = RunBootstrap(*fx.ctx, 21, n, pool, [] { return false; });
+    EXPECT_NEAR(bs.b, b, 1e-12 * b);  // the parallel run sums the same samples
+    Image direct = RenderDirect(*fx.ctx, 21, 1024, pool, &rays);
+    double mlt = b + test::MeanOverPixels(direct).mean;
+    // bdpt's image mean and its standard error over independent renders (the spread of
+    // pixel values over the image says nothing about the error of its mean).
+    std::vector<double> means;
+    for (int seed = 1; seed <= 12; ++seed) {
+        std::string render = R"(, "integrator": "bdpt", "spp": 16, "seed": )" + std::to_string(seed);
+        means.push_back(test::MeanOverPixels(
+            test::RenderSceneJson(test::Sized(scene, 32, 24, render)).image).mean);
+    }
+    test::PixelMean m = test::MeanOfRuns(means);
+    double se = std::sqrt(bErr * bErr + m.stdErr * m.stdErr);
+    std::printf("b = %.5f +- %.5f, direct %.5f, bdpt mean %.5f +- %.5f\n", b, bErr, mlt - b,
+                m.mean, m.stdErr);
+    EXPECT_NEAR(mlt, m.mean, 4 * se);
+    EXPECT_LT(4 * se, 0.02 * m.mean);  // the check has teeth
+}
+
+}  // namespace
+}  // namespace mlt
