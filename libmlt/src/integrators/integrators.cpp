@@ -8,8 +8,7 @@ std::unique_ptr<Integrator> MakeIntegrator(const std::string& name, const std::s
                                            const std::string& field) {
     if (name == "pt") return std::make_unique<PathTracer>();
     if (name == "bdpt") return std::make_unique<Bdpt>();
-    if (name == "mlt")
-        throw InputError(file, field, "integrator '" + name + "' is not implemented yet; use 'pt' or 'bdpt'");
+    if (name == "mlt") return std::make_unique<Mlt>();
     throw InputError(file, field, "unknown integrator '" + name + "' (known: pt, bdpt, mlt)");
 }
 

@@ -23,6 +23,19 @@ void CheckViewFrame(const CameraDesc& camera, Object& o) {
         upAt.Fail("up is parallel to the view direction (look_at - eye)");
 }
 
+MutationWeightsDesc ParseMutationWeights(const Value& value) {
+    Object o(value);
+    MutationWeightsDesc w;
+    w.bidirectional = o.Number("bidirectional", w.bidirectional, Range::AtLeast(0));
+    w.sensor = o.Number("sensor", w.sensor, Range::AtLeast(0));
+    w.light = o.Number("light", w.light, Range::AtLeast(0));
+    w.propagation = o.Number("propagation", w.propagation, Range::AtLeast(0));
+    o.RejectUnknownKeys();
+    if (!(w.bidirectional + w.sensor + w.light + w.propagation > 0))
+        o.Self().Fail("at least one mutation weight must be positive");
+    return w;
+}
+
 MarcherDesc ParseMarcher(const Value& value) {
     Object o(value);
     MarcherDesc m;
@@ -80,7 +93,13 @@ RenderDesc ParseRender(const Value& value) {
     r.threads = o.Int("threads", r.threads, Range::AtLeast(0));
     r.bootstrapSamples =
         o.Int("bootstrap_samples", r.bootstrapSamples, Range::AtLeast(1));
-    r.chains = o.Int("chains", r.chains, Range::AtLeast(1));
+    r.chains = o.Int("chains", r.chains, Range::AtLeast(0));
+    if (std::optional<Value> weights = o.Find("mutation_weights"))
+        r.mutationWeights = ParseMutationWeights(*weights);
+    r.dmin = float(o.Number("dmin", r.dmin, Range::Above(0)));
+    r.dmax = float(o.Number("dmax", r.dmax, Range::AtLeast(0)));
+    if (r.dmax > 0 && !(r.dmax > r.dmin))
+        o.Find("dmax")->Fail("dmax must be larger than dmin (or 0 for the default)");
     if (std::optional<Value> marcher = o.Find("marcher"))
         r.marcher = ParseMarcher(*marcher);
     o.RejectUnknownKeys();

@@ -3,4 +3,5 @@
 /// src/integrators/integrators.cpp, and its tests.
 
 #include "mlt/integrators/bdpt.h"
+#include "mlt/integrators/mlt.h"
 #include "mlt/integrators/path_tracer.h"
