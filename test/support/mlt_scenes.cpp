@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mlt/core/transform.h"
+#include "mlt/integrators/integrators.h"
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/media/vdb_generate.h"
 #include "mlt/scene/scene_parser.h"
@@ -102,6 +103,13 @@ std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t s
         }
     }
     return paths;
+}
+
+RenderResult RenderDescription(const SceneDesc& desc, int threads) {
+    std::unique_ptr<const Scene> scene = Scene::Build(desc);
+    auto integrator = MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
+    ThreadPool pool(threads);
+    return integrator->Render(*scene, pool, RenderControl{});
 }
 
 PixelMean MeanOfRuns(const std::vector<double>& values) {

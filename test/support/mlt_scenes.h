@@ -37,6 +37,9 @@ MltFixture MakeMltFixture(const std::string& json, const std::string& directory 
 /// each replayed into a full path with f > 0.
 std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t seed);
 
+/// Builds and renders a parsed scene with the integrator its render block names.
+RenderResult RenderDescription(const SceneDesc& desc, int threads = 0);
+
 /// Mean and standard error of independent estimates (e.g. image means of runs with
 /// different seeds).
 PixelMean MeanOfRuns(const std::vector<double>& values);

@@ -1,0 +1,78 @@
+// The mlt integrator end to end: the same seed gives a bit-identical image with one or
+// two threads (films summed in chain order); a time limit stops every chain and still
+// gives an image scaled by the mutations done (its chain part then has mean b exactly:
+// each step splats a total luminance of one); statistics reach the metadata; no NaN or
+// Inf contribution on the test scenes.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "mlt/scene/scene_parser.h"
+#include "support/mlt_scenes.h"
+
+namespace mlt {
+namespace {
+
+std::string Scene(const std::string& render) {
+    return test::Sized(test::FogBoxScene(), 40, 30,
+                       R"(, "integrator": "mlt", "bootstrap_samples": 5000, "mutation_weights": {"sensor": 0, "light": 0, "propagation": 0})" + render);
+}
+
+TEST(MltRender, OneAndTwoThreadsGiveTheSameImage) {
+    const std::string json = Scene(R"(, "mutations_per_pixel": 16, "seed": 5, "chains": 24)");
+    RenderResult one = test::RenderSceneJson(json, 1), two = test::RenderSceneJson(json, 2);
+    ASSERT_EQ(one.image.pixels.size(), two.image.pixels.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < one.image.pixels.size(); ++i)
+        differing += !(one.image.pixels[i] == two.image.pixels[i]);
+    EXPECT_EQ(differing, 0u);
+    EXPECT_EQ(one.stats.samples, two.stats.samples);
+    EXPECT_EQ(one.image.metadata.at("mlt/b"), two.image.metadata.at("mlt/b"));
+}
+
+TEST(MltRender, DifferentSeedsGiveDifferentImages) {
+    RenderResult a = test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 4, "seed": 1)"));
+    RenderResult b = test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 4, "seed": 2)"));
+    EXPECT_NE(a.image.metadata.at("mlt/b"), b.image.metadata.at("mlt/b"));
+}
+
+TEST(MltRender, TimeLimitStopsTheChainsAndKeepsTheScale) {
+    SceneDesc desc = ParseSceneString(Scene(R"(, "mutations_per_pixel": 1e6, "seed": 3)"),
+                                      "test.json", ".");
+    desc.render.timeLimit = 0.5;
+    std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
+    auto integrator = MakeIntegrator("mlt", "", "");
+    ThreadPool pool(0);
+    RenderControl control;
+    control.timeLimit = desc.render.timeLimit;
+    RenderResult r = integrator->Render(*scene, pool, control);
+    EXPECT_TRUE(r.stats.interrupted);
+    EXPECT_LT(r.stats.seconds, 3.0);
+    EXPECT_GT(r.stats.samples, 0u);
+    EXPECT_LT(r.stats.sppDone, 1e6);
+    // Chain part: mean luminance b exactly, whatever the number of mutations done.
+    desc.render.maxDepth = 0;  // no path for the chains: the directly seen emitters only
+    desc.render.timeLimit = 0;
+    ThreadPool pool2(0);
+    RenderResult direct = integrator->Render(*mlt::Scene::Build(desc), pool2, RenderControl{});
+    double b = std::atof(r.image.metadata.at("mlt/b").c_str());
+    EXPECT_GT(b, 0);
+    double mean = test::MeanOverPixels(r.image).mean;
+    EXPECT_NEAR(mean, b + test::MeanOverPixels(direct.image).mean, 1e-4 * mean);
+    EXPECT_EQ(r.image.metadata.at("mlt/rejected_nan_inf"), "0");
+}
+
+TEST(MltRender, StatisticsAreInTheMetadata) {
+    RenderResult r = test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 8, "seed": 4)"));
+    for (const char* key :
+         {"mlt/b", "mlt/chains", "mlt/mutations", "mlt/mutations_per_second",
+          "mlt/rejected_nan_inf", "mlt/acceptance/bidirectional", "mlt/acceptance/sensor",
+          "mlt/acceptance/light", "mlt/acceptance/propagation", "mlt/bootstrap_samples"})
+        EXPECT_TRUE(r.image.metadata.count(key)) << key;
+    EXPECT_EQ(r.image.metadata.at("mlt/rejected_nan_inf"), "0");
+    EXPECT_EQ(r.stats.badSamples, 0u);
+    EXPECT_EQ(r.stats.samples, uint64_t(8 * 40 * 30));
+}
+
+}  // namespace
+}  // namespace mlt

@@ -1,0 +1,151 @@
+// The bidirectional mutation (integrators/mlt/bidirectional_mutation.h):
+// - its stated T(x -> y) is the density of its proposals: chi-square of the regrown
+//   vertex on a plane, (a) for a path light-floor-eye in a thin fog (the vertex grown
+//   from the eye, or from the light, or a regenerated point light that lands where it
+//   was: three ways summed), (b) for the third vertex of light-floor-wall-eye (grown
+//   from the kept floor vertex or from the eye: the two splits summed). Proposals that
+//   land elsewhere (in the fog, other surfaces, other lengths) or fail form the
+//   decline cell, so a density that claims too much or too little mass fails too;
+// - detailed balance on sampled pairs in the fog and VDB boxes with glass and a mirror:
+//   f(x) T(x->y) a(x->y) = f(y) T(y->x) a(y->x), the proposal's T equal to Transition
+//   evaluated afresh, and a reverse move that exists (T(y->x) > 0) for nearly every
+//   accepted-able proposal.
+#include <gtest/gtest.h>
+
+#include "mlt/integrators/mlt/bidirectional_mutation.h"
+#include "support/chi2.h"
+#include "support/mlt_scenes.h"
+#include "support/paths.h"
+
+namespace mlt {
+namespace {
+
+const char* kPlane = R"({
+  "camera": { "eye": [0, 1.6, 2.2], "look_at": [0, 0.2, 0], "up": [0, 1, 0], "fov": 60 },
+  "film": { "width": 32, "height": 24 },
+  "render": { "max_depth": {DEPTH} },
+  "materials": { "floor": { "type": "lambert", "albedo": 0.6 },
+                 "wall": { "type": "ward", "diffuse": 0.3, "specular": 0.3, "roughness": 0.3 } },
+  "shapes": [
+    { "type": "quad", "center": [0, 0, 0], "normal": [0, 1, 0], "size": [2, 2], "material": "floor" },
+    { "type": "quad", "center": [0, 1, -1], "normal": [0, 0, 1], "size": [2, 2], "material": "wall" }
+  ],
+  "lights": [ { "type": "point", "position": [0.3, 1.2, 0.2], "intensity": 1 } ],
+  "media": [ { "type": "homogeneous", "sigma_a": 0.05, "sigma_s": [0.25, 0.2, 0.15],
+               "phase": { "type": "hg", "g": 0.4 },
+               "bounds": { "min": [-1, 0, -1], "max": [1, 2, 1] } } ]
+})";
+
+/// The path `x` with vertex `i` replaced by the surface point the vertical (floor) or
+/// horizontal (wall) ray through (u, v) hits; edges recomputed.
+std::optional<MltPath> WithVertexAt(const MltContext& ctx, const MltPath& x, int i,
+                                    bool floor, double u, double v) {
+    Ray ray = floor ? Ray(Vec3(float(u), 1.9f, float(v)), Vec3(0, -1, 0))
+                    : Ray(Vec3(float(u), float(v), 0.9f), Vec3(0, 0, -1));
+    std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
+    if (!si) return std::nullopt;
+    MltPath y = x;
+    y.v[size_t(i)] = SurfaceVertex(*si, RGB(1));
+    for (int e : {i - 1, i})
+        y.T[size_t(e)] = ctx.media.Transmittance(y.v[size_t(e)].p, y.v[size_t(e + 1)].p);
+    return y;
+}
+
+/// Chi-square of the regrown vertex i of proposals from x, on the floor or the wall.
+void CheckRegrowthHistogram(const test::MltFixture& fx, const MltPath& x, int i, bool floor) {
+    BidirectionalMutation mutation;
+    uint64_t rays = 0;
+    test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
+        Sampler s{*fx.ctx, rng, rays};
+        std::optional<Proposal> p = mutation.Propose(s, x);
+        if (!p || p->y.Vertices() != x.Vertices() || SamePath(x, p->y)) return std::nullopt;
+        for (int j = 0; j < x.Vertices(); ++j)
+            if ((j == i) == SameVertex(x.v[size_t(j)], p->y.v[size_t(j)])) return std::nullopt;
+        const Vertex& v = p->y.v[size_t(i)];
+        bool onPlane = floor ? (v.ng.y > 0.5f && v.p.y < 1e-4f) : (v.ng.z > 0.5f);
+        if (!onPlane) return std::nullopt;
+        return floor ? Vec2(v.p.x, v.p.z) : Vec2(v.p.x, v.p.y);
+    };
+    // Propose returns only paths with f > 0 (the others are rejections, declined here).
+    test::PointPdf pdf = [&](double u, double v) {
+        std::optional<MltPath> y = WithVertexAt(*fx.ctx, x, i, floor, u, v);
+        if (!y) return 0.0;
+        EvaluatePath(fx.ctx->scene, &*y);
+        return y->luminance > 0 ? mutation.Transition(*fx.ctx, x, *y) : 0.0;
+    };
+    test::RectChi2Options o;
+    o.lo = floor ? Vec2(-1, -1) : Vec2(-1, 0);
+    o.hi = floor ? Vec2(1, 1) : Vec2(1, 2);
+    o.xRes = o.yRes = 12;
+    o.sampleCount = 300000;  // 3M gives p-values of 0.3 to 0.9 too
+    test::Chi2Result r = test::RectChi2Test(sample, pdf, o);
+    EXPECT_TRUE(r.Passed()) << r.details;
+    std::printf("%s\n", r.summary.c_str());
+}
+
+TEST(MltBidirectional, ProposalsHaveTheStatedDensityLightFloorEye) {
+    test::MltFixture fx = test::MakeMltFixture(test::Fill(kPlane, "DEPTH", "1"));
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 40, 3)) {
+        if (x.Vertices() != 3 || !(x.v[1].ng.y > 0.5f)) continue;
+        CheckRegrowthHistogram(fx, x, 1, true);
+        return;
+    }
+    FAIL() << "no light-floor-eye path";
+}
+
+TEST(MltBidirectional, ProposalsHaveTheStatedDensityLightFloorWallEye) {
+    test::MltFixture fx = test::MakeMltFixture(test::Fill(kPlane, "DEPTH", "2"));
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 200, 3)) {
+        if (x.Vertices() != 4 || !(x.v[1].ng.y > 0.5f) || !(x.v[2].ng.z > 0.5f)) continue;
+        CheckRegrowthHistogram(fx, x, 2, false);
+        return;
+    }
+    FAIL() << "no light-floor-wall-eye path";
+}
+
+void CheckDetailedBalance(const test::MltFixture& fx) {
+    BidirectionalMutation mutation;
+    Rng rng(11);
+    uint64_t rays = 0;
+    Sampler s{*fx.ctx, rng, rays};
+    int pairs = 0, noReverse = 0;
+    double worst = 0;
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 300, 7)) {
+        for (int k = 0; k < 40; ++k) {
+            std::optional<Proposal> p = mutation.Propose(s, x);
+            if (!p || SamePath(x, p->y)) continue;
+            double txy = mutation.Transition(*fx.ctx, x, p->y);
+            double tyx = mutation.Transition(*fx.ctx, p->y, x);
+            EXPECT_EQ(txy, p->transitionForward);
+            EXPECT_EQ(tyx, p->transitionReverse);
+            ASSERT_GT(txy, 0) << x << p->y;
+            Proposal back{x, tyx, txy};
+            double lhs = x.luminance * txy * Acceptance(x, *p);
+            double rhs = p->y.luminance * tyx * Acceptance(p->y, back);
+            if (tyx == 0) ++noReverse;
+            double m = std::max(lhs, rhs);
+            if (m > 0) worst = std::max(worst, std::abs(lhs - rhs) / m);
+            ++pairs;
+        }
+    }
+    EXPECT_GT(pairs, 2000);
+    EXPECT_LT(worst, 1e-9);
+    // A reverse move is missing only when y's light vertex is a kept x_m and x grew
+    // vertices before it (a prepend, which the mutation never proposes).
+    EXPECT_LT(noReverse, pairs / 20);
+    std::printf("%d pairs, %d without a reverse move, worst balance error %.2g\n", pairs,
+                noReverse, worst);
+}
+
+TEST(MltBidirectional, DetailedBalanceFogBox) {
+    CheckDetailedBalance(test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, "")));
+}
+
+TEST(MltBidirectional, DetailedBalanceVdbBox) {
+    std::string dir = test::TempDir("mlt-bidir-vdb");
+    CheckDetailedBalance(
+        test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 32, 24, ""), dir));
+}
+
+}  // namespace
+}  // namespace mlt

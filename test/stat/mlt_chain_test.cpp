@@ -1,0 +1,71 @@
+// The Markov chain of Metropolis light transport (integrators/mlt/chain.h):
+// - replaying a chain's random numbers from a saved state (path and Rng) reproduces the
+//   same sequence of path values;
+// - expected-value splatting deposits a total luminance of one per step, so the film
+//   sums to the number of steps (the integrator's scale b / steps relies on it);
+// - mutation choice follows the weights.
+#include <gtest/gtest.h>
+
+#include "mlt/integrators/mlt/chain.h"
+#include "support/mlt_scenes.h"
+
+namespace mlt {
+namespace {
+
+MutationWeights AllAvailable() { return {1, 0, 0, 0}; }
+
+TEST(MltChain, ReplayFromASavedStateReproducesThePathValues) {
+    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
+    MutationSet mutations(AllAvailable());
+    std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 5, 2);
+    ASSERT_FALSE(starts.empty());
+    Chain chain(*fx.ctx, mutations, starts.back(), Rng(HashSeed(4, 5)));
+    for (int i = 0; i < 300; ++i) chain.Step(nullptr);
+    const MltPath saved = chain.Current();
+    const Rng savedRng = chain.Random();
+    std::vector<float> first, second;
+    for (int i = 0; i < 500; ++i) {
+        chain.Step(nullptr);
+        first.push_back(chain.Current().luminance);
+    }
+    Chain replay(*fx.ctx, mutations, saved, savedRng);
+    for (int i = 0; i < 500; ++i) {
+        replay.Step(nullptr);
+        second.push_back(replay.Current().luminance);
+    }
+    EXPECT_EQ(first, second);
+    EXPECT_EQ(chain.Current().f, replay.Current().f);
+    EXPECT_TRUE(SamePath(chain.Current(), replay.Current()));
+    EXPECT_GT(chain.Stats().byType[0].accepted, 0u);
+}
+
+TEST(MltChain, SplatsSumToTheNumberOfSteps) {
+    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
+    MutationSet mutations(AllAvailable());
+    std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 3, 8);
+    ASSERT_FALSE(starts.empty());
+    Chain chain(*fx.ctx, mutations, starts[0], Rng(HashSeed(9)));
+    Film film(32, 24);
+    const int steps = 4000;
+    for (int i = 0; i < steps; ++i) chain.Step(&film);
+    Image img = film.Resolve(1.0);
+    double sum = 0;
+    for (const RGB& p : img.pixels) sum += p.Luminance();
+    EXPECT_NEAR(sum, steps, 1e-3 * steps);
+    EXPECT_EQ(chain.Stats().mutations, uint64_t(steps));
+    EXPECT_EQ(chain.Stats().bad, 0u);
+}
+
+TEST(MltChain, MutationsAreChosenByWeight) {
+    MutationSet set({3, 1, 0, 0});
+    EXPECT_DOUBLE_EQ(set.Probability(MutationType::Bidirectional), 0.75);
+    EXPECT_DOUBLE_EQ(set.Probability(MutationType::Light), 0);
+    int counts[kMutationTypes] = {};
+    Rng rng(1);
+    for (int i = 0; i < 40000; ++i) ++counts[int(set.Choose(rng.Uniform()).Type())];
+    EXPECT_NEAR(counts[0] / 40000.0, 0.75, 4 * std::sqrt(0.75 * 0.25 / 40000));
+    EXPECT_EQ(counts[2] + counts[3], 0);
+}
+
+}  // namespace
+}  // namespace mlt
