@@ -15,7 +15,7 @@ namespace {
 
 std::string Scene(const std::string& render) {
     return test::Sized(test::FogBoxScene(), 40, 30,
-                       R"(, "integrator": "mlt", "bootstrap_samples": 5000, "mutation_weights": {"sensor": 0, "light": 0, "propagation": 0})" + render);
+                       R"(, "integrator": "mlt", "bootstrap_samples": 5000)" + render);
 }
 
 TEST(MltRender, OneAndTwoThreadsGiveTheSameImage) {

@@ -36,19 +36,14 @@ const char* kPlane = R"({
                "bounds": { "min": [-1, 0, -1], "max": [1, 2, 1] } } ]
 })";
 
-/// The path `x` with vertex `i` replaced by the surface point the vertical (floor) or
-/// horizontal (wall) ray through (u, v) hits; edges recomputed.
+/// The path `x` with vertex `i` moved to the floor (or wall) point at (u, v).
 std::optional<MltPath> WithVertexAt(const MltContext& ctx, const MltPath& x, int i,
                                     bool floor, double u, double v) {
-    Ray ray = floor ? Ray(Vec3(float(u), 1.9f, float(v)), Vec3(0, -1, 0))
-                    : Ray(Vec3(float(u), float(v), 0.9f), Vec3(0, 0, -1));
-    std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
-    if (!si) return std::nullopt;
-    MltPath y = x;
-    y.v[size_t(i)] = SurfaceVertex(*si, RGB(1));
-    for (int e : {i - 1, i})
-        y.T[size_t(e)] = ctx.media.Transmittance(y.v[size_t(e)].p, y.v[size_t(e + 1)].p);
-    return y;
+    std::optional<Vertex> hit =
+        floor ? test::SurfaceHit(ctx, Vec3(float(u), 1.9f, float(v)), Vec3(0, -1, 0))
+              : test::SurfaceHit(ctx, Vec3(float(u), float(v), 0.9f), Vec3(0, 0, -1));
+    if (!hit) return std::nullopt;
+    return test::WithVertex(ctx, x, i, *hit);
 }
 
 /// Chi-square of the regrown vertex i of proposals from x, on the floor or the wall.

@@ -12,7 +12,7 @@
 namespace mlt {
 namespace {
 
-MutationWeights AllAvailable() { return {1, 0, 0, 0}; }
+MutationWeights AllAvailable() { return {1, 1, 1, 1}; }
 
 TEST(MltChain, ReplayFromASavedStateReproducesThePathValues) {
     test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));

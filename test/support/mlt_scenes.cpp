@@ -105,6 +105,23 @@ std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t s
     return paths;
 }
 
+MltPath WithVertex(const MltContext& ctx, const MltPath& x, int i, const Vertex& v) {
+    MltPath y = x;
+    y.v[size_t(i)] = v;
+    for (int e : {i - 1, i})
+        if (e >= 0 && e + 1 < y.Vertices())
+            y.T[size_t(e)] = ctx.media.Transmittance(y.v[size_t(e)].p, y.v[size_t(e + 1)].p);
+    return y;
+}
+
+std::optional<Vertex> SurfaceHit(const MltContext& ctx, const Vec3& origin, const Vec3& d) {
+    std::optional<SurfaceInteraction> si = ctx.scene.Intersect(Ray(origin, Normalize(d)));
+    if (!si) return std::nullopt;
+    Vertex v = SurfaceVertex(*si, RGB(1));
+    v.delta = IsSingularSurface(v);
+    return v;
+}
+
 RenderResult RenderDescription(const SceneDesc& desc, int threads) {
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
     auto integrator = MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");

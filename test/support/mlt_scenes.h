@@ -37,6 +37,12 @@ MltFixture MakeMltFixture(const std::string& json, const std::string& directory 
 /// each replayed into a full path with f > 0.
 std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t seed);
 
+/// `x` with vertex i replaced by `v`, the transmittances of its two edges recomputed
+/// (visibility is not checked).
+MltPath WithVertex(const MltContext& ctx, const MltPath& x, int i, const Vertex& v);
+/// The surface vertex hit by the ray from `origin` along `d`; empty when none.
+std::optional<Vertex> SurfaceHit(const MltContext& ctx, const Vec3& origin, const Vec3& d);
+
 /// Builds and renders a parsed scene with the integrator its render block names.
 RenderResult RenderDescription(const SceneDesc& desc, int threads = 0);
 

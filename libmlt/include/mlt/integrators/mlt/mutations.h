@@ -6,6 +6,9 @@
 #include <memory>
 
 #include "mlt/integrators/mlt/bidirectional_mutation.h"
+#include "mlt/integrators/mlt/light_perturbation.h"
+#include "mlt/integrators/mlt/propagation_perturbation.h"
+#include "mlt/integrators/mlt/sensor_perturbation.h"
 
 namespace mlt {
 
