@@ -6,6 +6,7 @@
 #include <atomic>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -37,6 +38,11 @@ struct Options {
     std::optional<float> exposure;
     std::optional<std::string> marcher;
     std::optional<float> step;
+    // mlt
+    std::optional<double> mutationsPerPixel;
+    std::optional<int> bootstrapSamples, chains;
+    std::optional<std::string> mutationWeights;
+    std::optional<float> dmin, dmax;
     std::vector<std::string> sets;
     bool quiet = false;
 };
@@ -58,6 +64,19 @@ void AddOptions(CLI::App& app, Options& o) {
     app.add_option("--marcher", o.marcher,
                    "equidistant, stratified, random_offset or delta (render.marcher.method)");
     app.add_option("--step", o.step, "Marching step in voxels (render.marcher.step)");
+    app.add_option("--mutations-per-pixel", o.mutationsPerPixel,
+                   "mlt: mutations per pixel over all chains (render.mutations_per_pixel)");
+    app.add_option("--bootstrap-samples", o.bootstrapSamples,
+                   "mlt: BDPT samples that estimate b and seed the chains "
+                   "(render.bootstrap_samples)");
+    app.add_option("--chains", o.chains,
+                   "mlt: independent Markov chains, 0 = automatic (render.chains)");
+    app.add_option("--mutation-weights", o.mutationWeights,
+                   "mlt: B,S,L,P weights of the bidirectional mutation and the sensor, light "
+                   "and propagation perturbations (render.mutation_weights)");
+    app.add_option("--dmin", o.dmin, "mlt: smallest perturbation, pixels (render.dmin)");
+    app.add_option("--dmax", o.dmax,
+                   "mlt: largest perturbation, pixels; 0 = 5% of width + height (render.dmax)");
     app.add_option("--set", o.sets,
                    "POINTER=VALUE: replace a value of the scene file before parsing, e.g. "
                    "--set /media/0/file=/data/smoke.vdb (VALUE is JSON, or else a string)");
@@ -70,6 +89,55 @@ void Require(bool ok, const std::string& flag, const T& value, const std::string
     std::ostringstream os;
     os << "must be " << what << ", got " << value;
     throw mlt::InputError("", flag, os.str());
+}
+
+/// "B,S,L,P": four non-negative weights, not all zero.
+mlt::MutationWeightsDesc ParseMutationWeights(const std::string& text) {
+    std::vector<double> w;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        char* end = nullptr;
+        double v = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !(v >= 0) || !std::isfinite(v))
+            throw mlt::InputError("", "--mutation-weights",
+                                  "expected four non-negative numbers B,S,L,P, got '" + text + "'");
+        w.push_back(v);
+    }
+    if (w.size() != 4 || !(w[0] + w[1] + w[2] + w[3] > 0))
+        throw mlt::InputError("", "--mutation-weights",
+                              "expected four non-negative numbers B,S,L,P, not all zero, got '" +
+                                  text + "'");
+    return {w[0], w[1], w[2], w[3]};
+}
+
+/// The mlt flags override the scene file's render block.
+void ApplyMltOverrides(const Options& o, mlt::RenderDesc& r) {
+    if (o.mutationsPerPixel) {
+        Require(*o.mutationsPerPixel > 0 && std::isfinite(*o.mutationsPerPixel),
+                "--mutations-per-pixel", *o.mutationsPerPixel, "> 0");
+        r.mutationsPerPixel = *o.mutationsPerPixel;
+    }
+    if (o.bootstrapSamples) {
+        Require(*o.bootstrapSamples > 0, "--bootstrap-samples", *o.bootstrapSamples, "> 0");
+        r.bootstrapSamples = *o.bootstrapSamples;
+    }
+    if (o.chains) {
+        Require(*o.chains >= 0, "--chains", *o.chains, ">= 0");
+        r.chains = *o.chains;
+    }
+    if (o.mutationWeights) r.mutationWeights = ParseMutationWeights(*o.mutationWeights);
+    if (o.dmin) {
+        Require(*o.dmin > 0 && std::isfinite(*o.dmin), "--dmin", *o.dmin, "> 0");
+        r.dmin = *o.dmin;
+    }
+    if (o.dmax) {
+        Require(*o.dmax >= 0 && std::isfinite(*o.dmax), "--dmax", *o.dmax, ">= 0");
+        r.dmax = *o.dmax;
+    }
+    if (r.dmax > 0 && !(r.dmax > r.dmin))
+        throw mlt::InputError("", o.dmax ? "--dmax" : "--dmin",
+                              "dmax must be larger than dmin (or 0 for the default)");
 }
 
 /// Command-line values override the scene file's.
@@ -99,6 +167,7 @@ void ApplyOverrides(const Options& o, mlt::SceneDesc& desc) {
         Require(*o.step > 0 && std::isfinite(*o.step), "--step", *o.step, "> 0");
         r.marcher.step = *o.step;
     }
+    ApplyMltOverrides(o, r);
     if (o.width) { Require(*o.width > 0, "--width", *o.width, "> 0"); desc.film.width = *o.width; }
     if (o.height) { Require(*o.height > 0, "--height", *o.height, "> 0"); desc.film.height = *o.height; }
     if (o.exposure) {
@@ -126,6 +195,33 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
     m["mlt/rays"] = std::to_string(st.rays);
     m["mlt/bad_samples"] = std::to_string(st.badSamples);
     m["mlt/interrupted"] = st.interrupted ? "true" : "false";
+    if (desc.render.integrator == "mlt") {
+        const mlt::RenderDesc& r = desc.render;
+        m["mlt/mutations_per_pixel"] = std::to_string(r.mutationsPerPixel);
+        std::ostringstream w;
+        w << r.mutationWeights.bidirectional << "," << r.mutationWeights.sensor << ","
+          << r.mutationWeights.light << "," << r.mutationWeights.propagation;
+        m["mlt/mutation_weights"] = w.str();
+        m["mlt/dmin"] = std::to_string(r.dmin);
+    }
+}
+
+/// The Metropolis statistics the integrator put in the metadata, one line each.
+void PrintMltStats(const mlt::Image& img) {
+    auto get = [&](const std::string& key) {
+        auto it = img.metadata.find("mlt/" + key);
+        return it == img.metadata.end() ? std::string("?") : it->second;
+    };
+    std::fprintf(stderr, "mlt: b = %s from %s bootstrap samples, %s chains, %s mutations "
+                 "(%s per second), %s rejected NaN/Inf contributions\n",
+                 get("b").c_str(), get("bootstrap_samples").c_str(), get("chains").c_str(),
+                 get("mutations").c_str(), get("mutations_per_second").c_str(),
+                 get("rejected_nan_inf").c_str());
+    std::fprintf(stderr, "mlt: acceptance");
+    for (const char* t : {"bidirectional", "sensor", "light", "propagation"})
+        std::fprintf(stderr, " %s %s (of %s)", t, get(std::string("acceptance/") + t).c_str(),
+                     get(std::string("proposed/") + t).c_str());
+    std::fprintf(stderr, "\n");
 }
 
 /// Fails before rendering, not after, when an output folder is missing.
@@ -180,6 +276,7 @@ int Run(const Options& o) {
                      st.rays / std::max(1e-9, st.seconds) * 1e-6,
                      (unsigned long long)st.badSamples, st.interrupted ? ", interrupted" : "",
                      exrPath.c_str());
+    if (!o.quiet && desc.render.integrator == "mlt") PrintMltStats(result.image);
     return gCancel ? 130 : 0;
 }
 
