@@ -56,5 +56,9 @@ TEST(BdptDeterminism, VolumeCausticSameImageWithOneAndTwoThreads) {
         SmallScene("volume-caustic.json", "\"width\": 40, \"height\": 40", 2));
 }
 
+TEST(BdptDeterminism, GlassInFogSameImageWithOneAndTwoThreads) {
+    ExpectSameImage(SmallScene("glass-in-fog.json", "\"width\": 40, \"height\": 32", 2));
+}
+
 }  // namespace
 }  // namespace mlt
