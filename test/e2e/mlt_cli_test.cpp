@@ -30,7 +30,7 @@ TEST(MltCli, FlagsReachTheRenderAndStatisticsTheMetadata) {
     Image img = ReadExr(dir + "/m.exr");
     EXPECT_EQ(img.metadata["mlt/integrator"], "mlt");
     EXPECT_EQ(img.metadata["mlt/chains"], "12");
-    EXPECT_EQ(img.metadata["mlt/bootstrap_samples"], "4000");
+    EXPECT_EQ(img.metadata["mlt/bootstrap_samples"], "4608");  // whole rounds of 768 pixels
     EXPECT_EQ(img.metadata["mlt/mutations"], std::to_string(16 * 32 * 24));
     EXPECT_EQ(img.metadata["mlt/mutation_weights"], "2,1,1,0.5");
     EXPECT_EQ(img.metadata["mlt/rejected_nan_inf"], "0");

@@ -36,15 +36,14 @@ double StrategyDensity(const PathDensities& d, int s) {
     return p;
 }
 
-void CheckReplayedStrategies(const std::string& json, const std::string& dir) {
-    test::MltFixture fx = test::MakeMltFixture(json, dir);
+void CheckReplayedStrategies(const test::MltFixture& fx) {
     const MltContext& ctx = *fx.ctx;
     uint64_t rays = 0;
     int checked = 0, ratioChecked = 0;
     double worstWeight = 0, worstRatio = 0;
     for (uint64_t i = 0; i < 3000; ++i) {
         for (const StrategyResult& r : BootstrapSample(ctx, 5, i, &rays)) {
-            std::optional<MltPath> x = ReplayStrategy(ctx, 5, i, r.s, r.t, &rays);
+            std::optional<MltPath> x = ReplayStrategy(ctx, 5, i, r.s, r.t, r.infiniteLight, &rays);
             ASSERT_TRUE(x) << "sample " << i << " s=" << r.s << " t=" << r.t;
             PathDensities d = FullPathDensities(*fx.scene, *x);
             double w = MisWeight(d, r.s);
@@ -66,12 +65,18 @@ void CheckReplayedStrategies(const std::string& json, const std::string& dir) {
 }
 
 TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesFog) {
-    CheckReplayedStrategies(test::Sized(test::FogBoxScene(), 32, 24, ""), ".");
+    CheckReplayedStrategies(test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, "")));
 }
 
 TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesVdb) {
     std::string dir = test::TempDir("mlt-bootstrap-vdb");
-    CheckReplayedStrategies(test::Sized(test::VdbBoxScene(dir), 32, 24, ""), dir);
+    CheckReplayedStrategies(
+        test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 32, 24, ""), dir));
+}
+
+// Sun (with a disk) and sky, a VDB cloud, glass and a mirror: paths to infinity.
+TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesSky) {
+    CheckReplayedStrategies(test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 32, 24, 6));
 }
 
 TEST(MltBootstrap, ReplayReproducesThePathValue) {
@@ -79,8 +84,8 @@ TEST(MltBootstrap, ReplayReproducesThePathValue) {
     uint64_t rays = 0;
     for (uint64_t i = 0; i < 200; ++i) {
         for (const StrategyResult& r : BootstrapSample(*fx.ctx, 9, i, &rays)) {
-            std::optional<MltPath> a = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, &rays);
-            std::optional<MltPath> b = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, &rays);
+            std::optional<MltPath> a = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> b = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
             ASSERT_TRUE(a && b);
             EXPECT_EQ(a->f, b->f);
             EXPECT_EQ(a->pRaster.x, b->pRaster.x);
@@ -141,18 +146,17 @@ TEST(MltCellMedia, FreeFlightsHaveTheStatedDensity) {
 TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {
     const std::string scene = test::FogBoxScene(false);
     test::MltFixture fx = test::MakeMltFixture(test::Sized(scene, 32, 24, ""));
-    // b and its standard error from the per-sample sums.
-    const uint64_t n = 100000;
-    double sum = 0, sum2 = 0;
+    fx.ctx->settings.stratifyBootstrap = true;
+    // b and its standard error from the per-sample sums (whole rounds of the 768 pixels;
+    // the error of the sum over a round, as the pixels are strata).
+    const uint64_t n = 768 * 80;
+    std::vector<double> rounds(n / 768, 0.0);
     uint64_t rays = 0;
-    for (uint64_t i = 0; i < n; ++i) {
-        double v = 0;
+    for (uint64_t i = 0; i < n; ++i)
         for (const StrategyResult& r : BootstrapSample(*fx.ctx, 21, i, &rays))
-            v += r.weight * r.L.Luminance();
-        sum += v;
-        sum2 += v * v;
-    }
-    double b = sum / n, bErr = std::sqrt((sum2 / n - b * b) / (n - 1));
+            rounds[i / 768] += r.weight * r.L.Luminance() / 768;
+    test::PixelMean bm = test::MeanOfRuns(rounds);
+    double b = bm.mean, bErr = bm.stdErr;
     ThreadPool pool(0);
     Bootstrap bs = RunBootstrap(*fx.ctx, 21, n, pool, [] { return false; });
     EXPECT_NEAR(bs.b, b, 1e-12 * b);  // the parallel run sums the same samples

@@ -44,7 +44,6 @@ MltPath ThreeVertexPath(const MltContext& ctx, bool medium) {
     return {};
 }
 
-double ProposalFraction(int declined, int n) { return 1 - double(declined) / n; }
 
 void Check(const test::PointSampler& sample, const test::PointPdf& pdf, Vec2 lo, Vec2 hi,
            int res = 12) {

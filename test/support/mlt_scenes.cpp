@@ -7,6 +7,7 @@
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/media/vdb_generate.h"
 #include "mlt/scene/scene_parser.h"
+#include "support/paths.h"
 
 namespace mlt::test {
 
@@ -80,9 +81,10 @@ std::string Sized(const std::string& scene, int width, int height, const std::st
                 "RENDER", render);
 }
 
-MltFixture MakeMltFixture(const std::string& json, const std::string& directory) {
+namespace {
+
+MltFixture FixtureFor(const SceneDesc& desc) {
     MltFixture f;
-    SceneDesc desc = ParseSceneString(json, "test.json", directory);
     f.scene = Scene::Build(desc);
     f.media = std::make_unique<CellMedia>(f.scene->Media(), desc.render.marcher.step);
     MltSettings s;
@@ -93,12 +95,26 @@ MltFixture MakeMltFixture(const std::string& json, const std::string& directory)
     return f;
 }
 
+}  // namespace
+
+MltFixture MakeMltFixture(const std::string& json, const std::string& directory) {
+    return FixtureFor(ParseSceneString(json, "test.json", directory));
+}
+
+MltFixture MakeMltFixtureFromFile(const std::string& file, int width, int height,
+                                  int maxDepth) {
+    return FixtureFor(ParseSceneFile(SourcePath(file), {{"/film/width", std::to_string(width)},
+                                                       {"/film/height", std::to_string(height)},
+                                                       {"/render/max_depth",
+                                                        std::to_string(maxDepth)}}));
+}
+
 std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t seed) {
     std::vector<MltPath> paths;
     uint64_t rays = 0;
     for (uint64_t i = 0; int(paths.size()) < count && i < 100000; ++i) {
         for (const StrategyResult& r : BootstrapSample(ctx, seed, i, &rays)) {
-            std::optional<MltPath> x = ReplayStrategy(ctx, seed, i, r.s, r.t, &rays);
+            std::optional<MltPath> x = ReplayStrategy(ctx, seed, i, r.s, r.t, r.infiniteLight, &rays);
             if (x && int(paths.size()) < count) paths.push_back(std::move(*x));
         }
     }

@@ -32,6 +32,10 @@ struct MltFixture {
     std::unique_ptr<MltContext> ctx;
 };
 MltFixture MakeMltFixture(const std::string& json, const std::string& directory = ".");
+/// The same for a scene file of the source tree (e.g. "scenes/glass-in-fog.json") at
+/// width x height pixels and max_depth `maxDepth`.
+MltFixture MakeMltFixtureFromFile(const std::string& file, int width, int height,
+                                  int maxDepth);
 
 /// Up to `count` start paths: the strategies of the first bootstrap samples (seed),
 /// each replayed into a full path with f > 0.

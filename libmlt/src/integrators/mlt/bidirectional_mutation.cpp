@@ -101,7 +101,9 @@ bool GrowEyeSide(const Sampler& s, const MltPath& x, const Plan& p, std::vector<
     kept->assign(x.v.begin() + p.m, x.v.end());
     if (p.Tn() == 0) return true;
     const Vertex* next = kept->size() >= 2 ? &(*kept)[1] : nullptr;
-    return ExtendWalk(s, &(*kept)[0], next, p.Tn(), TransportMode::Radiance, grown, grownT);
+    // With s = 0 the eye side ends on the light vertex, which may be at infinity.
+    return ExtendWalk(s, &(*kept)[0], next, p.Tn(), TransportMode::Radiance, grown, grownT,
+                      p.S() == 0);
 }
 
 /// Joins the light side in y to the eye side with a shadow ray (or, for s = 0, makes
@@ -113,10 +115,8 @@ bool Join(const Sampler& s, const MltPath& x, const Plan& p, const std::vector<V
         if (!eyeEnd.light || eyeEnd.IsDeltaLight()) return false;
     } else {
         const Vertex& lightEnd = y->v.back();
-        if (lightEnd.delta || eyeEnd.delta) return false;
-        ++s.rays;
-        if (!s.ctx.scene.Unoccluded(lightEnd.p, lightEnd.ng, eyeEnd.p, eyeEnd.ng)) return false;
-        RGB Tc = s.ctx.media.Transmittance(lightEnd.p, eyeEnd.p);
+        if (lightEnd.delta || eyeEnd.delta || eyeEnd.infinite) return false;
+        RGB Tc = VisibleEdgeT(s, lightEnd, eyeEnd);
         if (Tc.IsBlack()) return false;
         y->T.push_back(Tc);
     }
@@ -180,17 +180,20 @@ namespace {
 
 /// The density of the vertices y_l+1 .. y_m'-1 that a deletion (l, m) of x and an
 /// addition of ka = m' - l edges regrow, summed over the light/eye splits.
-double RegrowthDensity(const MltPath& y, const PathDensities& dy, int l, int ka) {
+double RegrowthDensity(const Scene& scene, const MltPath& y, const PathDensities& dy, int l,
+                       int ka) {
     double sum = 0;
     const int splits = l == 0 ? 1 : ka;
     for (int ls = 0; ls < splits; ++ls) {
         const int s = l + 1 + ls;
+        double p = 1;
         if (s == 0) {
             if (!y.v[0].light || y.v[0].IsDeltaLight()) continue;
+            // An escaped eye side reaches one of the infinite lights, chosen uniformly.
+            if (y.v[0].infinite) p /= double(scene.InfiniteLights().size());
         } else if (!StrategyPossible(dy, s)) {
             continue;
         }
-        double p = 1;
         for (int i = l + 1; i < s; ++i) p *= dy.pL[size_t(i)];
         for (int i = s; i < l + ka; ++i) p *= dy.pE[size_t(i)];
         sum += p;
@@ -199,15 +202,15 @@ double RegrowthDensity(const MltPath& y, const PathDensities& dy, int l, int ka)
 }
 
 /// One way of producing y from x: delete x_l+1 .. x_m-1, regrow up to y's x_m at m'.
-double WayDensity(const MltPath& x, const MltPath& y, const PathDensities& dy, int l, int m,
-                  int mNew, int maxVertices) {
+double WayDensity(const Scene& scene, const MltPath& x, const MltPath& y,
+                  const PathDensities& dy, int l, int m, int mNew, int maxVertices) {
     const int n = x.Vertices(), kd = m - l, ka = mNew - l;
     const int places = BidirectionalMutation::DeletionPlaces(kd, n - 1);
     if (kd < 1 || ka < 1 || places == 0 || (kd == 1 && l < 0)) return 0;
     double choice = BidirectionalMutation::DeletionProbability(kd, n) / places *
                     BidirectionalMutation::AdditionProbability(ka, kd, n, maxVertices);
     if (!(choice > 0)) return 0;
-    return choice * RegrowthDensity(y, dy, l, ka);
+    return choice * RegrowthDensity(scene, y, dy, l, ka);
 }
 
 }  // namespace
@@ -228,9 +231,10 @@ double BidirectionalMutation::Transition(const MltContext& ctx, const MltPath& x
     const int l = prefix - 1, m = n - suffix, mNew = ny - suffix;
     const int maxV = ctx.settings.maxVertices;
     PathDensities dy = FullPathDensities(ctx.scene, y);
-    double T = WayDensity(x, y, dy, l, m, mNew, maxV);
+    double T = WayDensity(ctx.scene, x, y, dy, l, m, mNew, maxV);
     // A regenerated delta-position light lands where it was: deleting it is another way.
-    if (prefix == 1 && x.v[0].IsDeltaLight()) T += WayDensity(x, y, dy, -1, m, mNew, maxV);
+    if (prefix == 1 && x.v[0].IsDeltaLight())
+        T += WayDensity(ctx.scene, x, y, dy, -1, m, mNew, maxV);
     return T;
 }
 

@@ -60,7 +60,8 @@ void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode, size_t m
                 std::vector<Vertex>* path) {
     RGB throughput(1);
     for (int bounces = 0; path->size() < maxVertices; ++bounces) {
-        std::optional<Hop> hop = Propagate(s, path->back(), w);
+        // Camera subpaths that leave the scene end on the infinite lights.
+        std::optional<Hop> hop = Propagate(s, path->back(), w, mode == TransportMode::Radiance);
         if (!hop) return;
         beta *= hop->T / float(hop->pdf);
         if (beta.IsBlack() || !beta.IsFinite()) return;
@@ -68,7 +69,7 @@ void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode, size_t m
         hop->v.T = hop->T;
         path->push_back(hop->v);
         LinkDensities(s.ctx.scene, mode, path);
-        if (path->size() >= maxVertices) return;
+        if (path->size() >= maxVertices || hop->v.infinite) return;
         std::optional<ScatterSample> sc = ScatterAt(s, &path->back(), -w, mode);
         if (!sc) return;
         beta *= sc->weight;
@@ -79,11 +80,24 @@ void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode, size_t m
     }
 }
 
-void CameraWalk(const Sampler& s, std::vector<Vertex>* camera) {
+/// Sample i's raster point: uniform in pixel i mod (width * height), so that the pixels
+/// share the samples evenly (stratification); over a whole number of rounds the points
+/// are uniform over the image, the density the camera's DirectionPdf assumes.
+Vec2 StratifiedRaster(const Sampler& s, uint64_t sample) {
+    if (!s.ctx.settings.stratifyBootstrap) return SampleRaster(s);
+    const Camera& camera = s.ctx.scene.GetCamera();
+    const uint64_t pixels = uint64_t(camera.Width()) * uint64_t(camera.Height());
+    const uint64_t p = sample % pixels;
+    Vec2 u = s.rng.Uniform2();
+    return Vec2(float(p % uint64_t(camera.Width())) + u.x,
+                float(p / uint64_t(camera.Width())) + u.y);
+}
+
+void CameraWalk(const Sampler& s, uint64_t sample, std::vector<Vertex>* camera) {
     const Scene& scene = s.ctx.scene;
     camera->clear();
     camera->push_back(CameraVertex(scene.GetCamera()));
-    Vec3 w = scene.GetCamera().GenerateRay(SampleRaster(s)).d;
+    Vec3 w = scene.GetCamera().GenerateRay(StratifiedRaster(s, sample)).d;
     if (!(scene.GetCamera().DirectionPdf(w) > 0)) return;
     RandomWalk(s, w, RGB(1), TransportMode::Radiance,
                size_t(s.ctx.settings.maxVertices), camera);
@@ -93,7 +107,7 @@ void LightWalk(const Sampler& s, std::vector<Vertex>* light) {
     light->clear();
     std::optional<LightStart> ls = SampleLightStart(s);
     if (!ls) return;
-    ls->v.pdfFwd = ls->pdfPos;
+    ls->v.pdfFwd = ls->OriginDensity();
     ls->v.beta = ls->Le / float(ls->pdfPos);
     light->push_back(ls->v);
     RGB beta = ls->Le * (CosAt(ls->v, ls->w) / float(ls->pdfPos * ls->pdfDir));
@@ -103,49 +117,82 @@ void LightWalk(const Sampler& s, std::vector<Vertex>* light) {
 
 // ---- Strategies --------------------------------------------------------------------
 
-/// Visibility times the model's transmittance between two vertices.
-RGB ConnectionT(const Sampler& s, const Vertex& a, const Vertex& b) {
-    ++s.rays;
-    if (!s.ctx.scene.Unoccluded(a.p, a.ng, b.p, b.ng)) return RGB(0);
-    return s.ctx.media.Transmittance(a.p, b.p);
-}
-
 /// f / p of strategy (s, t) and the transmittance of its connection (s >= 1).
 struct Joined {
     RGB L;
     RGB Tc{1};
 };
 
+/// `pt` is camera[t-1], or for s = 0 its copy with the infinite light assigned; `qs`
+/// is light[s-1], or for s = 1 the light vertex sampled from pt.
 std::optional<Joined> Join(const Sampler& sm, const std::vector<Vertex>& light, int s,
-                           const std::vector<Vertex>& camera, int t) {
+                           const Vertex* qsp, const std::vector<Vertex>& camera, int t,
+                           const Vertex& pt) {
     const Scene& scene = sm.ctx.scene;
-    const Vertex& pt = camera[size_t(t - 1)];
     Joined j;
     if (s == 0) {
-        if (!pt.light || pt.type != VertexType::Surface) return std::nullopt;
+        if (!pt.light || (pt.type != VertexType::Surface && !pt.infinite)) return std::nullopt;
         j.L = pt.beta * EmissionFactor(pt, camera[size_t(t - 2)]);
         return j;
     }
-    const Vertex& qs = light[size_t(s - 1)];
-    if (qs.delta || pt.delta) return std::nullopt;
+    const Vertex& qs = *qsp;
+    if (qs.delta || pt.delta || pt.infinite) return std::nullopt;
     RGB fq = s == 1 ? EmissionFactor(qs, pt) * float(1 / qs.pdfFwd)
                     : ScatterFactor(scene, qs, light[size_t(s - 2)], pt) * qs.beta;
     RGB fp = t == 1 ? ImportanceFactor(scene, pt, qs)
                     : ScatterFactor(scene, pt, qs, camera[size_t(t - 2)]) * pt.beta;
     j.L = fq * EdgeFactor(qs, pt, RGB(1)) * fp;
     if (j.L.IsBlack()) return std::nullopt;
-    j.Tc = ConnectionT(sm, qs, pt);
+    j.Tc = VisibleEdgeT(sm, qs, pt);
     j.L *= j.Tc;
     if (j.L.IsBlack()) return std::nullopt;
     return j;
 }
 
 double StrategyWeight(const Scene& scene, const std::vector<Vertex>& light, int s,
-                      const std::vector<Vertex>& camera, int t, const RGB& Tc) {
+                      const Vertex* qs, const std::vector<Vertex>& camera, int t,
+                      const Vertex& pt, const RGB& Tc) {
     PathDensities d;
-    const Vertex* qs = s >= 1 ? &light[size_t(s - 1)] : nullptr;
-    ConnectionDensities(scene, light, s, qs, camera, t, camera[size_t(t - 1)], Tc, &d);
+    ConnectionDensities(scene, light, s, qs, camera, t, pt, Tc, &d);
     return MisWeight(d, s);
+}
+
+constexpr uint64_t kNeeTag = 0x6d6c742d6e656500ULL;  // "mlt-nee", plus t
+
+/// Strategy s = 1's light vertex for camera vertex pt = camera[t-1]: sampled afresh
+/// from pt, as next-event estimation does (path/subpath.h: SampleLightVertex, whose
+/// density is LightOriginDensity), from its own stream, so that replaying one strategy
+/// needs no other. Several light samples per sample make b cheaper to estimate.
+std::optional<Vertex> NeeVertex(const Sampler& sm, uint64_t seed, uint64_t sample, int t,
+                                const Vertex& pt) {
+    Rng rng(HashSeed(seed, kNeeTag + uint64_t(t), sample));
+    const PdfTransmittance pdfT(sm.ctx.scene);  // SampleLightVertex does not read it
+    WalkContext wc{sm.ctx.scene, pdfT, rng, sm.rays};
+    std::optional<SampledLight> sl = SampleLightVertex(wc, pt);
+    if (!sl) return std::nullopt;
+    return sl->vertex;
+}
+
+/// The light-side end qs of strategy (s, t): light[s-1], or the NEE vertex for s = 1.
+std::optional<Vertex> LightEnd(const Sampler& sm, uint64_t seed, uint64_t sample,
+                               const std::vector<Vertex>& light, int s, int t,
+                               const Vertex& pt) {
+    if (s == 1 && t >= 2 && !pt.infinite && !pt.delta) return NeeVertex(sm, seed, sample, t, pt);
+    if (s >= 1 && s <= int(light.size())) return light[size_t(s - 1)];
+    return std::nullopt;
+}
+
+/// camera[t-1] for strategy (s, t), with infinite light `infinite` assigned when it is
+/// an escaped vertex (s = 0); empty when that light does not apply.
+std::optional<Vertex> EndVertex(const Scene& scene, const std::vector<Vertex>& camera, int t,
+                                int infinite) {
+    Vertex pt = camera[size_t(t - 1)];
+    if (!pt.infinite) return infinite < 0 ? std::optional<Vertex>(pt) : std::nullopt;
+    if (infinite < 0) return pt;
+    pt.lightIndex = infinite;
+    pt.light = scene.Lights()[size_t(infinite)].get();
+    if (pt.light->IsDelta()) return std::nullopt;
+    return pt;
 }
 
 /// Whether strategy (s, t) belongs to the chains: two or more edges, at most max_depth
@@ -155,16 +202,26 @@ bool ChainStrategy(const MltContext& ctx, const std::vector<Vertex>& light, int 
     int n = s + t;
     if (n < 3 || n > ctx.settings.maxVertices) return false;
     if (t == 1) {
+        if (s > int(light.size())) return false;
         const Vertex& qs = light[size_t(s - 1)];
         return bool(ctx.scene.GetCamera().RasterPosition(DirectionTo(camera[0], qs)));
     }
-    return true;
+    return s <= int(light.size()) || (s == 1 && t >= 2);
 }
 
-void TraceSample(const Sampler& s, std::vector<Vertex>* light, std::vector<Vertex>* camera) {
-    CameraWalk(s, camera);
+void TraceSample(const Sampler& s, uint64_t sample, std::vector<Vertex>* light,
+                 std::vector<Vertex>* camera) {
+    CameraWalk(s, sample, camera);
     LightWalk(s, light);
 }
+
+/// Strategy (s, t) (with infinite light `inf` for an escaped camera vertex): its
+/// contribution and weight, and, when `path` is given, its full path.
+std::optional<StrategyResult> EvaluateStrategy(const Sampler& sm, uint64_t seed,
+                                               uint64_t sample,
+                                               const std::vector<Vertex>& light, int s,
+                                               std::vector<Vertex>& camera, int t, int inf,
+                                               MltPath* path);
 
 }  // namespace
 
@@ -173,15 +230,19 @@ std::vector<StrategyResult> BootstrapSample(const MltContext& ctx, uint64_t seed
     Rng rng(HashSeed(seed, kBootstrapTag, sample));
     Sampler sm{ctx, rng, *rays};
     thread_local std::vector<Vertex> light, camera;
-    TraceSample(sm, &light, &camera);
+    TraceSample(sm, sample, &light, &camera);
     std::vector<StrategyResult> out;
+    std::vector<int> none = {-1};
     for (int t = 1; t <= int(camera.size()); ++t) {
-        for (int s = 0; s <= int(light.size()); ++s) {
+        const bool escaped = camera[size_t(t - 1)].infinite;
+        for (int s = 0; s <= std::max(1, int(light.size())); ++s) {
             if ((s == 0 && t < 2) || !ChainStrategy(ctx, light, s, camera, t)) continue;
-            std::optional<Joined> j = Join(sm, light, s, camera, t);
-            if (!j || j->L.IsBlack()) continue;
-            double w = StrategyWeight(ctx.scene, light, s, camera, t, j->Tc);
-            if (w > 0) out.push_back({s, t, j->L, w});
+            // An escaped camera vertex is one strategy per infinite light.
+            for (int inf : s == 0 && escaped ? ctx.scene.InfiniteLights() : none) {
+                std::optional<StrategyResult> r =
+                    EvaluateStrategy(sm, seed, sample, light, s, camera, t, inf, nullptr);
+                if (r) out.push_back(*r);
+            }
         }
     }
     return out;
@@ -208,17 +269,51 @@ MltPath AssemblePath(const std::vector<Vertex>& light, int s,
 
 }  // namespace
 
+namespace {
+
+std::optional<StrategyResult> EvaluateStrategy(const Sampler& sm, uint64_t seed,
+                                               uint64_t sample,
+                                               const std::vector<Vertex>& light, int s,
+                                               std::vector<Vertex>& camera, int t, int inf,
+                                               MltPath* path) {
+    const Scene& scene = sm.ctx.scene;
+    std::optional<Vertex> pt = EndVertex(scene, camera, t, inf);
+    if (!pt) return std::nullopt;
+    std::optional<Vertex> qs;
+    if (s >= 1) {
+        qs = LightEnd(sm, seed, sample, light, s, t, *pt);
+        if (!qs) return std::nullopt;
+    }
+    std::optional<Joined> j = Join(sm, light, s, qs ? &*qs : nullptr, camera, t, *pt);
+    if (!j || j->L.IsBlack()) return std::nullopt;
+    double w = StrategyWeight(scene, light, s, qs ? &*qs : nullptr, camera, t, *pt, j->Tc);
+    if (!(w > 0)) return std::nullopt;
+    if (path) {
+        std::vector<Vertex> prefix(light.begin(), light.begin() + std::min<int>(s, int(light.size())));
+        if (s >= 1) prefix.resize(size_t(s)), prefix[size_t(s - 1)] = *qs;
+        Vertex saved = camera[size_t(t - 1)];
+        camera[size_t(t - 1)] = *pt;
+        *path = AssemblePath(prefix, s, camera, t, j->Tc);
+        camera[size_t(t - 1)] = saved;
+    }
+    return StrategyResult{s, t, inf, j->L, w};
+}
+
+}  // namespace
+
 std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
-                                      uint64_t sample, int s, int t, uint64_t* rays) {
+                                      uint64_t sample, int s, int t, int infiniteLight,
+                                      uint64_t* rays) {
     Rng rng(HashSeed(seed, kBootstrapTag, sample));
     Sampler sm{ctx, rng, *rays};
     std::vector<Vertex> light, camera;
-    TraceSample(sm, &light, &camera);
-    if (s > int(light.size()) || t > int(camera.size()) || t < 1) return std::nullopt;
+    TraceSample(sm, sample, &light, &camera);
+    if (t > int(camera.size()) || t < 1) return std::nullopt;
     if (!ChainStrategy(ctx, light, s, camera, t)) return std::nullopt;
-    std::optional<Joined> j = Join(sm, light, s, camera, t);
-    if (!j) return std::nullopt;
-    MltPath x = AssemblePath(light, s, camera, t, j->Tc);
+    MltPath x;
+    if (!EvaluateStrategy(sm, seed, sample, light, s, camera, t, s == 0 ? infiniteLight : -1,
+                          &x))
+        return std::nullopt;
     EvaluatePath(ctx.scene, &x);
     if (!(x.luminance > 0)) return std::nullopt;
     return x;
@@ -247,7 +342,8 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
                 double w = sr.weight * double(sr.L.Luminance());
                 if (!(w > 0) || !std::isfinite(w)) continue;
                 r.b += w;
-                r.pool.push_back({uint32_t(i), uint8_t(sr.s), uint8_t(sr.t), w});
+                r.pool.push_back(
+                    {uint32_t(i), uint8_t(sr.s), uint8_t(sr.t), int16_t(sr.infiniteLight), w});
             }
         }
     });
@@ -290,7 +386,14 @@ Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& po
                 Ray ray = camera.GenerateRay(Vec2(float(x) + u.x, float(y) + u.y));
                 ++rowRays[size_t(y)];
                 std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
-                if (!si || !si->light) continue;
+                if (!si) {
+                    RGB Le(0);
+                    for (int i : ctx.scene.InfiniteLights())
+                        Le += ctx.scene.Lights()[size_t(i)]->Le(ray.d);
+                    if (!Le.IsBlack()) sum += Le * ctx.media.TransmittanceToInfinity(ray.o, ray.d);
+                    continue;
+                }
+                if (!si->light) continue;
                 sum += si->light->L(si->ng, -ray.d) * ctx.media.Transmittance(ray.o, si->p);
             }
             img.at(x, int(y)) = sum / float(strata * strata);

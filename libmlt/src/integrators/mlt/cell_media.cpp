@@ -88,9 +88,9 @@ MediumPoint CellMedia::At(const Vec3& p) const {
     return mp;
 }
 
-void CellMedia::AppendMediumPieces(size_t m, const Ray& ray, float tMax,
-                                   std::vector<Piece>* out) const {
-    thread_local std::vector<MediumSpan> spans;
+bool CellMedia::VisitMediumPieces(size_t m, const Ray& ray, float tMax,
+                                  const std::function<bool(const Piece&)>& visit) const {
+    thread_local std::vector<MediumSpan> spans;  // visit must not re-enter
     spans.clear();
     const Medium& medium = *media_[m];
     medium.AppendSpans(ray, 0, tMax, &spans);
@@ -98,31 +98,48 @@ void CellMedia::AppendMediumPieces(size_t m, const Ray& ray, float tMax,
         if (medium.IsHomogeneous()) {
             Vec3 mid = ray(std::isfinite(s.t1) ? 0.5f * (s.t0 + s.t1) : s.t0 + 1);
             RGB sigma = medium.At(mid).SigmaT();
-            if (!sigma.IsBlack()) out->push_back({s.t0, s.t1, sigma, mid});
+            if (!sigma.IsBlack() && !visit({s.t0, s.t1, sigma, mid})) return false;
             continue;
         }
-        ForEachCell(ray, s.t0, s.t1, h_, [&](float t0, float t1, const Vec3& centre) {
-            RGB sigma = medium.At(centre).SigmaT();
-            if (!sigma.IsBlack()) out->push_back({t0, t1, sigma, centre});
-            return true;
+        bool more = ForEachCell(ray, s.t0, s.t1, h_, [&](float t0, float t1, const Vec3& c) {
+            RGB sigma = medium.At(c).SigmaT();
+            return sigma.IsBlack() || visit({t0, t1, sigma, c});
         });
+        if (!more) return false;
     }
+    return true;
+}
+
+void CellMedia::ForEachPiece(const Ray& ray, float tMax,
+                             const std::function<bool(const Piece&)>& visit) const {
+    if (media_.size() == 1) {
+        VisitMediumPieces(0, ray, tMax, visit);
+        return;
+    }
+    std::vector<Piece> pieces;
+    Pieces(ray, tMax, &pieces);
+    for (const Piece& p : pieces)
+        if (!visit(p)) return;
 }
 
 void CellMedia::Pieces(const Ray& ray, float tMax, std::vector<Piece>* out) const {
     out->clear();
+    auto append = [](std::vector<Piece>* list) {
+        return [list](const Piece& p) {
+            list->push_back(p);
+            return true;
+        };
+    };
     if (media_.size() == 1) {
-        AppendMediumPieces(0, ray, tMax, out);
+        VisitMediumPieces(0, ray, tMax, append(out));
         return;
     }
     // Several media: the pieces of each, then their common refinement with summed
     // coefficients (grids share one lattice, so a refined piece lies in one cell).
-    thread_local std::vector<std::vector<Piece>> each;
-    each.resize(media_.size());
+    std::vector<std::vector<Piece>> each(media_.size());
     std::vector<float> cuts;
     for (size_t m = 0; m < media_.size(); ++m) {
-        each[m].clear();
-        AppendMediumPieces(m, ray, tMax, &each[m]);
+        VisitMediumPieces(m, ray, tMax, append(&each[m]));
         for (const Piece& p : each[m]) cuts.insert(cuts.end(), {p.t0, p.t1});
     }
     std::sort(cuts.begin(), cuts.end());
@@ -142,32 +159,43 @@ void CellMedia::Pieces(const Ray& ray, float tMax, std::vector<Piece>* out) cons
     }
 }
 
+RGB CellMedia::OpticalDepth(const Ray& ray, float tMax) const {
+    RGB tau(0);
+    if (media_.empty()) return tau;
+    ForEachPiece(ray, tMax, [&](const Piece& p) {
+        tau += Depth(p.sigma_t, p.t1 - p.t0);
+        return std::min(tau.r, std::min(tau.g, tau.b)) <= kOpaqueDepth;
+    });
+    return tau;
+}
+
 RGB CellMedia::Transmittance(const Vec3& a, const Vec3& b) const {
     if (media_.empty()) return RGB(1);
     Vec3 d = b - a;
     float dist = Length(d);
     if (!(dist > 0)) return RGB(1);
-    thread_local std::vector<Piece> pieces;
-    Pieces(Ray(a, d / dist), dist, &pieces);
-    RGB tau(0);
-    for (const Piece& p : pieces) {
-        tau += Depth(p.sigma_t, p.t1 - p.t0);
-        if (std::min(tau.r, std::min(tau.g, tau.b)) > kOpaqueDepth) return RGB(0);
-    }
-    return ExpNeg(tau);
+    return ExpNeg(OpticalDepth(Ray(a, d / dist), dist));
+}
+
+RGB CellMedia::TransmittanceToInfinity(const Vec3& a, const Vec3& w) const {
+    if (media_.empty()) return RGB(1);
+    return ExpNeg(OpticalDepth(Ray(a, w), kInfinity));
 }
 
 CellFlight CellMedia::SampleFreeFlight(const Ray& ray, float tMax, float uChannel,
-                                       float uDistance) const {
+                                       float uDistance, const RGB& prefixDepth) const {
     CellFlight ff;
     ff.t = tMax;
     if (media_.empty()) return ff;
-    thread_local std::vector<Piece> pieces;
-    Pieces(ray, tMax, &pieces);
     const int c = std::min(2, int(uChannel * 3));
     const float threshold = -std::log1p(-uDistance);
-    RGB tau(0);
-    for (const Piece& p : pieces) {
+    if (threshold < prefixDepth[c]) {  // collided before the origin
+        ff.T = ExpNeg(prefixDepth);
+        ff.pdf = 0;
+        return ff;
+    }
+    RGB tau = prefixDepth;
+    ForEachPiece(ray, tMax, [&](const Piece& p) {
         float sc = p.sigma_t[c];
         if (sc > 0 && tau[c] + sc * (p.t1 - p.t0) >= threshold) {
             float t = Clamp(p.t0 + (threshold - tau[c]) / sc, p.t0, p.t1);
@@ -182,10 +210,12 @@ CellFlight CellMedia::SampleFreeFlight(const Ray& ray, float tMax, float uChanne
                 AddCoefficients(int(i), m.At(m.IsHomogeneous() ? x : p.cellCentre), &ff.mp);
             }
             ff.pdf = double((ff.mp.sigma_t * ff.T).Average());
-            return ff;
+            return false;
         }
         tau += Depth(p.sigma_t, p.t1 - p.t0);
-    }
+        return true;
+    });
+    if (ff.scattered) return ff;
     ff.T = ExpNeg(tau);
     ff.pdf = double(ff.T.Average());
     return ff;

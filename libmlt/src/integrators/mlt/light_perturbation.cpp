@@ -11,7 +11,8 @@ int LightPerturbation::PerturbedVertex(const MltPath& x) {
     if (k < 2 || x.v[size_t(k - 1)].delta) return -1;
     int j = k - 2;
     while (j > 0 && x.v[size_t(j)].delta) --j;
-    return j;
+    // A light at infinity is a direction: no point to rotate the ray about.
+    return x.v[size_t(j)].infinite ? -1 : j;
 }
 
 namespace {

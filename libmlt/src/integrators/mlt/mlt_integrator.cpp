@@ -17,10 +17,6 @@ constexpr uint64_t kChainTag = 0x6d6c742d63686e73ULL;  // "mlt-chns"
 
 void CheckSupported(const Scene& scene) {
     const std::string field = "/render/integrator";
-    if (!scene.InfiniteLights().empty())
-        throw InputError(scene.File(), field,
-                         "mlt does not support infinite lights (sun, environment) yet; "
-                         "use pt or bdpt");
     if (scene.Media().AnyEmits())
         throw InputError(scene.File(), field,
                          "mlt does not support emitting media yet; use pt or bdpt");
@@ -76,7 +72,7 @@ ChainOutcome RunChain(const ChainJob& job, int c) {
     Rng rng(HashSeed(job.seed, kChainTag, uint64_t(c)));
     const PoolEntry& e = ChoosePoolEntry(job.bootstrap, UniformDouble(rng));
     std::optional<MltPath> start =
-        ReplayStrategy(job.ctx, job.seed, e.sample, e.s, e.t, &out.stats.rays);
+        ReplayStrategy(job.ctx, job.seed, e.sample, e.s, e.t, e.infiniteLight, &out.stats.rays);
     if (!start) return out;  // cannot happen for a pool entry; the chain is then empty
     const uint64_t share = job.total / uint64_t(job.chains) +
                            (uint64_t(c) < job.total % uint64_t(job.chains) ? 1 : 0);
@@ -166,12 +162,19 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderContr
 
     CellMedia media(scene.Media(), rd.marcher.step);
     MltContext ctx{scene, media, MakeSettings(scene)};
+    // Whole rounds of the image: stratified bootstrap samples.
+    uint64_t bootstrapSamples = uint64_t(rd.bootstrapSamples);
+    const uint64_t pixelCount = uint64_t(pixels);
+    if (bootstrapSamples >= pixelCount) {
+        bootstrapSamples = (bootstrapSamples + pixelCount - 1) / pixelCount * pixelCount;
+        ctx.settings.stratifyBootstrap = true;
+    }
     RenderResult result;
     uint64_t rays = 0;
     const int directSpp = std::clamp(int(rd.mutationsPerPixel / 8), 16, 256);
     Image direct = RenderDirect(ctx, rd.seed, directSpp, pool, &rays);
 
-    Bootstrap bs = RunBootstrap(ctx, rd.seed, uint64_t(rd.bootstrapSamples), pool, stop);
+    Bootstrap bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop);
     const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
     const int chains = ChainCount(rd, std::max<uint64_t>(1, total));
     Film film(camera.Width(), camera.Height());

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mlt/core/error.h"
+#include "mlt/geometry/ray_caster.h"
 #include "mlt/path/measurement.h"
 
 namespace mlt {
@@ -89,8 +90,29 @@ PathDensities FullPathDensities(const Scene& scene, const MltPath& x) {
 }
 
 bool SameVertex(const Vertex& a, const Vertex& b) {
+    if (a.infinite || b.infinite)
+        return a.infinite == b.infinite && a.wInf == b.wInf && a.lightIndex == b.lightIndex;
     return a.p == b.p && a.IsOnSurface() == b.IsOnSurface() &&
            (a.type == VertexType::Camera) == (b.type == VertexType::Camera);
+}
+
+RGB EdgeT(const CellMedia& media, const Vertex& a, const Vertex& b) {
+    if (b.infinite) return media.TransmittanceToInfinity(a.p, -b.wInf);
+    if (a.infinite) return media.TransmittanceToInfinity(b.p, -a.wInf);
+    return media.Transmittance(a.p, b.p);
+}
+
+RGB VisibleEdgeT(const Sampler& s, const Vertex& a, const Vertex& b) {
+    const Scene& scene = s.ctx.scene;
+    ++s.rays;
+    if (a.infinite || b.infinite) {
+        const Vertex& finite = a.infinite ? b : a;
+        const Vertex& far = a.infinite ? a : b;
+        if (scene.Occluded(SpawnRay(finite.p, finite.ng, -far.wInf))) return RGB(0);
+    } else if (!scene.Unoccluded(a.p, a.ng, b.p, b.ng)) {
+        return RGB(0);
+    }
+    return EdgeT(s.ctx.media, a, b);
 }
 
 bool IsSingularSurface(const Vertex& v) {

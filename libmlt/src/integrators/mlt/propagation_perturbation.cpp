@@ -7,7 +7,9 @@
 namespace mlt {
 
 bool PropagationPerturbation::Applies(const MltPath& x) {
-    return x.Vertices() >= 3 && x.v[size_t(x.Vertices() - 2)].type == VertexType::Medium;
+    const int n = x.Vertices();
+    return n >= 3 && x.v[size_t(n - 2)].type == VertexType::Medium &&
+           !x.v[size_t(n - 3)].infinite;
 }
 
 double PropagationPerturbation::Scale(const MltContext& ctx, const MltPath& x) {

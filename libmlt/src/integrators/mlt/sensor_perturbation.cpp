@@ -30,10 +30,9 @@ std::optional<MltPath> Assemble(const Sampler& s, const MltPath& x, int j, const
     if (j == 0) {
         if (!yj.light || yj.IsDeltaLight()) return std::nullopt;
     } else {
-        const Vertex& kept = x.v[size_t(j - 1)];
-        ++s.rays;
-        if (!s.ctx.scene.Unoccluded(kept.p, kept.ng, yj.p, yj.ng)) return std::nullopt;
-        y.T.push_back(s.ctx.media.Transmittance(kept.p, yj.p));
+        RGB T = VisibleEdgeT(s, x.v[size_t(j - 1)], yj);
+        if (T.IsBlack()) return std::nullopt;
+        y.T.push_back(T);
     }
     for (size_t i = r.v.size(); i-- > 0;) y.v.push_back(r.v[i]);
     for (size_t i = r.T.size(); i-- > 0;) y.T.push_back(r.T[i]);

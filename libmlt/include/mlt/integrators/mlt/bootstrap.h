@@ -27,8 +27,9 @@ namespace mlt {
 /// One weighted path of the pool.
 struct PoolEntry {
     uint32_t sample;
-    uint8_t s, t;   ///< light and camera vertices of the strategy
-    double weight;  ///< MIS weight * luminance(f) / p
+    uint8_t s, t;           ///< light and camera vertices of the strategy
+    int16_t infiniteLight;  ///< s = 0 on an escaped camera vertex: which light; else -1
+    double weight;          ///< MIS weight * luminance(f) / p
 };
 
 struct Bootstrap {
@@ -40,13 +41,17 @@ struct Bootstrap {
 };
 
 /// Runs `samples` bootstrap samples in parallel (stops early when `stop` returns true;
-/// b is then the mean over the samples taken).
+/// b is then the mean over the samples taken). With MltSettings::stratifyBootstrap,
+/// sample i's camera subpath starts in pixel i mod (width * height), which removes the
+/// image's spatial variance from b; `samples` must then be a whole number of rounds
+/// of the image (the integrator rounds it up when it has at least that many).
 Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
                        ThreadPool& pool, const std::function<bool()>& stop);
 
 /// The contribution of every strategy of bootstrap sample `sample`, in a fixed order.
 struct StrategyResult {
     int s, t;
+    int infiniteLight;  ///< as in PoolEntry
     RGB L;          ///< f / p (Russian roulette included)
     double weight;  ///< power-heuristic MIS weight
 };
@@ -56,7 +61,8 @@ std::vector<StrategyResult> BootstrapSample(const MltContext& ctx, uint64_t seed
 /// Rebuilds the full path of strategy (s, t) of bootstrap sample `sample`. Empty when
 /// the strategy does not apply (it does for every pool entry).
 std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
-                                      uint64_t sample, int s, int t, uint64_t* rays);
+                                      uint64_t sample, int s, int t, int infiniteLight,
+                                      uint64_t* rays);
 
 /// A pool entry chosen in proportion to weight by u in [0, 1).
 const PoolEntry& ChoosePoolEntry(const Bootstrap& bs, double u);

@@ -19,6 +19,7 @@
 /// the density is the channel average (one-sample MIS), as MediaSet does.
 /// Immutable and thread-safe. Emission is not modelled (mlt refuses emitting media).
 
+#include <functional>
 #include <vector>
 
 #include "mlt/core/ray.h"
@@ -49,10 +50,18 @@ public:
     MediumPoint At(const Vec3& p) const;
     /// Transmittance of the segment a-b (world), the same either way up to rounding.
     RGB Transmittance(const Vec3& a, const Vec3& b) const;
+    /// Optical depth (per channel) of `ray` (unit direction) from 0 to tMax (infinity
+    /// allowed: an unbounded medium then gives an infinite depth).
+    RGB OpticalDepth(const Ray& ray, float tMax) const;
+    /// Transmittance from a to infinity along the unit direction w.
+    RGB TransmittanceToInfinity(const Vec3& a, const Vec3& w) const;
     /// Free flight along `ray` (unit direction) in [0, tMax]: `uChannel` picks the
-    /// channel, `uDistance` the distance.
-    CellFlight SampleFreeFlight(const Ray& ray, float tMax, float uChannel,
-                                float uDistance) const;
+    /// channel, `uDistance` the distance. `prefixDepth` is the optical depth already
+    /// crossed before the ray origin (light from infinity entering at an emission
+    /// disk): a collision there is no interaction at all (scattered false, pdf 0),
+    /// and T and pdf include it.
+    CellFlight SampleFreeFlight(const Ray& ray, float tMax, float uChannel, float uDistance,
+                                const RGB& prefixDepth = RGB(0)) const;
 
     /// A piece of a ray on which the total sigma_t is constant.
     struct Piece {
@@ -63,10 +72,14 @@ public:
     /// The pieces of `ray` (unit direction) in [0, tMax] with non-zero media, in order.
     /// Exposed for tests.
     void Pieces(const Ray& ray, float tMax, std::vector<Piece>* out) const;
+    /// Visits the pieces in order until `visit` returns false (one medium: streamed, so
+    /// that an early stop skips the rest of the ray).
+    void ForEachPiece(const Ray& ray, float tMax,
+                      const std::function<bool(const Piece&)>& visit) const;
 
 private:
-    void AppendMediumPieces(size_t m, const Ray& ray, float tMax,
-                            std::vector<Piece>* out) const;
+    bool VisitMediumPieces(size_t m, const Ray& ray, float tMax,
+                           const std::function<bool(const Piece&)>& visit) const;
     Vec3 CellCentre(const Vec3& p) const;
 
     const MediaSet* set_;

@@ -22,6 +22,9 @@ struct MltSettings {
     int maxVertices = 66;  ///< max_depth + 2: light, scattering events, eye
     float dmin = 0.1f;     ///< smallest perturbation, pixels
     float dmax = 30.0f;    ///< largest perturbation, pixels
+    /// Bootstrap sample i starts in pixel i mod pixels (the sample count is then a
+    /// multiple of the pixel count); otherwise anywhere in the image.
+    bool stratifyBootstrap = false;
 };
 
 /// What the sampling routines of a render share. Immutable; thread-safe to read.
@@ -66,9 +69,14 @@ void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad = nullptr);
 /// delta[i] marks singular vertices. pL of the eye and pE of a delta light are 0.
 PathDensities FullPathDensities(const Scene& scene, const MltPath& x);
 
-/// Whether two vertices are the same point of path space (bitwise equal positions and
-/// the same kind).
+/// Whether two vertices are the same point of path space: bitwise equal positions and
+/// the same kind; at infinity, the same light and direction.
 bool SameVertex(const Vertex& a, const Vertex& b);
+
+/// Transmittance of the edge a-b in the cell model (either may be at infinity).
+RGB EdgeT(const CellMedia& media, const Vertex& a, const Vertex& b);
+/// V(a <-> b) times EdgeT (zero when occluded); one ray.
+RGB VisibleEdgeT(const Sampler& s, const Vertex& a, const Vertex& b);
 
 /// Whether the surface vertex v scatters by a singular lobe (its BSDF is singular).
 bool IsSingularSurface(const Vertex& v);

@@ -33,7 +33,8 @@ public:
     double Transition(const MltContext& ctx, const MltPath& x,
                       const MltPath& y) const override;
 
-    /// Whether the perturbation applies: x_k-1 is a medium vertex.
+    /// Whether the perturbation applies: x_k-1 is a medium vertex, x_k-2 a point (not a
+    /// light at infinity).
     static bool Applies(const MltPath& x);
     /// s(x): the world length one pixel spans at x_k-1 (the unit of D).
     static double Scale(const MltContext& ctx, const MltPath& x);
