@@ -142,5 +142,71 @@ TEST(MltBidirectional, DetailedBalanceVdbBox) {
         test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 32, 24, ""), dir));
 }
 
+const char* kSky = R"({
+  "camera": { "eye": [0, 1.6, 2.2], "look_at": [0, 0.2, 0], "up": [0, 1, 0], "fov": 60 },
+  "film": { "width": 32, "height": 24 },
+  "render": { "max_depth": 1 },
+  "materials": { "floor": { "type": "lambert", "albedo": 0.6 } },
+  "shapes": [ { "type": "quad", "center": [0, 0, 0], "normal": [0, 1, 0], "size": [4, 4],
+                "material": "floor" } ],
+  "lights": [ { "type": "environment", "radiance": [0.4, 0.5, 0.7] },
+              { "type": "sun", "direction": [-0.3, -1, -0.2], "irradiance": 2,
+                "angular_radius": 5 } ],
+  "media": [ { "type": "homogeneous", "sigma_s": 0.3, "sigma_a": 0.05,
+               "bounds": { "min": [-2, 0, -2], "max": [2, 0.8, 2] } } ]
+})";
+
+// The light vertex at infinity regrown, the floor vertex kept: from the eye side (the
+// escaped ray picks the sky with probability 1/2) or from the sky's emission (a
+// direction and a disk point, joined to the floor vertex along the direction). Binned
+// over the sphere of directions towards the light.
+TEST(MltBidirectional, ProposalsHaveTheStatedDensityForASkyVertex) {
+    test::MltFixture fx = test::MakeMltFixture(kSky);
+    const std::vector<int>& infinite = fx.scene->InfiniteLights();
+    ASSERT_EQ(infinite.size(), 2u);
+    const int sky = infinite[0];
+    std::optional<MltPath> start;
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 400, 3))
+        if (x.Vertices() == 3 && x.v[0].infinite && x.v[0].lightIndex == sky &&
+            x.v[1].ng.y > 0.5f) {
+            start = x;
+            break;
+        }
+    ASSERT_TRUE(start);
+    const MltPath& x = *start;
+    BidirectionalMutation mutation;
+    uint64_t rays = 0;
+    test::DirectionSampler sample = [&](Rng& rng) -> std::optional<Vec3> {
+        Sampler s{*fx.ctx, rng, rays};
+        std::optional<Proposal> p = mutation.Propose(s, x);
+        if (!p || p->y.Vertices() != 3 || !SameVertex(p->y.v[1], x.v[1])) return std::nullopt;
+        const Vertex& y0 = p->y.v[0];
+        if (!y0.infinite || y0.lightIndex != sky || SameVertex(y0, x.v[0])) return std::nullopt;
+        return -y0.wInf;
+    };
+    test::DirectionPdf pdf = [&](const Vec3& w) {
+        MltPath y = x;
+        y.v[0].wInf = -w;
+        y.T[0] = EdgeT(fx.ctx->media, y.v[0], y.v[1]);
+        uint64_t r = 0;
+        Rng unused;
+        Sampler s{*fx.ctx, unused, r};
+        if (VisibleEdgeT(s, y.v[0], y.v[1]).IsBlack()) return 0.0;
+        EvaluatePath(fx.ctx->scene, &y);
+        return y.luminance > 0 ? mutation.Transition(*fx.ctx, x, y) : 0.0;
+    };
+    test::SphereChi2Options o;
+    o.sampleCount = 300000;
+    test::Chi2Result r = test::SphereChi2Test(sample, pdf, o);
+    EXPECT_TRUE(r.Passed()) << r.details;
+    std::printf("%s\n", r.summary.c_str());
+}
+
+// Sun and sky: escaped eye sides that pick an infinite light, light starts on the
+// emission disk.
+TEST(MltBidirectional, DetailedBalanceSky) {
+    CheckDetailedBalance(test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 32, 24, 6));
+}
+
 }  // namespace
 }  // namespace mlt

@@ -226,5 +226,12 @@ TEST(MltPerturbations, DetailedBalanceVdbBox) {
     CheckDetailedBalance(fx, PropagationPerturbation(), 200);
 }
 
+TEST(MltPerturbations, DetailedBalanceSky) {
+    test::MltFixture fx = test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 48, 32, 6);
+    CheckDetailedBalance(fx, SensorPerturbation(), 2000);
+    CheckDetailedBalance(fx, LightPerturbation(), 500);
+    CheckDetailedBalance(fx, PropagationPerturbation(), 200);
+}
+
 }  // namespace
 }  // namespace mlt
