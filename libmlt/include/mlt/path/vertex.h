@@ -53,8 +53,6 @@ struct Vertex {
     bool IsOnSurface() const {
         return type == VertexType::Surface || LengthSquared(ng) > 0;
     }
-    /// Whether the vertex emits (an emissive surface or a light vertex).
-    bool IsEmitter() const { return light != nullptr || (type == VertexType::Light); }
     /// A delta light (point, spot, delta sun): never hit by a ray.
     bool IsDeltaLight() const {
         return type == VertexType::Light && light && light->IsDelta();
