@@ -1,6 +1,6 @@
 #pragma once
 /// Stage 3 of 3: integrators turn a Scene into an image. Implementations (listed in
-/// integrators/integrators.h): PathTracer (`pt`). BDPT and MLT come next.
+/// integrators/integrators.h): PathTracer (`pt`), Bdpt (`bdpt`), Metropolis (`mlt`).
 
 #include <atomic>
 #include <cstdint>
