@@ -2,6 +2,7 @@
 // smoke.json reads OpenVDB's sample smoke from ../shared/assets; skipped without it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "mlt/io/exr.h"
@@ -12,16 +13,24 @@
 namespace mlt {
 namespace {
 
-class ShippedScene : public testing::TestWithParam<std::string> {};
+struct SceneCase {
+    std::string name, integrator;
+};
+
+class ShippedScene : public testing::TestWithParam<SceneCase> {};
 
 TEST_P(ShippedScene, RendersFinite) {
-    const std::string name = GetParam();
+    const std::string name = GetParam().name, integrator = GetParam().integrator;
     if (name == "smoke" && !test::SharedAvailable("assets/smoke.vdb"))
         GTEST_SKIP() << "skipped: ../shared/assets/smoke.vdb is not there";
-    std::string dir = test::TempDir("scene-" + name);
+    std::string dir = test::TempDir("scene-" + name + "-" + integrator);
+    std::string budget = integrator == "mlt"
+                             ? " --mutations-per-pixel 2 --bootstrap-samples 2000"
+                             : " --spp 2";
     test::CommandResult r = test::RunCommand(
         std::string(MLT_RENDER_EXE) + " " + test::SourcePath("scenes/" + name + ".json") +
-        " --width 48 --height 40 --spp 2 -q -o " + dir + "/out.exr");
+        " --integrator " + integrator + " --width 48 --height 40" + budget + " -q -o " + dir +
+        "/out.exr");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     Image img = ReadExr(dir + "/out.exr");
     ImageStats s = ComputeStats(img);
@@ -30,17 +39,20 @@ TEST_P(ShippedScene, RendersFinite) {
     EXPECT_GT(s.mean.Luminance(), 0.0f) << name;
 }
 
-std::vector<std::string> SceneNames() {
+std::vector<SceneCase> SceneCases() {
     std::vector<std::string> names;
     for (const auto& e : std::filesystem::directory_iterator(test::SourcePath("scenes")))
         if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
     std::sort(names.begin(), names.end());
-    return names;
+    std::vector<SceneCase> cases;
+    for (const char* integrator : {"pt", "bdpt", "mlt"})
+        for (const std::string& n : names) cases.push_back({n, integrator});
+    return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, testing::ValuesIn(SceneNames()),
-                         [](const testing::TestParamInfo<std::string>& info) {
-                             std::string n = info.param;
+INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, testing::ValuesIn(SceneCases()),
+                         [](const testing::TestParamInfo<SceneCase>& info) {
+                             std::string n = info.param.integrator + "_" + info.param.name;
                              for (char& c : n)
                                  if (!isalnum(static_cast<unsigned char>(c))) c = '_';
                              return n;
