@@ -1,0 +1,173 @@
+// Metropolis light transport benchmark. Prints figures and ratios; asserts nothing.
+//
+// 1. Equal-time error: on cloud-box, fog-room, volume-caustic, glass-in-fog and
+//    door-slit (at a reduced size), mlt, bdpt and pt each get the same wall time; their
+//    RMSE and relative MSE against a long bdpt reference rendered with delta tracking
+//    (the unbiased medium, so that no integrator's marching model is favoured) are
+//    printed as a table, with mlt's acceptance rate per mutation.
+// 2. Thread scaling: mutations per second of mlt at 1 and 2 threads, and their ratio.
+// 3. Many lights (paper fig. 8): rooms-10x10 / fog-room render time at equal mutations
+//    per pixel (the paper reports 27 / 24 minutes, +13%).
+// 4. Peak memory (resident set) of the process.
+//
+// Usage: mlt_bench [seconds per render, default 8] [reference seconds, default 60]
+//                  [width, default 128] [sections, default 1234]
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mlt/integrators/integrators.h"
+#include "mlt/io/metrics.h"
+#include "mlt/parallel/parallel.h"
+#include "mlt/scene/scene_parser.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string ScenePath(const std::string& name) {
+    return std::string(MLT_SOURCE_DIR) + "/scenes/" + name + ".json";
+}
+
+struct Run {
+    mlt::Image image;
+    mlt::RenderStats stats;
+    double seconds = 0;
+};
+
+/// Renders scene `name` with `integrator`, the overrides (JSON pointer = value) and a
+/// time limit (0 = none), on `threads` threads.
+Run Render(const std::string& name, const std::string& integrator,
+           std::vector<mlt::SceneOverride> overrides, double timeLimit, int threads) {
+    overrides.push_back({"/render/integrator", "\"" + integrator + "\""});
+    mlt::SceneDesc desc = mlt::ParseSceneFile(ScenePath(name), overrides);
+    std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
+    auto in = mlt::MakeIntegrator(integrator, "", "");
+    mlt::ThreadPool pool(threads);
+    mlt::RenderControl control;
+    control.timeLimit = timeLimit;
+    auto start = Clock::now();
+    mlt::RenderResult r = in->Render(*scene, pool, control);
+    Run run{std::move(r.image), r.stats,
+            std::chrono::duration<double>(Clock::now() - start).count()};
+    return run;
+}
+
+std::vector<mlt::SceneOverride> Size(int width, int height) {
+    return {{"/film/width", std::to_string(width)}, {"/film/height", std::to_string(height)}};
+}
+
+/// Film height for `width` keeping the scene's aspect ratio.
+int HeightFor(const std::string& name, int width) {
+    mlt::SceneDesc d = mlt::ParseSceneFile(ScenePath(name));
+    return std::max(1, int(double(width) * d.film.height / d.film.width + 0.5));
+}
+
+double PeakMemoryMb() {
+    rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_maxrss / 1024.0;  // kilobytes on Linux
+}
+
+std::string Meta(const mlt::Image& img, const std::string& key) {
+    auto it = img.metadata.find("mlt/" + key);
+    return it == img.metadata.end() ? "?" : it->second;
+}
+
+void EqualTime(const std::vector<std::string>& scenes, double seconds, double refSeconds,
+               int width) {
+    std::printf("\n== Equal time (%.0f s each, 2 threads), error against a %.0f s bdpt "
+                "reference with delta tracking, %d pixels wide ==\n",
+                seconds, refSeconds, width);
+    std::printf("%-15s %-5s %11s %11s %12s %10s\n", "scene", "int.", "rmse", "rel.mse",
+                "samples/px", "bad");
+    for (const std::string& name : scenes) {
+        const int height = HeightFor(name, width);
+        std::vector<mlt::SceneOverride> o = Size(width, height);
+        std::vector<mlt::SceneOverride> ref = o;
+        ref.push_back({"/render/marcher", R"({"method": "delta"})"});
+        ref.push_back({"/render/spp", "1000000"});
+        Run reference = Render(name, "bdpt", ref, refSeconds, 0);
+        for (const char* in : {"pt", "bdpt", "mlt"}) {
+            std::vector<mlt::SceneOverride> oi = o;
+            oi.push_back({"/render/spp", "1000000"});
+            oi.push_back({"/render/mutations_per_pixel", "1000000"});
+            oi.push_back({"/render/chains", "64"});
+            // Eight bootstrap samples per pixel: a small part of the time.
+            oi.push_back({"/render/bootstrap_samples", std::to_string(8 * width * height)});
+            Run r = Render(name, in, oi, seconds, 0);
+            mlt::ImageDiff d = mlt::CompareImages(r.image, reference.image);
+            std::printf("%-15s %-5s %11.5f %11.5f %12.1f %10llu\n", name.c_str(), in, d.rmse,
+                        d.relMse, r.stats.sppDone, (unsigned long long)r.stats.badSamples);
+            if (std::string(in) == "mlt")
+                std::printf("%-15s       acceptance: bidirectional %s, sensor %s, light %s, "
+                            "propagation %s; b %s, %s mutations/s\n",
+                            "", Meta(r.image, "acceptance/bidirectional").c_str(),
+                            Meta(r.image, "acceptance/sensor").c_str(),
+                            Meta(r.image, "acceptance/light").c_str(),
+                            Meta(r.image, "acceptance/propagation").c_str(),
+                            Meta(r.image, "b").c_str(),
+                            Meta(r.image, "mutations_per_second").c_str());
+        }
+        std::fflush(stdout);
+    }
+}
+
+void ThreadScaling(int width) {
+    std::printf("\n== Thread scaling: door-slit, mlt, fixed work ==\n");
+    const std::string name = "door-slit";
+    std::vector<mlt::SceneOverride> o = Size(width, HeightFor(name, width));
+    o.push_back({"/render/mutations_per_pixel", "256"});
+    o.push_back({"/render/chains", "64"});
+    double rate[2] = {0, 0};
+    for (int t = 1; t <= 2; ++t) {
+        Run r = Render(name, "mlt", o, 0, t);
+        rate[t - 1] = std::atof(Meta(r.image, "mutations_per_second").c_str());
+        std::printf("%d thread%s: %.0f mutations/s (chains only), %.2f s in all\n", t,
+                    t == 1 ? " " : "s", rate[t - 1], r.seconds);
+    }
+    std::printf("ratio 2 / 1 threads: %.2f\n", rate[1] / std::max(1.0, rate[0]));
+}
+
+void ManyLights(int width) {
+    std::printf("\n== One room vs 10 x 10 rooms (paper fig. 8), mlt, equal mutations ==\n");
+    double seconds[2];
+    const char* names[2] = {"fog-room", "rooms-10x10"};
+    for (int i = 0; i < 2; ++i) {
+        std::vector<mlt::SceneOverride> o = Size(width, HeightFor(names[i], width));
+        o.push_back({"/render/mutations_per_pixel", "128"});
+        Run r = Render(names[i], "mlt", o, 0, 0);
+        seconds[i] = r.seconds;
+        std::printf("%-12s %.2f s (%s mutations/s), b %s\n", names[i], r.seconds,
+                    Meta(r.image, "mutations_per_second").c_str(), Meta(r.image, "b").c_str());
+    }
+    std::printf("time ratio rooms-10x10 / fog-room: %.2f (paper: 1.13)\n",
+                seconds[1] / seconds[0]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const double seconds = argc > 1 ? std::atof(argv[1]) : 8;
+    const double refSeconds = argc > 2 ? std::atof(argv[2]) : 60;
+    const int width = argc > 3 ? std::atoi(argv[3]) : 128;
+    const std::string sections = argc > 4 ? argv[4] : "1234";
+    std::printf("mlt_bench: %d hardware threads\n", mlt::HardwareThreads());
+    try {
+        if (sections.find('1') != std::string::npos)
+            EqualTime({"cloud-box", "fog-room", "volume-caustic", "glass-in-fog", "door-slit"},
+                      seconds, refSeconds, width);
+        if (sections.find('2') != std::string::npos) ThreadScaling(width);
+        if (sections.find('3') != std::string::npos) ManyLights(width);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "mlt_bench: %s\n", e.what());
+        return 1;
+    }
+    std::printf("\npeak memory (resident): %.0f MB\n", PeakMemoryMb());
+    return 0;
+}
