@@ -180,6 +180,105 @@ TEST(MltPropagationPerturbation, DistancesHaveTheStatedDensity) {
     std::printf("%s\n", res.summary.c_str());
 }
 
+// ---- Through a planar mirror ------------------------------------------------------------
+// The retrace's Jacobian through a singular vertex (a lens/caustic perturbation through
+// glass or a mirror): for a mirror point S between the
+// perturbed end and the floor point D, T is stated with respect to the measure of the
+// singular paths, (d2^2 / cos_D) dA_S (the delta at S integrated out, path/vertex.h), and
+// both S and D follow one direction w from the eye (or light) at distance d1 and
+// d1 + d2 (the unfolded path), so the density of D per floor area is
+//   T * d1^2 d2^2 / (cos_S (d1 + d2)^2).
+
+const char* kMirror = R"({
+  "camera": { "eye": [0.2, 1.1, 1.2], "look_at": [0, 0.5, -1], "up": [0, 1, 0], "fov": 45 },
+  "film": { "width": 64, "height": 48 },
+  "render": { "max_depth": 2, "dmin": 2, "dmax": 12 },
+  "materials": { "floor": { "type": "lambert", "albedo": 0.6 },
+                 "mirror": { "type": "mirror", "reflectance": 0.9 } },
+  "shapes": [
+    { "type": "quad", "center": [0, 0, 0], "normal": [0, 1, 0], "size": [4, 4], "material": "floor" },
+    { "type": "quad", "center": [0, 1, -1], "normal": [0, 0, 1], "size": [4, 2], "material": "mirror" }
+  ],
+  "lights": [ { "type": "point", "position": [0.4, 1.3, 0.2], "intensity": 1 } ],
+  "media": [ { "type": "homogeneous", "sigma_s": 0.2, "sigma_a": 0.02,
+               "bounds": { "min": [-2, 0, -1], "max": [2, 2, 2] } } ]
+})";
+
+/// A path with a floor vertex and a mirror vertex (indices `floor`, `mirror`).
+MltPath MirrorPath(const MltContext& ctx, int floor, int mirror) {
+    for (const MltPath& x : test::BootstrapPaths(ctx, 3000, 9))
+        if (x.Vertices() == 4 && x.v[size_t(floor)].ng.y > 0.5f && x.v[size_t(mirror)].delta) {
+            Vec2 p = x.pRaster;
+            if (p.x > 16 && p.x < 48 && p.y > 12 && p.y < 36) return x;
+        }
+    ADD_FAILURE() << "no such path";
+    return {};
+}
+
+/// x with its floor vertex moved to D = (u, 0, v) and the mirror vertex where the path
+/// from `end` (index of the eye or light) to D reflects; empty when off the mirror.
+std::optional<MltPath> ViaMirror(const MltContext& ctx, const MltPath& x, int floor,
+                                 int mirror, int end, double u, double v, double* density) {
+    const Vec3 e = x.v[size_t(end)].p, D(float(u), 0, float(v));
+    const Vec3 image(D.x, D.y, -2 - D.z);  // D reflected in the mirror's plane z = -1
+    float t = (-1 - e.z) / (image.z - e.z);
+    Vec3 S = e + (image - e) * t;
+    std::optional<Vertex> m = test::SurfaceHit(ctx, e, S - e);
+    std::optional<Vertex> f = test::SurfaceHit(ctx, Vec3(D.x, 1, D.z), Vec3(0, -1, 0));
+    if (!m || !m->delta || !f || std::abs(m->p.z + 1) > 1e-3f) return std::nullopt;
+    MltPath y = test::WithVertex(ctx, test::WithVertex(ctx, x, floor, *f), mirror, *m);
+    // The mirror's lobe value for the new directions (radiance sense).
+    Vertex& mv = y.v[size_t(mirror)];
+    const Vertex& toEye = y.v[size_t(mirror + 1)];  // its neighbour on the eye's side
+    std::optional<BsdfSample> bs = mv.bsdf->Sample(
+        mv.frame.ToLocal(DirectionTo(mv, toEye)), 0, Vec2(0.5f, 0.5f), TransportMode::Radiance);
+    if (!bs) return std::nullopt;
+    mv.fDelta = bs->f;
+    mv.deltaPdf = bs->pdf;
+    EvaluatePath(ctx.scene, &y);
+    if (!(y.luminance > 0)) return std::nullopt;
+    const double d1 = Distance(e, mv.p), d2 = Distance(mv.p, f->p);
+    const double cosS = AbsDot(mv.ng, Normalize(mv.p - e));
+    *density = d1 * d1 * d2 * d2 / (cosS * (d1 + d2) * (d1 + d2));
+    return y;
+}
+
+void CheckViaMirror(const Mutation& m, int floor, int mirror, int end) {
+    test::MltFixture fx = test::MakeMltFixture(kMirror);
+    MltPath x = MirrorPath(*fx.ctx, floor, mirror);
+    const Vec3 c = x.v[size_t(floor)].p;
+    const double d = Distance(x.v[size_t(end)].p, x.v[size_t(mirror)].p) +
+                     Distance(x.v[size_t(mirror)].p, c);
+    const float h = float(14 * fx.ctx->PixelAngle() * d / std::abs(
+        Normalize(c - x.v[size_t(mirror)].p).y));
+    Vec2 lo(c.x - h, c.z - h), hi(c.x + h, c.z + h);
+    uint64_t rays = 0;
+    test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
+        Sampler s{*fx.ctx, rng, rays};
+        std::optional<Proposal> p = m.Propose(s, x);
+        if (!p) return std::nullopt;
+        Vec3 q = p->y.v[size_t(floor)].p;
+        if (q.x < lo.x || q.x >= hi.x || q.z < lo.y || q.z >= hi.y) return std::nullopt;
+        return Vec2(q.x, q.z);
+    };
+    test::PointPdf pdf = [&](double u, double v) {
+        double toArea = 0;
+        std::optional<MltPath> y = ViaMirror(*fx.ctx, x, floor, mirror, end, u, v, &toArea);
+        return y ? m.Transition(*fx.ctx, x, *y) * toArea : 0.0;
+    };
+    Check(sample, pdf, lo, hi);
+}
+
+TEST(MltSensorPerturbation, ProposalsHaveTheStatedDensityThroughAMirror) {
+    // light - floor - mirror - eye: the image point moves, the floor point follows.
+    CheckViaMirror(SensorPerturbation(), 1, 2, 3);
+}
+
+TEST(MltLightPerturbation, ProposalsHaveTheStatedDensityThroughAMirror) {
+    // light - mirror - floor - eye: the emitted direction moves, the floor point follows.
+    CheckViaMirror(LightPerturbation(), 2, 1, 0);
+}
+
 /// f(x) T(x->y) a(x->y) = f(y) T(y->x) a(y->x) on proposals from bootstrap paths.
 void CheckDetailedBalance(const test::MltFixture& fx, const Mutation& m, int minPairs) {
     Rng rng(23);
