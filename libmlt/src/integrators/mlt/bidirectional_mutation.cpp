@@ -71,6 +71,17 @@ std::optional<Plan> ChoosePlan(const Sampler& s, int n) {
     return p;
 }
 
+/// Whether a split may grow from the kept ends x_l (ls vertices) and x_m (tn): not from a
+/// singular vertex (other than the eye), whose scattered ray would land, with positive
+/// probability, on the very vertex it replaces (a second way to make the same path that
+/// the maximal common prefix and suffix would not see). A section must be bounded by
+/// non-singular vertices (or regrown whole from the light or the eye).
+bool Regrowable(const MltPath& x, int l, int m, int ls, int tn) {
+    if (ls >= 1 && l >= 1 && x.v[size_t(l)].delta) return false;
+    if (tn >= 1 && m < x.Vertices() - 1 && x.v[size_t(m)].delta) return false;
+    return true;
+}
+
 /// y = x_0 .. x_l and the ls new light-side vertices.
 bool GrowLightSide(const Sampler& s, const MltPath& x, const Plan& p, MltPath* y) {
     y->v.assign(x.v.begin(), x.v.begin() + (p.l + 1));
@@ -116,6 +127,7 @@ bool Join(const Sampler& s, const MltPath& x, const Plan& p, const std::vector<V
     } else {
         const Vertex& lightEnd = y->v.back();
         if (lightEnd.delta || eyeEnd.delta || eyeEnd.infinite) return false;
+        if (!lightEnd.infinite && lightEnd.p == eyeEnd.p) return false;  // no edge
         RGB Tc = VisibleEdgeT(s, lightEnd, eyeEnd);
         if (Tc.IsBlack()) return false;
         y->T.push_back(Tc);
@@ -156,7 +168,7 @@ int BidirectionalMutation::DeletionPlaces(int kd, int k) {
 std::optional<Proposal> BidirectionalMutation::Propose(const Sampler& s,
                                                        const MltPath& x) const {
     std::optional<Plan> plan = ChoosePlan(s, x.Vertices());
-    if (!plan) return std::nullopt;
+    if (!plan || !Regrowable(x, plan->l, plan->m, plan->ls, plan->Tn())) return std::nullopt;
     Proposal prop;
     MltPath& y = prop.y;
     std::vector<Vertex> kept, grown;
@@ -186,6 +198,8 @@ double RegrowthDensity(const Scene& scene, const MltPath& y, const PathDensities
     const int splits = l == 0 ? 1 : ka;
     for (int ls = 0; ls < splits; ++ls) {
         const int s = l + 1 + ls;
+        // y's kept ends are x's: y_l and y_(l + ka) (= x_m).
+        if (!Regrowable(y, l, l + ka, ls, ka - 1 - ls)) continue;
         double p = 1;
         if (s == 0) {
             if (!y.v[0].light || y.v[0].IsDeltaLight()) continue;

@@ -325,7 +325,7 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
     const int64_t batches = int64_t((samples + kBatch - 1) / kBatch);
     struct BatchResult {
         double b = 0;
-        uint64_t samples = 0, rays = 0;
+        uint64_t samples = 0, rays = 0, bad = 0;
         std::vector<PoolEntry> pool;
     };
     std::vector<BatchResult> results(static_cast<size_t>(batches));
@@ -340,6 +340,7 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
         for (uint64_t i = uint64_t(bi) * kBatch; i < end; ++i, ++r.samples) {
             for (const StrategyResult& sr : BootstrapSample(ctx, seed, i, &r.rays)) {
                 double w = sr.weight * double(sr.L.Luminance());
+                if (!std::isfinite(w) || !sr.L.IsFinite()) ++r.bad;
                 if (!(w > 0) || !std::isfinite(w)) continue;
                 r.b += w;
                 r.pool.push_back(
@@ -352,6 +353,7 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
         bs.b += r.b;
         bs.samples += r.samples;
         bs.rays += r.rays;
+        bs.bad += r.bad;
         bs.pool.insert(bs.pool.end(), r.pool.begin(), r.pool.end());
     }
     bs.b = bs.samples ? bs.b / double(bs.samples) : 0;

@@ -59,7 +59,9 @@ void Chain::Step(Film* film) {
     ++counts.proposed;
     ++stats_.mutations;
     Sampler s{ctx_, rng_, stats_.rays};
+    const uint64_t nonFinite = NonFiniteContributions();
     std::optional<Proposal> p = m.Propose(s, x_);
+    stats_.bad += NonFiniteContributions() - nonFinite;
     double a = 0;
     if (p) {
         if (!p->y.f.IsFinite() || !std::isfinite(p->transitionForward) ||

@@ -130,7 +130,7 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double c
     m["mlt/chains"] = std::to_string(chains);
     m["mlt/mutations"] = std::to_string(st.mutations);
     m["mlt/mutations_per_second"] = num(double(st.mutations) / std::max(1e-9, chainSeconds));
-    m["mlt/rejected_nan_inf"] = std::to_string(st.bad);
+    m["mlt/rejected_nan_inf"] = std::to_string(st.bad + bs.bad);
     m["mlt/direct_spp"] = std::to_string(directSpp);
     for (int t = 0; t < kMutationTypes; ++t) {
         const MutationCounts& c = st.byType[size_t(t)];
@@ -198,7 +198,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderContr
     rs.samples = st.mutations;
     rs.sppDone = double(st.mutations) / pixels;
     rs.rays = rays + bs.rays + st.rays;
-    rs.badSamples = st.bad;
+    rs.badSamples = st.bad + bs.bad;
     rs.interrupted = stopped.load();
     rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;

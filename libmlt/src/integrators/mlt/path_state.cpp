@@ -26,6 +26,12 @@ std::ostream& operator<<(std::ostream& os, const MltPath& x) {
     return os << "}";
 }
 
+namespace {
+thread_local uint64_t tNonFinite = 0;
+}  // namespace
+
+uint64_t NonFiniteContributions() { return tNonFinite; }
+
 void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad) {
     x->f = RGB(0);
     x->luminance = 0;
@@ -35,6 +41,9 @@ void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad) {
     std::optional<Vec2> raster = scene.GetCamera().RasterPosition(DirectionTo(eye, last));
     if (!raster) return;
     x->pRaster = *raster;
+    // A zero-length edge (a vertex repeated) is no path: f = 0, not a NaN.
+    for (size_t i = 0; i + 1 < x->v.size(); ++i)
+        if (!x->v[i].infinite && !x->v[i + 1].infinite && x->v[i].p == x->v[i + 1].p) return;
     const Vertex* base = x->v.data();
     const std::vector<RGB>& T = x->T;
     RGB f = MeasurementContribution(scene, x->v, [base, &T](const Vertex& a, const Vertex&) {
@@ -43,6 +52,7 @@ void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad) {
     float lum = f.Luminance();
     if (!f.IsFinite() || f.HasNegative() || !std::isfinite(lum)) {
         if (bad) ++*bad;
+        ++tNonFinite;
         return;
     }
     x->f = f;

@@ -36,6 +36,7 @@ struct Bootstrap {
     double b = 0;            ///< estimate of the image power (mean luminance, chains' part)
     uint64_t samples = 0;    ///< bootstrap samples taken
     uint64_t rays = 0;
+    uint64_t bad = 0;        ///< NaN or infinite contributions left out
     std::vector<PoolEntry> pool;
     std::vector<double> cdf; ///< running sums of pool weights
 };

@@ -59,9 +59,13 @@ struct MltPath {
 std::ostream& operator<<(std::ostream& os, const MltPath& x);
 
 /// Sets f, luminance and pRaster of a path whose vertices and edge transmittances are
-/// set (f = 0 when the eye does not see v[k-1], or when f is not finite: `bad` then
-/// counts it). Delta vertices must carry their lobe's fDelta.
+/// set (f = 0 when the eye does not see v[k-1], or when f is not finite: `bad`, and the
+/// calling thread's NonFiniteContributions(), then count it). Delta vertices must carry
+/// their lobe's fDelta.
 void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad = nullptr);
+/// How many NaN or infinite contributions EvaluatePath has rejected on this thread (a
+/// chain reads it before and after each step: a chain runs on one thread throughout).
+uint64_t NonFiniteContributions();
 
 /// The densities pL[i] (x_i sampled from x_i-1, x_i-2: light side) and pE[i] (from
 /// x_i+1, x_i+2: eye side) of every vertex, in area or volume measure with propagation,
