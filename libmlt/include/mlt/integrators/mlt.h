@@ -13,7 +13,8 @@
 /// 4. A time limit or cancellation stops every chain; the scale uses the mutations done.
 ///
 /// The media are the cell model of integrators/mlt/cell_media.h (exact densities).
-/// Refused (InputError): infinite lights and emitting media (not modelled yet).
+/// Lights: area, point, spot, sun and environment. Refused (InputError): emitting media
+/// (not modelled yet). docs/mlt.md has the whole story.
 /// The statistics of the run (b, chains, mutations per second, acceptance per mutation
 /// type, rejected NaN/Inf contributions) go into the image metadata under "mlt/".
 
