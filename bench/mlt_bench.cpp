@@ -98,8 +98,9 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
             oi.push_back({"/render/spp", "1000000"});
             oi.push_back({"/render/mutations_per_pixel", "1000000"});
             oi.push_back({"/render/chains", "64"});
-            // Eight bootstrap samples per pixel: a small part of the time.
-            oi.push_back({"/render/bootstrap_samples", std::to_string(8 * width * height)});
+            // Two bootstrap samples per pixel: a small part of the time (in the dense
+            // cloud a bootstrap sample costs as much as a bdpt sample).
+            oi.push_back({"/render/bootstrap_samples", std::to_string(2 * width * height)});
             Run r = Render(name, in, oi, seconds, 0);
             mlt::ImageDiff d = mlt::CompareImages(r.image, reference.image);
             std::printf("%-15s %-5s %11.5f %11.5f %12.1f %10llu\n", name.c_str(), in, d.rmse,
