@@ -3,8 +3,9 @@
 // filled with a non-absorbing medium (homogeneous, or a VDB grid) every pixel sees Le.
 // The image mean of mlt is b plus the directly seen walls, so these check the
 // bootstrap's b through long paths in media (within 1%); the 16 x 16 block means check
-// that the chains spread it evenly (within 3%, or 8% in the VDB box whose long paths
-// leave the chains noisier).
+// that the chains spread it evenly: within 5% (about four times their spread over seeds
+// at 1024 mutations per pixel: pixels scatter by 20%, neighbours are correlated), 8% in
+// the VDB box at 512, whose long paths leave the chains noisier.
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -18,14 +19,14 @@
 namespace mlt {
 namespace {
 
-std::string Render(int mpp = 256) {
+std::string Render(int mpp = 1024) {
     std::string r = R"("integrator": "mlt", "mutations_per_pixel": {MPP},
     "bootstrap_samples": 65536, "chains": 16, "max_depth": 200, "seed": 7)";
     return test::Fill(r, "MPP", std::to_string(mpp));
 }
 
 void CheckUniform(const Image& img, double expected, const std::string& what,
-                  double blockTolerance = 0.03) {
+                  double blockTolerance = 0.05) {
     test::PixelMean m = test::MeanOverPixels(img);
     EXPECT_NEAR(m.mean, expected, 0.01 * expected) << what;
     for (int by = 0; by < img.height; by += 16)
@@ -63,7 +64,7 @@ TEST(MltFurnace, AlbedoHalf) { CheckSphere(0.5f, 1.0f); }
 TEST(MltFurnace, AlbedoPoint8) { CheckSphere(0.8f, 0.5f); }
 TEST(MltFurnace, BlackWalls) { CheckSphere(0.0f, 2.0f); }
 
-std::string BoxFurnace(const std::string& medium, int mpp = 256) {
+std::string BoxFurnace(const std::string& medium, int mpp = 1024) {
     return std::string(R"({
       "camera": { "eye": [0.1, 0.2, -0.1], "look_at": [1, 0.3, 0.5], "up": [0, 1, 0], "fov": 70 },
       "film": { "width": 32, "height": 32 },
@@ -91,10 +92,10 @@ TEST(MltFurnace, VdbGrid) {
                          });
     RenderResult r = test::RenderSceneJson(
         BoxFurnace(R"({ "type": "vdb", "file": ")" + dir +
-                   R"(/noise.vdb", "density_scale": 3, "albedo": 1 })"));
+                   R"(/noise.vdb", "density_scale": 3, "albedo": 1 })", 512));
     EXPECT_EQ(r.stats.badSamples, 0u);
     // Paths of tens of scattering events: block means scatter by about 2% over seeds
-    // (0.732 to 0.778 over three seeds at 4x the mutations, no pattern).
+    // (0.732 to 0.778 over three seeds at 1024 mutations per pixel, no pattern).
     CheckUniform(r.image, 0.75, "vdb", 0.08);
 }
 

@@ -52,7 +52,7 @@ void CheckReplayedStrategies(const test::MltFixture& fx) {
             ++checked;
             // Russian roulette starts at the fourth scattering event of a subpath.
             if (r.s > 4 || r.t > 5) continue;
-            double fp = double(x->f.Luminance()) / StrategyDensity(d, r.s);
+            double fp = x->luminance / StrategyDensity(d, r.s);
             worstRatio = std::max(worstRatio, RelDiff(fp, r.L.Luminance()));
             // Float arithmetic; paths into corners (vertices 1e-3 apart) lose digits.
             EXPECT_LT(RelDiff(fp, r.L.Luminance()), 1e-2) << *x << " s=" << r.s;
@@ -87,7 +87,8 @@ TEST(MltBootstrap, ReplayReproducesThePathValue) {
             std::optional<MltPath> a = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
             std::optional<MltPath> b = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
             ASSERT_TRUE(a && b);
-            EXPECT_EQ(a->f, b->f);
+            EXPECT_EQ(a->luminance, b->luminance);
+            EXPECT_EQ(a->color, b->color);
             EXPECT_EQ(a->pRaster.x, b->pRaster.x);
             EXPECT_EQ(a->Vertices(), b->Vertices());
         }

@@ -23,7 +23,7 @@ TEST(MltChain, ReplayFromASavedStateReproducesThePathValues) {
     for (int i = 0; i < 300; ++i) chain.Step(nullptr);
     const MltPath saved = chain.Current();
     const Rng savedRng = chain.Random();
-    std::vector<float> first, second;
+    std::vector<double> first, second;
     for (int i = 0; i < 500; ++i) {
         chain.Step(nullptr);
         first.push_back(chain.Current().luminance);
@@ -34,7 +34,8 @@ TEST(MltChain, ReplayFromASavedStateReproducesThePathValues) {
         second.push_back(replay.Current().luminance);
     }
     EXPECT_EQ(first, second);
-    EXPECT_EQ(chain.Current().f, replay.Current().f);
+    EXPECT_EQ(chain.Current().luminance, replay.Current().luminance);
+    EXPECT_EQ(chain.Current().color, replay.Current().color);
     EXPECT_TRUE(SamePath(chain.Current(), replay.Current()));
     EXPECT_GT(chain.Stats().byType[0].accepted, 0u);
 }

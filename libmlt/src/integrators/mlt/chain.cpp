@@ -45,7 +45,7 @@ Chain::Chain(const MltContext& ctx, const MutationSet& mutations, MltPath start,
 
 void Chain::Splat(const MltPath& p, double weight, Film* film) {
     if (!film || !(weight > 0)) return;
-    RGB v = p.f * float(weight / double(p.luminance));
+    RGB v = p.color * float(weight);
     if (!v.IsFinite() || v.HasNegative()) {
         ++stats_.bad;
         return;
@@ -64,7 +64,7 @@ void Chain::Step(Film* film) {
     stats_.bad += NonFiniteContributions() - nonFinite;
     double a = 0;
     if (p) {
-        if (!p->y.f.IsFinite() || !std::isfinite(p->transitionForward) ||
+        if (!p->y.color.IsFinite() || !std::isfinite(p->transitionForward) ||
             !std::isfinite(p->transitionReverse))
             ++stats_.bad;
         else

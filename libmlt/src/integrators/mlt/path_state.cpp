@@ -16,7 +16,7 @@ float MltContext::PixelAngle() const {
 }
 
 std::ostream& operator<<(std::ostream& os, const MltPath& x) {
-    os << "MltPath{" << x.Vertices() << " vertices, f=" << x.f << " lum=" << x.luminance
+    os << "MltPath{" << x.Vertices() << " vertices, f/lum=" << x.color << " lum=" << x.luminance
        << " raster=" << x.pRaster << "\n";
     for (size_t i = 0; i < x.v.size(); ++i) {
         os << "  [" << i << "] " << x.v[i];
@@ -30,10 +30,34 @@ namespace {
 thread_local uint64_t tNonFinite = 0;
 }  // namespace
 
+
 uint64_t NonFiniteContributions() { return tNonFinite; }
 
+namespace {
+
+/// f(x) as path/measurement.h's MeasurementContribution makes it (the same factors, in
+/// the same order), multiplied in double: the product of a long path's factors (a sun's
+/// radiance, 1/d^2 of short edges in a medium) can leave the float range although every
+/// factor and the ratios the chain uses are finite.
+void ContributionInDouble(const Scene& scene, const MltPath& x, double f[3]) {
+    const std::vector<Vertex>& v = x.v;
+    const size_t k = v.size() - 1;
+    RGB e = EmissionFactor(v[0], v[1]);
+    for (int c = 0; c < 3; ++c) f[c] = e[c];
+    auto times = [f](const RGB& g) {
+        for (int c = 0; c < 3; ++c) f[c] *= double(g[c]);
+    };
+    for (size_t i = 0; i < k && (f[0] > 0 || f[1] > 0 || f[2] > 0); ++i) {
+        times(EdgeFactor(v[i], v[i + 1], x.T[i]));
+        if (i > 0) times(ScatterFactor(scene, v[i], v[i - 1], v[i + 1]));
+    }
+    times(ImportanceFactor(scene, v[k], v[k - 1]));
+}
+
+}  // namespace
+
 void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad) {
-    x->f = RGB(0);
+    x->color = RGB(0);
     x->luminance = 0;
     MLT_CHECK(x->v.size() >= 2 && x->T.size() + 1 == x->v.size());
     const Vertex& eye = x->Eye();
@@ -44,19 +68,17 @@ void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad) {
     // A zero-length edge (a vertex repeated) is no path: f = 0, not a NaN.
     for (size_t i = 0; i + 1 < x->v.size(); ++i)
         if (!x->v[i].infinite && !x->v[i + 1].infinite && x->v[i].p == x->v[i + 1].p) return;
-    const Vertex* base = x->v.data();
-    const std::vector<RGB>& T = x->T;
-    RGB f = MeasurementContribution(scene, x->v, [base, &T](const Vertex& a, const Vertex&) {
-        return T[size_t(&a - base)];
-    });
-    float lum = f.Luminance();
-    if (!f.IsFinite() || f.HasNegative() || !std::isfinite(lum)) {
+    double f[3];
+    ContributionInDouble(scene, *x, f);
+    const double lum = 0.2126 * f[0] + 0.7152 * f[1] + 0.0722 * f[2];
+    if (!std::isfinite(lum) || f[0] < 0 || f[1] < 0 || f[2] < 0) {
         if (bad) ++*bad;
         ++tNonFinite;
         return;
     }
-    x->f = f;
-    x->luminance = lum > 0 ? lum : 0;
+    if (!(lum > 1e-300)) return;
+    x->luminance = lum;
+    x->color = RGB(float(f[0] / lum), float(f[1] / lum), float(f[2] / lum));
 }
 
 namespace {

@@ -47,9 +47,16 @@ struct Sampler {
 struct MltPath {
     std::vector<Vertex> v;  ///< v[0] emits, v.back() is the eye
     std::vector<RGB> T;     ///< T[i]: edge v[i] - v[i+1]; zero when occluded
-    RGB f;                  ///< f(x), radiance sense, We included
-    float luminance = 0;    ///< the scalar f that the chain's target is proportional to
-    Vec2 pRaster;           ///< image point (raster coordinates)
+    /// f(x) / luminance: the colour of f (radiance sense, We included) with luminance
+    /// one, what a step splats per unit of weight.
+    RGB color;
+    /// The scalar f (luminance of f) the chain's target is proportional to; double: long
+    /// paths can have an f beyond the float range.
+    double luminance = 0;
+    Vec2 pRaster;  ///< image point (raster coordinates)
+
+    /// f(x) in RGB (may overflow the float range on very long paths; for tests).
+    RGB F() const { return color * float(luminance); }
 
     int Vertices() const { return int(v.size()); }
     int Edges() const { return int(v.size()) - 1; }
@@ -58,10 +65,11 @@ struct MltPath {
 
 std::ostream& operator<<(std::ostream& os, const MltPath& x);
 
-/// Sets f, luminance and pRaster of a path whose vertices and edge transmittances are
-/// set (f = 0 when the eye does not see v[k-1], or when f is not finite: `bad`, and the
-/// calling thread's NonFiniteContributions(), then count it). Delta vertices must carry
-/// their lobe's fDelta.
+/// Sets color, luminance and pRaster of a path whose vertices and edge transmittances
+/// are set, with f from path/measurement.h's factors multiplied in double (luminance 0
+/// when the eye does not see v[k-1], or when f is not finite: `bad`, and the calling
+/// thread's NonFiniteContributions(), then count it). Delta vertices must carry their
+/// lobe's fDelta.
 void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad = nullptr);
 /// How many NaN or infinite contributions EvaluatePath has rejected on this thread (a
 /// chain reads it before and after each step: a chain runs on one thread throughout).
