@@ -1,5 +1,7 @@
 #include "support/paths.h"
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -16,7 +18,10 @@ bool SharedAvailable(const std::string& rel) {
 }
 
 std::string TempDir(const std::string& name) {
-    auto dir = std::filesystem::temp_directory_path() / ("mlt-test-" + name);
+    // The process id keeps parallel test processes (ctest -j, other build trees on the
+    // same machine) out of each other's folders.
+    auto dir = std::filesystem::temp_directory_path() /
+               ("mlt-test-" + name + "-" + std::to_string(getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir.string();
