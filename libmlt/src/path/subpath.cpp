@@ -92,33 +92,6 @@ bool Scatter(const WalkContext& ctx, Walk* walk, std::vector<Vertex>* path) {
 
 /// Densities between the new last vertex of `path` and the two before it, from their
 /// positions (not from the offset ray), so that they are a function of the path alone:
-/// pdfFwd of the new vertex, and pdfRev of the one two back (sampled from the middle
-/// one coming from the new one). Singular scattering counts its lobe probability both
-/// ways (Fresnel terms are the same in both directions).
-void LinkDensities(const WalkContext& ctx, TransportMode mode,
-                   std::vector<Vertex>* path) {
-    const size_t k = path->size() - 1;
-    Vertex& v = (*path)[k];
-    Vertex& mid = (*path)[k - 1];
-    Vertex* back = k >= 2 ? &(*path)[k - 2] : nullptr;
-    TransportMode adjoint = mode == TransportMode::Radiance ? TransportMode::Importance
-                                                            : TransportMode::Radiance;
-    if (mid.delta) {
-        // Each way with its own Fresnel term (equal in exact arithmetic).
-        if (back) {
-            Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
-            mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
-            back->pdfRev = ConvertDensity(SingularLobePdf(mid, toNew, toBack, adjoint),
-                                          mid, *back, mid.T);
-        }
-        v.pdfFwd = ConvertDensity(mid.deltaPdf, mid, v, v.T);
-        return;
-    }
-    v.pdfFwd = PdfTo(ctx.scene, mid, back, v, v.T, mode);
-    if (back && back->type != VertexType::Camera)
-        back->pdfRev = PdfTo(ctx.scene, mid, &v, *back, mid.T, adjoint);
-}
-
 /// Appends the light vertex at infinity that an escaping camera ray reaches.
 void AddEscapeVertex(const WalkContext& ctx, const Walk& walk, const RGB& T,
                      std::vector<Vertex>* path) {
@@ -130,7 +103,7 @@ void AddEscapeVertex(const WalkContext& ctx, const Walk& walk, const RGB& T,
     v.beta = walk.beta;
     v.T = ctx.pdfT.ToInfinity(path->back().p, walk.ray.d, T);
     path->push_back(v);
-    LinkDensities(ctx, walk.mode, path);
+    LinkDensities(ctx.scene, walk.mode, path);
 }
 
 /// Extends `path` by free flights and scattering until it has `maxVertices` vertices,
@@ -162,7 +135,7 @@ void RandomWalk(const WalkContext& ctx, Walk walk, size_t maxVertices,
         v.T = prev.infinite ? ctx.pdfT.ToInfinity(v.p, -walk.ray.d, T)
                             : ctx.pdfT.Edge(prev.p, v.p, T);
         path->push_back(v);
-        LinkDensities(ctx, walk.mode, path);
+        LinkDensities(ctx.scene, walk.mode, path);
         walk.tPrefix = RGB(1);
         if (path->size() >= maxVertices) return;
         if (!Scatter(ctx, &walk, path)) return;
@@ -171,6 +144,30 @@ void RandomWalk(const WalkContext& ctx, Walk walk, size_t maxVertices,
 }
 
 }  // namespace
+
+void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* path) {
+    const size_t k = path->size() - 1;
+    Vertex& v = (*path)[k];
+    Vertex& mid = (*path)[k - 1];
+    Vertex* back = k >= 2 ? &(*path)[k - 2] : nullptr;
+    TransportMode adjoint = mode == TransportMode::Radiance ? TransportMode::Importance
+                                                            : TransportMode::Radiance;
+    if (mid.delta) {
+        // Each way with its own Fresnel term (equal in exact arithmetic).
+        if (back) {
+            Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
+            mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
+            back->pdfRev = ConvertDensity(SingularLobePdf(mid, toNew, toBack, adjoint),
+                                          mid, *back, mid.T);
+        }
+        v.pdfFwd = ConvertDensity(mid.deltaPdf, mid, v, v.T);
+        return;
+    }
+    v.pdfFwd = PdfTo(scene, mid, back, v, v.T, mode);
+    if (back && back->type != VertexType::Camera)
+        back->pdfRev = PdfTo(scene, mid, &v, *back, mid.T, adjoint);
+}
+
 
 int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
                   std::vector<Vertex>* path) {

@@ -70,4 +70,10 @@ struct SampledLight {
 };
 std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref);
 
+/// After a vertex is appended to `path`: pdfFwd of the new vertex, and pdfRev of the one
+/// two back (sampled from the middle one coming from the new one), using the edges'
+/// Vertex::T. Singular scattering counts its lobe probability both ways, each with its
+/// own Fresnel term (equal in exact arithmetic).
+void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* path);
+
 }  // namespace mlt

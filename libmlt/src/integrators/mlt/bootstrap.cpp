@@ -18,31 +18,6 @@ constexpr uint64_t kDirectTag = 0x6d6c742d64697263ULL;     // "mlt-dirc"
 
 // ---- Subpaths ----------------------------------------------------------------------
 
-/// Densities between the new last vertex of `path` and the two before it, as
-/// path/subpath.cpp links them (pdfFwd of the new vertex, pdfRev of the one two back),
-/// with the cell model's transmittances (Vertex::T).
-void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* path) {
-    const size_t k = path->size() - 1;
-    Vertex& v = (*path)[k];
-    Vertex& mid = (*path)[k - 1];
-    Vertex* back = k >= 2 ? &(*path)[k - 2] : nullptr;
-    TransportMode adjoint = mode == TransportMode::Radiance ? TransportMode::Importance
-                                                            : TransportMode::Radiance;
-    if (mid.delta) {
-        if (back) {
-            Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
-            mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
-            back->pdfRev = ConvertDensity(SingularLobePdf(mid, toNew, toBack, adjoint), mid,
-                                          *back, mid.T);
-        }
-        v.pdfFwd = ConvertDensity(mid.deltaPdf, mid, v, v.T);
-        return;
-    }
-    v.pdfFwd = PdfTo(scene, mid, back, v, v.T, mode);
-    if (back && back->type != VertexType::Camera)
-        back->pdfRev = PdfTo(scene, mid, &v, *back, mid.T, adjoint);
-}
-
 /// Russian roulette as the path tracer plays it, on the walk's own throughput.
 bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
     if (bounces < 3) return true;
