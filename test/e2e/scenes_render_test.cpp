@@ -17,6 +17,8 @@ struct SceneCase {
     std::string name, integrator;
 };
 
+void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.integrator << " " << c.name; }
+
 class ShippedScene : public testing::TestWithParam<SceneCase> {};
 
 TEST_P(ShippedScene, RendersFinite) {
