@@ -46,9 +46,12 @@ TEST(MltChain, SplatsSumToTheNumberOfSteps) {
     std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 3, 8);
     ASSERT_FALSE(starts.empty());
     Chain chain(*fx.ctx, mutations, starts[0], Rng(HashSeed(9)));
-    Film film(32, 24);
+    SplatBuffer splats(32, 24);
     const int steps = 4000;
-    for (int i = 0; i < steps; ++i) chain.Step(&film);
+    for (int i = 0; i < steps; ++i) chain.Step(&splats);
+    EXPECT_TRUE(splats.Dense());  // 8000 splats outgrow a list for 768 pixels
+    Film film(32, 24);
+    splats.AddTo(&film);
     Image img = film.Resolve(1.0);
     double sum = 0;
     for (const RGB& p : img.pixels) sum += p.Luminance();

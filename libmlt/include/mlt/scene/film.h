@@ -23,6 +23,13 @@ public:
     void AddSample(int x, int y, const RGB& L);
     /// Adds `v` to the splat buffer at raster point `p` (ignored outside the image).
     void AddSplat(Vec2 p, const RGB& v);
+    /// Adds (r, g, b) to the splat sum of the pixel with index y * width + x.
+    void AddSplatSum(size_t pixel, double r, double g, double b) {
+        Sum& s = splat_[pixel];
+        s.r += r;
+        s.g += g;
+        s.b += b;
+    }
     /// Adds another film of the same size, sample sums, counts and splats.
     void Merge(const Film& other);
     uint64_t SampleCount(int x, int y) const { return count_[Index(x, y)]; }

@@ -294,6 +294,11 @@ std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
     return x;
 }
 
+double PoolWeight(const StrategyResult& r) {
+    const double w = r.weight * double(r.L.Luminance());
+    return w > 0 && std::isfinite(w) && r.L.IsFinite() ? w : 0.0;
+}
+
 Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
                        ThreadPool& pool, const std::function<bool()>& stop) {
     constexpr uint64_t kBatch = 256;
@@ -301,7 +306,8 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
     struct BatchResult {
         double b = 0;
         uint64_t samples = 0, rays = 0, bad = 0;
-        std::vector<PoolEntry> pool;
+        std::vector<uint32_t> pool;
+        std::vector<double> weights;
     };
     std::vector<BatchResult> results(static_cast<size_t>(batches));
     std::atomic<bool> stopped{false};
@@ -313,36 +319,53 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
         BatchResult& r = results[size_t(bi)];
         const uint64_t end = std::min(samples, uint64_t(bi + 1) * kBatch);
         for (uint64_t i = uint64_t(bi) * kBatch; i < end; ++i, ++r.samples) {
+            double weight = 0;
             for (const StrategyResult& sr : BootstrapSample(ctx, seed, i, &r.rays)) {
-                double w = sr.weight * double(sr.L.Luminance());
+                const double w = sr.weight * double(sr.L.Luminance());
                 if (!std::isfinite(w) || !sr.L.IsFinite()) ++r.bad;
-                if (!(w > 0) || !std::isfinite(w)) continue;
-                r.b += w;
-                r.pool.push_back(
-                    {uint32_t(i), uint8_t(sr.s), uint8_t(sr.t), int16_t(sr.infiniteLight), w});
+                weight += PoolWeight(sr);
             }
+            if (!(weight > 0)) continue;
+            r.b += weight;
+            r.pool.push_back(uint32_t(i));
+            r.weights.push_back(weight);
         }
     });
     Bootstrap bs;
+    double sum = 0;
     for (BatchResult& r : results) {  // in sample order, whatever thread ran them
         bs.b += r.b;
         bs.samples += r.samples;
         bs.rays += r.rays;
         bs.bad += r.bad;
         bs.pool.insert(bs.pool.end(), r.pool.begin(), r.pool.end());
+        for (double w : r.weights) bs.cdf.push_back(sum += w);
     }
     bs.b = bs.samples ? bs.b / double(bs.samples) : 0;
-    double sum = 0;
-    bs.cdf.reserve(bs.pool.size());
-    for (const PoolEntry& e : bs.pool) bs.cdf.push_back(sum += e.weight);
     return bs;
 }
 
-const PoolEntry& ChoosePoolEntry(const Bootstrap& bs, double u) {
-    MLT_CHECK(!bs.pool.empty());
-    double target = u * bs.cdf.back();
-    size_t i = size_t(std::upper_bound(bs.cdf.begin(), bs.cdf.end(), target) - bs.cdf.begin());
-    return bs.pool[std::min(i, bs.pool.size() - 1)];
+std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs, uint64_t seed,
+                                 double u1, double u2, uint64_t* rays) {
+    if (bs.pool.empty()) return std::nullopt;
+    const double target = u1 * bs.cdf.back();
+    const size_t i = std::min(
+        size_t(std::upper_bound(bs.cdf.begin(), bs.cdf.end(), target) - bs.cdf.begin()),
+        bs.pool.size() - 1);
+    const uint64_t sample = bs.pool[i];
+    std::vector<StrategyResult> strategies = BootstrapSample(ctx, seed, sample, rays);
+    double total = 0;
+    for (const StrategyResult& r : strategies) total += PoolWeight(r);
+    double acc = 0;
+    const StrategyResult* chosen = nullptr;
+    for (const StrategyResult& r : strategies) {
+        if (!(PoolWeight(r) > 0)) continue;
+        chosen = &r;
+        acc += PoolWeight(r);
+        if (u2 * total < acc) break;
+    }
+    if (!chosen) return std::nullopt;
+    return ReplayStrategy(ctx, seed, sample, chosen->s, chosen->t, chosen->infiniteLight, rays);
 }
 
 Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& pool,

@@ -43,17 +43,17 @@ void ChainStats::Add(const ChainStats& o) {
 Chain::Chain(const MltContext& ctx, const MutationSet& mutations, MltPath start, Rng rng)
     : ctx_(ctx), mutations_(mutations), x_(std::move(start)), rng_(rng) {}
 
-void Chain::Splat(const MltPath& p, double weight, Film* film) {
-    if (!film || !(weight > 0)) return;
+void Chain::Splat(const MltPath& p, double weight, SplatBuffer* splats) {
+    if (!splats || !(weight > 0)) return;
     RGB v = p.color * float(weight);
     if (!v.IsFinite() || v.HasNegative()) {
         ++stats_.bad;
         return;
     }
-    film->AddSplat(p.pRaster, v);
+    splats->Add(p.pRaster, v);
 }
 
-void Chain::Step(Film* film) {
+void Chain::Step(SplatBuffer* splats) {
     const Mutation& m = mutations_.Choose(rng_.Uniform());
     MutationCounts& counts = stats_.byType[size_t(m.Type())];
     ++counts.proposed;
@@ -71,8 +71,8 @@ void Chain::Step(Film* film) {
             a = Acceptance(x_, *p);
     }
     counts.acceptanceSum += a;
-    Splat(x_, 1 - a, film);
-    if (a > 0) Splat(p->y, a, film);
+    Splat(x_, 1 - a, splats);
+    if (a > 0) Splat(p->y, a, splats);
     if (a > 0 && rng_.Uniform() < a) {
         x_ = std::move(p->y);
         ++counts.accepted;

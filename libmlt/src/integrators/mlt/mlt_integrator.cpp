@@ -1,5 +1,9 @@
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <map>
+#include <mutex>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -47,7 +51,7 @@ int ChainCount(const RenderDesc& rd, uint64_t mutations) {
 }
 
 struct ChainOutcome {
-    std::unique_ptr<Film> film;
+    std::unique_ptr<SplatBuffer> splats;
     ChainStats stats;
 };
 
@@ -68,12 +72,12 @@ struct ChainJob {
 ChainOutcome RunChain(const ChainJob& job, int c) {
     const Camera& camera = job.ctx.scene.GetCamera();
     ChainOutcome out;
-    out.film = std::make_unique<Film>(camera.Width(), camera.Height());
+    out.splats = std::make_unique<SplatBuffer>(camera.Width(), camera.Height());
     Rng rng(HashSeed(job.seed, kChainTag, uint64_t(c)));
-    const PoolEntry& e = ChoosePoolEntry(job.bootstrap, UniformDouble(rng));
+    const double u1 = UniformDouble(rng), u2 = UniformDouble(rng);
     std::optional<MltPath> start =
-        ReplayStrategy(job.ctx, job.seed, e.sample, e.s, e.t, e.infiniteLight, &out.stats.rays);
-    if (!start) return out;  // cannot happen for a pool entry; the chain is then empty
+        StartPath(job.ctx, job.bootstrap, job.seed, u1, u2, &out.stats.rays);
+    if (!start) return out;  // cannot happen for a pool sample; the chain is then empty
     const uint64_t share = job.total / uint64_t(job.chains) +
                            (uint64_t(c) < job.total % uint64_t(job.chains) ? 1 : 0);
     Chain chain(job.ctx, job.mutations, std::move(*start), rng);
@@ -85,7 +89,7 @@ ChainOutcome RunChain(const ChainJob& job, int c) {
             }
             if (job.stop()) break;
         }
-        chain.Step(out.film.get());
+        chain.Step(out.splats.get());
     }
     out.stats = [&] {
         ChainStats s = chain.Stats();
@@ -95,25 +99,47 @@ ChainOutcome RunChain(const ChainJob& job, int c) {
     return out;
 }
 
-/// Runs every chain, in batches whose films fit in memory, and sums the films in
-/// chain order.
+/// Runs every chain and adds their splats to `total` in chain order. The workers claim
+/// chains in order; a finished chain waits until every earlier one has been added, so
+/// the sums (hence the image) never depend on the threads. A worker does not start a
+/// chain more than `window` places ahead of the next one to be added: at most that many
+/// splat buffers exist at once.
 void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
-    const Camera& camera = job.ctx.scene.GetCamera();
-    const double filmBytes = 56.0 * camera.Width() * camera.Height();
-    const int memoryCap = std::max(1, int(512e6 / filmBytes));
-    const int batch = std::max(1, std::min({job.chains, memoryCap, 8 * pool.Threads()}));
-    for (int c0 = 0; c0 < job.chains; c0 += batch) {
-        if (job.stop()) break;
-        const int c1 = std::min(job.chains, c0 + batch);
-        std::vector<ChainOutcome> outcomes(size_t(c1 - c0));
-        pool.ParallelFor(c1 - c0, [&](int64_t i) {
-            outcomes[size_t(i)] = RunChain(job, c0 + int(i));
-        });
-        for (ChainOutcome& o : outcomes) {
-            total->Merge(*o.film);
-            stats->Add(o.stats);
+    const int window = 2 * pool.Threads();
+    std::mutex mutex;
+    std::condition_variable added;
+    int next = 0, merged = 0;
+    std::map<int, ChainOutcome> finished;
+    std::exception_ptr error;
+    pool.ParallelFor(pool.Threads(), [&](int64_t) {
+        for (;;) {
+            int c;
+            {
+                std::unique_lock<std::mutex> lock(mutex);
+                if (next >= job.chains || error || job.stop()) return;
+                c = next++;
+                added.wait(lock, [&] { return c < merged + window; });
+            }
+            ChainOutcome o;
+            try {
+                o = RunChain(job, c);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(mutex);
+                if (!error) error = std::current_exception();
+            }
+            std::lock_guard<std::mutex> lock(mutex);
+            finished.emplace(c, std::move(o));
+            for (auto it = finished.find(merged); it != finished.end();
+                 it = finished.find(merged)) {
+                if (it->second.splats) it->second.splats->AddTo(total);
+                stats->Add(it->second.stats);
+                finished.erase(it);
+                ++merged;
+            }
+            added.notify_all();
         }
-    }
+    });
+    if (error) std::rethrow_exception(error);
 }
 
 void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double chainSeconds,
@@ -126,7 +152,7 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double c
     };
     m["mlt/b"] = num(bs.b);
     m["mlt/bootstrap_samples"] = std::to_string(bs.samples);
-    m["mlt/pool_paths"] = std::to_string(bs.pool.size());
+    m["mlt/pool_samples"] = std::to_string(bs.pool.size());
     m["mlt/chains"] = std::to_string(chains);
     m["mlt/mutations"] = std::to_string(st.mutations);
     m["mlt/mutations_per_second"] = num(double(st.mutations) / std::max(1e-9, chainSeconds));

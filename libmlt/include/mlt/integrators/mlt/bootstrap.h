@@ -7,9 +7,12 @@
 /// is drawn from the pool in proportion to w_i, so that averaged over runs the image
 /// is unbiased (the pool is a sampling-importance-resampling of f / b).
 ///
-/// The pool keeps only (sample, s, t, weight); a chosen path is rebuilt by replaying
-/// its sample's random numbers (Rng(HashSeed(seed, tag, sample))), so memory stays small
-/// and the result does not depend on the thread count.
+/// The pool keeps one entry per sample that contributes (its index and the running sum
+/// of the sample weights W_i = sum of its strategies' w): a chain picks sample i with
+/// probability W_i / W, replays its random numbers (Rng(HashSeed(seed, tag, i))) and
+/// picks strategy k with probability w_ik / W_i, so strategy k of sample i is chosen
+/// with probability w_ik / W, as from a pool of all paths. 12 bytes per sample (1.2 MB
+/// for the default 100000), and the result does not depend on the thread count.
 ///
 /// Paths of one edge (a light seen directly) are left out and rendered by ray tracing
 /// (RenderDirect).
@@ -24,21 +27,13 @@
 
 namespace mlt {
 
-/// One weighted path of the pool.
-struct PoolEntry {
-    uint32_t sample;
-    uint8_t s, t;           ///< light and camera vertices of the strategy
-    int16_t infiniteLight;  ///< s = 0 on an escaped camera vertex: which light; else -1
-    double weight;          ///< MIS weight * luminance(f) / p
-};
-
 struct Bootstrap {
     double b = 0;            ///< estimate of the image power (mean luminance, chains' part)
     uint64_t samples = 0;    ///< bootstrap samples taken
     uint64_t rays = 0;
     uint64_t bad = 0;        ///< NaN or infinite contributions left out
-    std::vector<PoolEntry> pool;
-    std::vector<double> cdf; ///< running sums of pool weights
+    std::vector<uint32_t> pool;  ///< the samples with a positive weight, in order
+    std::vector<double> cdf;     ///< running sums of their weights
 };
 
 /// Runs `samples` bootstrap samples in parallel (stops early when `stop` returns true;
@@ -52,7 +47,7 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
 /// The contribution of every strategy of bootstrap sample `sample`, in a fixed order.
 struct StrategyResult {
     int s, t;
-    int infiniteLight;  ///< as in PoolEntry
+    int infiniteLight;  ///< s = 0 on an escaped camera vertex: which light; else -1
     RGB L;          ///< f / p (Russian roulette included)
     double weight;  ///< power-heuristic MIS weight
 };
@@ -65,8 +60,15 @@ std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
                                       uint64_t sample, int s, int t, int infiniteLight,
                                       uint64_t* rays);
 
-/// A pool entry chosen in proportion to weight by u in [0, 1).
-const PoolEntry& ChoosePoolEntry(const Bootstrap& bs, double u);
+/// A chain's first path: a pool sample chosen in proportion to its weight by u1 in
+/// [0, 1), then one of its strategies in proportion to weight by u2. Empty only if the
+/// pool is empty.
+std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs, uint64_t seed,
+                                 double u1, double u2, uint64_t* rays);
+
+/// The weight of one strategy in b and in the pool: MIS weight * luminance(f / p); 0
+/// for a non-finite or non-positive one.
+double PoolWeight(const StrategyResult& r);
 
 /// The paths of one edge: the emitters the eye sees, attenuated by the media, with
 /// about `spp` stratified samples per pixel (rounded up to a square; jitter from

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "mlt/integrators/mlt/mutation.h"
-#include "mlt/scene/film.h"
+#include "mlt/integrators/mlt/splat_buffer.h"
 
 namespace mlt {
 
@@ -49,14 +49,14 @@ struct ChainStats {
 class Chain {
 public:
     Chain(const MltContext& ctx, const MutationSet& mutations, MltPath start, Rng rng);
-    /// One mutation; splats onto `film` when it is not null.
-    void Step(Film* film);
+    /// One mutation; splats into `splats` when it is not null.
+    void Step(SplatBuffer* splats);
     const MltPath& Current() const { return x_; }
     const Rng& Random() const { return rng_; }
     const ChainStats& Stats() const { return stats_; }
 
 private:
-    void Splat(const MltPath& p, double weight, Film* film);
+    void Splat(const MltPath& p, double weight, SplatBuffer* splats);
 
     const MltContext& ctx_;
     const MutationSet& mutations_;
