@@ -8,13 +8,18 @@
 // 2. Thread scaling: mutations per second of mlt at 1 and 2 threads, and their ratio.
 // 3. Many lights (paper fig. 8): rooms-10x10 / fog-room render time at equal mutations
 //    per pixel (the paper reports 27 / 24 minutes, +13%).
-// 4. Peak memory (resident set) of the process.
+// 4. Memory: the resident set after the scene is built and the peak during an mlt
+//    render of door-slit at two sizes; the difference less the films and images the
+//    integrator must hold is what the chains, the pool and the workers cost.
 //
 // Usage: mlt_bench [seconds per render, default 8] [reference seconds, default 60]
 //                  [width, default 128] [sections, default 1234]
+//                  [equal-time scenes, comma-separated, default all five]
 #include <sys/resource.h>
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -151,6 +156,53 @@ void ManyLights(int width) {
                 seconds[1] / seconds[0]);
 }
 
+/// A "VmRSS:"-style field of /proc/self/status, in MB (0 if missing).
+double StatusMb(const std::string& key) {
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    while (std::getline(f, line))
+        if (line.compare(0, key.size(), key) == 0) {
+            std::istringstream in(line.substr(key.size()));
+            double kb = 0;
+            in >> kb;
+            return kb / 1024;
+        }
+    return 0;
+}
+
+/// Resets the peak resident set (VmHWM) to the current one (Linux 4.0 and later).
+bool ResetPeak() {
+    std::ofstream f("/proc/self/clear_refs");
+    f << "5";
+    return bool(f.flush());
+}
+
+void MemoryAt(int width, int height, double mutations) {
+    const std::string name = "door-slit";
+    std::vector<mlt::SceneOverride> o = Size(width, height);
+    o.push_back({"/render/mutations_per_pixel", std::to_string(mutations)});
+    mlt::SceneDesc desc = mlt::ParseSceneFile(ScenePath(name), o);
+    std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
+    auto in = mlt::MakeIntegrator("mlt", "", "");
+    mlt::ThreadPool pool(0);
+    const double sceneMb = StatusMb("VmRSS:");
+    if (!ResetPeak()) std::printf("(cannot reset the peak: figures include the earlier peak)\n");
+    mlt::RenderResult r = in->Render(*scene, pool, mlt::RenderControl{});
+    const double peakMb = StatusMb("VmHWM:");
+    // The integrator's film (56 B/px), the direct-light image and the result (12 B/px each).
+    const double filmsMb = 80.0 * width * height / (1 << 20);
+    std::printf("%4d x %-4d %5.0f mut/px: scene %.0f MB, peak %.0f MB, films %.1f MB, "
+                "beyond scene and films %.1f MB (target < 64); %s chains, %s pool samples\n",
+                width, height, mutations, sceneMb, peakMb, filmsMb, peakMb - sceneMb - filmsMb,
+                Meta(r.image, "chains").c_str(), Meta(r.image, "pool_samples").c_str());
+}
+
+void Memory() {
+    std::printf("\n== Memory: door-slit, mlt, all threads ==\n");
+    MemoryAt(352, 288, 64);
+    MemoryAt(1280, 720, 16);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,13 +210,20 @@ int main(int argc, char** argv) {
     const double refSeconds = argc > 2 ? std::atof(argv[2]) : 60;
     const int width = argc > 3 ? std::atoi(argv[3]) : 128;
     const std::string sections = argc > 4 ? argv[4] : "1234";
+    std::vector<std::string> scenes = {"cloud-box", "fog-room", "volume-caustic",
+                                       "glass-in-fog", "door-slit"};
+    if (argc > 5) {
+        scenes.clear();
+        std::istringstream list(argv[5]);
+        for (std::string name; std::getline(list, name, ',');) scenes.push_back(name);
+    }
     std::printf("mlt_bench: %d hardware threads\n", mlt::HardwareThreads());
     try {
         if (sections.find('1') != std::string::npos)
-            EqualTime({"cloud-box", "fog-room", "volume-caustic", "glass-in-fog", "door-slit"},
-                      seconds, refSeconds, width);
+            EqualTime(scenes, seconds, refSeconds, width);
         if (sections.find('2') != std::string::npos) ThreadScaling(width);
         if (sections.find('3') != std::string::npos) ManyLights(width);
+        if (sections.find('4') != std::string::npos) Memory();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "mlt_bench: %s\n", e.what());
         return 1;
