@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -9,50 +8,22 @@
 #include "mlt/io/exr.h"
 #include "mlt/io/png.h"
 #include "support/paths.h"
+#include "support/run_tool.h"
 
 namespace mlt {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-    int exitCode = -1;
-    std::string out, err;
-};
+using test::Quote;
+using RunResult = test::ToolResult;
 
-std::string Quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-std::string ReadText(const std::string& path) {
-    std::ifstream in(path);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-/// Runs mlt-imgtool with `args` (already quoted), capturing stdout and stderr.
 RunResult RunImgtool(const std::string& dir, const std::string& args) {
-    const std::string errPath = dir + "/stderr.txt";
-    const std::string cmd = Quote(MLT_IMGTOOL_EXE) + " " + args + " 2>" + Quote(errPath);
-    RunResult r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    char buf[4096];
-    for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
-    const int status = pclose(pipe);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = ReadText(errPath);
-    fs::remove(errPath);
-    return r;
+    return test::RunTool(MLT_IMGTOOL_EXE, dir, args);
 }
 
-/// The value of "key: value" in `text`, or "<missing>".
 std::string Value(const std::string& text, const std::string& key) {
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind(key + ": ", 0) == 0) return line.substr(key.size() + 2);
-    return "<missing>";
+    return test::ReportValue(text, key);
 }
 
 Image TestImage() {

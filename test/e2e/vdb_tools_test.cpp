@@ -1,7 +1,6 @@
 // mlt-vdbgen and mlt-vdbinfo as a user runs them.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -10,47 +9,19 @@
 #include <sstream>
 
 #include "support/paths.h"
+#include "support/run_tool.h"
 
 #if defined(MLT_VDBGEN_EXE) && defined(MLT_VDBINFO_EXE)
 
 namespace mlt {
 namespace {
 
-struct RunResult {
-    int exitCode = -1;
-    std::string out, err;
-};
+using test::Quote;
+using test::RunTool;
+using RunResult = test::ToolResult;
 
-std::string Quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-/// Runs `exe` with `args` (already quoted), capturing stdout and stderr.
-RunResult RunTool(const std::string& exe, const std::string& dir,
-                  const std::string& args) {
-    const std::string errPath = dir + "/stderr.txt";
-    const std::string cmd = Quote(exe) + " " + args + " 2>" + Quote(errPath);
-    RunResult r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    char buf[4096];
-    for (size_t n; (n = fread(buf, 1, sizeof(buf), pipe)) > 0;) r.out.append(buf, n);
-    const int status = pclose(pipe);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(errPath);
-    r.err.assign(std::istreambuf_iterator<char>(in), {});
-    std::filesystem::remove(errPath);
-    return r;
-}
-
-/// The value of "key: value" in `text` (first occurrence), or "<missing>".
 std::string Value(const std::string& text, const std::string& key) {
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind(key + ": ", 0) == 0) return line.substr(key.size() + 2);
-    return "<missing>";
+    return test::ReportValue(text, key);
 }
 
 TEST(VdbTools, GeneratedFileIsDescribed) {

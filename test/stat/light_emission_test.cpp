@@ -166,8 +166,9 @@ TEST(LightEmission, InfiniteLightsDiskAndDirections) {
                 c.light->SampleLi(Vec3(0.2f, 0.1f, 0), rng.Uniform2(), rng.Uniform());
             ASSERT_TRUE(li);
             LightLePdf le = c.light->PdfLe(Ray(Vec3(0.2f, 0.1f, 0), -li->wi), -li->wi);
-            if (!c.light->IsDelta())
+            if (!c.light->IsDelta()) {
                 EXPECT_NEAR(le.pdfDir, li->pdf, 1e-4f * li->pdf) << c.name;
+            }
             EXPECT_GT(le.pdfPos, 0) << c.name;
         }
         Vec3 center = kBounds.Center();

@@ -166,7 +166,7 @@ SmallScene FromFile(const std::string& name, const std::vector<SceneOverride>& e
 }
 
 TEST(MltAgreement, FogBox) {
-    SmallScene sc{"fog-box", test::Sized(test::FogBoxScene(), 32, 32, ""), "", ".", 32, 32};
+    SmallScene sc{"fog-box", test::Sized(test::FogBoxScene(), 32, 32, ""), "", ".", 32, 32, 6, {}};
     CheckAgreement(sc, {kAll, kSensor, kLight, kPropagation});
 }
 
