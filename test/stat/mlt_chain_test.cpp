@@ -3,10 +3,13 @@
 //   same sequence of path values;
 // - expected-value splatting deposits a total luminance of one per step, so the film
 //   sums to the number of steps (the integrator's scale b / steps relies on it);
-// - mutation choice follows the weights.
+// - mutation choice follows the weights, among the mutations that apply to the path.
 #include <gtest/gtest.h>
 
 #include "mlt/integrators/mlt/chain.h"
+#include "mlt/integrators/mlt/light_perturbation.h"
+#include "mlt/integrators/mlt/propagation_perturbation.h"
+#include "mlt/integrators/mlt/sensor_perturbation.h"
 #include "support/mlt_scenes.h"
 
 namespace mlt {
@@ -69,6 +72,41 @@ TEST(MltChain, MutationsAreChosenByWeight) {
     for (int i = 0; i < 40000; ++i) ++counts[int(set.Choose(rng.Uniform()).Type())];
     EXPECT_NEAR(counts[0] / 40000.0, 0.75, 4 * std::sqrt(0.75 * 0.25 / 40000));
     EXPECT_EQ(counts[2] + counts[3], 0);
+}
+
+// On a path whose eye-side vertex is on a surface the propagation perturbation does not
+// apply: the others share its weight. On one with a medium vertex there it does.
+TEST(MltChain, MutationsAreChosenAmongThoseThatApply) {
+    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
+    MutationSet set({2, 1, 1, 4});
+    std::vector<MltPath> paths = test::BootstrapPaths(*fx.ctx, 7, 64);
+    const MltPath* surface = nullptr;
+    const MltPath* medium = nullptr;
+    for (const MltPath& x : paths)
+        (PropagationPerturbation::Applies(x) ? medium : surface) = &x;
+    ASSERT_TRUE(surface && medium);
+    for (const MltPath* x : {surface, medium}) {
+        const int n = 40000;
+        int counts[kMutationTypes] = {};
+        Rng rng(11);
+        for (int i = 0; i < n; ++i) {
+            const Mutation* m = set.Choose(rng.Uniform(), *x);
+            ASSERT_NE(m, nullptr);
+            ++counts[int(m->Type())];
+        }
+        double total = 0;
+        for (int t = 0; t < kMutationTypes; ++t) {
+            const double p = set.Probability(MutationType(t), *x);
+            total += p;
+            EXPECT_NEAR(counts[t] / double(n), p, 4 * std::sqrt(p * (1 - p) / n) + 1e-12)
+                << "type " << t << (x == surface ? " surface path" : " medium path");
+        }
+        EXPECT_NEAR(total, 1, 1e-12);
+    }
+    EXPECT_EQ(set.Probability(MutationType::Propagation, *surface), 0);
+    const double others = 2 + (SensorPerturbation::ReconnectionVertex(*medium) >= 0 ? 1 : 0) +
+                          (LightPerturbation::PerturbedVertex(*medium) >= 0 ? 1 : 0);
+    EXPECT_NEAR(set.Probability(MutationType::Propagation, *medium), 4 / (others + 4), 1e-12);
 }
 
 }  // namespace

@@ -29,6 +29,33 @@ const Mutation& MutationSet::Choose(float u) const {
     return *mutations_[size_t(last)];
 }
 
+const Mutation* MutationSet::Choose(float u, const MltPath& x) const {
+    double total = 0;
+    for (int i = 0; i < kMutationTypes; ++i)
+        if (mutations_[size_t(i)] && mutations_[size_t(i)]->AppliesTo(x))
+            total += probability_[size_t(i)];
+    double acc = 0;
+    const Mutation* last = nullptr;
+    for (int i = 0; i < kMutationTypes; ++i) {
+        const Mutation* m = mutations_[size_t(i)].get();
+        if (!m || !m->AppliesTo(x)) continue;
+        acc += probability_[size_t(i)];
+        last = m;
+        if (double(u) * total < acc) return m;
+    }
+    return last;
+}
+
+double MutationSet::Probability(MutationType t, const MltPath& x) const {
+    const Mutation* chosen = mutations_[size_t(t)].get();
+    if (!chosen || !chosen->AppliesTo(x)) return 0;
+    double total = 0;
+    for (int i = 0; i < kMutationTypes; ++i)
+        if (mutations_[size_t(i)] && mutations_[size_t(i)]->AppliesTo(x))
+            total += probability_[size_t(i)];
+    return probability_[size_t(t)] / total;
+}
+
 void ChainStats::Add(const ChainStats& o) {
     for (size_t i = 0; i < byType.size(); ++i) {
         byType[i].proposed += o.byType[i].proposed;
@@ -54,10 +81,15 @@ void Chain::Splat(const MltPath& p, double weight, SplatBuffer* splats) {
 }
 
 void Chain::Step(SplatBuffer* splats) {
-    const Mutation& m = mutations_.Choose(rng_.Uniform());
+    const Mutation* chosen = mutations_.Choose(rng_.Uniform(), x_);
+    ++stats_.mutations;
+    if (!chosen) {  // no mutation with a positive weight can move x: the chain stays
+        Splat(x_, 1, splats);
+        return;
+    }
+    const Mutation& m = *chosen;
     MutationCounts& counts = stats_.byType[size_t(m.Type())];
     ++counts.proposed;
-    ++stats_.mutations;
     Sampler s{ctx_, rng_, stats_.rays};
     const uint64_t nonFinite = NonFiniteContributions();
     std::optional<Proposal> p = m.Propose(s, x_);
@@ -67,8 +99,14 @@ void Chain::Step(SplatBuffer* splats) {
         if (!p->y.color.IsFinite() || !std::isfinite(p->transitionForward) ||
             !std::isfinite(p->transitionReverse))
             ++stats_.bad;
-        else
+        else {
+            // The choice of mutation depends on the path (only those that apply), so
+            // its probability at either end enters the ratio with T (as in Mitsuba's
+            // MLT): a = min(1, f(y) P(m | y) T(y -> x) / (f(x) P(m | x) T(x -> y))).
+            p->transitionForward *= mutations_.Probability(m.Type(), x_);
+            p->transitionReverse *= mutations_.Probability(m.Type(), p->y);
             a = Acceptance(x_, *p);
+        }
     }
     counts.acceptanceSum += a;
     Splat(x_, 1 - a, splats);

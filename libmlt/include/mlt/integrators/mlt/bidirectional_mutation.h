@@ -31,6 +31,7 @@ class BidirectionalMutation : public Mutation {
 public:
     MutationType Type() const override { return MutationType::Bidirectional; }
     std::optional<Proposal> Propose(const Sampler& s, const MltPath& x) const override;
+    bool AppliesTo(const MltPath& x) const override { return x.Vertices() >= 3; }
     double Transition(const MltContext& ctx, const MltPath& x,
                       const MltPath& y) const override;
 

@@ -26,6 +26,12 @@ public:
     /// The mutation for a uniform `u` in [0, 1).
     const Mutation& Choose(float u) const;
     double Probability(MutationType t) const { return probability_[size_t(t)]; }
+    /// The mutation for `u` among those that apply to x (Mutation::AppliesTo), chosen
+    /// in proportion to their weights; null when none applies.
+    const Mutation* Choose(float u, const MltPath& x) const;
+    /// The probability that Choose(u, x) picks type t: its weight over the weights of
+    /// the mutations that apply to x (0 when t does not apply).
+    double Probability(MutationType t, const MltPath& x) const;
 
 private:
     std::array<std::unique_ptr<Mutation>, kMutationTypes> mutations_;

@@ -22,6 +22,7 @@ class LightPerturbation : public Mutation {
 public:
     MutationType Type() const override { return MutationType::Light; }
     std::optional<Proposal> Propose(const Sampler& s, const MltPath& x) const override;
+    bool AppliesTo(const MltPath& x) const override { return PerturbedVertex(x) >= 0; }
     double Transition(const MltContext& ctx, const MltPath& x,
                       const MltPath& y) const override;
 

@@ -44,6 +44,10 @@ public:
     /// T(x -> y), as Propose samples y from x; 0 when it cannot produce y from x.
     virtual double Transition(const MltContext& ctx, const MltPath& x,
                               const MltPath& y) const = 0;
+    /// Whether x has the structure the mutation needs (a medium vertex to move, a
+    /// vertex to rotate about, ...): a property of x alone, which the chain uses to
+    /// choose only among the mutations that can move x.
+    virtual bool AppliesTo(const MltPath& x) const = 0;
 };
 
 /// a(x -> y) = min(1, f(y) T(y -> x) / (f(x) T(x -> y))), with f the luminance.
