@@ -5,7 +5,8 @@ foreach(src ${MLT_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE mlt benchmark::benchmark)
-  target_compile_definitions(${name} PRIVATE MLT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE MLT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MLT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 endforeach()
 # The ray casting benchmark measures the renderer against raw Embree.
 if(TARGET raycast_bench)

@@ -4,7 +4,8 @@
 //    door-slit (at a reduced size), mlt, bdpt and pt each get the same wall time; their
 //    RMSE and relative MSE against a long bdpt reference rendered with delta tracking
 //    (the unbiased medium, so that no integrator's marching model is favoured) are
-//    printed as a table, with mlt's acceptance rate per mutation.
+//    printed as a table, with mlt's acceptance rate per mutation. References are saved
+//    in the build folder and reused by later runs with the same scene and budget.
 // 2. Thread scaling: mutations per second of mlt at 1 and 2 threads, and their ratio.
 // 3. Many lights (paper fig. 8): rooms-10x10 / fog-room render time at equal mutations
 //    per pixel (the paper reports 27 / 24 minutes, +13%).
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "mlt/integrators/integrators.h"
+#include "mlt/io/exr.h"
 #include "mlt/io/metrics.h"
 #include "mlt/parallel/parallel.h"
 #include "mlt/scene/scene_parser.h"
@@ -84,6 +86,31 @@ std::string Meta(const mlt::Image& img, const std::string& key) {
     return it == img.metadata.end() ? "?" : it->second;
 }
 
+/// The scene file's text with the overrides, hashed: a reference is reused only for
+/// the same scene, size and budget.
+uint64_t SceneKey(const std::string& name, const std::vector<mlt::SceneOverride>& o,
+                  double seconds) {
+    std::ifstream in(ScenePath(name));
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    for (const mlt::SceneOverride& x : o) text += x.pointer + "=" + x.value + ";";
+    text += std::to_string(seconds);
+    return std::hash<std::string>()(text);
+}
+
+/// The bdpt reference of `name`: read from the build folder when an earlier run made
+/// it with the same key (long references are then paid once), else rendered for
+/// `seconds` and saved there.
+mlt::Image Reference(const std::string& name, const std::vector<mlt::SceneOverride>& o,
+                     double seconds) {
+    char file[512];
+    std::snprintf(file, sizeof file, "%s/mlt_bench_ref_%s_%016llx.exr", MLT_BINARY_DIR,
+                  name.c_str(), (unsigned long long)SceneKey(name, o, seconds));
+    if (std::ifstream(file).good()) return mlt::ReadExr(file);
+    Run r = Render(name, "bdpt", o, seconds, 0);
+    mlt::WriteExr(file, r.image);
+    return std::move(r.image);
+}
+
 void EqualTime(const std::vector<std::string>& scenes, double seconds, double refSeconds,
                int width) {
     std::printf("\n== Equal time (%.0f s each, 2 threads), error against a %.0f s bdpt "
@@ -97,7 +124,7 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
         std::vector<mlt::SceneOverride> ref = o;
         ref.push_back({"/render/marcher", R"({"method": "delta"})"});
         ref.push_back({"/render/spp", "1000000"});
-        Run reference = Render(name, "bdpt", ref, refSeconds, 0);
+        mlt::Image reference = Reference(name, ref, refSeconds);
         for (const char* in : {"pt", "bdpt", "mlt"}) {
             std::vector<mlt::SceneOverride> oi = o;
             oi.push_back({"/render/spp", "1000000"});
@@ -107,7 +134,7 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
             // cloud a bootstrap sample costs as much as a bdpt sample).
             oi.push_back({"/render/bootstrap_samples", std::to_string(2 * width * height)});
             Run r = Render(name, in, oi, seconds, 0);
-            mlt::ImageDiff d = mlt::CompareImages(r.image, reference.image);
+            mlt::ImageDiff d = mlt::CompareImages(r.image, reference);
             std::printf("%-15s %-5s %11.5f %11.5f %12.1f %10llu\n", name.c_str(), in, d.rmse,
                         d.relMse, r.stats.sppDone, (unsigned long long)r.stats.badSamples);
             if (std::string(in) == "mlt")
