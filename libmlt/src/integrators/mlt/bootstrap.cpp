@@ -18,7 +18,8 @@ constexpr uint64_t kDirectTag = 0x6d6c742d64697263ULL;     // "mlt-dirc"
 
 // ---- Subpaths ----------------------------------------------------------------------
 
-/// Russian roulette as the path tracer plays it, on the walk's own throughput.
+/// Russian roulette as the path tracer plays it, on the walk's own throughput (the
+/// product of its propagation and scattering weights, 1 at the start).
 bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
     if (bounces < 3) return true;
     float q = std::max(0.0f, 1 - throughput->MaxComponent());
@@ -38,7 +39,14 @@ void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode, size_t m
         // Camera subpaths that leave the scene end on the infinite lights.
         std::optional<Hop> hop = Propagate(s, path->back(), w, mode == TransportMode::Radiance);
         if (!hop) return;
-        beta *= hop->T / float(hop->pdf);
+        // The roulette's throughput takes the propagation factor too (T / pdf, about
+        // 1 / sigma_t at a medium vertex), as bdpt's does. Without it a medium vertex
+        // counted sigma_s f_p / p, a length^-1: in fog-room's thin fog (sigma_s 0.06)
+        // from the fourth scattering event on each one in the fog ended the walk with
+        // probability about 0.94 (and survivors weighed 17 times more).
+        const RGB propagation = hop->T / float(hop->pdf);
+        beta *= propagation;
+        throughput *= propagation;
         if (beta.IsBlack() || !beta.IsFinite()) return;
         hop->v.beta = beta;
         hop->v.T = hop->T;
