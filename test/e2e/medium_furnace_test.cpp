@@ -2,9 +2,10 @@
 // - a medium furnace: a closed box of black walls emitting Le, filled with a
 //   non-absorbing medium of any density, shows Le in every pixel;
 // - an absorbing slab in front of a uniform emitter shows Le exp(-tau);
-// - an emitting, absorbing slab shows Le_V (1 - exp(-sigma_a d)) / sigma_a.
+// - an emitting, absorbing slab shows Le_V (1 - exp(-sigma_a d)) / sigma_a (pt and mlt).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 
 #include "mlt/media/vdb_generate.h"
@@ -105,6 +106,26 @@ TEST(EmittingSlab, ShowsItsIntegratedEmission) {
     RenderResult r = test::RenderSceneJson(json);
     test::PixelMean m = test::MeanOverPixels(r.image);
     double expected = 3 * (1 - std::exp(-0.7 * 1.0008)) / 0.7;
+    EXPECT_NEAR(m.mean, expected, 4 * m.stdErr + 0.002 * expected);
+    EXPECT_NEAR(m.mean, expected, 0.01 * expected);
+}
+
+// The same slab with mlt, whose medium emission is rendered outside the chains by
+// camera subpaths (integrators/mlt/medium_emission.h): mutations_per_pixel 2048 gives
+// its most, 256 per pixel; 32 x 32 pixels keep four standard errors under 1%.
+TEST(EmittingSlab, MltShowsItsIntegratedEmission) {
+    std::string json = Fill(Fill(Fill(Fill(kSlab, "SPP", "1"), "SIGMA", "0.7"), "LE", "3"),
+                            "EMITTER", R"({ "type": "quad", "center": [0, 0, -1],
+        "normal": [0, 0, 1], "size": [20, 20], "material": "black" })");
+    json = Fill(json, R"("integrator": "pt")",
+                R"("integrator": "mlt", "mutations_per_pixel": 2048, "bootstrap_samples": 1024)");
+    json = Fill(json, R"("width": 16, "height": 16)", R"("width": 32, "height": 32)");
+    RenderResult r = test::RenderSceneJson(json);
+    test::PixelMean m = test::MeanOverPixels(r.image);
+    EXPECT_EQ(r.image.metadata.at("mlt/medium_emission_spp"), "256");
+    EXPECT_EQ(r.stats.badSamples, 0u);
+    double expected = 3 * (1 - std::exp(-0.7 * 1.0008)) / 0.7;
+    std::printf("mlt emitting slab: %.5f +- %.5f, expected %.5f\n", m.mean, m.stdErr, expected);
     EXPECT_NEAR(m.mean, expected, 4 * m.stdErr + 0.002 * expected);
     EXPECT_NEAR(m.mean, expected, 0.01 * expected);
 }

@@ -2,7 +2,8 @@
 /// Metropolis light transport in path space, extended to participating media (`mlt`;
 /// Pauly, Kollig and Keller 2000; Veach 1997 ch. 11; paper-notes.md sections 4-5).
 ///
-/// 1. Paths of one edge (emitters seen directly) are ray traced (RenderDirect).
+/// 1. Paths of one edge (emitters seen directly) are ray traced (RenderDirect); paths
+///    from emitting media are rendered by camera subpaths (medium_emission.h).
 /// 2. A bidirectional bootstrap estimates b and fills a pool of weighted paths
 ///    (integrators/mlt/bootstrap.h).
 /// 3. Independent chains (`chains`, one ThreadPool task each, Rng(HashSeed(seed, tag,
@@ -13,8 +14,8 @@
 /// 4. A time limit or cancellation stops every chain; the scale uses the mutations done.
 ///
 /// The media are the cell model of integrators/mlt/cell_media.h (exact densities).
-/// Lights: area, point, spot, sun and environment. Refused (InputError): emitting media
-/// (not modelled yet). docs/mlt.md has the whole story.
+/// Lights: area, point, spot, sun and environment; emitting media outside the chains
+/// (integrators/mlt/medium_emission.h). docs/mlt.md has the whole story.
 /// The statistics of the run (b, chains, mutations per second, acceptance per mutation
 /// type, rejected NaN/Inf contributions) go into the image metadata under "mlt/".
 

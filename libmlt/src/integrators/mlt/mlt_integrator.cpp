@@ -12,19 +12,13 @@
 #include "mlt/integrators/mlt.h"
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/integrators/mlt/chain.h"
+#include "mlt/integrators/mlt/medium_emission.h"
 
 namespace mlt {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr uint64_t kChainTag = 0x6d6c742d63686e73ULL;  // "mlt-chns"
-
-void CheckSupported(const Scene& scene) {
-    const std::string field = "/render/integrator";
-    if (scene.Media().AnyEmits())
-        throw InputError(scene.File(), field,
-                         "mlt does not support emitting media yet; use pt or bdpt");
-}
 
 MltSettings MakeSettings(const Scene& scene) {
     const RenderDesc& rd = scene.Render();
@@ -170,7 +164,6 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double c
 }  // namespace
 
 RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderControl& control) {
-    CheckSupported(scene);
     const auto start = Clock::now();
     const RenderDesc& rd = scene.Render();
     const Camera& camera = scene.GetCamera();
@@ -199,6 +192,13 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderContr
     uint64_t rays = 0;
     const int directSpp = std::clamp(int(rd.mutationsPerPixel / 8), 16, 256);
     Image direct = RenderDirect(ctx, rd.seed, directSpp, pool, &rays);
+    // Paths from emitting media, outside the chains (medium_emission.h); under a time
+    // limit at most a quarter of it (after one sample per pixel), the rest for the chains.
+    MediumEmission emission =
+        RenderMediumEmission(scene, rd.seed, MediumEmissionSpp(scene), pool, [&] {
+            return stop() ||
+                   (control.timeLimit > 0 && Clock::now() > start + (deadline - start) / 4);
+        });
 
     Bootstrap bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop);
     const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
@@ -218,14 +218,17 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderContr
     result.image = film.Resolve(scale);
     for (size_t i = 0; i < result.image.pixels.size(); ++i)
         result.image.pixels[i] += direct.pixels[i];
+    for (size_t i = 0; i < emission.image.pixels.size(); ++i)
+        result.image.pixels[i] += emission.image.pixels[i];
     AddMetadata(bs, chains, st, chainSeconds, directSpp, &result.image);
+    emission.AddMetadata(&result.image);
 
     RenderStats& rs = result.stats;
     rs.samples = st.mutations;
     rs.sppDone = double(st.mutations) / pixels;
-    rs.rays = rays + bs.rays + st.rays;
-    rs.badSamples = st.bad + bs.bad;
-    rs.interrupted = stopped.load();
+    rs.rays = rays + bs.rays + st.rays + emission.rays;
+    rs.badSamples = st.bad + bs.bad + emission.bad;
+    rs.interrupted = stopped.load() || emission.interrupted;
     rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
 }

@@ -17,7 +17,8 @@
 ///
 /// Free flights of chromatic media pick one channel uniformly and sample its distance;
 /// the density is the channel average (one-sample MIS), as MediaSet does.
-/// Immutable and thread-safe. Emission is not modelled (mlt refuses emitting media).
+/// Immutable and thread-safe. Emission is not modelled: the chains never count it
+/// (medium emission is rendered outside them, integrators/mlt/medium_emission.h).
 
 #include <functional>
 #include <vector>

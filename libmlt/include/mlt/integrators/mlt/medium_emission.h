@@ -1,0 +1,59 @@
+#pragma once
+/// The light of emitting media for Metropolis light transport: the paths whose light
+/// end x_0 is a point of an emitting medium (fire, explosions: a VDB emission grid, or
+/// a homogeneous medium's `emission`).
+///
+/// MLT splits the measurement contribution in two parts that do not overlap:
+/// - paths that start on a surface emitter or an infinite light: the Markov chains'
+///   target (path/measurement.h's f has no medium emission: EmissionFactor is zero at
+///   a medium vertex, and the bootstrap's strategies end on lights only), plus the
+///   one-edge paths of RenderDirect (bootstrap.h);
+/// - paths that start at an emitting medium point: estimated here, outside the chains,
+///   by the estimator bdpt uses for them (integrators/bdpt.cpp: SamplePixel), i.e.
+///   camera subpaths (path/subpath.h: CameraSubpath, the scene's own marcher and
+///   PdfTransmittance) adding beta * Le at each of their medium vertices. The image is
+///   added to the chains' one.
+///
+/// Samples per pixel: as RenderDirect's, `mutations_per_pixel / 8` clamped to
+/// [16, 256], rounded up to a square and stratified over the pixel; none at all (zero
+/// cost) when no medium of the scene emits. Sample s of pixel p draws its numbers from
+/// Rng(HashSeed(HashSeed(seed, tag, p), s)) only, so the image is bit-identical for any
+/// thread count.
+
+#include <cstdint>
+#include <functional>
+
+#include "mlt/core/image.h"
+#include "mlt/parallel/parallel.h"
+#include "mlt/scene/scene.h"
+
+namespace mlt {
+
+/// The camera subpaths per pixel a render of `scene` asks for: 0 when no medium of the
+/// scene emits, else mutations_per_pixel / 8 clamped to [16, 256] and rounded up to a
+/// square (the strata of a pixel).
+int MediumEmissionSpp(const Scene& scene);
+
+struct MediumEmission {
+    Image image;           ///< width x height; empty (0 x 0) when nothing was rendered
+    int spp = 0;           ///< samples per pixel asked for (0 = skipped)
+    uint64_t samples = 0;  ///< camera subpaths traced, over all pixels
+    uint64_t rays = 0;
+    uint64_t bad = 0;          ///< NaN, infinite or negative samples, left out
+    bool interrupted = false;  ///< `stop` cut it short (pixels keep their own counts)
+
+    /// "mlt/medium_emission_spp": the mean samples per pixel taken (0 when skipped).
+    void AddMetadata(Image* img) const;
+};
+
+/// Renders the emission of the scene's media with `spp` camera subpaths per pixel
+/// (MediumEmissionSpp; nothing when 0), rows in parallel on `pool`. Progressive: passes
+/// of 1, 1, 2, 4, ... up to 16 samples per pixel; after the first pass (which always
+/// completes, so that every pixel is an unbiased estimate) `stop` is polled between
+/// pixels and, once true, ends the render; each pixel is the mean of the samples it
+/// got, whose strata are a random rotation of a fixed order (each sample is uniform
+/// over its pixel whatever the stop).
+MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
+                                    ThreadPool& pool, const std::function<bool()>& stop);
+
+}  // namespace mlt

@@ -1,0 +1,269 @@
+// Metropolis light transport with emitting media (integrators/mlt/medium_emission.h): a
+// small room lit by a ceiling light around a VDB "fire" (a density grid and an emission
+// grid in one file, scattering albedo 0.6).
+// - The chains and the bootstrap never count medium emission: with and without the
+//   emission grid, b is the same and the images differ by exactly the emission image.
+// - mlt agrees with bdpt: image mean and 16 x 16 block means of independent runs
+//   within four standard errors (of both, over runs).
+// - 1 and 2 threads give the same image, bit for bit.
+// - Stopped after its first pass, the emission image is still unbiased; a scene
+//   without emitting media renders none.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "mlt/core/transform.h"
+#include "mlt/integrators/mlt/medium_emission.h"
+#include "mlt/media/vdb_generate.h"
+#include "mlt/scene/scene_parser.h"
+#include "support/mlt_scenes.h"
+#include "support/paths.h"
+
+namespace mlt {
+namespace {
+
+const char* kRoom = R"({
+  "camera": { "eye": [0, 1, 3.3], "look_at": [0, 0.85, 0], "up": [0, 1, 0], "fov": 48 },
+  "film": { "width": {W}, "height": {H} },
+  "render": { "max_depth": 6, "seed": {SEED}, "integrator": "{INTEGRATOR}" {RENDER} },
+  "materials": {
+    "wall": { "type": "lambert", "albedo": 0.6 },
+    "red": { "type": "lambert", "albedo": [0.6, 0.12, 0.08] }
+  },
+  "shapes": [
+    { "type": "quad", "center": [0, 0, 0], "normal": [0, 1, 0], "size": [2, 2], "material": "wall" },
+    { "type": "quad", "center": [0, 2, 0], "normal": [0, -1, 0], "size": [2, 2], "material": "wall" },
+    { "type": "quad", "center": [0, 1, -1], "normal": [0, 0, 1], "size": [2, 2], "material": "wall" },
+    { "type": "quad", "center": [-1, 1, 0], "normal": [1, 0, 0], "size": [2, 2], "material": "red" },
+    { "type": "quad", "center": [1, 1, 0], "normal": [-1, 0, 0], "size": [2, 2], "material": "wall" },
+    { "type": "quad", "center": [0, 1.99, 0], "normal": [0, -1, 0], "size": [0.5, 0.5],
+      "material": "wall", "emission": 16 }
+  ],
+  "media": [ { "type": "vdb", "file": "{FILE}", "density_scale": 4, "albedo": 0.6,
+               "phase": { "type": "hg", "g": 0.3 } {EMISSION} } ]
+})";
+
+/// A 20^3 blob of radius 0.45 around (0.1, 0.55, -0.2) with noise, and an emission
+/// grid hot in its lower core, written to `dir`/fire.vdb.
+std::string WriteFire(const std::string& dir) {
+    const std::string file = dir + "/fire.vdb";
+    Transform toWorld = Transform::Translate(Vec3(-0.35f, 0.1f, -0.65f)) *
+                        Transform::Scale(Vec3(0.9f / 20));
+    auto r2 = [](int i, int j, int k) {
+        float x = (i - 10) / 10.0f, y = (j - 10) / 10.0f, z = (k - 10) / 10.0f;
+        return x * x + y * y + z * z;
+    };
+    WriteVdbFromFunctions(
+        file, {21, 21, 21}, toWorld,
+        {{"density",
+          [&](int i, int j, int k) {
+              float d = r2(i, j, k), noise = float((i * 7 + j * 13 + k * 5) % 5) / 10.0f;
+              return d < 0.8f ? (1 - d / 0.8f) * (0.8f + noise) : 0.0f;
+          }},
+         {"emission", [&](int i, int j, int k) {
+              float d = r2(i, j, k);
+              return d < 0.4f ? (1 - d / 0.4f) * (j < 10 ? 1.0f : 0.35f) : 0.0f;
+          }}});
+    return file;
+}
+
+constexpr const char* kEmission =
+    R"(, "emission_grid": "emission", "emission_scale": 40, "emission": [1, 0.45, 0.12])";
+
+struct RenderSetup {
+    std::string integrator = "mlt";
+    uint64_t seed = 1;
+    int width = 32, height = 32;
+    bool emits = true;
+    std::string render;  ///< extra render keys, starting with a comma
+};
+
+std::string SceneJson(const std::string& file, const RenderSetup& s) {
+    std::string json = test::Fill(kRoom, "FILE", file);
+    json = test::Fill(json, "EMISSION", s.emits ? kEmission : "");
+    json = test::Fill(json, "SEED", std::to_string(s.seed));
+    json = test::Fill(json, "INTEGRATOR", s.integrator);
+    return test::Sized(json, s.width, s.height, s.render);
+}
+
+std::string MltKeys(int mpp, int bootstrapRounds, int pixels, int chains) {
+    return ", \"mutations_per_pixel\": " + std::to_string(mpp) +
+           ", \"bootstrap_samples\": " + std::to_string(bootstrapRounds * pixels) +
+           ", \"chains\": " + std::to_string(chains);
+}
+
+RenderResult Render(const std::string& file, const RenderSetup& s, int threads = 0) {
+    return test::RenderSceneJson(SceneJson(file, s), threads);
+}
+
+constexpr int kBlock = 16;
+
+std::vector<double> BlockMeans(const Image& img) {
+    const int bx = (img.width + kBlock - 1) / kBlock,
+              by = (img.height + kBlock - 1) / kBlock;
+    std::vector<double> sum(size_t(bx * by), 0), count(size_t(bx * by), 0);
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            size_t b = size_t((y / kBlock) * bx + x / kBlock);
+            sum[b] += img.at(x, y).Luminance();
+            count[b] += 1;
+        }
+    for (size_t b = 0; b < sum.size(); ++b) sum[b] /= count[b];
+    return sum;
+}
+
+struct RunStats {
+    test::PixelMean image;
+    std::vector<test::PixelMean> blocks;
+};
+
+RunStats Runs(const std::vector<Image>& images) {
+    RunStats st;
+    std::vector<double> means;
+    std::vector<std::vector<double>> blocks;
+    for (const Image& img : images) {
+        means.push_back(test::MeanOverPixels(img).mean);
+        std::vector<double> b = BlockMeans(img);
+        if (blocks.empty()) blocks.resize(b.size());
+        for (size_t i = 0; i < b.size(); ++i) blocks[i].push_back(b[i]);
+    }
+    st.image = test::MeanOfRuns(means);
+    for (const std::vector<double>& b : blocks) st.blocks.push_back(test::MeanOfRuns(b));
+    return st;
+}
+
+TEST(MltEmission, ChainsAndBootstrapIgnoreMediumEmission) {
+    const std::string file = WriteFire(test::TempDir("mlt-emission-split"));
+    RenderSetup s;
+    s.render = MltKeys(64, 2, 32 * 32, 8);
+    RenderResult with = Render(file, s);
+    s.emits = false;
+    RenderResult without = Render(file, s);
+    // The same bootstrap (b), the same chains: the emission only adds its own image.
+    EXPECT_EQ(with.image.metadata.at("mlt/b"), without.image.metadata.at("mlt/b"));
+    EXPECT_EQ(with.image.metadata.at("mlt/medium_emission_spp"), "16");
+    EXPECT_EQ(without.image.metadata.at("mlt/medium_emission_spp"), "0");
+    EXPECT_EQ(with.stats.samples, without.stats.samples);
+
+    s.emits = true;
+    SceneDesc desc = ParseSceneString(SceneJson(file, s), "test.json", ".");
+    std::unique_ptr<const Scene> scene = Scene::Build(desc);
+    ThreadPool pool(0);
+    MediumEmission e =
+        RenderMediumEmission(*scene, s.seed, MediumEmissionSpp(*scene), pool, {});
+    ASSERT_EQ(e.image.pixels.size(), with.image.pixels.size());
+    EXPECT_EQ(e.spp, 16);
+    EXPECT_EQ(e.samples, 16u * 32 * 32);
+    EXPECT_FALSE(e.interrupted);
+    size_t differ = 0;
+    double emitted = 0;
+    for (size_t i = 0; i < e.image.pixels.size(); ++i) {
+        differ += !(with.image.pixels[i] == without.image.pixels[i] + e.image.pixels[i]);
+        emitted += e.image.pixels[i].Luminance();
+    }
+    EXPECT_EQ(differ, 0u);
+    // The fire is a good part of the image (and not all of it).
+    const double total = test::MeanOverPixels(with.image).mean;
+    emitted /= double(e.image.pixels.size());
+    std::printf("image mean %.4f, of which medium emission %.4f\n", total, emitted);
+    EXPECT_GT(emitted, 0.1 * total);
+    EXPECT_LT(emitted, 0.8 * total);
+}
+
+TEST(MltEmission, AgreesWithBdpt) {
+    const std::string file = WriteFire(test::TempDir("mlt-emission-agree"));
+    constexpr int kRuns = 12;
+    std::vector<Image> bdpt, mlt;
+    uint64_t bad = 0;
+    for (int r = 0; r < kRuns; ++r) {
+        RenderSetup s;
+        s.integrator = "bdpt";
+        s.seed = 1000 + uint64_t(r);
+        s.render = ", \"spp\": 32";
+        bdpt.push_back(Render(file, s).image);
+        s.integrator = "mlt";
+        s.seed = 1 + uint64_t(r);
+        s.render = MltKeys(128, 8, 32 * 32, 8);
+        RenderResult rr = Render(file, s);
+        bad += rr.stats.badSamples;
+        mlt.push_back(std::move(rr.image));
+    }
+    EXPECT_EQ(bad, 0u);
+    RunStats ref = Runs(bdpt), st = Runs(mlt);
+    const double d = st.image.mean - ref.image.mean;
+    const double se = std::hypot(st.image.stdErr, ref.image.stdErr);
+    std::printf(
+        "image mean: mlt %.5f +- %.5f, bdpt %.5f +- %.5f, diff %+.2f%% (%+.2f standard "
+        "errors)\n",
+        st.image.mean, st.image.stdErr, ref.image.mean, ref.image.stdErr,
+        100 * d / ref.image.mean, d / se);
+    EXPECT_LT(std::abs(d), 4 * se);
+    double worstZ = 0;
+    for (size_t b = 0; b < st.blocks.size(); ++b) {
+        double bse = std::hypot(st.blocks[b].stdErr, ref.blocks[b].stdErr);
+        double z = bse > 0 ? (st.blocks[b].mean - ref.blocks[b].mean) / bse : 0;
+        if (std::abs(z) > std::abs(worstZ)) worstZ = z;
+        EXPECT_LT(std::abs(z), 4.0) << "block " << b << ": mlt " << st.blocks[b].mean
+                                    << " bdpt " << ref.blocks[b].mean;
+    }
+    std::printf("worst 16x16 block at %+.2f standard errors\n", worstZ);
+}
+
+TEST(MltEmission, SameImageForOneAndTwoThreads) {
+    const std::string file = WriteFire(test::TempDir("mlt-emission-threads"));
+    RenderSetup s;
+    s.width = 24;
+    s.height = 20;
+    s.render = MltKeys(64, 2, 24 * 20, 8);
+    RenderResult one = Render(file, s, 1), two = Render(file, s, 2);
+    ASSERT_EQ(one.image.pixels.size(), two.image.pixels.size());
+    EXPECT_EQ(0, std::memcmp(one.image.pixels.data(), two.image.pixels.data(),
+                             one.image.pixels.size() * sizeof(RGB)));
+    EXPECT_EQ(one.image.metadata.at("mlt/b"), two.image.metadata.at("mlt/b"));
+    EXPECT_EQ(one.stats.rays, two.stats.rays);
+}
+
+TEST(MltEmission, StoppedAfterTheFirstPassIsUnbiased) {
+    const std::string file = WriteFire(test::TempDir("mlt-emission-stop"));
+    RenderSetup s;
+    s.width = s.height = 48;
+    SceneDesc desc = ParseSceneString(SceneJson(file, s), "test.json", ".");
+    std::unique_ptr<const Scene> scene = Scene::Build(desc);
+    ThreadPool pool(0);
+    // Stopped at once: one sample per pixel (the first pass always completes).
+    MediumEmission once = RenderMediumEmission(*scene, 5, 64, pool, [] { return true; });
+    EXPECT_TRUE(once.interrupted);
+    EXPECT_EQ(once.samples, uint64_t(48 * 48));
+    EXPECT_EQ(once.image.metadata.size(), 0u);
+    MediumEmission full = RenderMediumEmission(*scene, 6, 64, pool, {});
+    EXPECT_FALSE(full.interrupted);
+    EXPECT_EQ(full.samples, uint64_t(64 * 48 * 48));
+    // Pixels are independent estimates in both images.
+    test::PixelMean a = test::MeanOverPixels(once.image),
+                    b = test::MeanOverPixels(full.image);
+    std::printf("one sample per pixel %.5f +- %.5f, 64: %.5f +- %.5f\n", a.mean, a.stdErr,
+                b.mean, b.stdErr);
+    EXPECT_NEAR(a.mean, b.mean, 4 * std::hypot(a.stdErr, b.stdErr));
+    Image img;
+    once.AddMetadata(&img);
+    EXPECT_EQ(img.metadata.at("mlt/medium_emission_spp"), "1");
+}
+
+TEST(MltEmission, NoneWithoutEmittingMedia) {
+    const std::string file = WriteFire(test::TempDir("mlt-emission-none"));
+    RenderSetup s;
+    s.emits = false;
+    SceneDesc desc = ParseSceneString(SceneJson(file, s), "test.json", ".");
+    std::unique_ptr<const Scene> scene = Scene::Build(desc);
+    ThreadPool pool(1);
+    EXPECT_EQ(MediumEmissionSpp(*scene), 0);
+    MediumEmission e = RenderMediumEmission(*scene, 1, 64, pool, {});
+    EXPECT_TRUE(e.image.pixels.empty());
+    EXPECT_EQ(e.samples, 0u);
+    EXPECT_EQ(e.rays, 0u);
+}
+
+}  // namespace
+}  // namespace mlt
