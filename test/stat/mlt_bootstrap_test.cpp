@@ -10,11 +10,13 @@
 // - the cell model's transmittance is symmetric, exact for homogeneous media, and its
 //   free flights have the density it states (histogram);
 // - b plus the directly seen emitters equals the image mean of bdpt within four
-//   standard errors (and 1%).
+//   standard errors (and 1%);
+// - b's per-sample variance equals bdpt's per-sample variance of the image mean.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "mlt/integrators/bdpt.h"
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/integrators/mlt/walk.h"
 #include "support/chi2.h"
@@ -177,6 +179,67 @@ TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {
                 m.mean, m.stdErr);
     EXPECT_NEAR(mlt, m.mean, 4 * se);
     EXPECT_LT(4 * se, 0.02 * m.mean);  // the check has teeth
+}
+
+/// Mean, variance and the standard error of the variance (from the fourth central
+/// moment) of i.i.d. values.
+struct Spread {
+    double mean = 0, var = 0, varErr = 0;
+};
+
+Spread SpreadOf(const std::vector<double>& x) {
+    const double n = double(x.size());
+    Spread s;
+    for (double v : x) s.mean += v / n;
+    double m2 = 0, m4 = 0;
+    for (double v : x) {
+        const double d2 = (v - s.mean) * (v - s.mean);
+        m2 += d2 / n;
+        m4 += d2 * d2 / n;
+    }
+    s.var = m2 * n / (n - 1);
+    s.varErr = std::sqrt(std::max(0.0, m4 - m2 * m2) / n);
+    return s;
+}
+
+/// One bdpt camera sample's share of the image mean, times the sample count: what goes
+/// to its pixel plus its light-tracing splats (the film scales those by pixels / samples).
+double BdptSampleValue(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
+                       Rng& rng) {
+    SampleCounters counters;
+    double v = Bdpt::SamplePixel(scene, pdfT, x, y, rng, counters).Luminance();
+    for (const Splat& sp : counters.splats) v += sp.value.Luminance();
+    return std::isfinite(v) ? v : 0.0;
+}
+
+// Both estimators evaluate the same strategies with the same weights on subpaths sampled
+// alike, so their per-sample spreads must agree (fog-room shows no emitter: bdpt's image
+// mean is b's integral). With Russian roulette played on the scattering weights alone,
+// walks in its thin fog ended early and b's variance was 1.4 times bdpt's.
+TEST(MltBootstrap, PerSampleVarianceMatchesBdpt) {
+    test::MltFixture fx = test::MakeMltFixtureFromFile("scenes/fog-room.json", 32, 32, 6);
+    fx.ctx->settings.stratifyBootstrap = true;
+    const int width = 32, pixels = 32 * 32;
+    const uint64_t n = 128 * uint64_t(pixels);
+    std::vector<double> boot, bdpt;
+    uint64_t rays = 0;
+    const PdfTransmittance pdfT(*fx.scene);
+    for (uint64_t i = 0; i < n; ++i) {
+        double w = 0;
+        for (const StrategyResult& r : BootstrapSample(*fx.ctx, 3, i, &rays)) w += PoolWeight(r);
+        boot.push_back(w);
+        // The same pixel as bootstrap sample i (stratified), an independent stream.
+        Rng rng(HashSeed(4, 0x62647074, i));
+        const int p = int(i % uint64_t(pixels));
+        bdpt.push_back(BdptSampleValue(*fx.scene, pdfT, p % width, p / width, rng));
+    }
+    const Spread b = SpreadOf(boot), d = SpreadOf(bdpt);
+    const double err = std::hypot(b.varErr, d.varErr);
+    std::printf("per-sample variance: bootstrap %.5f +- %.5f (mean %.5f), bdpt %.5f +- %.5f "
+                "(mean %.5f): ratio %.3f\n",
+                b.var, b.varErr, b.mean, d.var, d.varErr, d.mean, b.var / d.var);
+    EXPECT_NEAR(b.var, d.var, 4 * err);
+    EXPECT_LT(4 * err, 0.25 * d.var);  // resolves the old excess of 40%
 }
 
 }  // namespace
