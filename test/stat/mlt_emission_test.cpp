@@ -3,8 +3,11 @@
 // grid in one file, scattering albedo 0.6).
 // - The chains and the bootstrap never count medium emission: with and without the
 //   emission grid, b is the same and the images differ by exactly the emission image.
-// - mlt agrees with bdpt: image mean and 16 x 16 block means of independent runs
-//   within four standard errors (of both, over runs).
+// - mlt agrees with bdpt: image mean and 16 x 16 block means of 12 independent runs
+//   each (32 x 32, bdpt 32 samples per pixel, mlt 128 mutations per pixel and so 16
+//   emission subpaths) within four standard errors (of both, over runs). Over other
+//   seed sets the image means differed by -1.3 to +3.2 standard errors (the MLT run
+//   means are not quite normal: b); 32 runs each: -0.99.
 // - 1 and 2 threads give the same image, bit for bit.
 // - Stopped after its first pass, the emission image is still unbiased; a scene
 //   without emitting media renders none.
@@ -240,12 +243,15 @@ TEST(MltEmission, StoppedAfterTheFirstPassIsUnbiased) {
     MediumEmission full = RenderMediumEmission(*scene, 6, 64, pool, {});
     EXPECT_FALSE(full.interrupted);
     EXPECT_EQ(full.samples, uint64_t(64 * 48 * 48));
-    // Pixels are independent estimates in both images.
-    test::PixelMean a = test::MeanOverPixels(once.image),
-                    b = test::MeanOverPixels(full.image);
-    std::printf("one sample per pixel %.5f +- %.5f, 64: %.5f +- %.5f\n", a.mean, a.stdErr,
-                b.mean, b.stdErr);
-    EXPECT_NEAR(a.mean, b.mean, 4 * std::hypot(a.stdErr, b.stdErr));
+    // Pixel by pixel (independent estimates in both images), so that the image's own
+    // variation cancels.
+    Image diff(48, 48);
+    for (size_t i = 0; i < diff.pixels.size(); ++i)
+        diff.pixels[i] = once.image.pixels[i] - full.image.pixels[i];
+    test::PixelMean d = test::MeanOverPixels(diff);
+    std::printf("one sample per pixel minus 64: %+.5f +- %.5f (image mean %.5f)\n",
+                d.mean, d.stdErr, test::MeanOverPixels(full.image).mean);
+    EXPECT_LT(std::abs(d.mean), 4 * d.stdErr);
     Image img;
     once.AddMetadata(&img);
     EXPECT_EQ(img.metadata.at("mlt/medium_emission_spp"), "1");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -64,12 +65,15 @@ void MediumEmission::AddMetadata(Image* img) const {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.9g", double(samples) / pixels);
     img->metadata["mlt/medium_emission_spp"] = buf;
+    std::snprintf(buf, sizeof buf, "%.9g", seconds);
+    img->metadata["mlt/medium_emission_seconds"] = buf;
 }
 
 MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
                                     ThreadPool& pool, const std::function<bool()>& stop) {
     MediumEmission out;
     if (spp <= 0 || !scene.Media().AnyEmits()) return out;
+    const auto start = std::chrono::steady_clock::now();
     const Camera& camera = scene.GetCamera();
     const int width = camera.Width(), height = camera.Height();
     const int strata = std::max(1, int(std::ceil(std::sqrt(double(spp)))));
@@ -133,6 +137,8 @@ MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
         out.samples += rc.samples;
     }
     out.interrupted = stopped.load();
+    out.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
 }
 

@@ -41,8 +41,10 @@ struct MediumEmission {
     uint64_t rays = 0;
     uint64_t bad = 0;          ///< NaN, infinite or negative samples, left out
     bool interrupted = false;  ///< `stop` cut it short (pixels keep their own counts)
+    double seconds = 0;        ///< wall time
 
-    /// "mlt/medium_emission_spp": the mean samples per pixel taken (0 when skipped).
+    /// "mlt/medium_emission_spp": the mean samples per pixel taken (0 when skipped), and
+    /// "mlt/medium_emission_seconds".
     void AddMetadata(Image* img) const;
 };
 
