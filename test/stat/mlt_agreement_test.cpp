@@ -196,6 +196,36 @@ TEST(MltAgreement, GlassInFog) {
     CheckAgreement(FromFile("glass-in-fog", {{"/lights/0/angular_radius", "4"}}), {kAll});
 }
 
+// A medium inside a glass sphere, lit and seen from outside: a path through it refracts
+// in and out, and its two refractions may be grown from either end. The sphere fills
+// the lower-left block.
+const char* kMediumInGlass = R"({
+  "camera": { "type": "pinhole", "eye": [0.7, 1.3, 3.0], "look_at": [0.7, 1.3, 0],
+              "up": [0, 1, 0], "fov": 50 },
+  "film": { "width": 32, "height": 32 },
+  "render": { "integrator": "bdpt", "seed": 1, "spp": 16, "max_depth": 6 },
+  "materials": {
+    "white": { "type": "lambert", "albedo": 0.73 },
+    "glass": { "type": "dielectric", "ior": 1.5 }
+  },
+  "shapes": [
+    { "type": "quad", "center": [0, 0, 0], "normal": [0, 1, 0], "size": [6, 6], "material": "white" },
+    { "type": "quad", "center": [0, 1, -1.5], "normal": [0, 0, 1], "size": [6, 6], "material": "white" },
+    { "type": "quad", "center": [0, 2.5, 0], "normal": [0, -1, 0], "size": [0.8, 0.8],
+      "material": "white", "emission": 10 },
+    { "type": "sphere", "center": [0, 0.7, 0], "radius": 0.6, "material": "glass" }
+  ],
+  "media": [
+    { "type": "homogeneous", "sigma_s": 3, "sigma_a": 0.3, "phase": {"type": "isotropic"},
+      "bounds": {"min": [-0.34, 0.36, -0.34], "max": [0.34, 1.04, 0.34]} }
+  ]
+})";
+
+TEST(MltAgreement, MediumInsideGlass) {
+    SmallScene sc{"medium-in-glass", kMediumInGlass, "", ".", 32, 32, 6, {}};
+    CheckAgreement(sc, {kAll});
+}
+
 TEST(MltAgreement, DoorSlit) { CheckAgreement(FromFile("door-slit"), {kAll, kSensor}); }
 
 }  // namespace
