@@ -31,8 +31,12 @@ MutationWeightsDesc ParseMutationWeights(const Value& value) {
     w.light = o.Number("light", w.light, Range::AtLeast(0));
     w.propagation = o.Number("propagation", w.propagation, Range::AtLeast(0));
     o.RejectUnknownKeys();
-    if (!(w.bidirectional + w.sensor + w.light + w.propagation > 0))
-        o.Self().Fail("at least one mutation weight must be positive");
+    // The perturbations keep a path's length and its light end: without the
+    // bidirectional mutation a chain cannot reach every path (not ergodic, biased).
+    if (!(w.bidirectional > 0))
+        o.Find("bidirectional")->Fail(
+            "must be > 0: the perturbations alone keep a path's length and light end, so "
+            "the chains would not reach every path");
     return w;
 }
 

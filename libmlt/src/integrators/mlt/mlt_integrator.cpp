@@ -38,9 +38,11 @@ MutationWeights Weights(const RenderDesc& rd) {
 
 /// The number of chains: the scene's, or enough to keep every thread busy and each
 /// chain a few thousand mutations long. Never depends on the thread count.
+/// Chains of at most 2^18 mutations keep a chain's splat list under 8 MB.
 int ChainCount(const RenderDesc& rd, uint64_t mutations) {
     if (rd.chains > 0) return int(std::min<uint64_t>(uint64_t(rd.chains), mutations));
-    uint64_t n = std::clamp<uint64_t>(mutations / 4096, 16, 1024);
+    const uint64_t most = std::max<uint64_t>(1024, mutations >> 18);
+    uint64_t n = std::clamp<uint64_t>(mutations / 4096, 16, std::min<uint64_t>(most, 1 << 30));
     return int(std::max<uint64_t>(1, std::min(n, mutations)));
 }
 
@@ -61,6 +63,18 @@ struct ChainJob {
     std::atomic<uint64_t>* done;
     const RenderControl* control;
 };
+
+/// How many chains may be in flight: 2 per thread, fewer when their splat buffers
+/// would pass 256 MB (never fewer than the threads, which must all have work).
+int ChainWindow(const ChainJob& job, int threads) {
+    const Camera& camera = job.ctx.scene.GetCamera();
+    const double share = double(job.total) / job.chains;
+    // A list of 2 splats per mutation at 16 B, capacity doubling; dense: 24 B/px, and
+    // the list it replaces while converting.
+    const double bytes = std::min(64.0 * share, 48.0 * camera.Width() * camera.Height());
+    const int fit = int(std::min(256e6 / std::max(1.0, bytes), 1e6));
+    return std::clamp(fit, threads, 2 * threads);
+}
 
 /// Runs chain c: draws its start from the pool, then its share of the mutations.
 ChainOutcome RunChain(const ChainJob& job, int c) {
@@ -99,7 +113,7 @@ ChainOutcome RunChain(const ChainJob& job, int c) {
 /// chain more than `window` places ahead of the next one to be added: at most that many
 /// splat buffers exist at once.
 void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
-    const int window = 2 * pool.Threads();
+    const int window = ChainWindow(job, pool.Threads());
     std::mutex mutex;
     std::condition_variable added;
     int next = 0, merged = 0;
@@ -112,7 +126,8 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
                 std::unique_lock<std::mutex> lock(mutex);
                 if (next >= job.chains || error || job.stop()) return;
                 c = next++;
-                added.wait(lock, [&] { return c < merged + window; });
+                added.wait(lock, [&] { return error || c < merged + window; });
+                if (error) return;
             }
             ChainOutcome o;
             try {
@@ -122,13 +137,17 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
                 if (!error) error = std::current_exception();
             }
             std::lock_guard<std::mutex> lock(mutex);
-            finished.emplace(c, std::move(o));
-            for (auto it = finished.find(merged); it != finished.end();
-                 it = finished.find(merged)) {
-                if (it->second.splats) it->second.splats->AddTo(total);
-                stats->Add(it->second.stats);
-                finished.erase(it);
-                ++merged;
+            try {
+                finished.emplace(c, std::move(o));
+                for (auto it = finished.find(merged); it != finished.end();
+                     it = finished.find(merged)) {
+                    if (it->second.splats) it->second.splats->AddTo(total);
+                    stats->Add(it->second.stats);
+                    finished.erase(it);
+                    ++merged;
+                }
+            } catch (...) {  // out of memory: stop every worker (waiters see `error`)
+                if (!error) error = std::current_exception();
             }
             added.notify_all();
         }

@@ -17,8 +17,10 @@ const char* ToString(MutationType t) {
 double Acceptance(const MltPath& x, const Proposal& p) {
     if (!(p.y.luminance > 0) || !(p.transitionForward > 0)) return 0;
     if (!(x.luminance > 0)) return 1;
-    double r = (double(p.y.luminance) * p.transitionReverse) /
-               (double(x.luminance) * p.transitionForward);
+    // A product of two ratios: each of f and T may be far from 1 (f scales like
+    // length^-2 per surface vertex), and their products could overflow.
+    double r = (double(p.y.luminance) / double(x.luminance)) *
+               (p.transitionReverse / p.transitionForward);
     if (std::isnan(r)) return 0;
     return std::min(1.0, r);
 }

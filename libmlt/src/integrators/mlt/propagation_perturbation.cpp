@@ -63,8 +63,11 @@ double PropagationPerturbation::Transition(const MltContext& ctx, const MltPath&
     const Vec3& from = x.v[size_t(k - 2)].p;
     const Vec3 dx = x.v[size_t(k - 1)].p - from, dy = y.v[size_t(k - 1)].p - from;
     const double rx = Length(dx), ry = Length(dy);
-    // y_k-1 must lie on the ray from x_k-2 through x_k-1 (up to rounding).
-    if (!(Dot(dx, dy) > 0) || Length(Cross(dx / float(rx), dy / float(ry))) > 1e-4f) return 0;
+    // y_k-1 must lie on the ray from x_k-2 through x_k-1, up to the rounding of float
+    // positions (relative to the coordinates' size, so that dense media and scenes far
+    // from the origin keep the move).
+    const float slack = 1e-5f * (MaxComponent(Abs(from)) + float(ry)) + 1e-30f;
+    if (!(Dot(dx, dy) > 0) || Length(dx * float(ry / rx) - dy) > slack) return 0;
     const double scale = Scale(ctx, x);
     const double q = 0.5 * PerturbationSizePdf(std::abs(ry - rx), scale * ctx.settings.dmin,
                                                scale * ctx.settings.dmax);
