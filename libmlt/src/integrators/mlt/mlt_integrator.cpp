@@ -219,7 +219,12 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderContr
                    (control.timeLimit > 0 && Clock::now() > start + (deadline - start) / 4);
         });
 
-    Bootstrap bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop);
+    // Under a time limit the bootstrap may use up to a third of it (a short limit would
+    // otherwise end in the bootstrap, with no chains and an image without their light).
+    Bootstrap bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, [&] {
+        return stop() ||
+               (control.timeLimit > 0 && Clock::now() > start + (deadline - start) / 3);
+    });
     const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
     const int chains = ChainCount(rd, std::max<uint64_t>(1, total));
     Film film(camera.Width(), camera.Height());
