@@ -275,6 +275,10 @@ TEST(VdbMedium, EmissionGridGivesLeAndSpansWhereDensityIsZero) {
     EXPECT_LE(spans.front().t0, 1.0f);
     EXPECT_GE(spans.back().t1, 4.9f);  // the emission reaches index 40
     EXPECT_FALSE(VdbMedium::Load(Params(path))->Emits());
+    // A zero scale emits nothing, so nothing is paid for emission. (A grid of zeros
+    // is refused when it loads.)
+    p.emissionScale = 0;
+    EXPECT_FALSE(VdbMedium::Load(p)->Emits());
 }
 
 //////////////////////////////////////// Errors

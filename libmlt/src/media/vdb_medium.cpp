@@ -417,6 +417,7 @@ struct VdbMedium::Impl {
     float voxelSize = 0;
     MacroGrid macro;
     GridScan densityScan;
+    bool emits = false;
 };
 
 namespace {
@@ -492,6 +493,9 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
 
     m->density.emplace(density);
     SetGeometry(m.get(), support);
+    // A zero emission scale or colour emits nothing: integrators then skip the work
+    // emission needs (mlt's emission pass, for one). (A grid of zeros is refused.)
+    m->emits = emission && !m->LePerEmission.IsBlack();
     m->macro = MacroGrid(support, emission != nullptr);
     m->macro.SplatTree(density->tree(), false);
     if (emission) {
@@ -543,7 +547,7 @@ const PhaseFunction& VdbMedium::Phase() const { return *impl_->params.phase; }
 
 float VdbMedium::VoxelSize() const { return impl_->voxelSize; }
 
-bool VdbMedium::Emits() const { return impl_->emission.has_value(); }
+bool VdbMedium::Emits() const { return impl_->emits; }
 
 int VdbMedium::MacroCellVoxels() const { return impl_->macro.CellVoxels(); }
 
