@@ -203,7 +203,8 @@ Spread SpreadOf(const std::vector<double>& x) {
 }
 
 /// One bdpt camera sample's share of the image mean, times the sample count: what goes
-/// to its pixel plus its light-tracing splats (the film scales those by pixels / samples).
+/// to its pixel plus its light-tracing splats (which the film scales by pixels over
+/// samples).
 double BdptSampleValue(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
                        Rng& rng) {
     SampleCounters counters;
@@ -215,7 +216,9 @@ double BdptSampleValue(const Scene& scene, const PdfTransmittance& pdfT, int x, 
 // Both estimators evaluate the same strategies with the same weights on subpaths sampled
 // alike, so their per-sample spreads must agree (fog-room shows no emitter: bdpt's image
 // mean is b's integral). With Russian roulette played on the scattering weights alone,
-// walks in its thin fog ended early and b's variance was 1.4 times bdpt's.
+// walks in its thin fog were cut early and each survival weighed up to 17 times: b's
+// variance was 1.5 times bdpt's over 65k samples and 9 times over these 131k (a heavy
+// tail, which fails the second check).
 TEST(MltBootstrap, PerSampleVarianceMatchesBdpt) {
     test::MltFixture fx = test::MakeMltFixtureFromFile("scenes/fog-room.json", 32, 32, 6);
     fx.ctx->settings.stratifyBootstrap = true;
@@ -226,7 +229,8 @@ TEST(MltBootstrap, PerSampleVarianceMatchesBdpt) {
     const PdfTransmittance pdfT(*fx.scene);
     for (uint64_t i = 0; i < n; ++i) {
         double w = 0;
-        for (const StrategyResult& r : BootstrapSample(*fx.ctx, 3, i, &rays)) w += PoolWeight(r);
+        for (const StrategyResult& r : BootstrapSample(*fx.ctx, 3, i, &rays))
+            w += PoolWeight(r);
         boot.push_back(w);
         // The same pixel as bootstrap sample i (stratified), an independent stream.
         Rng rng(HashSeed(4, 0x62647074, i));
@@ -235,11 +239,12 @@ TEST(MltBootstrap, PerSampleVarianceMatchesBdpt) {
     }
     const Spread b = SpreadOf(boot), d = SpreadOf(bdpt);
     const double err = std::hypot(b.varErr, d.varErr);
-    std::printf("per-sample variance: bootstrap %.5f +- %.5f (mean %.5f), bdpt %.5f +- %.5f "
-                "(mean %.5f): ratio %.3f\n",
-                b.var, b.varErr, b.mean, d.var, d.varErr, d.mean, b.var / d.var);
+    std::printf(
+        "per-sample variance: bootstrap %.5f +- %.5f (mean %.5f), bdpt %.5f +- %.5f "
+        "(mean %.5f): ratio %.3f\n",
+        b.var, b.varErr, b.mean, d.var, d.varErr, d.mean, b.var / d.var);
     EXPECT_NEAR(b.var, d.var, 4 * err);
-    EXPECT_LT(4 * err, 0.25 * d.var);  // resolves the old excess of 40%
+    EXPECT_LT(4 * err, 0.25 * d.var);  // resolves a difference of 25%
 }
 
 }  // namespace

@@ -60,7 +60,8 @@ test::PixelMean Runs(const MeanCase& c, const std::string& integrator, uint64_t 
 void CheckMean(const MeanCase& c) {
     const auto start = std::chrono::steady_clock::now();
     const int pixels = kSize * kSize;
-    test::PixelMean bdpt = Runs(c, "bdpt", 1000, {{"/render/spp", std::to_string(c.bdptSpp)}});
+    test::PixelMean bdpt =
+        Runs(c, "bdpt", 1000, {{"/render/spp", std::to_string(c.bdptSpp)}});
     // One mutation per pixel in one chain: the chains cannot change the mean.
     test::PixelMean mlt =
         Runs(c, "mlt", 1,
@@ -71,11 +72,12 @@ void CheckMean(const MeanCase& c) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double d = mlt.mean - bdpt.mean;
     const double se = std::hypot(mlt.stdErr, bdpt.stdErr);
-    std::printf("%-14s mlt %.5f +- %.3f%%, bdpt %.5f +- %.3f%% (%d runs, %d bootstrap samples "
-                "and %d bdpt spp each): diff %+.3f%% = %+.2f standard errors (%.3f%%); %.1f s\n",
-                c.name.c_str(), mlt.mean, 100 * mlt.stdErr / mlt.mean, bdpt.mean,
-                100 * bdpt.stdErr / bdpt.mean, c.runs, c.bootstrapRounds * pixels, c.bdptSpp,
-                100 * d / bdpt.mean, d / se, 100 * se / bdpt.mean, seconds);
+    std::printf(
+        "%-14s mlt %.5f +- %.3f%%, bdpt %.5f +- %.3f%% (%d runs, %d bootstrap samples "
+        "and %d bdpt spp each): diff %+.3f%% = %+.2f standard errors (%.3f%%); %.1f s\n",
+        c.name.c_str(), mlt.mean, 100 * mlt.stdErr / mlt.mean, bdpt.mean,
+        100 * bdpt.stdErr / bdpt.mean, c.runs, c.bootstrapRounds * pixels, c.bdptSpp,
+        100 * d / bdpt.mean, d / se, 100 * se / bdpt.mean, seconds);
     ASSERT_LE(se, 0.0025 * bdpt.mean) << c.name << ": the budget cannot resolve 1%";
     EXPECT_LT(std::abs(d), 0.01 * bdpt.mean) << c.name;
     EXPECT_LT(std::abs(d), 4 * se) << c.name;
@@ -91,9 +93,10 @@ MeanCase Case(const std::string& name, int runs, int bdptSpp, int bootstrapRound
 }
 
 // Per-sample standard deviations (32 x 32, both estimators alike) relative to the image
-// mean set the budgets: fog-room 0.53, cloud-box 0.29 (and the direct image, 16
+// mean set the budgets: fog-room 0.53, cloud-box 0.29 (and its direct image, 16
 // stratified samples per pixel at one mutation per pixel, varies by 0.8% of the mean
-// from run to run: the light's edges), volume-caustic and glass-in-fog as below 1.2.
+// from run to run: the light is seen edge-on), volume-caustic and glass-in-fog as below
+// 1.2 and 1.3.
 
 TEST(MltMean, FogRoom) { CheckMean(Case("fog-room", 24, 16, 16)); }
 
@@ -104,7 +107,7 @@ TEST(MltMean, CloudBox) { CheckMean(Case("cloud-box", 48, 2, 2)); }
 // estimator infinite variance: max_depth 3 has none. The lights are kept out of the fog
 // as in mlt_agreement_test, and the fog also below the sphere's top (2.25): the spot's
 // beam above it, seen in the sphere, is a rare and bright (1, 3) path (per-sample
-// deviation 4 instead of 1.2).
+// deviation up to 4 instead of 1.2).
 TEST(MltMean, VolumeCaustic) {
     MeanCase c = Case("volume-caustic", 24, 48, 48);
     c.maxDepth = 3;
@@ -115,14 +118,21 @@ TEST(MltMean, VolumeCaustic) {
 
 // The sun seen through the glass and in the mirror (only s = 0 samples it) has a
 // per-sample variance in proportion to its radiance: the disk is widened to 12 degrees
-// (4 in mlt_agreement_test: per-sample deviation 4 instead of 1.3). max_depth 3 as for
-// volume-caustic (the glass and mirror in the cloud).
+// (4 in mlt_agreement_test: per-sample deviation 3 to 4 instead of 1.3). max_depth 3 as
+// for volume-caustic (the glass and the mirror in the cloud).
 TEST(MltMean, GlassInFog) {
     MeanCase c = Case("glass-in-fog", 24, 48, 48);
     c.maxDepth = 3;
     c.extra = {{"/lights/0/angular_radius", "12"}};
     CheckMean(c);
 }
+
+// Light reaches the near room only through the slit, and its glossy floor shows the far
+// room's light through it: the per-sample deviation is 4.5 times the mean for both
+// estimators (5.3 at max_depth 3, 3.7 with a Lambert floor), so 0.25% takes about 12M
+// samples a side: not for CI (--gtest_also_run_disabled_tests runs it; with the slit of
+// 2026-12: -0.26%, combined standard error 0.22%, 241 s on two busy cores).
+TEST(MltMean, DISABLED_DoorSlit) { CheckMean(Case("door-slit", 16, 768, 768)); }
 
 }  // namespace
 }  // namespace mlt
