@@ -196,9 +196,11 @@ TEST(MltAgreement, GlassInFog) {
     CheckAgreement(FromFile("glass-in-fog", {{"/lights/0/angular_radius", "4"}}), {kAll});
 }
 
-// A medium inside a glass sphere, lit and seen from outside: a path through it refracts
-// in and out, and its two refractions may be grown from either end. The sphere fills
-// the lower-left block.
+// A dense medium (optical depth ~7 across) inside a glass sphere, lit and seen from
+// outside: paths refract in, scatter several times and refract out, and the two
+// refractions may be grown from either end (the light side's refraction factor lacks
+// the eta^2 of the radiance side's; a mix would bias f). The sphere is in the
+// lower-left block.
 const char* kMediumInGlass = R"({
   "camera": { "type": "pinhole", "eye": [0.7, 1.3, 3.0], "look_at": [0.7, 1.3, 0],
               "up": [0, 1, 0], "fov": 50 },
@@ -216,7 +218,7 @@ const char* kMediumInGlass = R"({
     { "type": "sphere", "center": [0, 0.7, 0], "radius": 0.6, "material": "glass" }
   ],
   "media": [
-    { "type": "homogeneous", "sigma_s": 3, "sigma_a": 0.3, "phase": {"type": "isotropic"},
+    { "type": "homogeneous", "sigma_s": 10, "sigma_a": 0.1, "phase": {"type": "isotropic"},
       "bounds": {"min": [-0.34, 0.36, -0.34], "max": [0.34, 1.04, 0.34]} }
   ]
 })";
