@@ -91,7 +91,7 @@ void Require(bool ok, const std::string& flag, const T& value, const std::string
     throw mlt::InputError("", flag, os.str());
 }
 
-/// "B,S,L,P": four non-negative weights, not all zero.
+/// "B,S,L,P": four non-negative weights, B (bidirectional) positive.
 mlt::MutationWeightsDesc ParseMutationWeights(const std::string& text) {
     std::vector<double> w;
     std::stringstream ss(text);
@@ -108,6 +108,10 @@ mlt::MutationWeightsDesc ParseMutationWeights(const std::string& text) {
         throw mlt::InputError("", "--mutation-weights",
                               "expected four non-negative numbers B,S,L,P, not all zero, got '" +
                                   text + "'");
+    if (!(w[0] > 0))
+        throw mlt::InputError("", "--mutation-weights",
+                              "B must be > 0: the perturbations alone keep a path's length and "
+                              "light end, so the chains would not reach every path");
     return {w[0], w[1], w[2], w[3]};
 }
 

@@ -61,6 +61,7 @@ TEST(MltCli, BadValuesNameTheirFlag) {
     std::string dir = test::TempDir("mlt-cli-bad");
     const std::string base = Render() + FogRoom() + " --integrator mlt -o " + dir + "/x.exr ";
     for (const char* flags : {"--mutation-weights 1,2,3", "--mutation-weights 0,0,0,0",
+                              "--mutation-weights 0,1,1,1",
                               "--mutation-weights 1,-1,1,1", "--mutations-per-pixel 0",
                               "--bootstrap-samples 0", "--chains -1", "--dmin 0",
                               "--dmin 4 --dmax 2"}) {

@@ -1,5 +1,6 @@
 // The `media` section: homogeneous fog and OpenVDB density grids, with phase functions.
 
+#include <cmath>
 #include <filesystem>
 
 #include "json_scene.h"
@@ -12,14 +13,23 @@ namespace {
 const Range kNonNegative = Range::AtLeast(0);
 const Range kAsymmetry = Range::Open(-1, 1);
 
+/// An asymmetry parameter (g or k) in (-1, 1) that stays inside once rounded to float:
+/// the phase functions divide by 1 - g^2 and 1 - k cos.
+float Asymmetry(const Value& v) {
+    const double x = v.Number(kAsymmetry);
+    if (!(std::abs(float(x)) < 1))
+        v.Fail("must be inside (-1, 1) in single precision (|value| <= 0.99999994)");
+    return float(x);
+}
+
 float SchlickK(Object& o, const Value& self) {
     std::optional<Value> k = o.Find("k"), g = o.Find("g");
     if (k && g) self.Fail("give either 'k' or 'g', not both");
-    if (k) return float(k->Number(kAsymmetry));
+    if (k) return Asymmetry(*k);
     if (g) {
         // Blasi et al.'s fit exceeds 1 for |g| > 0.938 (peak 1.0017): clamp into the
         // valid range, where the lobe is already as forward as the grid can show.
-        float k = SchlickPhase::SchlickKFromG(float(g->Number(kAsymmetry)));
+        float k = SchlickPhase::SchlickKFromG(Asymmetry(*g));
         return Clamp(k, -0.999f, 0.999f);
     }
     return 0;
@@ -31,7 +41,10 @@ PhaseDesc ParsePhase(const Value& value) {
     p.loc = value.Loc();
     p.type = o.Require("type").Choice({"isotropic", "hg", "schlick", "schlick_mix"},
                                       "phase function type");
-    if (p.type == "hg") p.g = float(o.Number("g", 0, kAsymmetry));
+    if (p.type == "hg") {
+        std::optional<Value> g = o.Find("g");
+        p.g = g ? Asymmetry(*g) : 0.0f;
+    }
     if (p.type == "schlick") p.k = SchlickK(o, value);
     if (p.type == "schlick_mix") {
         Value lobes = o.Require("lobes");
