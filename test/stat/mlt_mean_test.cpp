@@ -127,12 +127,12 @@ TEST(MltMean, GlassInFog) {
     CheckMean(c);
 }
 
-// Light reaches the near room only through the slit, and its glossy floor shows the far
-// room's light through it: the per-sample deviation is 4.5 times the mean for both
-// estimators (5.3 at max_depth 3, 3.7 with a Lambert floor), so 0.25% takes about 12M
-// samples a side: not for CI (--gtest_also_run_disabled_tests runs it; with the slit of
-// 2026-12: -0.26%, combined standard error 0.22%, 241 s on two busy cores).
-TEST(MltMean, DISABLED_DoorSlit) { CheckMean(Case("door-slit", 16, 768, 768)); }
+// door-slit is not here: light reaches the near room only through the slit and its
+// glossy floor shows the far room's light, so the per-sample deviation is 4.5 times the
+// mean for both estimators and 0.25% would take about 12M samples a side. Its mean is
+// checked at four standard errors by mlt_agreement_test; one long run of this check
+// (16 runs of 786k bootstrap samples against 768 bdpt spp, 241 s) gave -0.26% with a
+// combined standard error of 0.22%.
 
 }  // namespace
 }  // namespace mlt
