@@ -312,7 +312,6 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
     constexpr uint64_t kBatch = 256;
     const int64_t batches = int64_t((samples + kBatch - 1) / kBatch);
     struct BatchResult {
-        double b = 0;
         uint64_t samples = 0, rays = 0, bad = 0;
         std::vector<uint32_t> pool;
         std::vector<double> weights;
@@ -334,22 +333,34 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
                 weight += PoolWeight(sr);
             }
             if (!(weight > 0)) continue;
-            r.b += weight;
             r.pool.push_back(uint32_t(i));
             r.weights.push_back(weight);
         }
     });
+    // A stop leaves batches that never ran: keep samples 0 .. n-1 only, n the end of the
+    // batches before the first gap, and with stratified samples whole rounds of the
+    // image (a partial round would weight its pixels more) when there is one.
+    uint64_t keep = 0;
+    for (const BatchResult& r : results) {
+        if (r.samples == 0) break;
+        keep += r.samples;
+    }
+    const Camera& camera = ctx.scene.GetCamera();
+    const uint64_t round = uint64_t(camera.Width()) * uint64_t(camera.Height());
+    if (ctx.settings.stratifyBootstrap && keep < samples && keep >= round)
+        keep -= keep % round;
     Bootstrap bs;
     double sum = 0;
-    for (BatchResult& r : results) {  // in sample order, whatever thread ran them
-        bs.b += r.b;
-        bs.samples += r.samples;
+    for (const BatchResult& r : results) {  // in sample order, whatever thread ran them
         bs.rays += r.rays;
         bs.bad += r.bad;
-        bs.pool.insert(bs.pool.end(), r.pool.begin(), r.pool.end());
-        for (double w : r.weights) bs.cdf.push_back(sum += w);
+        for (size_t j = 0; j < r.pool.size() && r.pool[j] < keep; ++j) {
+            bs.pool.push_back(r.pool[j]);
+            bs.cdf.push_back(sum += r.weights[j]);
+        }
     }
-    bs.b = bs.samples ? bs.b / double(bs.samples) : 0;
+    bs.samples = keep;
+    bs.b = keep ? sum / double(keep) : 0;
     return bs;
 }
 

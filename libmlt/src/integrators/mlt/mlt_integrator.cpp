@@ -38,11 +38,9 @@ MutationWeights Weights(const RenderDesc& rd) {
 
 /// The number of chains: the scene's, or enough to keep every thread busy and each
 /// chain a few thousand mutations long. Never depends on the thread count.
-/// Chains of at most 2^18 mutations keep a chain's splat list under 8 MB.
 int ChainCount(const RenderDesc& rd, uint64_t mutations) {
     if (rd.chains > 0) return int(std::min<uint64_t>(uint64_t(rd.chains), mutations));
-    const uint64_t most = std::max<uint64_t>(1024, mutations >> 18);
-    uint64_t n = std::clamp<uint64_t>(mutations / 4096, 16, std::min<uint64_t>(most, 1 << 30));
+    uint64_t n = std::clamp<uint64_t>(mutations / 4096, 16, 1024);
     return int(std::max<uint64_t>(1, std::min(n, mutations)));
 }
 
@@ -64,56 +62,65 @@ struct ChainJob {
     const RenderControl* control;
 };
 
-/// How many chains may be in flight: 2 per thread, fewer when their splat buffers
-/// would pass 256 MB (never fewer than the threads, which must all have work).
-int ChainWindow(const ChainJob& job, int threads) {
-    const Camera& camera = job.ctx.scene.GetCamera();
-    const double share = double(job.total) / job.chains;
-    // A list of 2 splats per mutation at 16 B, capacity doubling; dense: 24 B/px, and
-    // the list it replaces while converting.
-    const double bytes = std::min(64.0 * share, 48.0 * camera.Width() * camera.Height());
-    const int fit = int(std::min(256e6 / std::max(1.0, bytes), 1e6));
-    return std::clamp(fit, threads, 2 * threads);
+/// Mutations per chain per round: every chain advances by this much before any goes
+/// further, so a time limit stops all chains at about the same length (the image then
+/// has every chain's light, not a few long chains'), and a round's splat buffers stay
+/// small lists (at most 2 splats per mutation).
+constexpr uint64_t kRoundMutations = 4096;
+
+/// Chain c's mutations in all.
+uint64_t Share(const ChainJob& job, int c) {
+    return job.total / uint64_t(job.chains) +
+           (uint64_t(c) < job.total % uint64_t(job.chains) ? 1 : 0);
 }
 
-/// Runs chain c: draws its start from the pool, then its share of the mutations.
-ChainOutcome RunChain(const ChainJob& job, int c) {
+/// A chain between rounds: empty until its first round draws its start from the pool.
+struct ChainSlot {
+    std::unique_ptr<Chain> chain;
+    uint64_t done = 0;  ///< mutations run
+    bool dead = false;  ///< no start path (cannot happen for a pool sample)
+};
+
+/// Round `round` of chain c: its next kRoundMutations mutations (fewer at its end or on
+/// a stop), the first round starting it from the pool.
+ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
     const Camera& camera = job.ctx.scene.GetCamera();
     ChainOutcome out;
     out.splats = std::make_unique<SplatBuffer>(camera.Width(), camera.Height());
-    Rng rng(HashSeed(job.seed, kChainTag, uint64_t(c)));
-    const double u1 = UniformDouble(rng), u2 = UniformDouble(rng);
-    std::optional<MltPath> start =
-        StartPath(job.ctx, job.bootstrap, job.seed, u1, u2, &out.stats.rays);
-    if (!start) return out;  // cannot happen for a pool sample; the chain is then empty
-    const uint64_t share = job.total / uint64_t(job.chains) +
-                           (uint64_t(c) < job.total % uint64_t(job.chains) ? 1 : 0);
-    Chain chain(job.ctx, job.mutations, std::move(*start), rng);
-    for (uint64_t i = 0; i < share; ++i) {
-        if (i % 256 == 0) {
-            if (i > 0) {
-                uint64_t d = job.done->fetch_add(256) + 256;
-                if (job.control->progress) job.control->progress(double(d) / job.total);
-            }
+    if (!slot->chain && !slot->dead) {
+        Rng rng(HashSeed(job.seed, kChainTag, uint64_t(c)));
+        const double u1 = UniformDouble(rng), u2 = UniformDouble(rng);
+        std::optional<MltPath> start =
+            StartPath(job.ctx, job.bootstrap, job.seed, u1, u2, &out.stats.rays);
+        slot->dead = !start;
+        if (start)
+            slot->chain =
+                std::make_unique<Chain>(job.ctx, job.mutations, std::move(*start), rng);
+    }
+    if (slot->dead) return out;
+    const uint64_t end = std::min(Share(job, c), slot->done + kRoundMutations);
+    for (uint64_t i = slot->done; i < end; ++i) {
+        if (i % 256 == 0 && i > slot->done) {
+            uint64_t d = job.done->fetch_add(256) + 256;
+            if (job.control->progress) job.control->progress(double(d) / job.total);
             if (job.stop()) break;
         }
-        chain.Step(out.splats.get());
+        slot->chain->Step(out.splats.get());
+        ++slot->done;
     }
-    out.stats = [&] {
-        ChainStats s = chain.Stats();
-        s.rays += out.stats.rays;
-        return s;
-    }();
+    ChainStats st = slot->chain->TakeStats();
+    st.rays += out.stats.rays;
+    out.stats = st;
     return out;
 }
 
-/// Runs every chain and adds their splats to `total` in chain order. The workers claim
-/// chains in order; a finished chain waits until every earlier one has been added, so
-/// the sums (hence the image) never depend on the threads. A worker does not start a
-/// chain more than `window` places ahead of the next one to be added: at most that many
-/// splat buffers exist at once.
-void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
-    const int window = ChainWindow(job, pool.Threads());
+/// One round: runs a segment of every chain that has mutations left and adds the
+/// splats to `total` in chain order. The workers claim chains in order; a finished
+/// segment waits until every earlier one has been added, so the sums (hence the image)
+/// never depend on the threads; at most 2 per thread are in flight.
+void RunRound(const ChainJob& job, std::vector<ChainSlot>& slots, ThreadPool& pool,
+              Film* total, ChainStats* stats) {
+    const int window = 2 * pool.Threads();
     std::mutex mutex;
     std::condition_variable added;
     int next = 0, merged = 0;
@@ -131,7 +138,8 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
             }
             ChainOutcome o;
             try {
-                o = RunChain(job, c);
+                if (slots[size_t(c)].done < Share(job, c))
+                    o = RunSegment(job, c, &slots[size_t(c)]);
             } catch (...) {
                 std::lock_guard<std::mutex> lock(mutex);
                 if (!error) error = std::current_exception();
@@ -153,6 +161,14 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
         }
     });
     if (error) std::rethrow_exception(error);
+}
+
+/// Runs every chain, round after round, until each has run its share or a stop.
+void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
+    std::vector<ChainSlot> slots(size_t(job.chains));
+    const uint64_t longest = Share(job, 0);
+    for (uint64_t r = 0; r * kRoundMutations < longest && !job.stop(); ++r)
+        RunRound(job, slots, pool, total, stats);
 }
 
 void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double chainSeconds,

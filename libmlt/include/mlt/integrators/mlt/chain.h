@@ -60,6 +60,12 @@ public:
     const MltPath& Current() const { return x_; }
     const Rng& Random() const { return rng_; }
     const ChainStats& Stats() const { return stats_; }
+    /// The statistics since the last call (or the start), and resets them.
+    ChainStats TakeStats() {
+        ChainStats s = stats_;
+        stats_ = ChainStats{};
+        return s;
+    }
 
 private:
     void Splat(const MltPath& p, double weight, SplatBuffer* splats);
