@@ -3,11 +3,10 @@
 // and the fog box of the other tests: independent runs of each (different seeds) give
 // per-run image means and 16 x 16 block means; every block mean must agree within four
 // standard errors (of both, over runs). MLT runs with all mutations, and with each
-// perturbation alone plus the bidirectional mutation (for ergodicity) on the scenes it
-// is made for. The image mean (b plus the directly seen emitters, whatever the
-// mutations) must agree within four standard errors; the differences are printed (at
-// these sample counts four standard errors are 1-3% of the mean; bench/mlt_bench
-// compares long runs).
+// perturbation alone plus the bidirectional mutation (for ergodicity), on every scene.
+// The image mean (b plus the directly seen emitters, whatever the mutations) must agree
+// within four standard errors; the differences are printed (at these sample counts four
+// standard errors are 1-3% of the mean; mlt_mean_test checks 1% with more samples).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -175,10 +174,12 @@ TEST(MltAgreement, CloudBox) {
     Budget b;
     b.bdptSpp = 16;
     b.bootstrapRounds = 4;
-    CheckAgreement(FromFile("cloud-box"), {kAll, kPropagation}, b);
+    CheckAgreement(FromFile("cloud-box"), {kAll, kSensor, kLight, kPropagation}, b);
 }
 
-TEST(MltAgreement, FogRoom) { CheckAgreement(FromFile("fog-room"), {kAll}); }
+TEST(MltAgreement, FogRoom) {
+    CheckAgreement(FromFile("fog-room"), {kAll, kSensor, kLight, kPropagation});
+}
 
 // The lights are kept out of the fog (which fills the scene otherwise): a point or spot
 // light inside a medium gives every estimator infinite variance (1/d^2 at medium
@@ -187,13 +188,14 @@ TEST(MltAgreement, VolumeCaustic) {
     CheckAgreement(FromFile("volume-caustic",
                             {{"/media/0/bounds", R"({"min": [-2, 0, -2], "max": [2, 2.5, 2]})"},
                              {"/lights/1/position", "[-1.7, 2.8, 1.6]"}}),
-                   {kAll, kLight});
+                   {kAll, kSensor, kLight, kPropagation});
 }
 
 // The sun's disk widened from 0.6 to 4 degrees: seen through the glass and the mirror, the
 // small disk makes the image mean heavy-tailed for every estimator at this sample count.
 TEST(MltAgreement, GlassInFog) {
-    CheckAgreement(FromFile("glass-in-fog", {{"/lights/0/angular_radius", "4"}}), {kAll});
+    CheckAgreement(FromFile("glass-in-fog", {{"/lights/0/angular_radius", "4"}}),
+                   {kAll, kSensor, kLight, kPropagation});
 }
 
 // A dense medium (optical depth ~7 across) inside a glass sphere, lit and seen from
@@ -228,7 +230,9 @@ TEST(MltAgreement, MediumInsideGlass) {
     CheckAgreement(sc, {kAll});
 }
 
-TEST(MltAgreement, DoorSlit) { CheckAgreement(FromFile("door-slit"), {kAll, kSensor}); }
+TEST(MltAgreement, DoorSlit) {
+    CheckAgreement(FromFile("door-slit"), {kAll, kSensor, kLight, kPropagation});
+}
 
 }  // namespace
 }  // namespace mlt
