@@ -16,6 +16,7 @@
 // Usage: mlt_bench [seconds per render, default 8] [reference seconds, default 60]
 //                  [width, default 128] [sections, default 1234]
 //                  [equal-time scenes, comma-separated, default all five]
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -212,6 +213,7 @@ void MemoryAt(int width, int height, double mutations) {
     std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
     auto in = mlt::MakeIntegrator("mlt", "", "");
     mlt::ThreadPool pool(0);
+    malloc_trim(0);  // earlier renders' freed heap would hide this one's growth
     const double sceneMb = StatusMb("VmRSS:");
     if (!ResetPeak()) std::printf("(cannot reset the peak: figures include the earlier peak)\n");
     mlt::RenderResult r = in->Render(*scene, pool, mlt::RenderControl{});
@@ -246,11 +248,12 @@ int main(int argc, char** argv) {
     }
     std::printf("mlt_bench: %d hardware threads\n", mlt::HardwareThreads());
     try {
+        // Memory first: the resident set of a fresh process is the cleanest baseline.
+        if (sections.find('4') != std::string::npos) Memory();
         if (sections.find('1') != std::string::npos)
             EqualTime(scenes, seconds, refSeconds, width);
         if (sections.find('2') != std::string::npos) ThreadScaling(width);
         if (sections.find('3') != std::string::npos) ManyLights(width);
-        if (sections.find('4') != std::string::npos) Memory();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "mlt_bench: %s\n", e.what());
         return 1;

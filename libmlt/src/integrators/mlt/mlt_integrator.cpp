@@ -81,7 +81,7 @@ struct ChainSlot {
     bool dead = false;  ///< no start path (cannot happen for a pool sample)
 };
 
-/// Round `round` of chain c: its next kRoundMutations mutations (fewer at its end or on
+/// A round of chain c: its next kRoundMutations mutations (fewer at its end or on
 /// a stop), the first round starting it from the pool.
 ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
     const Camera& camera = job.ctx.scene.GetCamera();
@@ -114,28 +114,35 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
     return out;
 }
 
-/// One round: runs a segment of every chain that has mutations left and adds the
-/// splats to `total` in chain order. The workers claim chains in order; a finished
-/// segment waits until every earlier one has been added, so the sums (hence the image)
-/// never depend on the threads; at most 2 per thread are in flight.
-void RunRound(const ChainJob& job, std::vector<ChainSlot>& slots, ThreadPool& pool,
-              Film* total, ChainStats* stats) {
-    const int window = 2 * pool.Threads();
+/// Runs every chain in rounds, as one sequence of tasks t = round * chains + chain, and
+/// adds each task's splats to `total` in task order. The workers claim tasks in order;
+/// a finished task waits until every earlier one has been added, so the sums (hence the
+/// image) never depend on the threads. A task starts only within `window` of the next
+/// one to be added, window <= chains: task t - chains (the same chain's previous round)
+/// has then been added, so its state is ready, and there is no barrier between rounds.
+/// Up to 8 tasks per thread are in flight (a task's buffer is a list of at most 8192
+/// splats, 128 KB), so that a slow segment seldom stalls the others.
+void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
+    std::vector<ChainSlot> slots(size_t(job.chains));
+    const int64_t rounds = int64_t((Share(job, 0) + kRoundMutations - 1) / kRoundMutations);
+    const int64_t tasks = rounds * job.chains;
+    const int64_t window = std::min<int64_t>(8 * pool.Threads(), job.chains);
     std::mutex mutex;
     std::condition_variable added;
-    int next = 0, merged = 0;
-    std::map<int, ChainOutcome> finished;
+    int64_t next = 0, merged = 0;
+    std::map<int64_t, ChainOutcome> finished;
     std::exception_ptr error;
     pool.ParallelFor(pool.Threads(), [&](int64_t) {
         for (;;) {
-            int c;
+            int64_t t;
             {
                 std::unique_lock<std::mutex> lock(mutex);
-                if (next >= job.chains || error || job.stop()) return;
-                c = next++;
-                added.wait(lock, [&] { return error || c < merged + window; });
+                if (next >= tasks || error || job.stop()) return;
+                t = next++;
+                added.wait(lock, [&] { return error || t < merged + window; });
                 if (error) return;
             }
+            const int c = int(t % job.chains);
             ChainOutcome o;
             try {
                 if (slots[size_t(c)].done < Share(job, c))
@@ -146,7 +153,7 @@ void RunRound(const ChainJob& job, std::vector<ChainSlot>& slots, ThreadPool& po
             }
             std::lock_guard<std::mutex> lock(mutex);
             try {
-                finished.emplace(c, std::move(o));
+                finished.emplace(t, std::move(o));
                 for (auto it = finished.find(merged); it != finished.end();
                      it = finished.find(merged)) {
                     if (it->second.splats) it->second.splats->AddTo(total);
@@ -161,14 +168,6 @@ void RunRound(const ChainJob& job, std::vector<ChainSlot>& slots, ThreadPool& po
         }
     });
     if (error) std::rethrow_exception(error);
-}
-
-/// Runs every chain, round after round, until each has run its share or a stop.
-void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
-    std::vector<ChainSlot> slots(size_t(job.chains));
-    const uint64_t longest = Share(job, 0);
-    for (uint64_t r = 0; r * kRoundMutations < longest && !job.stop(); ++r)
-        RunRound(job, slots, pool, total, stats);
 }
 
 void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double chainSeconds,
