@@ -12,48 +12,16 @@
 #include <cmath>
 
 #include "mlt/scene/scene_parser.h"
+#include "support/block_stats.h"
 #include "support/mlt_scenes.h"
 #include "support/paths.h"
 
 namespace mlt {
 namespace {
 
-constexpr int kBlock = 16;
-
-/// Per-block means of an image (blocks of kBlock x kBlock pixels, the last ones smaller).
-std::vector<double> BlockMeans(const Image& img) {
-    const int bx = (img.width + kBlock - 1) / kBlock, by = (img.height + kBlock - 1) / kBlock;
-    std::vector<double> sum(size_t(bx * by), 0), count(size_t(bx * by), 0);
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
-            size_t b = size_t((y / kBlock) * bx + x / kBlock);
-            sum[b] += img.at(x, y).Luminance();
-            count[b] += 1;
-        }
-    for (size_t b = 0; b < sum.size(); ++b) sum[b] /= count[b];
-    return sum;
-}
-
-/// Means and standard errors over runs, of the image and of every block.
-struct RunStats {
-    test::PixelMean image;
-    std::vector<test::PixelMean> blocks;
-};
-
-RunStats Runs(const std::vector<Image>& images) {
-    RunStats st;
-    std::vector<double> means;
-    std::vector<std::vector<double>> blocks;
-    for (const Image& img : images) {
-        means.push_back(test::MeanOverPixels(img).mean);
-        std::vector<double> b = BlockMeans(img);
-        if (blocks.empty()) blocks.resize(b.size());
-        for (size_t i = 0; i < b.size(); ++i) blocks[i].push_back(b[i]);
-    }
-    st.image = test::MeanOfRuns(means);
-    for (const std::vector<double>& b : blocks) st.blocks.push_back(test::MeanOfRuns(b));
-    return st;
-}
+using test::kBlock;
+using test::Runs;
+using test::RunStats;
 
 /// A scene file from scenes/ (or JSON text), made small: size and render settings.
 struct SmallScene {

@@ -21,6 +21,7 @@
 #include "mlt/integrators/mlt/medium_emission.h"
 #include "mlt/media/vdb_generate.h"
 #include "mlt/scene/scene_parser.h"
+#include "support/block_stats.h"
 #include "support/mlt_scenes.h"
 #include "support/paths.h"
 
@@ -101,41 +102,8 @@ RenderResult Render(const std::string& file, const RenderSetup& s, int threads =
     return test::RenderSceneJson(SceneJson(file, s), threads);
 }
 
-constexpr int kBlock = 16;
-
-std::vector<double> BlockMeans(const Image& img) {
-    const int bx = (img.width + kBlock - 1) / kBlock,
-              by = (img.height + kBlock - 1) / kBlock;
-    std::vector<double> sum(size_t(bx * by), 0), count(size_t(bx * by), 0);
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
-            size_t b = size_t((y / kBlock) * bx + x / kBlock);
-            sum[b] += img.at(x, y).Luminance();
-            count[b] += 1;
-        }
-    for (size_t b = 0; b < sum.size(); ++b) sum[b] /= count[b];
-    return sum;
-}
-
-struct RunStats {
-    test::PixelMean image;
-    std::vector<test::PixelMean> blocks;
-};
-
-RunStats Runs(const std::vector<Image>& images) {
-    RunStats st;
-    std::vector<double> means;
-    std::vector<std::vector<double>> blocks;
-    for (const Image& img : images) {
-        means.push_back(test::MeanOverPixels(img).mean);
-        std::vector<double> b = BlockMeans(img);
-        if (blocks.empty()) blocks.resize(b.size());
-        for (size_t i = 0; i < b.size(); ++i) blocks[i].push_back(b[i]);
-    }
-    st.image = test::MeanOfRuns(means);
-    for (const std::vector<double>& b : blocks) st.blocks.push_back(test::MeanOfRuns(b));
-    return st;
-}
+using test::Runs;
+using test::RunStats;
 
 TEST(MltEmission, ChainsAndBootstrapIgnoreMediumEmission) {
     const std::string file = WriteFire(test::TempDir("mlt-emission-split"));

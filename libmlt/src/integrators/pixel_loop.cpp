@@ -22,8 +22,8 @@ std::vector<Tile> MakeTiles(int width, int height) {
     return tiles;
 }
 
-/// Sample ranges of the passes: 1, 1, 2, 4, ... up to 16 samples per pass, so that an
-/// early stop still covers the whole image evenly.
+}  // namespace
+
 std::vector<std::pair<int, int>> MakePasses(int spp) {
     std::vector<std::pair<int, int>> passes;
     int s = 0, size = 1;
@@ -35,8 +35,6 @@ std::vector<std::pair<int, int>> MakePasses(int spp) {
     }
     return passes;
 }
-
-}  // namespace
 
 RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderControl& control,
                           const PixelSampleFn& fn, const PixelLoopOptions& options) {

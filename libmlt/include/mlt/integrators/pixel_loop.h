@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "mlt/core/rng.h"
@@ -47,5 +48,9 @@ using PixelSampleFn = std::function<RGB(int x, int y, Rng& rng, SampleCounters& 
 /// with stats. Non-finite or negative results are counted as bad and replaced by 0.
 RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderControl& control,
                           const PixelSampleFn& fn, const PixelLoopOptions& options = {});
+
+/// Sample ranges [first, end) of the passes over the image: 1, 1, 2, 4, ... up to 16
+/// samples per pass, so that an early stop still covers the whole image evenly.
+std::vector<std::pair<int, int>> MakePasses(int spp);
 
 }  // namespace mlt

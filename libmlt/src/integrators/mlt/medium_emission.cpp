@@ -10,26 +10,13 @@
 #include <vector>
 
 #include "mlt/core/rng.h"
+#include "mlt/integrators/pixel_loop.h"
 #include "mlt/path/subpath.h"
 
 namespace mlt {
 namespace {
 
 constexpr uint64_t kEmissionTag = 0x6d6c742d6d656d69ULL;  // "mlt-memi"
-
-/// Sample ranges of the passes: 1, 1, 2, 4, ... up to 16 samples per pass (as the pixel
-/// loop of pt and bdpt), so that an early stop still covers the image evenly.
-std::vector<std::pair<int, int>> Passes(int spp) {
-    std::vector<std::pair<int, int>> passes;
-    int s = 0, size = 1;
-    while (s < spp) {
-        int e = std::min(spp, s + size);
-        passes.push_back({s, e});
-        s = e;
-        if (passes.size() > 1) size = std::min(16, size * 2);
-    }
-    return passes;
-}
 
 /// A step through the n strata of a pixel that visits each once (coprime to n) and
 /// jumps far between consecutive samples (about 0.618 n).
@@ -90,7 +77,7 @@ MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
     const PdfTransmittance pdfT(scene);
     std::atomic<bool> stopped{false};
     bool first = true;
-    for (auto [s0, s1] : Passes(n)) {
+    for (auto [s0, s1] : MakePasses(n)) {
         pool.ParallelFor(height, [&](int64_t y) {
             RowCounters& rc = rows[size_t(y)];
             uint64_t rays = 0;
