@@ -13,18 +13,12 @@
 #include <sstream>
 
 #include "mlt/media/vdb_generate.h"
+#include "support/furnace_scenes.h"
 #include "support/paths.h"
 #include "support/render.h"
 
 namespace mlt {
 namespace {
-
-std::string Fill(std::string s, const std::string& key, const std::string& value) {
-    size_t at = s.find(key);
-    EXPECT_NE(at, std::string::npos) << key;
-    if (at != std::string::npos) s.replace(at, key.size(), value);
-    return s;
-}
 
 void ExpectMean(const RenderResult& r, double expected, double tolerance,
                 const std::string& what) {
@@ -63,24 +57,9 @@ TEST(BdptFurnace, SphereAlbedoHalf) { CheckSphereFurnace(0.5f, 1.0f); }
 TEST(BdptFurnace, SphereAlbedoPoint8) { CheckSphereFurnace(0.8f, 0.5f); }
 TEST(BdptFurnace, SphereBlackWalls) { CheckSphereFurnace(0.0f, 2.0f); }
 
-const char* kBoxFurnace = R"({
-  "camera": { "eye": [0.1, 0.2, -0.1], "look_at": [1, 0.3, 0.5], "up": [0, 1, 0], "fov": 70 },
-  "film": { "width": SIZE, "height": SIZE },
-  "render": { "integrator": "bdpt", "spp": SPP, "max_depth": 1000000, "seed": 3,
-              "marcher": { "method": "METHOD", "step": 0.5 } },
-  "materials": { "black": { "type": "lambert", "albedo": 0 } },
-  "shapes": [ { "type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "flip_normals": true,
-                "material": "black", "emission": 0.75 } ],
-  "media": [ MEDIUM ]
-})";
-
 void CheckMediumFurnace(const std::string& medium, const std::string& method, int size,
                         int spp) {
-    std::string json =
-        Fill(Fill(Fill(Fill(kBoxFurnace, "MEDIUM", medium), "METHOD", method), "SPP",
-                  std::to_string(spp)),
-             "SIZE", std::to_string(size));
-    json = Fill(json, "SIZE", std::to_string(size));
+    std::string json = test::BoxFurnaceScene("bdpt", size, spp, medium, method);
     ExpectMean(test::RenderSceneJson(json), 0.75, 0.01, medium + " " + method);
 }
 
@@ -123,32 +102,23 @@ TEST(BdptFurnace, VdbGridWithEveryStrategy) {
         CheckMediumFurnace(medium, method, 64, 16);
 }
 
-const char* kSlab = R"({
-  "camera": { "eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov": 8 },
-  "film": { "width": 16, "height": 16 },
-  "render": { "integrator": "bdpt", "spp": SPP, "seed": 11 },
-  "materials": { "black": { "type": "lambert", "albedo": 0 } },
-  "shapes": [ EMITTER ],
-  "media": [ { "type": "homogeneous", "sigma_a": SIGMA, "emission": LE,
-               "bounds": { "min": [-5, -5, 1], "max": [5, 5, 2] } } ]
-})";
-
 TEST(BdptFurnace, AbsorbingSlab) {
-    std::string json =
-        Fill(Fill(Fill(Fill(kSlab, "SPP", "256"), "SIGMA", "1.2"), "LE", "0"), "EMITTER",
-             R"({ "type": "quad", "center": [0, 0, -1],
-        "normal": [0, 0, 1], "size": [20, 20], "material": "black", "emission": 2 })");
-    ExpectMean(test::RenderSceneJson(json), 2 * std::exp(-1.2 * 1.0008), 0.01,
-               "absorbing slab");
+    test::SlabSetup s;
+    s.integrator = "bdpt";
+    s.spp = 256;
+    s.sigmaA = 1.2;
+    s.behind = 2;
+    ExpectMean(test::RenderSceneJson(test::SlabScene(s)), 2 * std::exp(-1.2 * test::kSlabPath),
+               0.01, "absorbing slab");
 }
 
 TEST(BdptFurnace, EmittingSlab) {
-    std::string json =
-        Fill(Fill(Fill(Fill(kSlab, "SPP", "1024"), "SIGMA", "0.7"), "LE", "3"), "EMITTER",
-             R"({ "type": "quad", "center": [0, 0, -1],
-        "normal": [0, 0, 1], "size": [20, 20], "material": "black" })");
-    ExpectMean(test::RenderSceneJson(json), 3 * (1 - std::exp(-0.7 * 1.0008)) / 0.7, 0.01,
-               "emitting slab");
+    test::SlabSetup s;
+    s.integrator = "bdpt";
+    s.sigmaA = 0.7;
+    s.Le = 3;
+    ExpectMean(test::RenderSceneJson(test::SlabScene(s)),
+               3 * (1 - std::exp(-0.7 * test::kSlabPath)) / 0.7, 0.01, "emitting slab");
 }
 
 }  // namespace

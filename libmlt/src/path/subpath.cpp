@@ -36,10 +36,6 @@ RGB PdfTransmittance::ToInfinity(const Vec3& a, const Vec3& w,
     return march_->Transmittance(Ray(a, w), kInfinity, unused);
 }
 
-namespace {
-
-/// Russian roulette as the path tracer plays it, on the walk's own throughput (the
-/// product of its scattering weights, which starts at 1 for light subpaths too).
 bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
     if (bounces < 3) return true;
     float q = std::max(0.0f, 1 - throughput->MaxComponent());
@@ -49,6 +45,8 @@ bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
     *beta *= 1 / (1 - q);
     return true;
 }
+
+namespace {
 
 /// The state of a walk between two vertices.
 struct Walk {

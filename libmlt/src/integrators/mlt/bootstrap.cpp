@@ -18,18 +18,6 @@ constexpr uint64_t kDirectTag = 0x6d6c742d64697263ULL;     // "mlt-dirc"
 
 // ---- Subpaths ----------------------------------------------------------------------
 
-/// Russian roulette as the path tracer plays it, on the walk's own throughput (the
-/// product of its propagation and scattering weights, 1 at the start).
-bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
-    if (bounces < 3) return true;
-    float q = std::max(0.0f, 1 - throughput->MaxComponent());
-    if (q == 0) return true;
-    if (rng.Uniform() < q) return false;
-    *throughput *= 1 / (1 - q);
-    *beta *= 1 / (1 - q);
-    return true;
-}
-
 /// Walks from the last vertex of `path` along `w` until `maxVertices`, absorption or
 /// escape, with Russian roulette, filling beta, T and the densities of each vertex.
 void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode, size_t maxVertices,
