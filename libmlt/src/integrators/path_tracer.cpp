@@ -1,5 +1,6 @@
 #include "mlt/integrators/path_tracer.h"
 
+#include "mlt/core/fault.h"
 #include "mlt/core/math.h"
 #include "mlt/geometry/ray_caster.h"
 
@@ -61,7 +62,7 @@ RGB ShadowTransmittance(const Scene& scene, const ScatterVertex& v, const LightL
     bool visible = infinite ? !scene.Occluded(SpawnRay(v.p, v.ng, ls.wi))
                             : scene.Unoccluded(v.p, v.ng, ls.pLight, ls.nLight);
     if (!visible) return RGB(0);
-    if (!scene.HasMedia()) return RGB(1);
+    if (!scene.HasMedia() || FaultActive(Fault::PtTransmittance)) return RGB(1);
     return scene.Media().Transmittance(Ray(v.p, ls.wi), ls.distance, rng);
 }
 

@@ -1,5 +1,7 @@
 #include "mlt/integrators/mlt/path_state.h"
 
+#include "mlt/core/fault.h"
+
 #include <cmath>
 
 #include "mlt/core/error.h"
@@ -48,7 +50,8 @@ void ContributionInDouble(const Scene& scene, const MltPath& x, double f[3]) {
         for (int c = 0; c < 3; ++c) f[c] *= double(g[c]);
     };
     for (size_t i = 0; i < k && (f[0] > 0 || f[1] > 0 || f[2] > 0); ++i) {
-        times(EdgeFactor(v[i], v[i + 1], x.T[i]));
+        const bool dropT = FaultActive(Fault::MltTransmittance);
+        times(EdgeFactor(v[i], v[i + 1], dropT ? RGB(1) : x.T[i]));
         if (i > 0) times(ScatterFactor(scene, v[i], v[i - 1], v[i + 1]));
     }
     times(ImportanceFactor(scene, v[k], v[k - 1]));

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "mlt/core/fault.h"
+
 #include "mlt/integrators/mlt/perturbation.h"
 
 namespace mlt {
@@ -82,8 +84,9 @@ double SensorPerturbation::Transition(const MltContext& ctx, const MltPath& x,
     const double D = std::sqrt(dx * dx + dy * dy);
     const double q = PerturbationSizePdf(D, ctx.settings.dmin, ctx.settings.dmax) / (2 * M_PI * D);
     if (!(q > 0)) return 0;
-    const double pixelsPerSteradian = double(camera.Width()) * camera.Height() *
-                                      camera.DirectionPdf(DirectionTo(y.Eye(), y.v[size_t(k - 1)]));
+    double pixelsPerSteradian = double(camera.Width()) * camera.Height() *
+                                camera.DirectionPdf(DirectionTo(y.Eye(), y.v[size_t(k - 1)]));
+    if (FaultActive(Fault::SensorJacobian)) pixelsPerSteradian = 1;
     return q * pixelsPerSteradian * GeometricDensity(y.v, k - 1, j, -1);
 }
 
