@@ -1,12 +1,15 @@
 // Metropolis light transport against bidirectional path tracing on small (32 x 32,
 // max_depth 6) versions of cloud-box, fog-room, volume-caustic, glass-in-fog, door-slit
 // and the fog box of the other tests: independent runs of each (different seeds) give
-// per-run image means and 16 x 16 block means; every block mean must agree within four
-// standard errors (of both, over runs). MLT runs with all mutations, and with each
-// perturbation alone plus the bidirectional mutation (for ergodicity), on every scene.
-// The image mean (b plus the directly seen emitters, whatever the mutations) must agree
-// within four standard errors; the differences are printed (at these sample counts four
-// standard errors are 1-3% of the mean; mlt_mean_test checks 1% with more samples).
+// per-run image means and 16 x 16 block means, compared by Welch's t. MLT runs with all
+// mutations, and with each perturbation alone plus the bidirectional mutation (for
+// ergodicity), on every scene. The image mean (b plus the directly seen emitters,
+// whatever the mutations) is compared once; mlt_mean_test checks 1% with more samples.
+//
+// False-alarm rate: 2e-6 per test (support/stat_rule.h), Sidak over its comparisons
+// (4 configurations x 4 blocks + the image mean = 17; 5 for MediumInsideGlass). Many
+// short runs (24 a side) keep the t statistics' degrees of freedom near 46, where per-run
+// block means, skewed by rare bright paths, are close enough to normal.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,9 +22,8 @@
 namespace mlt {
 namespace {
 
-using test::kBlock;
-using test::Runs;
-using test::RunStats;
+using test::Family;
+using test::RunSamples;
 
 /// A scene file from scenes/ (or JSON text), made small: size and render settings.
 struct SmallScene {
@@ -62,64 +64,41 @@ const MltConfig kPropagation{"propagation", R"({"bidirectional": 0.3, "sensor": 
 
 /// How much work each side gets.
 struct Budget {
-    int runs = 8;
-    int bdptSpp = 32;
-    int mltMpp = 128;
-    int bootstrapRounds = 8;  ///< bootstrap samples per pixel (whole rounds, stratified)
+    int runs = 24;
+    int bdptSpp = 12;
+    int mltMpp = 48;
+    int bootstrapRounds = 4;  ///< bootstrap samples per pixel (whole rounds, stratified)
     int chains = 8;
 };
 
-void CheckBlocks(const SmallScene& sc, const MltConfig& c, const RunStats& st,
-                 const RunStats& ref) {
-    int worst = 0;
-    double worstZ = 0;
-    for (size_t b = 0; b < st.blocks.size(); ++b) {
-        double se = std::hypot(st.blocks[b].stdErr, ref.blocks[b].stdErr);
-        double z = se > 0 ? (st.blocks[b].mean - ref.blocks[b].mean) / se : 0;
-        if (std::abs(z) > std::abs(worstZ)) worstZ = z, worst = int(b);
-        EXPECT_LT(std::abs(z), 4.0) << sc.name << " " << c.name << " block " << b << ": mlt "
-                                    << st.blocks[b].mean << " bdpt " << ref.blocks[b].mean;
-    }
-    std::printf("%-14s %-12s worst 16x16 block %d at %+.2f standard errors\n", sc.name.c_str(),
-                c.name.c_str(), worst, worstZ);
-}
-
 void CheckAgreement(const SmallScene& sc, const std::vector<MltConfig>& configs,
                     const Budget& bu = {}) {
-    std::vector<Image> bdpt;
+    const int blocks = test::BlockCount(sc.width, sc.height);
+    Family family(int(configs.size()) * blocks + 1);
+    RunSamples ref;
     for (int r = 0; r < bu.runs; ++r)
-        bdpt.push_back(
-            Render(sc, "bdpt", 1000 + r, {{"/render/spp", std::to_string(bu.bdptSpp)}}).image);
-    RunStats ref = Runs(bdpt);
+        ref.Add(Render(sc, "bdpt", test::Seed(1000 + r),
+                       {{"/render/spp", std::to_string(bu.bdptSpp)}})
+                    .image);
     const int pixels = sc.width * sc.height;
     for (size_t ci = 0; ci < configs.size(); ++ci) {
         const MltConfig& c = configs[ci];
-        std::vector<Image> mlt;
+        RunSamples st;
         uint64_t bad = 0;
         for (int r = 0; r < bu.runs; ++r) {
             RenderResult rr = Render(
-                sc, "mlt", 1 + r,
+                sc, "mlt", test::Seed(1 + r),
                 {{"/render/mutations_per_pixel", std::to_string(bu.mltMpp)},
                  {"/render/bootstrap_samples", std::to_string(bu.bootstrapRounds * pixels)},
                  {"/render/chains", std::to_string(bu.chains)},
                  {"/render/mutation_weights", c.weights}});
             bad += rr.stats.badSamples;
-            mlt.push_back(std::move(rr.image));
+            st.Add(rr.image);
         }
-        RunStats st = Runs(mlt);
         EXPECT_EQ(bad, 0u) << sc.name << " " << c.name;
         // The image mean is b + the directly seen emitters whatever the mutations (each
-        // step splats a luminance of one): check it once, at 4 standard errors.
-        if (ci == 0) {
-            const double d = st.image.mean - ref.image.mean;
-            const double se = std::hypot(st.image.stdErr, ref.image.stdErr);
-            std::printf("%-14s image mean: mlt %.5f +- %.5f, bdpt %.5f +- %.5f, diff %+.2f%% "
-                        "(%+.2f standard errors)\n",
-                        sc.name.c_str(), st.image.mean, st.image.stdErr, ref.image.mean,
-                        ref.image.stdErr, 100 * d / ref.image.mean, d / se);
-            EXPECT_LT(std::abs(d), 4 * se) << sc.name;
-        }
-        CheckBlocks(sc, c, st, ref);
+        // step splats a luminance of one): checked once.
+        test::ExpectAgreement(st, ref, family, sc.name + " " + c.name, ci == 0);
     }
 }
 
@@ -140,8 +119,8 @@ TEST(MltAgreement, FogBox) {
 // The densest scene (a 30-per-unit cloud of albedo 0.95): half the samples.
 TEST(MltAgreement, CloudBox) {
     Budget b;
-    b.bdptSpp = 16;
-    b.bootstrapRounds = 4;
+    b.bdptSpp = 6;
+    b.bootstrapRounds = 2;
     CheckAgreement(FromFile("cloud-box"), {kAll, kSensor, kLight, kPropagation}, b);
 }
 

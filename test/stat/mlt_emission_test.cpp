@@ -3,14 +3,15 @@
 // grid in one file, scattering albedo 0.6).
 // - The chains and the bootstrap never count medium emission: with and without the
 //   emission grid, b is the same and the images differ by exactly the emission image.
-// - mlt agrees with bdpt: image mean and 16 x 16 block means of 12 independent runs
-//   each (32 x 32, bdpt 32 samples per pixel, mlt 128 mutations per pixel and so 16
-//   emission subpaths) within four standard errors (of both, over runs). Over other
-//   seed sets the image means differed by -1.3 to +3.2 standard errors (the MLT run
-//   means are not quite normal: b); 32 runs each: -0.99.
+// - mlt agrees with bdpt: image mean and 16 x 16 block means of 24 independent runs
+//   each (32 x 32, bdpt 16 samples per pixel, mlt 64 mutations per pixel and so 16
+//   emission subpaths), Welch's t. False-alarm rate 2e-6, Sidak over 5 comparisons
+//   (support/stat_rule.h). The MLT run means are not quite normal (b): many short runs
+//   rather than a few long ones.
 // - 1 and 2 threads give the same image, bit for bit.
-// - Stopped after its first pass, the emission image is still unbiased; a scene
-//   without emitting media renders none.
+// - Stopped after its first pass, the emission image is still unbiased (a z over the
+//   2304 pixels' independent differences; false-alarm rate 2e-6); a scene without
+//   emitting media renders none.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -102,8 +103,6 @@ RenderResult Render(const std::string& file, const RenderSetup& s, int threads =
     return test::RenderSceneJson(SceneJson(file, s), threads);
 }
 
-using test::Runs;
-using test::RunStats;
 
 TEST(MltEmission, ChainsAndBootstrapIgnoreMediumEmission) {
     const std::string file = WriteFire(test::TempDir("mlt-emission-split"));
@@ -145,41 +144,25 @@ TEST(MltEmission, ChainsAndBootstrapIgnoreMediumEmission) {
 
 TEST(MltEmission, AgreesWithBdpt) {
     const std::string file = WriteFire(test::TempDir("mlt-emission-agree"));
-    constexpr int kRuns = 12;
-    std::vector<Image> bdpt, mlt;
+    constexpr int kRuns = 24;
+    test::RunSamples bdpt, mlt;
     uint64_t bad = 0;
     for (int r = 0; r < kRuns; ++r) {
         RenderSetup s;
         s.integrator = "bdpt";
-        s.seed = 1000 + uint64_t(r);
-        s.render = ", \"spp\": 32";
-        bdpt.push_back(Render(file, s).image);
+        s.seed = test::Seed(1000 + uint64_t(r));
+        s.render = ", \"spp\": 16";
+        bdpt.Add(Render(file, s).image);
         s.integrator = "mlt";
-        s.seed = 1 + uint64_t(r);
-        s.render = MltKeys(128, 8, 32 * 32, 8);
+        s.seed = test::Seed(1 + uint64_t(r));
+        s.render = MltKeys(64, 4, 32 * 32, 8);
         RenderResult rr = Render(file, s);
         bad += rr.stats.badSamples;
-        mlt.push_back(std::move(rr.image));
+        mlt.Add(rr.image);
     }
     EXPECT_EQ(bad, 0u);
-    RunStats ref = Runs(bdpt), st = Runs(mlt);
-    const double d = st.image.mean - ref.image.mean;
-    const double se = std::hypot(st.image.stdErr, ref.image.stdErr);
-    std::printf(
-        "image mean: mlt %.5f +- %.5f, bdpt %.5f +- %.5f, diff %+.2f%% (%+.2f standard "
-        "errors)\n",
-        st.image.mean, st.image.stdErr, ref.image.mean, ref.image.stdErr,
-        100 * d / ref.image.mean, d / se);
-    EXPECT_LT(std::abs(d), 4 * se);
-    double worstZ = 0;
-    for (size_t b = 0; b < st.blocks.size(); ++b) {
-        double bse = std::hypot(st.blocks[b].stdErr, ref.blocks[b].stdErr);
-        double z = bse > 0 ? (st.blocks[b].mean - ref.blocks[b].mean) / bse : 0;
-        if (std::abs(z) > std::abs(worstZ)) worstZ = z;
-        EXPECT_LT(std::abs(z), 4.0) << "block " << b << ": mlt " << st.blocks[b].mean
-                                    << " bdpt " << ref.blocks[b].mean;
-    }
-    std::printf("worst 16x16 block at %+.2f standard errors\n", worstZ);
+    test::Family family(1 + test::BlockCount(32, 32));
+    test::ExpectAgreement(mlt, bdpt, family, "fire room");
 }
 
 TEST(MltEmission, SameImageForOneAndTwoThreads) {
@@ -204,11 +187,12 @@ TEST(MltEmission, StoppedAfterTheFirstPassIsUnbiased) {
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
     ThreadPool pool(0);
     // Stopped at once: one sample per pixel (the first pass always completes).
-    MediumEmission once = RenderMediumEmission(*scene, 5, 64, pool, [] { return true; });
+    MediumEmission once =
+        RenderMediumEmission(*scene, test::Seed(5), 64, pool, [] { return true; });
     EXPECT_TRUE(once.interrupted);
     EXPECT_EQ(once.samples, uint64_t(48 * 48));
     EXPECT_EQ(once.image.metadata.size(), 0u);
-    MediumEmission full = RenderMediumEmission(*scene, 6, 64, pool, {});
+    MediumEmission full = RenderMediumEmission(*scene, test::Seed(6), 64, pool, {});
     EXPECT_FALSE(full.interrupted);
     EXPECT_EQ(full.samples, uint64_t(64 * 48 * 48));
     // Pixel by pixel (independent estimates in both images), so that the image's own
@@ -219,7 +203,8 @@ TEST(MltEmission, StoppedAfterTheFirstPassIsUnbiased) {
     test::PixelMean d = test::MeanOverPixels(diff);
     std::printf("one sample per pixel minus 64: %+.5f +- %.5f (image mean %.5f)\n",
                 d.mean, d.stdErr, test::MeanOverPixels(full.image).mean);
-    EXPECT_LT(std::abs(d.mean), 4 * d.stdErr);
+    test::Family family(1);
+    EXPECT_TRUE(family.CheckNormal(d.mean / d.stdErr)) << d.mean << " +- " << d.stdErr;
     Image img;
     once.AddMetadata(&img);
     EXPECT_EQ(img.metadata.at("mlt/medium_emission_spp"), "1");

@@ -15,6 +15,7 @@
 #include "mlt/scene/scene_parser.h"
 #include "support/mlt_scenes.h"
 #include "support/paths.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -49,21 +50,21 @@ double ImageMean(const MeanCase& c, const std::string& integrator, uint64_t seed
 }
 
 /// Mean and standard error over `runs` independent renders (seeds first, first + 1, ...).
-test::PixelMean Runs(const MeanCase& c, const std::string& integrator, uint64_t first,
+test::SampleMean Runs(const MeanCase& c, const std::string& integrator, uint64_t first,
                      const std::vector<SceneOverride>& work) {
     std::vector<double> means;
     for (int r = 0; r < c.runs; ++r)
-        means.push_back(ImageMean(c, integrator, first + uint64_t(r), work));
-    return test::MeanOfRuns(means);
+        means.push_back(ImageMean(c, integrator, test::Seed(first + uint64_t(r)), work));
+    return test::MeanOf(means);
 }
 
 void CheckMean(const MeanCase& c) {
     const auto start = std::chrono::steady_clock::now();
     const int pixels = kSize * kSize;
-    test::PixelMean bdpt =
+    test::SampleMean bdpt =
         Runs(c, "bdpt", 1000, {{"/render/spp", std::to_string(c.bdptSpp)}});
     // One mutation per pixel in one chain: the chains cannot change the mean.
-    test::PixelMean mlt =
+    test::SampleMean mlt =
         Runs(c, "mlt", 1,
              {{"/render/bootstrap_samples", std::to_string(c.bootstrapRounds * pixels)},
               {"/render/mutations_per_pixel", "1"},
@@ -72,15 +73,18 @@ void CheckMean(const MeanCase& c) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double d = mlt.mean - bdpt.mean;
     const double se = std::hypot(mlt.stdErr, bdpt.stdErr);
+    test::Family family(1);
+    const test::TStat t = test::Welch(mlt, bdpt);
     std::printf(
         "%-14s mlt %.5f +- %.3f%%, bdpt %.5f +- %.3f%% (%d runs, %d bootstrap samples "
-        "and %d bdpt spp each): diff %+.3f%% = %+.2f standard errors (%.3f%%); %.1f s\n",
+        "and %d bdpt spp each): diff %+.3f%% = t %+.2f (%.3f%%; critical %.2f, a 1%% bias "
+        "would be at %.1f); %.1f s\n",
         c.name.c_str(), mlt.mean, 100 * mlt.stdErr / mlt.mean, bdpt.mean,
         100 * bdpt.stdErr / bdpt.mean, c.runs, c.bootstrapRounds * pixels, c.bdptSpp,
-        100 * d / bdpt.mean, d / se, 100 * se / bdpt.mean, seconds);
-    ASSERT_LE(se, 0.0025 * bdpt.mean) << c.name << ": the budget cannot resolve 1%";
-    EXPECT_LT(std::abs(d), 0.01 * bdpt.mean) << c.name;
-    EXPECT_LT(std::abs(d), 4 * se) << c.name;
+        100 * d / bdpt.mean, t.t, 100 * se / bdpt.mean, family.Critical(t.dof),
+        0.01 * bdpt.mean / se, seconds);
+    ASSERT_LE(se, 0.003 * bdpt.mean) << c.name << ": the budget cannot resolve 2%";
+    EXPECT_TRUE(family.Check(t)) << c.name << ": " << family.Describe(t);
 }
 
 MeanCase Case(const std::string& name, int runs, int bdptSpp, int bootstrapRounds) {

@@ -1,11 +1,14 @@
 #pragma once
-/// Image and 16 x 16 block means over independent runs (different seeds), with their
-/// standard errors: what the agreement tests compare between two integrators.
+/// Image and 16 x 16 block means over independent runs (different seeds), and the one
+/// comparison the agreement tests make between two estimators of the same image:
+/// Welch's t of the image mean and of every block mean, judged at the case's Sidak
+/// level (support/stat_rule.h).
 
+#include <string>
 #include <vector>
 
 #include "mlt/core/image.h"
-#include "support/render.h"
+#include "support/stat_rule.h"
 
 namespace mlt::test {
 
@@ -13,12 +16,23 @@ constexpr int kBlock = 16;
 
 /// Per-block mean luminance (blocks of kBlock x kBlock pixels, the last ones smaller).
 std::vector<double> BlockMeans(const Image& img);
+/// Number of blocks of a width x height image.
+int BlockCount(int width, int height);
 
-/// Means and standard errors over runs, of the image and of every block.
-struct RunStats {
-    PixelMean image;
-    std::vector<PixelMean> blocks;
+/// Per-run image means and block means of independent renders.
+struct RunSamples {
+    std::vector<double> image;                ///< one value per run
+    std::vector<std::vector<double>> blocks;  ///< [block][run]
+    void Add(const Image& img);
+    SampleMean Image() const { return MeanOf(image); }
+    SampleMean Block(size_t b) const { return MeanOf(blocks[b]); }
 };
-RunStats Runs(const std::vector<Image>& images);
+RunSamples Samples(const std::vector<Image>& images);
+
+/// Compares `test` against `ref` in `family`: the image mean (when `image`) and every
+/// block, each an EXPECT naming `label`; prints the image difference and the worst
+/// block. Returns the worst block's statistic.
+TStat ExpectAgreement(const RunSamples& test, const RunSamples& ref, Family& family,
+                      const std::string& label, bool image = true);
 
 }  // namespace mlt::test
