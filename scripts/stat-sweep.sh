@@ -32,6 +32,8 @@ mkdir -p "$out"
 # One pass over the statistical tests; junit XML per label into $1.
 run_pass() {
   local tag=$1
+  export MLT_STAT_PVALUES="$PWD/$out/$tag-pvalues.txt"
+  rm -f "$MLT_STAT_PVALUES"
   local args=(--test-dir "$build" -j"$jobs" --timeout 1800)
   ctest "${args[@]}" -L stat ${regex:+-R "$regex"} --output-junit "$PWD/$out/$tag-stat.xml" \
     >"$out/$tag-stat.log" 2>&1 || true
@@ -40,11 +42,11 @@ run_pass() {
 }
 
 if [ -n "$fault" ]; then
-  rm -f "$out"/fault-"$fault"-*.xml
+  rm -f "$out"/fault-"$fault"-*
   MLT_TEST_FAULT=$fault run_pass "fault-$fault"
   tags=("fault-$fault")
 else
-  rm -f "$out"/seed-*.xml
+  rm -f "$out"/seed-*
   tags=()
   for k in $(seq 1 "$runs"); do
     MLT_TEST_SEED=$k run_pass "seed-$k"
@@ -79,4 +81,17 @@ else:
     print(f"suite rate stated: {len(runs) * rate:.2g} per CI run (target < 1e-3)")
     for n in sorted(fails):
         print(f"  {n}: {fails[n]} of {runs[n]} runs failed")
+    # Under correct code every comparison's p-value is uniform: the share below each
+    # level must match it (a binomial z beside each).
+    ps = []
+    for tag in tags:
+        for f in glob.glob(f"{out}/{tag}-pvalues.txt"):
+            ps += [float(line.split()[-1]) for line in open(f) if line.strip()]
+    if ps:
+        print(f"{len(ps)} comparisons' p-values (t tests and chi-square):")
+        for level in (0.1, 0.01, 0.001, 1e-4):
+            k = sum(p < level for p in ps)
+            e = len(ps) * level
+            z = (k - e) / max(1e-12, (e * (1 - level)) ** 0.5)
+            print(f"  p < {level:<6g}: {k:6d} observed, {e:9.1f} expected (z {z:+.1f})")
 EOF

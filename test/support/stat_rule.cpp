@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include <gtest/gtest.h>
+
 #include "mlt/core/rng.h"
 
 namespace mlt::test {
@@ -116,6 +118,7 @@ double Family::Critical(double dof) const {
 bool Family::Check(const TStat& s) {
     double c = Critical(s.dof);
     worst_ = std::max(worst_, std::abs(s.t) / c);
+    RecordPValue(std::isinf(s.dof) ? NormalTwoSidedP(s.t) : StudentTwoSidedP(s.t, s.dof));
     return std::abs(s.t) <= c;
 }
 
@@ -126,6 +129,20 @@ std::string Family::Describe(const TStat& s) const {
     os << "t = " << s.t << " at " << s.dof << " dof, critical " << Critical(s.dof)
        << " (level " << level_ << ", case rate " << alpha_ << ")";
     return os.str();
+}
+
+void RecordPValue(double p) {
+    static const char* path = std::getenv("MLT_STAT_PVALUES");
+    if (!path) return;
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    char line[512];
+    int n = std::snprintf(line, sizeof line, "%s.%s %.6g\n", info ? info->test_suite_name() : "?",
+                          info ? info->name() : "?", p);
+    // One short append per line: lines from parallel test processes do not interleave.
+    if (FILE* f = std::fopen(path, "a")) {
+        std::fwrite(line, 1, size_t(std::min<int>(n, int(sizeof line) - 1)), f);
+        std::fclose(f);
+    }
 }
 
 uint64_t SeedOffset() {

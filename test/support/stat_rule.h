@@ -79,6 +79,12 @@ private:
     double worst_ = 0;
 };
 
+/// Appends "<suite>.<test> <p>" to the file named by MLT_STAT_PVALUES (nothing when
+/// unset): every comparison's p-value, so that scripts/stat-sweep.sh can check that they
+/// are uniform under correct code (the calibration of the critical values, not only of
+/// their extreme tail). Family::Check calls it; other statistics (chi-square) may too.
+void RecordPValue(double p);
+
 /// The seed offset of this run (MLT_TEST_SEED, 0 when unset).
 uint64_t SeedOffset();
 /// A case's seed: `base` when the offset is 0, else a hash of (base, offset).
