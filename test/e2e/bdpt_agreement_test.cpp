@@ -4,8 +4,8 @@
 // land anywhere). 24 short runs a side (about 46 degrees of freedom); the relative
 // difference of the image means is printed (standard errors 0.1-0.35%).
 //
-// False-alarm rate: 2e-6 per test (support/stat_rule.h), Sidak over the blocks and the
-// image mean.
+// False-alarm rate: 2e-6 per test (support/stat_rule.h), Sidak over the blocks, the
+// centre share and the image mean.
 //
 // pt cannot sample a caustic of a delta light (a point or spot seen through glass or a
 // mirror, a delta sun focused by glass): the versions of scenes with singular surfaces
@@ -62,7 +62,7 @@ void CheckAgreement(const Case& c) {
     test::RunSamples bd = RenderRuns(c, "bdpt", c.sppBdpt, &tBdpt);
     std::cout << "[agreement] " << c.scene << ": bdpt " << tBdpt << " s, pt " << tPt
               << " s\n";
-    test::Family family(1 + test::BlockCount(c.width, c.height));
+    test::Family family(test::AgreementComparisons(c.width, c.height));
     test::ExpectAgreement(bd, pt, family, c.scene + " bdpt vs pt");
 }
 

@@ -7,7 +7,8 @@
 // whatever the mutations) is compared once; mlt_mean_test checks 1% with more samples.
 //
 // False-alarm rate: 2e-6 per test (support/stat_rule.h), Sidak over its comparisons
-// (4 configurations x 4 blocks + the image mean = 17; 5 for MediumInsideGlass). Many
+// (4 configurations x (4 blocks + the centre share) + the image mean = 21; 6 for
+// MediumInsideGlass). Many
 // short runs (24 a side) keep the t statistics' degrees of freedom near 46, where per-run
 // block means, skewed by rare bright paths, are close enough to normal.
 #include <gtest/gtest.h>
@@ -73,8 +74,8 @@ struct Budget {
 
 void CheckAgreement(const SmallScene& sc, const std::vector<MltConfig>& configs,
                     const Budget& bu = {}) {
-    const int blocks = test::BlockCount(sc.width, sc.height);
-    Family family(int(configs.size()) * blocks + 1);
+    Family family(int(configs.size()) * test::AgreementComparisons(sc.width, sc.height, false) +
+                  1);
     RunSamples ref;
     for (int r = 0; r < bu.runs; ++r)
         ref.Add(Render(sc, "bdpt", test::Seed(1000 + r),

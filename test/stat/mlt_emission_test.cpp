@@ -5,7 +5,7 @@
 //   emission grid, b is the same and the images differ by exactly the emission image.
 // - mlt agrees with bdpt: image mean and 16 x 16 block means of 24 independent runs
 //   each (32 x 32, bdpt 16 samples per pixel, mlt 64 mutations per pixel and so 16
-//   emission subpaths), Welch's t. False-alarm rate 2e-6, Sidak over 5 comparisons
+//   emission subpaths), Welch's t. False-alarm rate 2e-6, Sidak over 6 comparisons
 //   (support/stat_rule.h). The MLT run means are not quite normal (b): many short runs
 //   rather than a few long ones.
 // - 1 and 2 threads give the same image, bit for bit.
@@ -161,7 +161,7 @@ TEST(MltEmission, AgreesWithBdpt) {
         mlt.Add(rr.image);
     }
     EXPECT_EQ(bad, 0u);
-    test::Family family(1 + test::BlockCount(32, 32));
+    test::Family family(test::AgreementComparisons(32, 32));
     test::ExpectAgreement(mlt, bdpt, family, "fire room");
 }
 

@@ -25,7 +25,25 @@ std::vector<double> BlockMeans(const Image& img) {
     return sum;
 }
 
+double CentreShare(const Image& img) {
+    double centre = 0, total = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            double l = img.at(x, y).Luminance();
+            total += l;
+            if (4 * x >= img.width && 4 * x < 3 * img.width && 4 * y >= img.height &&
+                4 * y < 3 * img.height)
+                centre += l;
+        }
+    return total > 0 ? centre / total : 0;
+}
+
+int AgreementComparisons(int width, int height, bool image) {
+    return BlockCount(width, height) + 1 + (image ? 1 : 0);
+}
+
 void RunSamples::Add(const mlt::Image& img) {
+    centre.push_back(CentreShare(img));
     double total = 0;
     for (const RGB& p : img.pixels) total += p.Luminance();
     image.push_back(total / double(img.pixels.size()));
@@ -61,6 +79,12 @@ TStat ExpectAgreement(const RunSamples& test, const RunSamples& ref, Family& fam
                                      << " vs " << ref.Block(i).mean << ": "
                                      << family.Describe(t);
     }
+    TStat c = Welch(MeanOf(test.centre), MeanOf(ref.centre));
+    EXPECT_TRUE(family.Check(c)) << label << " centre share " << MeanOf(test.centre).mean
+                                 << " vs " << MeanOf(ref.centre).mean << ": "
+                                 << family.Describe(c);
+    std::printf("%-28s centre share %.4f vs %.4f, t %+.2f\n", label.c_str(),
+                MeanOf(test.centre).mean, MeanOf(ref.centre).mean, c.t);
     std::printf("%-28s worst of %zu blocks: %d at t %+.2f (%.1f dof, critical %.2f)\n",
                 label.c_str(), test.blocks.size(), worstBlock, worst.t, worst.dof,
                 family.Critical(worst.dof));

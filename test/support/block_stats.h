@@ -19,18 +19,28 @@ std::vector<double> BlockMeans(const Image& img);
 /// Number of blocks of a width x height image.
 int BlockCount(int width, int height);
 
-/// Per-run image means and block means of independent renders.
+/// Mean luminance of the centre of the image (the middle half in x and in y) over the
+/// image mean: blocks see the level of each part of the image, this its radial profile,
+/// which stays the same in 2 x 2 blocks when an error is symmetric about the view axis
+/// (a wrong camera Jacobian makes the image's centre too bright or too dark).
+double CentreShare(const Image& img);
+
+/// Per-run image means, block means and centre shares of independent renders.
 struct RunSamples {
     std::vector<double> image;                ///< one value per run
     std::vector<std::vector<double>> blocks;  ///< [block][run]
+    std::vector<double> centre;               ///< CentreShare, one per run
     void Add(const Image& img);
     SampleMean Image() const { return MeanOf(image); }
     SampleMean Block(size_t b) const { return MeanOf(blocks[b]); }
 };
+/// The comparisons ExpectAgreement makes for a width x height image: every block and
+/// the centre share, and the image mean when `image`.
+int AgreementComparisons(int width, int height, bool image = true);
 RunSamples Samples(const std::vector<Image>& images);
 
-/// Compares `test` against `ref` in `family`: the image mean (when `image`) and every
-/// block, each an EXPECT naming `label`; prints the image difference and the worst
+/// Compares `test` against `ref` in `family`: the image mean (when `image`), every
+/// block and the centre share, each an EXPECT naming `label`; prints the image difference and the worst
 /// block. Returns the worst block's statistic.
 TStat ExpectAgreement(const RunSamples& test, const RunSamples& ref, Family& family,
                       const std::string& label, bool image = true);
