@@ -7,6 +7,8 @@
 #   scripts/stat-sweep.sh --fault NAME [-R REGEX]           run them once with a
 #       deliberate error switched in (MLT_TEST_FAULT; names in libmlt/core/fault.h) and
 #       list the tests that catch it.
+#   scripts/stat-sweep.sh --report                          summarise the seed sets
+#       already run (e.g. of a sweep that was stopped).
 #
 # The statistical tests are the `stat` label and the e2e furnace and agreement tests.
 # Needs a built tree (scripts/build.sh); results go to $MLT_BUILD_DIR/stat-sweep/.
@@ -16,6 +18,7 @@ build=${MLT_BUILD_DIR:-build}
 runs=50
 regex=""
 fault=""
+report=0
 jobs=$(nproc)
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -23,6 +26,7 @@ while [ $# -gt 0 ]; do
     -R) regex=$2; shift 2 ;;
     -j) jobs=$2; shift 2 ;;
     --fault) fault=$2; shift 2 ;;
+    --report) report=1; shift ;;
     *) echo "stat-sweep.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -41,7 +45,14 @@ run_pass() {
     --output-junit "$PWD/$out/$tag-e2e.xml" >"$out/$tag-e2e.log" 2>&1 || true
 }
 
-if [ -n "$fault" ]; then
+if [ "$report" = 1 ]; then
+  tags=()
+  for f in "$out"/seed-*-stat.xml; do
+    [ -e "$f" ] || continue
+    tag=$(basename "$f" -stat.xml)
+    [ -e "$out/$tag-e2e.xml" ] && tags+=("$tag")
+  done
+elif [ -n "$fault" ]; then
   rm -f "$out"/fault-"$fault"-*
   MLT_TEST_FAULT=$fault run_pass "fault-$fault"
   tags=("fault-$fault")
