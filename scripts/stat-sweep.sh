@@ -10,7 +10,8 @@
 #   scripts/stat-sweep.sh --report                          summarise the seed sets
 #       already run (e.g. of a sweep that was stopped).
 #
-# The statistical tests are the `stat` label and the e2e furnace and agreement tests.
+# The statistical tests are the `stat` label and the e2e furnace, slab and agreement
+# tests.
 # Needs a built tree (scripts/build.sh); results go to $MLT_BUILD_DIR/stat-sweep/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,7 +42,7 @@ run_pass() {
   local args=(--test-dir "$build" -j"$jobs" --timeout 1800)
   ctest "${args[@]}" -L stat ${regex:+-R "$regex"} --output-junit "$PWD/$out/$tag-stat.xml" \
     >"$out/$tag-stat.log" 2>&1 || true
-  ctest "${args[@]}" -L e2e -R "${regex:-Furnace|Agreement}" \
+  ctest "${args[@]}" -L e2e -R "${regex:-Furnace|Agreement|Slab}" \
     --output-junit "$PWD/$out/$tag-e2e.xml" >"$out/$tag-e2e.log" 2>&1 || true
 }
 
