@@ -1,8 +1,10 @@
 // Energy tests of the BSDFs: the directional albedo, the integral of f |cos wi| over
 // wi, estimated by the BSDF's own sampling and independently by uniform hemisphere
 // sampling, never exceeds 1 for energy-conserving parameters, and both estimates
-// agree. Tolerances are 4 standard errors of the estimators, plus a floor for float
-// rounding when an estimator has zero variance. Also: reciprocity.
+// agree. Tolerances are the critical value of support/stat_rule.h times the standard
+// error (t at 1e5 - 1 dof, Sidak over the case's comparisons; about 5.2 to 5.3 SE where
+// the old bound was 4), plus a floor for float rounding when an estimator has zero
+// variance. Each case's rate is 2e-6, stated at the case. Also: reciprocity (exact).
 
 #include <gtest/gtest.h>
 
@@ -15,12 +17,12 @@
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
 #include "mlt/materials/materials.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
 
 constexpr int kSamples = 100000;
-constexpr double kSigmas = 4;
 /// Per-sample weights carry float rounding of a few ulps (~1e-7 relative); 1e-5
 /// bounds its effect on a mean of O(1) values when the standard error is zero.
 constexpr double kRoundingFloor = 1e-5;
@@ -29,6 +31,8 @@ constexpr double kRoundingFloor = 1e-5;
 struct Estimate {
     double mean[3] = {0, 0, 0};
     double stdError[3] = {0, 0, 0};
+    long n = 0;
+    test::SampleMean Channel(int k) const { return {mean[k], stdError[k], int(n)}; }
 };
 
 std::ostream& operator<<(std::ostream& os, const Estimate& e) {
@@ -48,6 +52,7 @@ public:
     }
     Estimate Get() const {
         Estimate e;
+        e.n = n_;
         for (int k = 0; k < 3; ++k) {
             e.mean[k] = sum_[k] / n_;
             double variance = std::max(0.0, sumSq_[k] / n_ - Sqr(e.mean[k]));
@@ -92,42 +97,59 @@ Estimate AlbedoByUniformSampling(const Bsdf& bsdf, const Vec3& wo, uint64_t seed
     return acc.Get();
 }
 
-double Tolerance(double stdError) { return kSigmas * stdError + kRoundingFloor; }
-
-void ExpectAtMostOne(const Estimate& e, const std::string& what) {
-    for (int k = 0; k < 3; ++k)
-        EXPECT_LE(e.mean[k], 1 + Tolerance(e.stdError[k]))
-            << what << " channel " << k << " " << e;
+/// The family's critical value times the standard error, plus the rounding floor.
+double Tolerance(const test::Family& family, const test::TStat& s, double stdError) {
+    return family.Critical(s.dof) * stdError + kRoundingFloor;
 }
 
-void ExpectEqual(const Estimate& e, const RGB& expected, const std::string& what) {
-    for (int k = 0; k < 3; ++k)
-        EXPECT_NEAR(e.mean[k], expected[k], Tolerance(e.stdError[k]))
-            << what << " channel " << k << " " << e;
-}
-
-void ExpectAgree(const Estimate& a, const Estimate& b, const std::string& what) {
+/// One-sided (mean <= 1) at the two-sided critical value: half the level, conservative.
+void ExpectAtMostOne(const test::Family& family, const Estimate& e,
+                     const std::string& what) {
     for (int k = 0; k < 3; ++k) {
+        test::TStat s = test::Against(e.Channel(k), 1);
+        EXPECT_LE(e.mean[k], 1 + Tolerance(family, s, e.stdError[k]))
+            << what << " channel " << k << " " << e << ": " << family.Describe(s);
+    }
+}
+
+void ExpectEqual(const test::Family& family, const Estimate& e, const RGB& expected,
+                 const std::string& what) {
+    for (int k = 0; k < 3; ++k) {
+        test::TStat s = test::Against(e.Channel(k), expected[k]);
+        EXPECT_NEAR(e.mean[k], expected[k], Tolerance(family, s, e.stdError[k]))
+            << what << " channel " << k << " " << e << ": " << family.Describe(s);
+    }
+}
+
+void ExpectAgree(const test::Family& family, const Estimate& a, const Estimate& b,
+                 const std::string& what) {
+    for (int k = 0; k < 3; ++k) {
+        test::TStat s = test::Welch(a.Channel(k), b.Channel(k));
         double stdError = std::hypot(a.stdError[k], b.stdError[k]);
-        EXPECT_NEAR(a.mean[k], b.mean[k], Tolerance(stdError))
-            << what << " channel " << k << ": sampled " << a << " uniform " << b;
+        EXPECT_NEAR(a.mean[k], b.mean[k], Tolerance(family, s, stdError))
+            << what << " channel " << k << ": sampled " << a << " uniform " << b << ": "
+            << family.Describe(s);
     }
 }
 
 const float kAngles[] = {0, 30, 60, 85};
 
+// False-alarm rate: 2e-6 (Sidak over 48 comparisons: 4 angles x 2 sides x 2
+// estimators x 3 channels; by sampling the weight is exactly 1, zero variance).
 TEST(LambertEnergy, WhiteAlbedoIsOne) {
     Lambert white(RGB(1));
+    test::Family family(48);
     for (float theta : kAngles) {
         for (bool below : {false, true}) {
             Vec3 wo = Outgoing(theta);
             if (below) wo.z = -wo.z;
             std::ostringstream what;
             what << white.ToString() << " wo " << wo;
-            Estimate sampled = AlbedoBySampling(white, wo, TransportMode::Radiance, 1);
-            Estimate uniform = AlbedoByUniformSampling(white, wo, 2);
-            ExpectEqual(sampled, RGB(1), what.str() + " by sampling");
-            ExpectEqual(uniform, RGB(1), what.str() + " by uniform sampling");
+            Estimate sampled =
+                AlbedoBySampling(white, wo, TransportMode::Radiance, test::Seed(1));
+            Estimate uniform = AlbedoByUniformSampling(white, wo, test::Seed(2));
+            ExpectEqual(family, sampled, RGB(1), what.str() + " by sampling");
+            ExpectEqual(family, uniform, RGB(1), what.str() + " by uniform sampling");
         }
     }
 }
@@ -139,18 +161,22 @@ struct WardEnergyCase {
 
 class WardEnergyTest : public testing::TestWithParam<WardEnergyCase> {};
 
+// False-alarm rate: 2e-6 (Sidak over 36 comparisons: 4 angles x 3 channels x (2
+// one-sided bounds + 1 agreement)).
 TEST_P(WardEnergyTest, AlbedoAtMostOne) {
     const WardEnergyCase& c = GetParam();
     Ward ward(c.diffuse, c.specular, c.alpha);
+    test::Family family(36);
     for (float theta : kAngles) {
         Vec3 wo = Outgoing(theta);
         std::ostringstream what;
         what << ward.ToString() << " theta_o " << theta;
-        Estimate sampled = AlbedoBySampling(ward, wo, TransportMode::Radiance, 3);
-        Estimate uniform = AlbedoByUniformSampling(ward, wo, 4);
-        ExpectAtMostOne(sampled, what.str() + " by sampling");
-        ExpectAtMostOne(uniform, what.str() + " by uniform sampling");
-        ExpectAgree(sampled, uniform, what.str());
+        Estimate sampled =
+            AlbedoBySampling(ward, wo, TransportMode::Radiance, test::Seed(3));
+        Estimate uniform = AlbedoByUniformSampling(ward, wo, test::Seed(4));
+        ExpectAtMostOne(family, sampled, what.str() + " by sampling");
+        ExpectAtMostOne(family, uniform, what.str() + " by uniform sampling");
+        ExpectAgree(family, sampled, uniform, what.str());
         std::cout << "[albedo] " << what.str() << ": " << sampled << "\n";
     }
 }
@@ -173,13 +199,17 @@ INSTANTIATE_TEST_SUITE_P(SumToOne, WardEnergyTest, testing::ValuesIn(WardEnergyC
                                     std::to_string(int(std::lround(c.alpha * 100)));
                          });
 
+// False-alarm rate: 0 in effect (the weight is exactly the reflectance, zero
+// variance: only the rounding floor acts); Family over 12 comparisons.
 TEST(MirrorEnergy, AlbedoIsTheReflectance) {
     RGB reflectance(0.9f, 0.5f, 0.1f);
     Mirror mirror(reflectance);
+    test::Family family(12);
     for (float theta : kAngles) {
         Vec3 wo = Outgoing(theta);
-        ExpectEqual(AlbedoBySampling(mirror, wo, TransportMode::Radiance, 5), reflectance,
-                    mirror.ToString());
+        ExpectEqual(family,
+                    AlbedoBySampling(mirror, wo, TransportMode::Radiance, test::Seed(5)),
+                    reflectance, mirror.ToString());
         for (float side : {1.f, -1.f}) {
             Vec3 w(wo.x, wo.y, side * wo.z);
             auto s = mirror.Sample(w, 0.5f, {0.5f, 0.5f}, TransportMode::Radiance);
@@ -195,16 +225,21 @@ TEST(MirrorEnergy, AlbedoIsTheReflectance) {
     EXPECT_EQ(mirror.Pdf(Vec3(0, 0, 1), Vec3(0, 0, 1), TransportMode::Radiance), 0);
 }
 
+// False-alarm rate: 0 in effect (each lobe's weight is exactly 1 for importance,
+// zero variance); Family over 36 comparisons (6 angles x 2 sides x 3 channels).
 TEST(DielectricEnergy, ReflectionPlusTransmissionIsOneForImportance) {
     Dielectric glass(1.5f);
+    test::Family family(36);
     for (float theta : {0.f, 30.f, 41.f, 42.f, 60.f, 85.f}) {
         for (bool inside : {false, true}) {
             Vec3 wo = Outgoing(theta);
             if (inside) wo.z = -wo.z;
             std::ostringstream what;
             what << glass.ToString() << " wo " << wo;
-            ExpectEqual(AlbedoBySampling(glass, wo, TransportMode::Importance, 6), RGB(1),
-                        what.str());
+            ExpectEqual(family,
+                        AlbedoBySampling(glass, wo, TransportMode::Importance,
+                                         test::Seed(6)),
+                        RGB(1), what.str());
         }
     }
 }

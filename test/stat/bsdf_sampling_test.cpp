@@ -1,6 +1,9 @@
 // Sampling tests of the non-singular BSDFs: Sample draws wi with the density Pdf
 // claims (chi-square over the sphere), returns that density and Eval's value, and
 // never returns a non-finite number, whatever the directions.
+//
+// False alarms (support/stat_rule.h): each chi-square case runs one test at 2e-6; the
+// pdf/value, robustness and lobe-choice checks are deterministic.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +18,7 @@
 #include "mlt/core/sampling.h"
 #include "mlt/materials/materials.h"
 #include "support/chi2.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -85,6 +89,7 @@ float RelativeError(float a, float b) {
     return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-20f});
 }
 
+// False-alarm rate: 2e-6 (one chi-square test per case).
 TEST_P(BsdfSamplingTest, ChiSquareAgainstPdf) {
     const SamplingCase& c = GetParam();
     const Bsdf& bsdf = *c.bsdf;
@@ -102,9 +107,8 @@ TEST_P(BsdfSamplingTest, ChiSquareAgainstPdf) {
     };
     auto pdf = [&](const Vec3& wi) { return double(bsdf.Pdf(c.wo, wi, mode)); };
     test::SphereChi2Options options;
-    options.numTests = int(AllCases().size());
     options.sampleCount = 100000;
-    options.seed = HashSeed(std::hash<std::string>()(c.name));
+    options.seed = test::Seed(HashSeed(std::hash<std::string>()(c.name)));
     if (c.glossy) {
         options.frame = Frame::FromZ(Reflect(c.wo, Vec3(0, 0, 1)));
         options.thetaRes = 24;
@@ -117,6 +121,7 @@ TEST_P(BsdfSamplingTest, ChiSquareAgainstPdf) {
     EXPECT_LT(worstF, 1e-5f) << "Sample's f differs from Eval";
 }
 
+// Power, not a false alarm: must fail at the case level 2e-6.
 TEST(BsdfSamplingPower, RejectsASlightlyWrongRoughness) {
     // The test has power: Ward sampling at alpha = 0.1 against the density at 0.11.
     Ward sampled(RGB(0), RGB(1), 0.1f), claimed(RGB(0), RGB(1), 0.11f);
@@ -131,6 +136,7 @@ TEST(BsdfSamplingPower, RejectsASlightlyWrongRoughness) {
     };
     test::SphereChi2Options options;
     options.sampleCount = 100000;
+    options.seed = test::Seed(1);
     options.frame = Frame::FromZ(Reflect(wo, Vec3(0, 0, 1)));
     options.thetaRes = options.phiRes = 24;
     test::Chi2Result r = test::SphereChi2Test(sample, pdf, options);

@@ -2,6 +2,10 @@
 // BDPT): the sampled densities equal PdfLe, the directions follow pdfDir (chi-square),
 // the power estimated from the samples equals Power(), and the emission disk of the
 // infinite lights covers the scene and nothing behind it.
+//
+// False alarms (support/stat_rule.h): the power and chi-square cases have the rate 2e-6
+// each, Sidak over the lights they check; the density and disk checks are
+// deterministic.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -11,23 +15,10 @@
 #include "mlt/core/sampling.h"
 #include "mlt/lights/lights.h"
 #include "support/chi2.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
-
-struct MeanEstimate {
-    double sum = 0, sum2 = 0;
-    int n = 0;
-    void Add(double v) {
-        sum += v;
-        sum2 += v * v;
-        ++n;
-    }
-    double Mean() const { return sum / n; }
-    double StdErr() const {
-        return std::sqrt(std::max(0.0, sum2 / n - Mean() * Mean()) / n);
-    }
-};
 
 const AABB kBounds({-1, -0.5f, -2}, {2, 1.5f, 1});
 
@@ -103,34 +94,44 @@ TEST(LightEmission, SampledDensitiesEqualPdfLe) {
 }
 
 // E[L |cos| / (pdfPos pdfDir)] is the emitted power (into the bounding sphere for the
-// infinite lights).
+// infinite lights). False-alarm rate: 2e-6 (Sidak over the 8 lights; t at 2e5 - 1 dof,
+// critical ~5.1 where the old bound was 4 SE; 1e-5 relative allowance for rounding).
 TEST(LightEmission, PowerFromSamplesEqualsPower) {
-    for (const Case& c : Cases()) {
-        Rng rng(12);
-        MeanEstimate e;
+    std::vector<Case> cases = Cases();
+    test::Family family(int(cases.size()));
+    for (size_t k = 0; k < cases.size(); ++k) {
+        const Case& c = cases[k];
+        Rng rng(test::Seed(HashSeed(12, k)));
+        std::vector<double> values;
         for (int i = 0; i < 200000; ++i) {
             Vec2 u1 = rng.Uniform2(), u2 = rng.Uniform2();
             auto s = c.light->SampleLe(u1, u2, rng.Uniform());
             if (!s) {
-                e.Add(0);
+                values.push_back(0);
                 continue;
             }
             float cosTheta = LengthSquared(s->n) > 0 ? AbsDot(s->n, s->ray.d) : 1.0f;
-            e.Add(s->L.g * cosTheta / (s->pdfPos * s->pdfDir));
+            values.push_back(s->L.g * cosTheta / (s->pdfPos * s->pdfDir));
         }
+        test::SampleMean e = test::MeanOf(values);
         double power = c.light->Power().g;
-        std::cout << "[power] " << c.name << " " << e.Mean() << " +- " << e.StdErr()
-                  << " vs " << power << "\n";
-        EXPECT_NEAR(e.Mean(), power, 4 * e.StdErr() + 1e-5 * power) << c.name;
+        std::cout << "[power] " << c.name << " " << e.mean << " +- " << e.stdErr << " vs "
+                  << power << "\n";
+        EXPECT_NEAR(e.mean, power, family.Critical(e.Dof()) * e.stdErr + 1e-5 * power)
+            << c.name << ": " << family.Describe(test::Against(e, power));
     }
 }
 
+// False-alarm rate: 2e-6 (Sidak over 6 chi-square tests: all lights but SunDelta and
+// AreaSphere).
 TEST(LightEmission, DirectionsFollowPdfDir) {
     std::vector<Case> cases = Cases();
-    for (const Case& c : cases) {
+    for (size_t k = 0; k < cases.size(); ++k) {
+        const Case& c = cases[k];
         if (c.name == "SunDelta") continue;  // one direction
         test::SphereChi2Options options;
-        options.numTests = int(cases.size()) - 1;
+        options.numTests = int(cases.size()) - 2;
+        options.seed = test::Seed(HashSeed(1, k));
         options.sampleCount = 100000;
         options.frame = Frame::FromZ(c.axis);
         if (c.name == "SunDisk") options.thetaRes = 80;  // 8 degrees in 2.25-degree cells

@@ -1,12 +1,16 @@
 // Propagation through media: transmittance and free-flight sampling by every strategy,
 // against closed forms (homogeneous, constant and linear VDB grids) and against each
-// other; unbiasedness of tracking within four standard errors.
+// other; unbiasedness of tracking by t-tests.
+//
+// False alarms (support/stat_rule.h): each statistical case has the rate 2e-6, Sidak
+// over its comparisons, stated at the case; the closed-form checks are deterministic.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
 #include "support/chi2.h"
+#include "support/stat_rule.h"
 #include "support/media.h"
 
 namespace mlt {
@@ -16,14 +20,6 @@ constexpr MarchMethod kMarching[] = {MarchMethod::Equidistant, MarchMethod::Stra
                                      MarchMethod::RandomOffset};
 constexpr MarchMethod kAll[] = {MarchMethod::Equidistant, MarchMethod::Stratified,
                                 MarchMethod::RandomOffset, MarchMethod::Delta};
-
-struct Estimate {
-    double sum = 0, sum2 = 0;
-    int n = 0;
-    void Add(double v) { sum += v; sum2 += v * v; ++n; }
-    double Mean() const { return sum / n; }
-    double StdErr() const { return std::sqrt(std::max(0.0, sum2 / n - Mean() * Mean()) / n); }
-};
 
 // A ray that stays inside the interior of the unit cube, where trilinear interpolation
 // of a linear function of j is exact.
@@ -75,6 +71,9 @@ TEST(Transmittance, LinearVdbGradientMatchesTheClosedForm) {
 }
 
 // Each marching strategy converges as the step shrinks; the measured order is printed.
+// False-alarm rate: 2e-6 (Sidak over the 3 strategies): the order's standard error,
+// from the spread of the per-run squared errors (delta method, the two ends taken as
+// independent, which overstates it), must put the 0.3 margin beyond the critical value.
 TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
     // A quadratic density: trilinear interpolation makes it piecewise linear between voxel
     // centres, so no step is exact; the reference integrates that interpolant finely.
@@ -91,18 +90,21 @@ TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
         depth += scale * ((1 - f) * quad(0, j, 0) + f * quad(0, j + 1, 0)) * len / fine;
     }
     double exact = std::exp(-depth);
+    test::Family family(3);
     for (MarchMethod m : kMarching) {
-        std::vector<double> errors;
+        std::vector<double> errors, logSe;  // RMS error and the SE of its log2
         for (float step : {4.0f, 2.0f, 1.0f, 0.5f, 0.25f}) {
             MediaSet set = test::SetOf(medium, test::March(m, step));
-            double sq = 0;
+            std::vector<double> sq;
             const int runs = m == MarchMethod::Equidistant ? 1 : 200;
             for (int r = 0; r < runs; ++r) {
-                Rng rng(100 + r);
+                Rng rng(test::Seed(100 + r));
                 double e = set.Transmittance(kRay, RayLength(), rng).g - exact;
-                sq += e * e;
+                sq.push_back(e * e);
             }
-            errors.push_back(std::sqrt(sq / runs));
+            test::SampleMean msq = test::MeanOf(sq);
+            errors.push_back(std::sqrt(msq.mean));
+            logSe.push_back(msq.mean > 0 ? msq.stdErr / msq.mean / (2 * std::log(2.0)) : 0);
         }
         std::printf("%-13s RMS error of T by step (voxels) 4, 2, 1, 0.5, 0.25:", ToString(m).c_str());
         for (double e : errors) std::printf(" %.2e", e);
@@ -116,28 +118,40 @@ TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
         double expected = m == MarchMethod::Equidistant ? 2.0
                           : m == MarchMethod::Stratified ? 1.5 : 1.0;
         double order = std::log2(errors.front() / errors.back()) / (errors.size() - 1);
-        EXPECT_GT(order, expected - 0.3) << ToString(m);
+        double orderSe = std::hypot(logSe.front(), logSe.back()) / (errors.size() - 1);
+        ASSERT_LE(family.Critical(199) * orderSe, 0.3)
+            << ToString(m) << ": 200 runs cannot resolve the order to 0.3 (SE " << orderSe
+            << ")";
+        EXPECT_GT(order, expected - 0.3) << ToString(m) << " (order SE " << orderSe << ")";
     }
 }
 
+// False-alarm rate: 2e-6 (one comparison; the SE bound is a budget check: the test
+// must resolve a bias of 0.05).
 TEST(Transmittance, RatioTrackingIsUnbiased) {
     const float scale = 4;
     MediumPtr slab = test::VdbCube(kN, Gradient, scale, 0.7f);
     MediaSet set = test::SetOf(slab, test::March(MarchMethod::Delta));
     double exact = std::exp(-GradientDepth(scale, RayLength()));
-    Rng rng(4);
-    Estimate e;
-    for (int i = 0; i < 20000; ++i) e.Add(set.Transmittance(kRay, RayLength(), rng).r);
-    EXPECT_NEAR(e.Mean(), exact, 4 * e.StdErr()) << "exact " << exact;
-    EXPECT_LT(e.StdErr(), 0.01);
+    Rng rng(test::Seed(4));
+    std::vector<double> values;
+    for (int i = 0; i < 20000; ++i)
+        values.push_back(set.Transmittance(kRay, RayLength(), rng).r);
+    test::SampleMean e = test::MeanOf(values);
+    test::Family family(1);
+    test::TStat t = test::Against(e, exact);
+    EXPECT_TRUE(family.Check(t)) << "exact " << exact << ", " << family.Describe(t);
+    EXPECT_LT(e.stdErr, 0.01);
 }
 
 // Histogram of sampled distances against sigma_t T, plus the discrete mass of passing.
+// `tests` is the number of histograms of the calling case (the Sidak size).
 void CheckFreeFlightHistogram(const MediaSet& set, const Ray& ray, float tMax,
-                              const std::function<double(double)>& T, const char* what) {
+                              const std::function<double(double)>& T, const char* what,
+                              int tests, uint64_t seed) {
     const int bins = 25, n = 100000;
     std::vector<double> observed(bins + 1, 0), expected(bins + 1, 0);
-    Rng rng(5);
+    Rng rng(test::Seed(seed));
     for (int i = 0; i < n; ++i) {
         FreeFlight ff = set.SampleFreeFlight(ray, tMax, rng);
         int b = ff.scattered ? std::min(bins - 1, int(ff.t / tMax * bins)) : bins;
@@ -146,19 +160,22 @@ void CheckFreeFlightHistogram(const MediaSet& set, const Ray& ray, float tMax,
     for (int b = 0; b < bins; ++b)
         expected[b] = n * (T(double(b) / bins * tMax) - T(double(b + 1) / bins * tMax));
     expected[bins] = n * T(tMax);
-    test::Chi2Result r = test::Chi2FromCounts(observed, expected, 0.01 / 8);
+    test::Chi2Result r = test::Chi2FromCounts(
+        observed, expected, test::SidakLevel(test::kCaseFalseAlarm, tests));
     EXPECT_TRUE(r.Passed()) << what << ": " << r.details;
 }
 
+// False-alarm rate: 2e-6 (Sidak over 4 chi-square tests, one per strategy).
 TEST(FreeFlight, HomogeneousHistogramForEveryStrategy) {
     for (MarchMethod m : kAll) {
         MediaSet set = test::HomogeneousSet(RGB(0.5f), RGB(1.5f), test::March(m));
         CheckFreeFlightHistogram(set, Ray(Vec3(0), Vec3(1, 0, 0)), 0.8f,
                                  [](double t) { return std::exp(-2.0 * t); },
-                                 ToString(m).c_str());
+                                 ToString(m).c_str(), 4, HashSeed(5, int(m)));
     }
 }
 
+// False-alarm rate: 2e-6 (Sidak over 2 chi-square tests).
 TEST(FreeFlight, GradientHistogram) {
     const float scale = 3;
     MediumPtr slab = test::VdbCube(kN, Gradient, scale);
@@ -166,32 +183,38 @@ TEST(FreeFlight, GradientHistogram) {
         MediaSet set = test::SetOf(slab, test::March(m, 0.25f));
         CheckFreeFlightHistogram(set, kRay, RayLength(),
                                  [&](double t) { return std::exp(-GradientDepth(scale, t)); },
-                                 ToString(m).c_str());
+                                 ToString(m).c_str(), 2, HashSeed(5, int(m)));
     }
 }
 
 // Chromatic media: the weights make every channel's expectations right. Passing
 // estimates T_c(tMax); scattering before t estimates 1 - T_c(t) once weighted by
-// sigma_t,c (the vertex's factor).
+// sigma_t,c (the vertex's factor). False-alarm rate: 2e-6 (Sidak over 12 comparisons:
+// 2 strategies x 3 channels x pass and scatter; 1e-6 allowance for float weights).
 TEST(FreeFlight, ChromaticWeightsAreUnbiased) {
     RGB sigma_s(1, 2, 4);
     const float tMax = 0.6f;
+    test::Family family(12);
     for (MarchMethod m : {MarchMethod::RandomOffset, MarchMethod::Delta}) {
         MediaSet set = test::HomogeneousSet(RGB(0), sigma_s, test::March(m));
-        Rng rng(6);
-        Estimate pass[3], scatter[3];
+        Rng rng(test::Seed(HashSeed(6, int(m))));
+        std::vector<double> pass[3], scatter[3];
         for (int i = 0; i < 100000; ++i) {
             FreeFlight ff = set.SampleFreeFlight(Ray(Vec3(0), Vec3(0, 1, 0)), tMax, rng);
             for (int c = 0; c < 3; ++c) {
-                pass[c].Add(ff.scattered ? 0 : ff.weight[c]);
-                scatter[c].Add(ff.scattered ? ff.weight[c] * ff.point.sigma_t[c] : 0);
+                pass[c].push_back(ff.scattered ? 0 : ff.weight[c]);
+                scatter[c].push_back(ff.scattered ? ff.weight[c] * ff.point.sigma_t[c] : 0);
             }
         }
         for (int c = 0; c < 3; ++c) {
             double T = std::exp(-sigma_s[c] * tMax);
-            EXPECT_NEAR(pass[c].Mean(), T, 4 * pass[c].StdErr() + 1e-6) << ToString(m) << c;
-            EXPECT_NEAR(scatter[c].Mean(), 1 - T, 4 * scatter[c].StdErr() + 1e-6)
-                << ToString(m) << c;
+            const std::pair<const std::vector<double>*, double> checks[] = {
+                {&pass[c], T}, {&scatter[c], 1 - T}};
+            for (auto [values, expected] : checks) {
+                test::SampleMean e = test::MeanOf(*values);
+                EXPECT_NEAR(e.mean, expected, family.Critical(e.Dof()) * e.stdErr + 1e-6)
+                    << ToString(m) << c << ": " << family.Describe(test::Against(e, expected));
+            }
         }
     }
 }

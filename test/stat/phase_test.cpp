@@ -4,6 +4,10 @@
 // scatters forward), sample means of cos theta within 4 standard errors, robustness
 // at extreme parameters, SchlickKFromG and ToString.
 //
+// False alarms (support/stat_rule.h): each statistical case has the rate 2e-6, Sidak
+// over the comparisons it makes, stated at each; the quadrature, reciprocity and
+// robustness checks are deterministic.
+//
 // Convention (phase_function.h): cos theta = -dot(wo, wi). A photon travelling along
 // v arrives with wi = -v and leaves along wo; forward scattering keeps wo close to v.
 
@@ -22,6 +26,7 @@
 #include "mlt/core/sampling.h"
 #include "mlt/media/phase_functions.h"
 #include "support/chi2.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -204,6 +209,8 @@ TEST_P(PhaseTest, MeanCosineMatchesQuadrature) {
     }
 }
 
+// False-alarm rate: 2e-6 (one chi-square test per case; the pdf and value checks are
+// deterministic).
 TEST_P(PhaseTest, ChiSquareAgainstPdf) {
     const PhaseCase& c = GetParam();
     const PhaseFunction& phase = *c.phase;
@@ -226,8 +233,7 @@ TEST_P(PhaseTest, ChiSquareAgainstPdf) {
     options.xRes = 40;
     options.yRes = 8;
     options.sampleCount = 200000;
-    options.numTests = int(AllCases().size());
-    options.seed = HashSeed(std::hash<std::string>()(c.name));
+    options.seed = test::Seed(HashSeed(std::hash<std::string>()(c.name)));
     test::Chi2Result r =
         test::RectChi2Test(sample, MappedDensity(map, kWo, pdf), options);
     EXPECT_TRUE(r.Passed()) << phase.ToString() << ": " << r.details;
@@ -270,11 +276,7 @@ TEST_P(PhaseTest, Reciprocal) {
 
 /// Mean and standard error of cos theta = -dot(wo, wi) = dot(wo, v), v = -wi the
 /// direction the photon travelled in, over `n` samples.
-struct SampleMean {
-    double mean = 0, standardError = 0;
-};
-
-SampleMean MeanCosineOfSamples(const PhaseFunction& phase, const Vec3& wo, int n,
+test::SampleMean MeanCosineOfSamples(const PhaseFunction& phase, const Vec3& wo, int n,
                                uint64_t seed) {
     Rng rng(seed);
     double sum = 0, sumSq = 0;
@@ -285,21 +287,27 @@ SampleMean MeanCosineOfSamples(const PhaseFunction& phase, const Vec3& wo, int n
         sumSq += cosTheta * cosTheta;
     }
     double mean = sum / n, variance = std::max(0.0, sumSq / n - mean * mean);
-    return {mean, std::sqrt(variance / (n - 1))};
+    return {mean, std::sqrt(variance / (n - 1)), n};
 }
 
+// False-alarm rate: 2e-6 (Sidak over 4 directions; t at 1e5 - 1 dof, critical ~5.03
+// where the old bound was 4 SE). The 1e-6 allowance is float rounding of cos theta.
+// The sign checks sit >= 30 SE from the mean (|g| > 0.1, SE < 3e-3): no extra rate.
 TEST_P(PhaseTest, SampleMeanCosine) {
     const PhaseCase& c = GetParam();
     const Vec3 directions[] = {kWo, Vec3(0, 0, 1), Vec3(0, 0, -1), Vec3(1, 0, 0)};
     double expected = c.knownMeanCosine.value_or(c.phase->MeanCosine());
+    test::Family family(4);
     for (int d = 0; d < 4; ++d) {
-        SampleMean m = MeanCosineOfSamples(*c.phase, directions[d], 100000,
-                                           HashSeed(std::hash<std::string>()(c.name), d));
-        EXPECT_NEAR(m.mean, expected, 4 * m.standardError + 1e-6)
-            << c.phase->ToString() << " wo " << directions[d];
+        test::SampleMean m = MeanCosineOfSamples(
+            *c.phase, directions[d], 100000,
+            test::Seed(HashSeed(std::hash<std::string>()(c.name), d)));
+        EXPECT_LE(std::abs(m.mean - expected), family.Critical(m.Dof()) * m.stdErr + 1e-6)
+            << c.phase->ToString() << " wo " << directions[d] << ": "
+            << family.Describe(test::Against(m, expected));
         if (d == 0)
-            std::cout << "[mean] " << c.name << ": " << m.mean << " +- "
-                      << m.standardError << ", expected " << expected << "\n";
+            std::cout << "[mean] " << c.name << ": " << m.mean << " +- " << m.stdErr
+                      << ", expected " << expected << "\n";
         // Forward scattering for g > 0: the photon keeps going roughly along v.
         if (expected > 0.1) {
             EXPECT_GT(m.mean, 0);
@@ -341,10 +349,12 @@ test::Chi2Result MismatchTest(const PhaseFunction& sampled, const PhaseFunction&
     test::RectChi2Options options;
     options.xRes = 40;
     options.yRes = 1;
-    options.sampleCount = 100000;
+    options.sampleCount = 200000;  // Schlick 0.7 against 0.68: chi2 ~300 on 39 dof
+    options.seed = test::Seed(1);
     return test::RectChi2Test(sample, MappedDensity(map, kWo, pdf), options);
 }
 
+// Power, not a false alarm: each mismatch must fail at the case level 2e-6.
 TEST(PhaseChi2Power, RejectsSlightlyWrongParametersAndTheWrongSign) {
     auto same = [](Vec3 w) { return w; };
     HenyeyGreenstein hg99(0.99f), hg985(0.985f), hg3(0.3f);

@@ -2,6 +2,11 @@
 // sizes from 1e-3 to 1e4 and far from the origin. Closed rooms (an axis-aligned box, a
 // rotated box, a sphere) with inward normals; random walks of cosine-distributed rays
 // between their walls, and shadow rays between random pairs of wall points.
+//
+// No statistical assertion: a correct caster never leaks, self-hits or blocks, so any
+// count above 0 is a bug (false-alarm rate 0). The counts are not bit-exact values,
+// but which rays are drawn depends on the CPU (Embree), so the seeds go through
+// test::Seed and MLT_TEST_SEED explores other rays.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +19,7 @@
 #include "mlt/core/sampling.h"
 #include "mlt/core/transform.h"
 #include "mlt/geometry/ray_caster.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -169,8 +175,8 @@ class RayRobustness : public ::testing::TestWithParam<Config> {};
 
 TEST_P(RayRobustness, NoSelfHitsNoLeaksNoBlockedShadowRays) {
     Room room(GetParam());
-    Counts c = RunWalks(room, 100000, 17);
-    RunShadowRays(room, 100000, 23, &c);
+    Counts c = RunWalks(room, 100000, test::Seed(17));
+    RunShadowRays(room, 100000, test::Seed(23), &c);
     std::cout << "[robustness] " << GetParam() << ": rays=" << c.rays
               << " leaks=" << c.leaks << " selfHits=" << c.selfHits
               << " mismatches=" << c.mismatches << " shadowRays=" << c.shadowRays
@@ -227,7 +233,7 @@ void PointNearOrigin(const Shape& shape, float size, Rng& rng, Vec3* p, Vec3* ng
 
 OriginCounts RunNearOrigin(const Shape& shape, float size) {
     RayCaster caster({&shape});
-    Rng rng(99);
+    Rng rng(test::Seed(99));
     OriginCounts c;
     for (int i = 0; i < 100000; ++i) {
         Vec3 p, ng;

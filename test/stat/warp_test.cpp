@@ -2,6 +2,10 @@
 // the density its *Pdf function claims (checked pointwise through the Jacobian of
 // the map, by integration, and by a chi-square test), plus the chi-square helper's
 // own maths.
+//
+// Every chi-square case below makes one chi-square test, at the case rate
+// test::kCaseFalseAlarm = 2e-6 (support/stat_rule.h); the Jacobian and integration
+// checks are deterministic (the Rng is software, the same on every CPU).
 
 #include <gtest/gtest.h>
 
@@ -12,14 +16,13 @@
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
 #include "support/chi2.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
 
 using test::Chi2Result;
 
-/// Chi-square tests in this file, the family size for the Sidak correction.
-constexpr int kChi2Tests = 9;
 constexpr int kJacobianPoints = 2000;
 /// Central differences of step kStep in float: truncation about (kStep / margin)^2 / 8
 /// (see SmoothPoint) plus rounding about 1e-7 / (kStep |dw/du|), where |dw/du| is
@@ -81,9 +84,8 @@ void ExpectAreaDensity(const Warp2& warp, float density,
 
 Chi2Result DirectionChi2(const Warp3& warp, const test::DirectionPdf& pdf,
                          uint64_t seed) {
-    test::SphereChi2Options options;
-    options.numTests = kChi2Tests;
-    options.seed = seed;
+    test::SphereChi2Options options;  // one test per case: numTests = 1
+    options.seed = test::Seed(seed);
     auto sample = [&](Rng& rng) -> std::optional<Vec3> { return warp(rng.Uniform2()); };
     Chi2Result r = test::SphereChi2Test(sample, pdf, options);
     std::cout << "[chi2] " << r.summary << "\n";
@@ -108,8 +110,9 @@ TEST(Chi2Support, IncompleteGammaMatchesKnownValues) {
     EXPECT_NEAR(test::RegularizedGammaQ(0.5, 6.6349 / 2), 0.01, 1e-5);
     EXPECT_NEAR(test::RegularizedGammaQ(5, 23.2093 / 2), 0.01, 1e-5);
     EXPECT_NEAR(test::RegularizedGammaQ(50, 135.8067 / 2), 0.01, 1e-5);
-    EXPECT_NEAR(test::SidakSignificance(0.01, 1), 0.01, 1e-15);
-    EXPECT_NEAR(1 - std::pow(1 - test::SidakSignificance(0.01, 40), 40), 0.01, 1e-12);
+    EXPECT_NEAR(test::SidakLevel(0.01, 1), 0.01, 1e-15);
+    EXPECT_NEAR(1 - std::pow(1 - test::SidakLevel(0.01, 40), 40), 0.01, 1e-12);
+    EXPECT_NEAR(-std::expm1(19 * std::log1p(-test::SidakLevel(2e-6, 19))), 2e-6, 1e-18);
 }
 
 TEST(Chi2Support, IntegratesPolynomialsAndSteps) {
@@ -119,6 +122,8 @@ TEST(Chi2Support, IntegratesPolynomialsAndSteps) {
     EXPECT_NEAR(test::IntegrateRect(step, 0, 1, 0, 1), 1, 1e-4);
 }
 
+// Power, not a false alarm: uniform samples against the cosine density must fail at
+// the case level 2e-6 (the statistic is ~1e4 on 90 dof, p far below 1e-100).
 TEST(Chi2Support, RejectsAWrongDensity) {
     auto pdf = [](const Vec3& w) { return double(CosineHemispherePdf(w.z)); };
     auto uniform = [](Rng& rng) -> std::optional<Vec3> {
@@ -126,7 +131,10 @@ TEST(Chi2Support, RejectsAWrongDensity) {
     };
     test::SphereChi2Options options;
     options.sampleCount = 20000;
-    EXPECT_FALSE(test::SphereChi2Test(uniform, pdf, options).Passed());
+    options.seed = test::Seed(1);
+    Chi2Result r = test::SphereChi2Test(uniform, pdf, options);
+    std::cout << "[chi2] uniform against cosine: " << r.summary << "\n";
+    EXPECT_FALSE(r.Passed()) << r.details;
 }
 
 TEST(CosineHemisphere, DensityMatchesMap) {
@@ -137,6 +145,7 @@ TEST(CosineHemisphere, DensityMatchesMap) {
     EXPECT_TRUE(IsFinite(SampleCosineHemisphere({kOneMinusEpsilon, kOneMinusEpsilon})));
 }
 
+// False-alarm rate: 2e-6 (one chi-square test).
 TEST(CosineHemisphere, ChiSquare) {
     auto pdf = [](const Vec3& w) { return CosineHemispherePdf(w.z); };
     Chi2Result r = DirectionChi2(SampleCosineHemisphere, pdf, 1);
@@ -149,6 +158,7 @@ TEST(UniformSphere, DensityMatchesMap) {
     EXPECT_NEAR(test::IntegrateSphere(pdf), 1, 1e-5);
 }
 
+// False-alarm rate: 2e-6 (one chi-square test).
 TEST(UniformSphere, ChiSquare) {
     auto pdf = [](const Vec3&) { return UniformSpherePdf(); };
     Chi2Result r = DirectionChi2(SampleUniformSphere, pdf, 2);
@@ -161,6 +171,7 @@ TEST(UniformHemisphere, DensityMatchesMap) {
     EXPECT_NEAR(test::IntegrateSphere(pdf), 1, 1e-5);
 }
 
+// False-alarm rate: 2e-6 (one chi-square test).
 TEST(UniformHemisphere, ChiSquare) {
     auto pdf = [](const Vec3& w) { return w.z >= 0 ? UniformHemispherePdf() : 0.0f; };
     Chi2Result r = DirectionChi2(SampleUniformHemisphere, pdf, 3);
@@ -179,6 +190,7 @@ TEST_P(UniformConeTest, DensityMatchesMap) {
     EXPECT_NEAR(test::IntegrateSphere(pdf), 1, 1e-4);
 }
 
+// False-alarm rate: 2e-6 (one chi-square test).
 TEST_P(UniformConeTest, ChiSquare) {
     float cosThetaMax = std::cos(Radians(GetParam()));
     auto warp = [=](Vec2 u) { return SampleUniformCone(u, cosThetaMax); };
@@ -203,6 +215,7 @@ TEST(ConcentricDisk, DensityMatchesMap) {
     EXPECT_EQ(warp({0.5f, 0.5f}).x, 0);
 }
 
+// False-alarm rate: 2e-6 (one chi-square test).
 TEST(ConcentricDisk, ChiSquare) {
     // Binned in polar coordinates (r, phi), where the density is r / pi.
     auto sample = [](Rng& rng) -> std::optional<Vec2> {
@@ -213,8 +226,7 @@ TEST(ConcentricDisk, ChiSquare) {
     auto pdf = [](double r, double) { return r * ConcentricDiskPdf(); };
     test::RectChi2Options options;
     options.hi = Vec2(1, 2 * kPi);
-    options.numTests = kChi2Tests;
-    options.seed = 7;
+    options.seed = test::Seed(7);
     Chi2Result r = test::RectChi2Test(sample, pdf, options);
     std::cout << "[chi2] " << r.summary << "\n";
     EXPECT_TRUE(r.Passed()) << r.details;
@@ -236,14 +248,14 @@ TEST(UniformTriangle, DensityMatchesMap) {
     }
 }
 
+// False-alarm rate: 2e-6 (one chi-square test).
 TEST(UniformTriangle, ChiSquare) {
     auto sample = [](Rng& rng) -> std::optional<Vec2> {
         return SampleUniformTriangle(rng.Uniform2());
     };
     auto pdf = [](double b0, double b1) { return b0 + b1 <= 1 ? 2.0 : 0.0; };
     test::RectChi2Options options;
-    options.numTests = kChi2Tests;
-    options.seed = 9;
+    options.seed = test::Seed(9);
     Chi2Result r = test::RectChi2Test(sample, pdf, options);
     std::cout << "[chi2] " << r.summary << "\n";
     EXPECT_TRUE(r.Passed()) << r.details;

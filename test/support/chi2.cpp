@@ -74,7 +74,7 @@ Chi2Result FinishTest(std::vector<double> observed, const std::vector<double>& c
     std::vector<double> expected;
     for (double p : cellProb) expected.push_back(p * sampleCount);
     expected.push_back(std::max(1e-6, sampleCount * (1 - total)));
-    Chi2Result r = Chi2FromCounts(observed, expected, SidakSignificance(alpha, numTests));
+    Chi2Result r = Chi2FromCounts(observed, expected, SidakLevel(alpha, numTests));
     std::ostringstream os;
     os << r.details << "; density integral " << total << "; " << layout;
     if (invalid > 0) {
@@ -116,10 +116,6 @@ double RegularizedGammaQ(double a, double x) {
         if (std::abs(step - 1) < 1e-16) break;
     }
     return std::exp(logPrefix) * h;
-}
-
-double SidakSignificance(double alpha, int numTests) {
-    return 1 - std::pow(1 - alpha, 1.0 / std::max(1, numTests));
 }
 
 Chi2Result Chi2FromCounts(const std::vector<double>& observed,

@@ -6,7 +6,11 @@
 /// empty optional) form one more cell, expected N (1 - integral of the density), so a
 /// density that claims mass the sampler never produces fails too.
 ///
-/// Everything is deterministic: fixed seeds and sample counts. Not thread-safe.
+/// False alarms follow support/stat_rule.h: `alpha` is the rate of the whole ctest case
+/// (kCaseFalseAlarm by default) and `numTests` the number of chi-square tests that case
+/// makes, so each test runs at SidakLevel(alpha, numTests). Pass seeds as
+/// test::Seed(base) so that MLT_TEST_SEED reruns them on fresh streams. Fixed sample
+/// counts; the samples drawn from a seed may differ between CPUs. Not thread-safe.
 
 #include <cstdint>
 #include <functional>
@@ -17,6 +21,7 @@
 #include "mlt/core/frame.h"
 #include "mlt/core/rng.h"
 #include "mlt/core/vec.h"
+#include "support/stat_rule.h"
 
 namespace mlt::test {
 
@@ -25,7 +30,7 @@ struct Chi2Result {
     double statistic = 0;
     int dof = 0;
     double pValue = 1;
-    double significance = 0;  ///< the Sidak-corrected per-test level
+    double significance = 0;  ///< the per-test level, SidakLevel(alpha, numTests)
     std::string summary;      ///< one line: statistic, dof, p-value, level
     std::string details;      ///< the summary, the worst cell, the pooled cell, layout
     bool Passed() const { return pValue >= significance; }
@@ -35,10 +40,6 @@ struct Chi2Result {
 /// a > 0 and x >= 0: the series for P(a, x) when x < a + 1, else the continued
 /// fraction for Q (Numerical Recipes, 3rd ed., section 6.2), in double precision.
 double RegularizedGammaQ(double a, double x);
-
-/// Per-test level 1 - (1 - alpha)^(1 / numTests) (Sidak correction), so that a family
-/// of `numTests` independent tests rejects a correct sampler with probability alpha.
-double SidakSignificance(double alpha, int numTests);
 
 /// Pools the cells with expected count < 5 (smallest first, until the pool reaches
 /// 5) and returns the statistic, degrees of freedom (cells used - 1) and p-value. A
@@ -65,9 +66,9 @@ struct SphereChi2Options {
     int phiRes = 20;    ///< bins of phi in [0, 2 pi), about frame.n from frame.s
     int sampleCount = 200000;
     Frame frame;          ///< cells are laid out about frame.n (default: +z)
-    double alpha = 0.01;  ///< family-wise significance
-    int numTests = 1;     ///< family size for the Sidak correction
-    uint64_t seed = 1;
+    double alpha = kCaseFalseAlarm;  ///< the ctest case's false-alarm rate
+    int numTests = 1;  ///< chi-square tests within this one ctest case (Sidak size)
+    uint64_t seed = 1;  ///< pass test::Seed(base)
 };
 
 /// Chi-square test of a direction sampler against its density on the whole sphere.
@@ -83,9 +84,9 @@ struct RectChi2Options {
     Vec2 lo{0, 0}, hi{1, 1};  ///< the binned rectangle; points outside it fail
     int xRes = 20, yRes = 20;
     int sampleCount = 200000;
-    double alpha = 0.01;
-    int numTests = 1;
-    uint64_t seed = 1;
+    double alpha = kCaseFalseAlarm;  ///< the ctest case's false-alarm rate
+    int numTests = 1;  ///< chi-square tests within this one ctest case (Sidak size)
+    uint64_t seed = 1;  ///< pass test::Seed(base)
 };
 
 /// Chi-square test of a sampler of a rectangle (a disk or triangle mapped onto one)

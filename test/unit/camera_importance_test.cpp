@@ -3,27 +3,31 @@
 // the ray density and the raster mapping.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
 #include "mlt/scene/camera.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
 
+// False-alarm rate: 2e-6 (one t-test at 4e5 - 1 dof, support/stat_rule.h; the
+// weights are bounded: We cos <= 1 / (A cos^3) over a 50 degree image).
 TEST(CameraImportance, IntegratesToOneOverTheImage) {
     Camera camera({0.3f, 1, 3}, {0, 0.8f, 0}, {0, 1, 0}, 50, 64, 40);
-    Rng rng(3);
-    double sum = 0, sum2 = 0;
+    Rng rng(test::Seed(3));
+    std::vector<double> values;
     const int n = 400000;
     for (int i = 0; i < n; ++i) {
         Vec3 w = SampleUniformSphere(rng.Uniform2());
-        double v =
-            camera.We(w) * std::max(0.0f, Dot(w, camera.Forward())) / UniformSpherePdf();
-        sum += v;
-        sum2 += v * v;
+        values.push_back(camera.We(w) * std::max(0.0f, Dot(w, camera.Forward())) /
+                         UniformSpherePdf());
     }
-    double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
-    EXPECT_NEAR(mean, 1.0, 4 * se);
+    test::Family family(1);
+    test::TStat t = test::Against(test::MeanOf(values), 1.0);
+    EXPECT_TRUE(family.Check(t)) << family.Describe(t);
 }
 
 TEST(CameraImportance, MatchesRayDensityAndRasterMapping) {

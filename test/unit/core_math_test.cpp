@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "mlt/core/distribution.h"
 #include "mlt/core/frame.h"
 #include "mlt/core/rng.h"
 #include "mlt/core/transform.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -49,8 +51,9 @@ TEST(Rng, StreamsDifferAndReplay) {
     EXPECT_LT(same, 3);
 }
 
+// False-alarm rate: 2e-6 (one z-test with the known SE, support/stat_rule.h).
 TEST(Rng, UniformInUnitInterval) {
-    Rng r(3);
+    Rng r(test::Seed(3));
     double sum = 0;
     const int n = 200000;
     for (int i = 0; i < n; ++i) {
@@ -60,7 +63,9 @@ TEST(Rng, UniformInUnitInterval) {
         sum += u;
     }
     // Mean of U(0,1): 1/2 with standard error sqrt(1/12/n).
-    EXPECT_NEAR(sum / n, 0.5, 4 * std::sqrt(1.0 / 12 / n));
+    test::Family family(1);
+    double z = (sum / n - 0.5) / std::sqrt(1.0 / 12 / n);
+    EXPECT_TRUE(family.CheckNormal(z)) << family.Describe({z, HUGE_VAL});
 }
 
 TEST(Rng, UniformIntCoversRange) {

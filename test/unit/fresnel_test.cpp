@@ -9,6 +9,7 @@
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
 #include "mlt/materials/dielectric.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -110,15 +111,18 @@ TEST(Refract, ObeysSnellsLawAndIsReversible) {
     EXPECT_FALSE(Refract(AtAngle(kPi - Radians(60)), n, kIor)) << "TIR from inside";
 }
 
+// False-alarm rate: 2e-6 (Sidak over 10 binomial z-tests with the known SE, critical
+// ~5.3 where the old bound was 4; under total internal reflection f = 1 exactly).
 TEST(Dielectric, PicksReflectionWithTheFresnelProbability) {
     Dielectric glass(kIor);
     const int n = 100000;
+    test::Family family(10);
     for (float deg : {0.f, 30.f, 60.f, 80.f, 89.f}) {
         for (float side : {1.f, -1.f}) {
             Vec3 wo = AtAngle(Radians(deg));
             wo.z *= side;
             double f = FresnelDielectric(wo.z, kIor);
-            Rng rng(uint64_t(deg) * 2 + (side > 0));
+            Rng rng(test::Seed(uint64_t(deg) * 2 + (side > 0)));
             int reflections = 0;
             for (int i = 0; i < n; ++i) {
                 float uLobe = rng.Uniform();
@@ -128,8 +132,10 @@ TEST(Dielectric, PicksReflectionWithTheFresnelProbability) {
                 reflections += !s->transmission;
             }
             double sigma = std::sqrt(f * (1 - f) / n);
-            EXPECT_NEAR(double(reflections) / n, f, 4 * sigma + 1e-12)
-                << "theta " << deg << " side " << side;
+            double d = double(reflections) / n - f;
+            EXPECT_NEAR(d, 0, family.Critical(HUGE_VAL) * sigma + 1e-12)
+                << "theta " << deg << " side " << side << ": "
+                << family.Describe({sigma > 0 ? d / sigma : 0, HUGE_VAL});
         }
     }
 }

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "mlt/core/rng.h"
+#include "support/chi2.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -122,29 +124,24 @@ TEST(Shape, AreaSamplesLieOnTheSurfaceWithDensityOneOverArea) {
     }
 }
 
-/// Chi-square quantile by the Wilson-Hilferty approximation, for z standard deviations.
-double ChiSquareQuantile(int dof, double z) {
-    double k = dof, c = 2.0 / (9 * k);
-    return k * std::pow(1 - c + z * std::sqrt(c), 3);
-}
-
+// False-alarm rate: 2e-6 (one chi-square test, support/chi2.h, where the old bound was
+// the Wilson-Hilferty quantile at z = 3.7, about 1e-4; 2777 expected per cell).
 TEST(Shape, AreaSamplingIsUniformOverUnequalTriangles) {
     Shape s(UnequalSquare());
     ASSERT_EQ(s.Mesh().TriangleCount(), 4u);
     ASSERT_NEAR(s.Area(), 1, 1e-6);
     const int cells = 12, n = 400000;
-    std::vector<int> counts(cells * cells, 0);
-    Rng rng(5);
+    std::vector<double> counts(cells * cells, 0);
+    Rng rng(test::Seed(5));
     for (int i = 0; i < n; ++i) {
         AreaSample a = s.SampleArea(rng.Uniform2(), rng.Uniform());
         int cx = Clamp(int(a.p.x * cells), 0, cells - 1);
         int cy = Clamp(int(a.p.y * cells), 0, cells - 1);
         ++counts[cy * cells + cx];
     }
-    double expected = double(n) / (cells * cells), chi2 = 0;
-    for (int c : counts) chi2 += Sqr(c - expected) / expected;
-    int dof = cells * cells - 1;
-    EXPECT_LT(chi2, ChiSquareQuantile(dof, 3.7)) << "chi2 " << chi2 << " dof " << dof;
+    std::vector<double> expected(counts.size(), double(n) / (cells * cells));
+    test::Chi2Result r = test::Chi2FromCounts(counts, expected, test::kCaseFalseAlarm);
+    EXPECT_TRUE(r.Passed()) << r.details;
 }
 
 TEST(Shape, PrintsItself) {
