@@ -3,8 +3,9 @@
 // sampling, never exceeds 1 for energy-conserving parameters, and both estimates
 // agree. Tolerances are the critical value of support/stat_rule.h times the standard
 // error (t at 1e5 - 1 dof, Sidak over the case's comparisons; about 5.2 to 5.3 SE where
-// the old bound was 4), plus a floor for float rounding when an estimator has zero
-// variance. Each case's rate is 2e-6, stated at the case. Also: reciprocity (exact).
+// the old bound was 4), widened for the skewness of the mean (support/skew_mean.h:
+// uniform sampling of a sharp lobe at grazing angles has skewness 0.15 at 1e5 samples,
+// c 5.2 -> 6.6), plus a floor for float rounding when an estimator has zero variance. Each case's rate is 2e-6, stated at the case. Also: reciprocity (exact).
 
 #include <gtest/gtest.h>
 
@@ -17,6 +18,7 @@
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
 #include "mlt/materials/materials.h"
+#include "support/skew_mean.h"
 #include "support/stat_rule.h"
 
 namespace mlt {
@@ -27,43 +29,31 @@ constexpr int kSamples = 100000;
 /// bounds its effect on a mean of O(1) values when the standard error is zero.
 constexpr double kRoundingFloor = 1e-5;
 
-/// Sample mean and its standard error, per channel.
+/// Sample mean, standard error and skewness of the mean, per channel.
 struct Estimate {
-    double mean[3] = {0, 0, 0};
-    double stdError[3] = {0, 0, 0};
-    long n = 0;
-    test::SampleMean Channel(int k) const { return {mean[k], stdError[k], int(n)}; }
+    test::SkewedMean channel[3];
 };
 
 std::ostream& operator<<(std::ostream& os, const Estimate& e) {
     for (int k = 0; k < 3; ++k)
-        os << (k ? ", " : "(") << e.mean[k] << " +- " << e.stdError[k];
+        os << (k ? ", " : "(") << e.channel[k].mean.mean << " +- "
+           << e.channel[k].mean.stdErr;
     return os << ")";
 }
 
 class MeanAccumulator {
 public:
     void Add(const RGB& v) {
-        for (int k = 0; k < 3; ++k) {
-            sum_[k] += v[k];
-            sumSq_[k] += double(v[k]) * v[k];
-        }
-        ++n_;
+        for (int k = 0; k < 3; ++k) values_[k].push_back(v[k]);
     }
     Estimate Get() const {
         Estimate e;
-        e.n = n_;
-        for (int k = 0; k < 3; ++k) {
-            e.mean[k] = sum_[k] / n_;
-            double variance = std::max(0.0, sumSq_[k] / n_ - Sqr(e.mean[k]));
-            e.stdError[k] = std::sqrt(variance / (n_ - 1));
-        }
+        for (int k = 0; k < 3; ++k) e.channel[k] = test::SkewedMeanOf(values_[k]);
         return e;
     }
 
 private:
-    double sum_[3] = {0, 0, 0}, sumSq_[3] = {0, 0, 0};
-    long n_ = 0;
+    std::vector<double> values_[3];
 };
 
 Vec3 Outgoing(float thetaDegrees) {
@@ -97,38 +87,36 @@ Estimate AlbedoByUniformSampling(const Bsdf& bsdf, const Vec3& wo, uint64_t seed
     return acc.Get();
 }
 
-/// The family's critical value times the standard error, plus the rounding floor.
-double Tolerance(const test::Family& family, const test::TStat& s, double stdError) {
-    return family.Critical(s.dof) * stdError + kRoundingFloor;
-}
-
 /// One-sided (mean <= 1) at the two-sided critical value: half the level, conservative.
 void ExpectAtMostOne(const test::Family& family, const Estimate& e,
                      const std::string& what) {
     for (int k = 0; k < 3; ++k) {
-        test::TStat s = test::Against(e.Channel(k), 1);
-        EXPECT_LE(e.mean[k], 1 + Tolerance(family, s, e.stdError[k]))
-            << what << " channel " << k << " " << e << ": " << family.Describe(s);
+        const test::SkewedMean& m = e.channel[k];
+        double c = test::SkewRobustCritical(family, m.mean.Dof(), m.skewOfMean);
+        EXPECT_LE(m.mean.mean, 1 + c * m.mean.stdErr + kRoundingFloor)
+            << what << " channel " << k << " " << e << ": "
+            << family.Describe(test::Against(m.mean, 1)) << ", widened to " << c;
     }
 }
 
 void ExpectEqual(const test::Family& family, const Estimate& e, const RGB& expected,
                  const std::string& what) {
     for (int k = 0; k < 3; ++k) {
-        test::TStat s = test::Against(e.Channel(k), expected[k]);
-        EXPECT_NEAR(e.mean[k], expected[k], Tolerance(family, s, e.stdError[k]))
-            << what << " channel " << k << " " << e << ": " << family.Describe(s);
+        std::string why;
+        EXPECT_TRUE(test::WithinSkewRobustBound(family, e.channel[k], expected[k],
+                                                kRoundingFloor, &why))
+            << what << " channel " << k << " " << e << ": " << why;
     }
 }
 
 void ExpectAgree(const test::Family& family, const Estimate& a, const Estimate& b,
                  const std::string& what) {
     for (int k = 0; k < 3; ++k) {
-        test::TStat s = test::Welch(a.Channel(k), b.Channel(k));
-        double stdError = std::hypot(a.stdError[k], b.stdError[k]);
-        EXPECT_NEAR(a.mean[k], b.mean[k], Tolerance(family, s, stdError))
+        std::string why;
+        EXPECT_TRUE(test::AgreeWithinSkewRobustBound(family, a.channel[k], b.channel[k],
+                                                     kRoundingFloor, &why))
             << what << " channel " << k << ": sampled " << a << " uniform " << b << ": "
-            << family.Describe(s);
+            << why;
     }
 }
 

@@ -15,6 +15,7 @@
 #include "mlt/core/sampling.h"
 #include "mlt/lights/lights.h"
 #include "support/chi2.h"
+#include "support/skew_mean.h"
 #include "support/stat_rule.h"
 
 namespace mlt {
@@ -95,7 +96,8 @@ TEST(LightEmission, SampledDensitiesEqualPdfLe) {
 
 // E[L |cos| / (pdfPos pdfDir)] is the emitted power (into the bounding sphere for the
 // infinite lights). False-alarm rate: 2e-6 (Sidak over the 8 lights; t at 2e5 - 1 dof,
-// critical ~5.1 where the old bound was 4 SE; 1e-5 relative allowance for rounding).
+// critical ~5.1 where the old bound was 4 SE, widened for skewness by
+// support/skew_mean.h; 1e-5 relative allowance for rounding).
 TEST(LightEmission, PowerFromSamplesEqualsPower) {
     std::vector<Case> cases = Cases();
     test::Family family(int(cases.size()));
@@ -113,12 +115,13 @@ TEST(LightEmission, PowerFromSamplesEqualsPower) {
             float cosTheta = LengthSquared(s->n) > 0 ? AbsDot(s->n, s->ray.d) : 1.0f;
             values.push_back(s->L.g * cosTheta / (s->pdfPos * s->pdfDir));
         }
-        test::SampleMean e = test::MeanOf(values);
+        test::SkewedMean e = test::SkewedMeanOf(values);
         double power = c.light->Power().g;
-        std::cout << "[power] " << c.name << " " << e.mean << " +- " << e.stdErr << " vs "
-                  << power << "\n";
-        EXPECT_NEAR(e.mean, power, family.Critical(e.Dof()) * e.stdErr + 1e-5 * power)
-            << c.name << ": " << family.Describe(test::Against(e, power));
+        std::cout << "[power] " << c.name << " " << e.mean.mean << " +- " << e.mean.stdErr
+                  << " vs " << power << "\n";
+        std::string why;
+        EXPECT_TRUE(test::WithinSkewRobustBound(family, e, power, 1e-5 * power, &why))
+            << c.name << ": " << why;
     }
 }
 

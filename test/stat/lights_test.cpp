@@ -3,7 +3,8 @@
 //
 // False alarms (support/stat_rule.h): each Monte Carlo case makes one comparison at the
 // case rate 2e-6 (t at n - 1 dof, n >= 1e5: critical ~4.75 where the old bound was 4
-// SE); the pdf checks and closed forms are deterministic.
+// SE, widened for skewness by support/skew_mean.h); the pdf checks and closed
+// forms are deterministic.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -11,6 +12,7 @@
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
 #include "mlt/lights/lights.h"
+#include "support/skew_mean.h"
 #include "support/stat_rule.h"
 
 namespace mlt {
@@ -52,8 +54,10 @@ TEST(AreaLight, IrradianceAgreesWithHemisphereSampling) {
         byHemisphere.push_back(hit ? d.y / UniformHemispherePdf() : 0);
     }
     test::Family family(1);
-    test::TStat t = test::Welch(test::MeanOf(byLight), test::MeanOf(byHemisphere));
-    EXPECT_TRUE(family.Check(t)) << family.Describe(t);
+    std::string why;
+    EXPECT_TRUE(test::AgreeWithinSkewRobustBound(family, test::SkewedMeanOf(byLight),
+                                                 test::SkewedMeanOf(byHemisphere), 0, &why))
+        << why;
 }
 
 // False-alarm rate: 2e-6 (one comparison).
@@ -66,8 +70,10 @@ TEST(SpotLight, PowerIsTheIntegralOfIntensity) {
         values.push_back(spot.Intensity(w).r / UniformSpherePdf());
     }
     test::Family family(1);
-    test::TStat t = test::Against(test::MeanOf(values), spot.Power().r);
-    EXPECT_TRUE(family.Check(t)) << family.Describe(t);
+    std::string why;
+    EXPECT_TRUE(test::WithinSkewRobustBound(family, test::SkewedMeanOf(values),
+                                            spot.Power().r, 0, &why))
+        << why;
     EXPECT_EQ(spot.Intensity({0, 0, 1}), RGB(2));
     EXPECT_EQ(spot.Intensity(Normalize(Vec3(1, 0, 1))), RGB(0));  // 45 deg: outside
 }
@@ -94,10 +100,11 @@ TEST(SunLight, DiskDeliversItsIrradiance) {
         EXPECT_NEAR(s->pdf, sun.PdfLi({}, s->wi, {}, {}), 1e-3f * s->pdf);
         values.push_back(s->L.r * s->wi.y / s->pdf);  // irradiance facing the sun
     }
-    test::SampleMean e = test::MeanOf(values);
     test::Family family(1);
-    EXPECT_NEAR(e.mean, 3.0, std::max(family.Critical(e.Dof()) * e.stdErr, 1e-4))
-        << family.Describe(test::Against(e, 3.0));
+    std::string why;
+    EXPECT_TRUE(test::WithinSkewRobustBound(family, test::SkewedMeanOf(values), 3.0, 1e-4,
+                                            &why))
+        << why;
     SunLight delta({0, -1, 0}, RGB(3), 0);
     EXPECT_TRUE(delta.IsDelta());
     EXPECT_EQ(delta.SampleLi({0, 0, 0}, {0.5f, 0.5f}, 0)->L, RGB(3));
@@ -116,8 +123,10 @@ TEST(EnvironmentLight, UniformSphereSampling) {
     }
     // Irradiance on an upward plane under constant radiance L is pi L.
     test::Family family(1);
-    test::TStat t = test::Against(test::MeanOf(values), kPi * 0.5);
-    EXPECT_TRUE(family.Check(t)) << family.Describe(t);
+    std::string why;
+    EXPECT_TRUE(test::WithinSkewRobustBound(family, test::SkewedMeanOf(values), kPi * 0.5,
+                                            0, &why))
+        << why;
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // Propagation through media: transmittance and free-flight sampling by every strategy,
 // against closed forms (homogeneous, constant and linear VDB grids) and against each
-// other; unbiasedness of tracking by t-tests.
+// other; unbiasedness of tracking by t-tests (widened for skewness, skew_mean.h).
 //
 // False alarms (support/stat_rule.h): each statistical case has the rate 2e-6, Sidak
 // over its comparisons, stated at the case; the closed-form checks are deterministic.
@@ -10,8 +10,9 @@
 #include <cstdio>
 
 #include "support/chi2.h"
-#include "support/stat_rule.h"
 #include "support/media.h"
+#include "support/skew_mean.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -137,11 +138,11 @@ TEST(Transmittance, RatioTrackingIsUnbiased) {
     std::vector<double> values;
     for (int i = 0; i < 20000; ++i)
         values.push_back(set.Transmittance(kRay, RayLength(), rng).r);
-    test::SampleMean e = test::MeanOf(values);
+    test::SkewedMean e = test::SkewedMeanOf(values);
     test::Family family(1);
-    test::TStat t = test::Against(e, exact);
-    EXPECT_TRUE(family.Check(t)) << "exact " << exact << ", " << family.Describe(t);
-    EXPECT_LT(e.stdErr, 0.01);
+    std::string why;
+    EXPECT_TRUE(test::WithinSkewRobustBound(family, e, exact, 0, &why)) << why;
+    EXPECT_LT(e.mean.stdErr, 0.01);
 }
 
 // Histogram of sampled distances against sigma_t T, plus the discrete mass of passing.
@@ -211,9 +212,10 @@ TEST(FreeFlight, ChromaticWeightsAreUnbiased) {
             const std::pair<const std::vector<double>*, double> checks[] = {
                 {&pass[c], T}, {&scatter[c], 1 - T}};
             for (auto [values, expected] : checks) {
-                test::SampleMean e = test::MeanOf(*values);
-                EXPECT_NEAR(e.mean, expected, family.Critical(e.Dof()) * e.stdErr + 1e-6)
-                    << ToString(m) << c << ": " << family.Describe(test::Against(e, expected));
+                std::string why;
+                EXPECT_TRUE(test::WithinSkewRobustBound(family, test::SkewedMeanOf(*values),
+                                                        expected, 1e-6, &why))
+                    << ToString(m) << c << ": " << why;
             }
         }
     }

@@ -26,6 +26,7 @@
 #include "mlt/core/sampling.h"
 #include "mlt/media/phase_functions.h"
 #include "support/chi2.h"
+#include "support/skew_mean.h"
 #include "support/stat_rule.h"
 
 namespace mlt {
@@ -276,22 +277,21 @@ TEST_P(PhaseTest, Reciprocal) {
 
 /// Mean and standard error of cos theta = -dot(wo, wi) = dot(wo, v), v = -wi the
 /// direction the photon travelled in, over `n` samples.
-test::SampleMean MeanCosineOfSamples(const PhaseFunction& phase, const Vec3& wo, int n,
-                               uint64_t seed) {
+test::SkewedMean MeanCosineOfSamples(const PhaseFunction& phase, const Vec3& wo, int n,
+                                     uint64_t seed) {
     Rng rng(seed);
-    double sum = 0, sumSq = 0;
+    std::vector<double> cosines;
     for (int i = 0; i < n; ++i) {
         std::optional<PhaseSample> s = phase.Sample(wo, rng.Uniform2());
-        double cosTheta = s ? Dot(wo, -s->wi) : 0;
-        sum += cosTheta;
-        sumSq += cosTheta * cosTheta;
+        cosines.push_back(s ? Dot(wo, -s->wi) : 0);
     }
-    double mean = sum / n, variance = std::max(0.0, sumSq / n - mean * mean);
-    return {mean, std::sqrt(variance / (n - 1)), n};
+    return test::SkewedMeanOf(cosines);
 }
 
 // False-alarm rate: 2e-6 (Sidak over 4 directions; t at 1e5 - 1 dof, critical ~5.03
-// where the old bound was 4 SE). The 1e-6 allowance is float rounding of cos theta.
+// where the old bound was 4 SE, widened for skewness by support/skew_mean.h: the rare
+// backward samples of g = 0.999 give the mean a skewness of 0.16, critical 6.4).
+// The 1e-6 allowance is float rounding of cos theta.
 // The sign checks sit >= 30 SE from the mean (|g| > 0.1, SE < 3e-3): no extra rate.
 TEST_P(PhaseTest, SampleMeanCosine) {
     const PhaseCase& c = GetParam();
@@ -299,21 +299,22 @@ TEST_P(PhaseTest, SampleMeanCosine) {
     double expected = c.knownMeanCosine.value_or(c.phase->MeanCosine());
     test::Family family(4);
     for (int d = 0; d < 4; ++d) {
-        test::SampleMean m = MeanCosineOfSamples(
+        test::SkewedMean m = MeanCosineOfSamples(
             *c.phase, directions[d], 100000,
             test::Seed(HashSeed(std::hash<std::string>()(c.name), d)));
-        EXPECT_LE(std::abs(m.mean - expected), family.Critical(m.Dof()) * m.stdErr + 1e-6)
-            << c.phase->ToString() << " wo " << directions[d] << ": "
-            << family.Describe(test::Against(m, expected));
+        std::string why;
+        EXPECT_TRUE(test::WithinSkewRobustBound(family, m, expected, 1e-6, &why))
+            << c.phase->ToString() << " wo " << directions[d] << ": " << why;
         if (d == 0)
-            std::cout << "[mean] " << c.name << ": " << m.mean << " +- " << m.stdErr
-                      << ", expected " << expected << "\n";
+            std::cout << "[mean] " << c.name << ": " << m.mean.mean << " +- "
+                      << m.mean.stdErr << ", expected " << expected << ", skewness "
+                      << m.skewOfMean << "\n";
         // Forward scattering for g > 0: the photon keeps going roughly along v.
         if (expected > 0.1) {
-            EXPECT_GT(m.mean, 0);
+            EXPECT_GT(m.mean.mean, 0);
         }
         if (expected < -0.1) {
-            EXPECT_LT(m.mean, 0);
+            EXPECT_LT(m.mean.mean, 0);
         }
     }
 }

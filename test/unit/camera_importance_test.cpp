@@ -8,12 +8,14 @@
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
 #include "mlt/scene/camera.h"
+#include "support/skew_mean.h"
 #include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
 
-// False-alarm rate: 2e-6 (one t-test at 4e5 - 1 dof, support/stat_rule.h; the
+// False-alarm rate: 2e-6 (one t-test at 4e5 - 1 dof, support/stat_rule.h and
+// skew_mean.h; the
 // weights are bounded: We cos <= 1 / (A cos^3) over a 50 degree image).
 TEST(CameraImportance, IntegratesToOneOverTheImage) {
     Camera camera({0.3f, 1, 3}, {0, 0.8f, 0}, {0, 1, 0}, 50, 64, 40);
@@ -26,8 +28,9 @@ TEST(CameraImportance, IntegratesToOneOverTheImage) {
                          UniformSpherePdf());
     }
     test::Family family(1);
-    test::TStat t = test::Against(test::MeanOf(values), 1.0);
-    EXPECT_TRUE(family.Check(t)) << family.Describe(t);
+    std::string why;
+    EXPECT_TRUE(test::WithinSkewRobustBound(family, test::SkewedMeanOf(values), 1.0, 0, &why))
+        << why;
 }
 
 TEST(CameraImportance, MatchesRayDensityAndRasterMapping) {
