@@ -69,6 +69,8 @@ std::vector<Case> Cases() {
     return c;
 }
 
+// Deterministic in effect: SampleLe declines only on measure-zero edges (a direction
+// in the surface's plane), so `got > 1900` of 2000 is no statistical bound.
 TEST(LightEmission, SampledDensitiesEqualPdfLe) {
     for (const Case& c : Cases()) {
         Rng rng(11);
