@@ -2,10 +2,12 @@
 // wi, estimated by the BSDF's own sampling and independently by uniform hemisphere
 // sampling, never exceeds 1 for energy-conserving parameters, and both estimates
 // agree. Tolerances are the critical value of support/stat_rule.h times the standard
-// error (t at 1e5 - 1 dof, Sidak over the case's comparisons; about 5.2 to 5.3 SE where
-// the old bound was 4), widened for the skewness of the mean (support/skew_mean.h:
-// uniform sampling of a sharp lobe at grazing angles has skewness 0.15 at 1e5 samples,
-// c 5.2 -> 6.6), plus a floor for float rounding when an estimator has zero variance. Each case's rate is 2e-6, stated at the case. Also: reciprocity (exact).
+// error (t at 1e5 - 1 dof, Sidak over the case's comparisons: 5.43 for 36, 5.48 for
+// 48, where the old bound was 4), widened for the skewness of the mean
+// (support/skew_mean.h: uniform sampling of a sharp lobe at grazing angles has skewness
+// 0.15 at 1e5 samples, c 5.43 -> 6.9), plus a floor for float rounding when an
+// estimator has zero variance.
+// Each case's rate is 2e-6, stated at the case. Also: reciprocity (exact).
 
 #include <gtest/gtest.h>
 
@@ -224,10 +226,10 @@ TEST(DielectricEnergy, ReflectionPlusTransmissionIsOneForImportance) {
             if (inside) wo.z = -wo.z;
             std::ostringstream what;
             what << glass.ToString() << " wo " << wo;
-            ExpectEqual(family,
-                        AlbedoBySampling(glass, wo, TransportMode::Importance,
-                                         test::Seed(6)),
-                        RGB(1), what.str());
+            ExpectEqual(
+                family,
+                AlbedoBySampling(glass, wo, TransportMode::Importance, test::Seed(6)),
+                RGB(1), what.str());
         }
     }
 }

@@ -55,8 +55,8 @@ TEST(AreaLight, IrradianceAgreesWithHemisphereSampling) {
     }
     test::Family family(1);
     std::string why;
-    EXPECT_TRUE(test::AgreeWithinSkewRobustBound(family, test::SkewedMeanOf(byLight),
-                                                 test::SkewedMeanOf(byHemisphere), 0, &why))
+    EXPECT_TRUE(test::AgreeWithinSkewRobustBound(
+        family, test::SkewedMeanOf(byLight), test::SkewedMeanOf(byHemisphere), 0, &why))
         << why;
 }
 
@@ -102,8 +102,8 @@ TEST(SunLight, DiskDeliversItsIrradiance) {
     }
     test::Family family(1);
     std::string why;
-    EXPECT_TRUE(test::WithinSkewRobustBound(family, test::SkewedMeanOf(values), 3.0, 1e-4,
-                                            &why))
+    EXPECT_TRUE(
+        test::WithinSkewRobustBound(family, test::SkewedMeanOf(values), 3.0, 1e-4, &why))
         << why;
     SunLight delta({0, -1, 0}, RGB(3), 0);
     EXPECT_TRUE(delta.IsDelta());

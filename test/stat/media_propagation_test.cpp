@@ -105,7 +105,8 @@ TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
             }
             test::SampleMean msq = test::MeanOf(sq);
             errors.push_back(std::sqrt(msq.mean));
-            logSe.push_back(msq.mean > 0 ? msq.stdErr / msq.mean / (2 * std::log(2.0)) : 0);
+            logSe.push_back(msq.mean > 0 ? msq.stdErr / msq.mean / (2 * std::log(2.0))
+                                         : 0);
         }
         std::printf("%-13s RMS error of T by step (voxels) 4, 2, 1, 0.5, 0.25:", ToString(m).c_str());
         for (double e : errors) std::printf(" %.2e", e);
@@ -123,7 +124,8 @@ TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
         ASSERT_LE(family.Critical(199) * orderSe, 0.3)
             << ToString(m) << ": 200 runs cannot resolve the order to 0.3 (SE " << orderSe
             << ")";
-        EXPECT_GT(order, expected - 0.3) << ToString(m) << " (order SE " << orderSe << ")";
+        EXPECT_GT(order, expected - 0.3)
+            << ToString(m) << " (order SE " << orderSe << ")";
     }
 }
 
@@ -170,9 +172,10 @@ void CheckFreeFlightHistogram(const MediaSet& set, const Ray& ray, float tMax,
 TEST(FreeFlight, HomogeneousHistogramForEveryStrategy) {
     for (MarchMethod m : kAll) {
         MediaSet set = test::HomogeneousSet(RGB(0.5f), RGB(1.5f), test::March(m));
-        CheckFreeFlightHistogram(set, Ray(Vec3(0), Vec3(1, 0, 0)), 0.8f,
-                                 [](double t) { return std::exp(-2.0 * t); },
-                                 ToString(m).c_str(), 4, HashSeed(5, int(m)));
+        CheckFreeFlightHistogram(
+            set, Ray(Vec3(0), Vec3(1, 0, 0)), 0.8f,
+            [](double t) { return std::exp(-2.0 * t); }, ToString(m).c_str(), 4,
+            HashSeed(5, int(m)));
     }
 }
 
@@ -182,9 +185,10 @@ TEST(FreeFlight, GradientHistogram) {
     MediumPtr slab = test::VdbCube(kN, Gradient, scale);
     for (MarchMethod m : {MarchMethod::Delta, MarchMethod::RandomOffset}) {
         MediaSet set = test::SetOf(slab, test::March(m, 0.25f));
-        CheckFreeFlightHistogram(set, kRay, RayLength(),
-                                 [&](double t) { return std::exp(-GradientDepth(scale, t)); },
-                                 ToString(m).c_str(), 2, HashSeed(5, int(m)));
+        CheckFreeFlightHistogram(
+            set, kRay, RayLength(),
+            [&](double t) { return std::exp(-GradientDepth(scale, t)); },
+            ToString(m).c_str(), 2, HashSeed(5, int(m)));
     }
 }
 
@@ -204,7 +208,8 @@ TEST(FreeFlight, ChromaticWeightsAreUnbiased) {
             FreeFlight ff = set.SampleFreeFlight(Ray(Vec3(0), Vec3(0, 1, 0)), tMax, rng);
             for (int c = 0; c < 3; ++c) {
                 pass[c].push_back(ff.scattered ? 0 : ff.weight[c]);
-                scatter[c].push_back(ff.scattered ? ff.weight[c] * ff.point.sigma_t[c] : 0);
+                scatter[c].push_back(ff.scattered ? ff.weight[c] * ff.point.sigma_t[c]
+                                                  : 0);
             }
         }
         for (int c = 0; c < 3; ++c) {
@@ -213,8 +218,8 @@ TEST(FreeFlight, ChromaticWeightsAreUnbiased) {
                 {&pass[c], T}, {&scatter[c], 1 - T}};
             for (auto [values, expected] : checks) {
                 std::string why;
-                EXPECT_TRUE(test::WithinSkewRobustBound(family, test::SkewedMeanOf(*values),
-                                                        expected, 1e-6, &why))
+                EXPECT_TRUE(test::WithinSkewRobustBound(
+                    family, test::SkewedMeanOf(*values), expected, 1e-6, &why))
                     << ToString(m) << c << ": " << why;
             }
         }

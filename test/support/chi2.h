@@ -67,7 +67,7 @@ struct SphereChi2Options {
     int sampleCount = 200000;
     Frame frame;          ///< cells are laid out about frame.n (default: +z)
     double alpha = kCaseFalseAlarm;  ///< the ctest case's false-alarm rate
-    int numTests = 1;  ///< chi-square tests within this one ctest case (Sidak size)
+    int numTests = 1;   ///< chi-square tests within this one ctest case (Sidak size)
     uint64_t seed = 1;  ///< pass test::Seed(base)
 };
 
@@ -85,7 +85,7 @@ struct RectChi2Options {
     int xRes = 20, yRes = 20;
     int sampleCount = 200000;
     double alpha = kCaseFalseAlarm;  ///< the ctest case's false-alarm rate
-    int numTests = 1;  ///< chi-square tests within this one ctest case (Sidak size)
+    int numTests = 1;   ///< chi-square tests within this one ctest case (Sidak size)
     uint64_t seed = 1;  ///< pass test::Seed(base)
 };
 

@@ -9,7 +9,7 @@
 /// term of the studentized mean, (2 c^2 + 1) g / 6 with g the skewness of the mean
 /// (skewness of the values / sqrt(n)), widens the critical value c to keep the rate:
 /// for g = 0.15 (measured for Ward alpha 0.05 at 85 degrees under uniform sampling)
-/// c = 5.2 becomes 6.6; for g < 0.01 the change is below 0.1.
+/// c = 5.43 (36 comparisons) becomes 6.9; for g < 0.01 the change is below 0.1.
 
 #include <string>
 #include <vector>

@@ -29,7 +29,8 @@ TEST(CameraImportance, IntegratesToOneOverTheImage) {
     }
     test::Family family(1);
     std::string why;
-    EXPECT_TRUE(test::WithinSkewRobustBound(family, test::SkewedMeanOf(values), 1.0, 0, &why))
+    EXPECT_TRUE(
+        test::WithinSkewRobustBound(family, test::SkewedMeanOf(values), 1.0, 0, &why))
         << why;
 }
 

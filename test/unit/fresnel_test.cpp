@@ -112,7 +112,7 @@ TEST(Refract, ObeysSnellsLawAndIsReversible) {
 }
 
 // False-alarm rate: 2e-6 (Sidak over 10 binomial z-tests with the known SE, critical
-// ~5.3 where the old bound was 4; under total internal reflection f = 1 exactly).
+// 5.2 where the old bound was 4; under total internal reflection f = 1 exactly).
 TEST(Dielectric, PicksReflectionWithTheFresnelProbability) {
     Dielectric glass(kIor);
     const int n = 100000;
