@@ -3,12 +3,15 @@
 //   non-absorbing medium of any density, shows Le in every pixel;
 // - an absorbing slab in front of a uniform emitter shows Le exp(-tau);
 // - an emitting, absorbing slab shows Le_V (1 - exp(-sigma_a d)) / sigma_a (pt and mlt).
+// Each check is a t-test of the pixel mean, pixels being independent samples (pt's have
+// their own streams; mlt's medium emission is pt-like, see below), at pixels - 1 dof,
+// that also asserts the budget resolves 1% of the answer (support/furnace_scenes.h).
+// False-alarm rate: 2e-6 per test (Sidak over the marchers of a test: 4 for the VDB
+// grid, 1 elsewhere).
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <sstream>
+#include <cmath>
 
-#include "mlt/media/vdb_generate.h"
 #include "support/furnace_scenes.h"
 #include "support/paths.h"
 #include "support/render.h"
@@ -16,90 +19,95 @@
 namespace mlt {
 namespace {
 
-void CheckFurnace(const std::string& medium, const std::string& method, int spp) {
-    std::string json = test::BoxFurnaceScene("pt", 24, spp, medium, method);
+void CheckFurnace(test::Family& family, const std::string& medium, const std::string& method,
+                  int size, int spp, double tolerance = 0.01) {
+    std::string json = test::BoxFurnaceScene("pt", size, spp, medium, method);
     RenderResult r = test::RenderSceneJson(json);
-    test::PixelMean m = test::MeanOverPixels(r.image);
     EXPECT_EQ(r.stats.badSamples, 0u);
-    EXPECT_NEAR(m.mean, 0.75, 4 * m.stdErr) << medium << " " << method;
-    EXPECT_NEAR(m.mean, 0.75, 0.01 * 0.75) << medium << " " << method;
+    test::ExpectClosedForm(family, test::PixelSample(r.image), 0.75, tolerance,
+                           medium.substr(0, 40) + " " + method);
 }
 
+// 16 spp (8 before, which resolved 0.85% only).
 TEST(MediumFurnace, ThinHomogeneous) {
-    CheckFurnace(R"({ "type": "homogeneous", "sigma_s": 0.1, "phase": { "type": "hg", "g": 0.6 } })",
-                 "random_offset", 8);
+    test::Family family(1);
+    CheckFurnace(family,
+                 R"({ "type": "homogeneous", "sigma_s": 0.1, "phase": { "type": "hg", "g": 0.6 } })",
+                 "random_offset", 24, 16);
 }
 
 TEST(MediumFurnace, DenseHomogeneousAlbedoOne) {
     // Optical thickness 30 from the centre to a wall: hundreds of scattering events.
-    CheckFurnace(R"({ "type": "homogeneous", "sigma_s": 30, "phase": { "type": "hg", "g": -0.3 } })",
-                 "random_offset", 2);
+    test::Family family(1);
+    CheckFurnace(family,
+                 R"({ "type": "homogeneous", "sigma_s": 30, "phase": { "type": "hg", "g": -0.3 } })",
+                 "random_offset", 24, 2);
 }
 
 TEST(MediumFurnace, DenseStronglyForwardSchlickMix) {
-    CheckFurnace(R"({ "type": "homogeneous", "sigma_s": 10,
+    test::Family family(1);
+    CheckFurnace(family, R"({ "type": "homogeneous", "sigma_s": 10,
         "phase": { "type": "schlick_mix", "lobes": [ { "k": 0.95, "weight": 0.8 },
                                                      { "k": -0.5, "weight": 0.2 } ] } })",
-                 "delta", 2);
+                 "delta", 24, 2);
 }
 
+// 24 x 24 pixels at 16 spp (4 before, which resolved only 2.4%: its 1% bound failed a
+// correct renderer now and then); 2% is 1.6 times the resolution now reached.
 TEST(MediumFurnace, VdbGridWithEveryStrategy) {
-    std::string dir = test::TempDir("vdb-furnace");
-    // A 16^3 noisy density grid filling most of the box.
-    Transform toWorld = Transform::Translate(Vec3(-0.9f)) * Transform::Scale(Vec3(1.8f / 16));
-    WriteVdbFromFunction(dir + "/noise.vdb", "density", {17, 17, 17}, toWorld,
-                         [](int i, int j, int k) {
-                             return float(((i * 7 + j * 13 + k * 5) % 11) + 1) / 11.0f;
-                         });
-    std::string medium = R"({ "type": "vdb", "file": ")" + dir +
-                         R"(/noise.vdb", "density_scale": 6, "albedo": 1 })";
+    const std::string medium = test::NoiseVdbMedium(test::TempDir("vdb-furnace"), 6);
+    test::Family family(4);
     for (const char* method : {"equidistant", "stratified", "random_offset", "delta"})
-        CheckFurnace(medium, method, 4);
+        CheckFurnace(family, medium, method, 24, 16, 0.02);
 }
 
-// 16 x 16 pixels x 1024 samples: the estimators are Bernoulli-like (a path passes or is
-// absorbed), so this many keep four standard errors under 1% of the answer.
+// 32 x 32 pixels x 1024 samples: the estimators are Bernoulli-like (a path passes or is
+// absorbed); the slack of 0.2% is the spread of the camera paths' lengths through the
+// slab about kSlabPath. 16 x 16 before resolved 1.7% and 1.2%, not the 1% they checked:
+// now about 0.95% (absorbing, checked at 1.5%) and 0.7% (emitting, at 1%).
 TEST(AbsorbingSlab, EmitterSeenThroughItIsAttenuated) {
     test::SlabSetup s;
+    s.size = 32;
     s.sigmaA = 1.2;
     s.behind = 2;
     RenderResult r = test::RenderSceneJson(test::SlabScene(s));
-    test::PixelMean m = test::MeanOverPixels(r.image);
     double expected = 2 * std::exp(-1.2 * test::kSlabPath);
-    EXPECT_NEAR(m.mean, expected, 4 * m.stdErr + 0.002 * expected);
-    EXPECT_NEAR(m.mean, expected, 0.01 * expected);
+    test::Family family(1);
+    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.015, "absorbing slab",
+                           0.002 * expected);
 }
 
 TEST(EmittingSlab, ShowsItsIntegratedEmission) {
     test::SlabSetup s;
+    s.size = 32;
     s.sigmaA = 0.7;
     s.Le = 3;
     RenderResult r = test::RenderSceneJson(test::SlabScene(s));
-    test::PixelMean m = test::MeanOverPixels(r.image);
     double expected = 3 * (1 - std::exp(-0.7 * test::kSlabPath)) / 0.7;
-    EXPECT_NEAR(m.mean, expected, 4 * m.stdErr + 0.002 * expected);
-    EXPECT_NEAR(m.mean, expected, 0.01 * expected);
+    test::Family family(1);
+    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.01, "emitting slab",
+                           0.002 * expected);
 }
 
 // The same slab with mlt, whose medium emission is rendered outside the chains by
-// camera subpaths (integrators/mlt/medium_emission.h): mutations_per_pixel 2048 gives
-// its most, 256 per pixel; 32 x 32 pixels keep four standard errors under 1%.
+// camera subpaths (integrators/mlt/medium_emission.h), each pixel on its own stream:
+// mutations_per_pixel 2048 gives its most, 256 per pixel; 48 x 48 pixels resolve about
+// 0.8% (32 x 32 before: 1.1%).
 TEST(EmittingSlab, MltShowsItsIntegratedEmission) {
     test::SlabSetup s;
     s.integrator = "mlt";
-    s.size = 32;
+    s.size = 48;
     s.spp = 1;
     s.sigmaA = 0.7;
     s.Le = 3;
     s.renderExtra = R"(, "mutations_per_pixel": 2048, "bootstrap_samples": 1024)";
     RenderResult r = test::RenderSceneJson(test::SlabScene(s));
-    test::PixelMean m = test::MeanOverPixels(r.image);
     EXPECT_EQ(r.image.metadata.at("mlt/medium_emission_spp"), "256");
     EXPECT_EQ(r.stats.badSamples, 0u);
     double expected = 3 * (1 - std::exp(-0.7 * test::kSlabPath)) / 0.7;
-    std::printf("mlt emitting slab: %.5f +- %.5f, expected %.5f\n", m.mean, m.stdErr, expected);
-    EXPECT_NEAR(m.mean, expected, 4 * m.stdErr + 0.002 * expected);
-    EXPECT_NEAR(m.mean, expected, 0.01 * expected);
+    test::Family family(1);
+    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.01,
+                           "mlt emitting slab", 0.002 * expected);
 }
 
 }  // namespace
