@@ -2,16 +2,24 @@
 // emission Le every pixel sees Le / (1 - a); in a closed box of black walls emitting Le
 // filled with a non-absorbing medium (homogeneous, or a VDB grid) every pixel sees Le.
 // The image mean of mlt is b plus the directly seen walls, so these check the
-// bootstrap's b through long paths in media (within 1%); the 16 x 16 block means check
-// that the chains spread it evenly: within 5% (about four times their spread over seeds
-// at 1024 mutations per pixel: pixels scatter by 20%, neighbours are correlated), 8% in
-// the VDB box at 512, whose long paths leave the chains noisier.
+// bootstrap's b through long paths in media; the 16 x 16 block means check that the
+// chains spread it evenly. A chain's pixels are correlated, so each check renders
+// kRuns independent images (seeds Seed(base + run)) that split the mutations and
+// bootstrap samples of the single render of before (same work), and t-tests the image
+// mean and each block mean over runs (kRuns - 1 dof), asserting that the budget
+// resolves a stated bound. Before: one render per scene, 1% for the image mean and
+// 5% for the blocks (8% in the VDB box), "about four spreads over three seeds". Over
+// 32 runs the critical t times the standard error is, for the image and the blocks:
+// albedo 0.5 0.2% and 3.3%, albedo 0.8 1.0% and 7.7%, the homogeneous box 1.4% and
+// 7.3%, the VDB box 2.6% and 18% (its chains are short, 16 per run); the bounds are
+// now 1.5 times those (the 5% and 8% of before were about 3 true standard errors).
+// False-alarm rate: 2e-6 per test (Sidak over 5 comparisons: the image and 4 blocks).
 #include <gtest/gtest.h>
 
-#include <sstream>
+#include <functional>
 
-#include "mlt/core/transform.h"
-#include "mlt/media/vdb_generate.h"
+#include "support/block_stats.h"
+#include "support/furnace_scenes.h"
 #include "support/mlt_scenes.h"
 #include "support/paths.h"
 #include "support/render.h"
@@ -19,56 +27,55 @@
 namespace mlt {
 namespace {
 
-std::string Render(int mpp = 1024) {
+constexpr int kRuns = 32;
+
+/// The render block of run `run`: 1024 mutations per pixel and 65536 bootstrap samples
+/// (512 in the VDB box) split over kRuns.
+std::string Render(int run, int mpp = 1024) {
     std::string r = R"("integrator": "mlt", "mutations_per_pixel": {MPP},
-    "bootstrap_samples": 65536, "chains": 16, "max_depth": 200, "seed": 7)";
-    return test::Fill(r, "MPP", std::to_string(mpp));
+    "bootstrap_samples": 2048, "chains": 16, "max_depth": 200, "seed": {SEED})";
+    r = test::Fill(r, "MPP", std::to_string(mpp / kRuns));
+    return test::Fill(r, "SEED", std::to_string(test::Seed(7000 + uint64_t(run))));
 }
 
-void CheckUniform(const Image& img, double expected, const std::string& what,
-                  double blockTolerance = 0.05) {
-    test::PixelMean m = test::MeanOverPixels(img);
-    EXPECT_NEAR(m.mean, expected, 0.01 * expected) << what;
-    for (int by = 0; by < img.height; by += 16)
-        for (int bx = 0; bx < img.width; bx += 16) {
-            double sum = 0;
-            int n = 0;
-            for (int y = by; y < std::min(img.height, by + 16); ++y)
-                for (int x = bx; x < std::min(img.width, bx + 16); ++x, ++n)
-                    sum += img.at(x, y).Luminance();
-            EXPECT_NEAR(sum / n, expected, blockTolerance * expected)
-                << what << " block " << bx << "," << by;
-        }
+/// t-tests of the image mean and the block means of kRuns renders of scene(run).
+void CheckUniform(const std::function<std::string(int run)>& scene, double expected,
+                  const std::string& what, double imageTolerance, double blockTolerance) {
+    std::vector<double> means;
+    std::vector<std::vector<double>> blocks;
+    for (int run = 0; run < kRuns; ++run) {
+        RenderResult r = test::RenderSceneJson(scene(run));
+        EXPECT_EQ(r.stats.badSamples, 0u) << what << " run " << run;
+        means.push_back(test::MeanOverPixels(r.image).mean);
+        std::vector<double> b = test::BlockMeans(r.image);
+        blocks.resize(b.size());
+        for (size_t i = 0; i < b.size(); ++i) blocks[i].push_back(b[i]);
+    }
+    ASSERT_EQ(blocks.size(), 4u);
+    test::Family family(5);
+    test::ExpectClosedForm(family, test::MeanOf(means), expected, imageTolerance,
+                           what + " image");
+    for (size_t i = 0; i < blocks.size(); ++i)
+        test::ExpectClosedForm(family, test::MeanOf(blocks[i]), expected, blockTolerance,
+                               what + " block " + std::to_string(i));
 }
 
-std::string SphereFurnace(float albedo, float emission) {
-    std::ostringstream s;
-    s << R"({
-      "camera": { "eye": [0.1, -0.2, 0.3], "look_at": [1, 0.5, 0], "up": [0, 1, 0], "fov": 60 },
-      "film": { "width": 32, "height": 32 },
-      "render": { )" << Render() << R"( },
-      "materials": { "wall": { "type": "lambert", "albedo": )" << albedo << R"( } },
-      "shapes": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "flip_normals": true,
-                    "material": "wall", "emission": )" << emission << R"( } ]
-    })";
-    return s.str();
+void CheckSphere(float albedo, float emission, double imageTolerance, double blockTolerance) {
+    CheckUniform(
+        [&](int run) { return test::SphereFurnaceScene(albedo, emission, 32, Render(run)); },
+        emission / (1 - albedo), "albedo " + std::to_string(albedo), imageTolerance,
+        blockTolerance);
 }
 
-void CheckSphere(float albedo, float emission) {
-    RenderResult r = test::RenderSceneJson(SphereFurnace(albedo, emission));
-    EXPECT_EQ(r.stats.badSamples, 0u);
-    CheckUniform(r.image, emission / (1 - albedo), "albedo " + std::to_string(albedo));
-}
+TEST(MltFurnace, AlbedoHalf) { CheckSphere(0.5f, 1.0f, 0.01, 0.05); }
+TEST(MltFurnace, AlbedoPoint8) { CheckSphere(0.8f, 0.5f, 0.015, 0.12); }
+TEST(MltFurnace, BlackWalls) { CheckSphere(0.0f, 2.0f, 0.01, 0.05); }
 
-TEST(MltFurnace, AlbedoHalf) { CheckSphere(0.5f, 1.0f); }
-TEST(MltFurnace, AlbedoPoint8) { CheckSphere(0.8f, 0.5f); }
-TEST(MltFurnace, BlackWalls) { CheckSphere(0.0f, 2.0f); }
-
-std::string BoxFurnace(const std::string& medium, int mpp = 1024) {
+std::string BoxFurnace(const std::string& medium, const std::string& render) {
     return std::string(R"({
       "camera": { "eye": [0.1, 0.2, -0.1], "look_at": [1, 0.3, 0.5], "up": [0, 1, 0], "fov": 70 },
       "film": { "width": 32, "height": 32 },
-      "render": { )") + Render(mpp) + R"( },
+      "render": { )") + render + R"( },
       "materials": { "black": { "type": "lambert", "albedo": 0 } },
       "shapes": [ { "type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "flip_normals": true,
                     "material": "black", "emission": 0.75 } ],
@@ -77,26 +84,17 @@ std::string BoxFurnace(const std::string& medium, int mpp = 1024) {
 }
 
 TEST(MltFurnace, ThinHomogeneousMedium) {
-    RenderResult r = test::RenderSceneJson(BoxFurnace(
-        R"({ "type": "homogeneous", "sigma_s": 0.5, "phase": { "type": "hg", "g": 0.6 } })"));
-    EXPECT_EQ(r.stats.badSamples, 0u);
-    CheckUniform(r.image, 0.75, "homogeneous");
+    const std::string medium =
+        R"({ "type": "homogeneous", "sigma_s": 0.5, "phase": { "type": "hg", "g": 0.6 } })";
+    CheckUniform([&](int run) { return BoxFurnace(medium, Render(run)); }, 0.75, "homogeneous",
+                 0.02, 0.11);
 }
 
 TEST(MltFurnace, VdbGrid) {
-    std::string dir = test::TempDir("mlt-vdb-furnace");
-    Transform toWorld = Transform::Translate(Vec3(-0.9f)) * Transform::Scale(Vec3(1.8f / 16));
-    WriteVdbFromFunction(dir + "/noise.vdb", "density", {17, 17, 17}, toWorld,
-                         [](int i, int j, int k) {
-                             return float(((i * 7 + j * 13 + k * 5) % 11) + 1) / 11.0f;
-                         });
-    RenderResult r = test::RenderSceneJson(
-        BoxFurnace(R"({ "type": "vdb", "file": ")" + dir +
-                   R"(/noise.vdb", "density_scale": 3, "albedo": 1 })", 512));
-    EXPECT_EQ(r.stats.badSamples, 0u);
-    // Paths of tens of scattering events: block means scatter by about 2% over seeds
-    // (0.732 to 0.778 over three seeds at 1024 mutations per pixel, no pattern).
-    CheckUniform(r.image, 0.75, "vdb", 0.08);
+    const std::string medium = test::NoiseVdbMedium(test::TempDir("mlt-vdb-furnace"), 3);
+    // Paths of tens of scattering events: 512 mutations per pixel in all.
+    CheckUniform([&](int run) { return BoxFurnace(medium, Render(run, 512)); }, 0.75, "vdb",
+                 0.04, 0.27);
 }
 
 }  // namespace

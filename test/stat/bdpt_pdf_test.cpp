@@ -11,6 +11,7 @@
 //   strategies, sum to 1;
 // - f(x) / p_{s,t}(x) (path/measurement.h with brute-force densities) equals BDPT's
 //   unweighted contribution.
+// Identities on sampled paths (no false-alarm rate); seeds through test::Seed.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "mlt/path/connect.h"
 #include "mlt/path/measurement.h"
 #include "mlt/scene/scene_parser.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -306,7 +308,7 @@ Stats CheckScene(const char* json, std::vector<MediumBox> media, int samples) {
     const int maxDepth = scene->Render().maxDepth;
     const Camera& cam = scene->GetCamera();
     for (int sample = 0; sample < samples; ++sample) {
-        Rng rng(HashSeed(17, uint64_t(sample)));
+        Rng rng(HashSeed(test::Seed(17), uint64_t(sample)));
         uint64_t rays = 0;
         WalkContext ctx{*scene, pdfT, rng, rays};
         Vec2 raster(rng.Uniform() * cam.Width(), rng.Uniform() * cam.Height());

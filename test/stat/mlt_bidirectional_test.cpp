@@ -10,12 +10,15 @@
 //   f(x) T(x->y) a(x->y) = f(y) T(y->x) a(y->x), the proposal's T equal to Transition
 //   evaluated afresh, and a reverse move that exists (T(y->x) > 0) for nearly every
 //   accepted-able proposal.
+// False-alarm rate: 2e-6 per chi-square test (one per case, kCaseFalseAlarm); the
+// detailed-balance cases are identities on sampled pairs (1e-9 relative), not tests.
 #include <gtest/gtest.h>
 
 #include "mlt/integrators/mlt/bidirectional_mutation.h"
 #include "support/chi2.h"
 #include "support/mlt_scenes.h"
 #include "support/paths.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -73,6 +76,8 @@ void CheckRegrowthHistogram(const test::MltFixture& fx, const MltPath& x, int i,
     o.hi = floor ? Vec2(1, 1) : Vec2(1, 2);
     o.xRes = o.yRes = 12;
     o.sampleCount = 300000;  // 3M gives p-values of 0.3 to 0.9 too
+    o.alpha = test::kCaseFalseAlarm;
+    o.seed = test::Seed(o.seed);
     test::Chi2Result r = test::RectChi2Test(sample, pdf, o);
     EXPECT_TRUE(r.Passed()) << r.details;
     std::printf("%s\n", r.summary.c_str());
@@ -80,7 +85,7 @@ void CheckRegrowthHistogram(const test::MltFixture& fx, const MltPath& x, int i,
 
 TEST(MltBidirectional, ProposalsHaveTheStatedDensityLightFloorEye) {
     test::MltFixture fx = test::MakeMltFixture(test::Fill(kPlane, "DEPTH", "1"));
-    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 40, 3)) {
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 40, test::Seed(3))) {
         if (x.Vertices() != 3 || !(x.v[1].ng.y > 0.5f)) continue;
         CheckRegrowthHistogram(fx, x, 1, true);
         return;
@@ -90,7 +95,7 @@ TEST(MltBidirectional, ProposalsHaveTheStatedDensityLightFloorEye) {
 
 TEST(MltBidirectional, ProposalsHaveTheStatedDensityLightFloorWallEye) {
     test::MltFixture fx = test::MakeMltFixture(test::Fill(kPlane, "DEPTH", "2"));
-    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 200, 3)) {
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 200, test::Seed(3))) {
         if (x.Vertices() != 4 || !(x.v[1].ng.y > 0.5f) || !(x.v[2].ng.z > 0.5f)) continue;
         CheckRegrowthHistogram(fx, x, 2, false);
         return;
@@ -100,12 +105,12 @@ TEST(MltBidirectional, ProposalsHaveTheStatedDensityLightFloorWallEye) {
 
 void CheckDetailedBalance(const test::MltFixture& fx) {
     BidirectionalMutation mutation;
-    Rng rng(11);
+    Rng rng(test::Seed(11));
     uint64_t rays = 0;
     Sampler s{*fx.ctx, rng, rays};
     int pairs = 0, noReverse = 0;
     double worst = 0;
-    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 300, 7)) {
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 300, test::Seed(7))) {
         for (int k = 0; k < 40; ++k) {
             std::optional<Proposal> p = mutation.Propose(s, x);
             if (!p || SamePath(x, p->y)) continue;
@@ -166,7 +171,7 @@ TEST(MltBidirectional, ProposalsHaveTheStatedDensityForASkyVertex) {
     ASSERT_EQ(infinite.size(), 2u);
     const int sky = infinite[0];
     std::optional<MltPath> start;
-    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 400, 3))
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 400, test::Seed(3)))
         if (x.Vertices() == 3 && x.v[0].infinite && x.v[0].lightIndex == sky &&
             x.v[1].ng.y > 0.5f) {
             start = x;
@@ -197,6 +202,8 @@ TEST(MltBidirectional, ProposalsHaveTheStatedDensityForASkyVertex) {
     };
     test::SphereChi2Options o;
     o.sampleCount = 300000;
+    o.alpha = test::kCaseFalseAlarm;
+    o.seed = test::Seed(o.seed);
     test::Chi2Result r = test::SphereChi2Test(sample, pdf, o);
     EXPECT_TRUE(r.Passed()) << r.details;
     std::printf("%s\n", r.summary.c_str());

@@ -9,9 +9,12 @@
 // - replaying a sample reproduces the same path value;
 // - the cell model's transmittance is symmetric, exact for homogeneous media, and its
 //   free flights have the density it states (histogram);
-// - b plus the directly seen emitters equals the image mean of bdpt within four
-//   standard errors (and 1%);
-// - b's per-sample variance equals bdpt's per-sample variance of the image mean.
+// - b plus the directly seen emitters equals the image mean of bdpt (Welch t over 80
+//   rounds of b and 24 bdpt runs), a budget that resolves 2%;
+// - b's per-sample variance equals bdpt's per-sample variance of the image mean (Welch
+//   t over 32 batch variances each: robust to the heavy tail of per-sample values).
+// False-alarm rate: 2e-6 per statistical test (one comparison each; the chi-square of
+// free flights at kCaseFalseAlarm); the other cases are identities, not tests.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,6 +26,7 @@
 #include "support/mlt_scenes.h"
 #include "support/paths.h"
 #include "support/render.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -101,7 +105,7 @@ TEST(MltCellMedia, TransmittanceIsSymmetricAndExactWhenHomogeneous) {
     std::string dir = test::TempDir("mlt-cells");
     test::MltFixture vdb = test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
     test::MltFixture fog = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 8, 8, ""));
-    Rng rng(3);
+    Rng rng(test::Seed(3));
     double worst = 0;
     for (int i = 0; i < 2000; ++i) {
         Vec3 a(rng.Uniform() * 2 - 1, rng.Uniform() * 2, rng.Uniform() * 2 - 1);
@@ -126,7 +130,7 @@ TEST(MltCellMedia, FreeFlightsHaveTheStatedDensity) {
     const float tMax = 1.6f;
     const int bins = 40, n = 400000;
     std::vector<double> observed(bins + 1, 0), expected(bins + 1, 0);
-    Rng rng(17);
+    Rng rng(test::Seed(17));
     for (int i = 0; i < n; ++i) {
         CellFlight ff = fx.media->SampleFreeFlight(ray, tMax, rng.Uniform(), rng.Uniform());
         observed[ff.scattered ? std::min(bins - 1, int(ff.t / tMax * bins)) : bins] += 1;
@@ -142,7 +146,7 @@ TEST(MltCellMedia, FreeFlightsHaveTheStatedDensity) {
         }
     }
     expected[bins] = double(fx.media->Transmittance(ray.o, ray(tMax)).Average()) * n;
-    test::Chi2Result chi = test::Chi2FromCounts(observed, expected, 1e-3);
+    test::Chi2Result chi = test::Chi2FromCounts(observed, expected, test::kCaseFalseAlarm);
     EXPECT_TRUE(chi.Passed()) << chi.details;
 }
 
@@ -152,54 +156,52 @@ TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {
     fx.ctx->settings.stratifyBootstrap = true;
     // b and its standard error from the per-sample sums (whole rounds of the 768 pixels;
     // the error of the sum over a round, as the pixels are strata).
-    const uint64_t n = 768 * 80;
+    const uint64_t n = 768 * 80, seed = test::Seed(21);
     std::vector<double> rounds(n / 768, 0.0);
     uint64_t rays = 0;
     for (uint64_t i = 0; i < n; ++i)
-        for (const StrategyResult& r : BootstrapSample(*fx.ctx, 21, i, &rays))
+        for (const StrategyResult& r : BootstrapSample(*fx.ctx, seed, i, &rays))
             rounds[i / 768] += r.weight * r.L.Luminance() / 768;
-    test::PixelMean bm = test::MeanOfRuns(rounds);
+    test::SampleMean bm = test::MeanOf(rounds);
     double b = bm.mean, bErr = bm.stdErr;
     ThreadPool pool(0);
-    Bootstrap bs = RunBootstrap(*fx.ctx, 21, n, pool, [] { return false; });
+    Bootstrap bs = RunBootstrap(*fx.ctx, seed, n, pool, [] { return false; });
     EXPECT_NEAR(bs.b, b, 1e-12 * b);  // the parallel run sums the same samples
-    Image direct = RenderDirect(*fx.ctx, 21, 1024, pool, &rays);
+    Image direct = RenderDirect(*fx.ctx, seed, 1024, pool, &rays);
+    // The direct part (1024 spp of the directly seen emitters) is taken as exact: the
+    // spread of its pixels is the image's content, not its error.
     double mlt = b + test::MeanOverPixels(direct).mean;
+    test::SampleMean mltMean{mlt, bErr, bm.n};
     // bdpt's image mean and its standard error over independent renders (the spread of
     // pixel values over the image says nothing about the error of its mean).
     std::vector<double> means;
-    for (int seed = 1; seed <= 12; ++seed) {
-        std::string render = R"(, "integrator": "bdpt", "spp": 16, "seed": )" + std::to_string(seed);
+    // 24 runs at 8 spp (12 at 16 before: the same work, t at more dof).
+    for (int run = 0; run < 24; ++run) {
+        std::string render = R"(, "integrator": "bdpt", "spp": 8, "seed": )" +
+                             std::to_string(test::Seed(100 + uint64_t(run)));
         means.push_back(test::MeanOverPixels(
             test::RenderSceneJson(test::Sized(scene, 32, 24, render)).image).mean);
     }
-    test::PixelMean m = test::MeanOfRuns(means);
-    double se = std::sqrt(bErr * bErr + m.stdErr * m.stdErr);
+    test::SampleMean m = test::MeanOf(means);
+    test::Family family(1);
+    test::TStat t = test::Welch(mltMean, m);
     std::printf("b = %.5f +- %.5f, direct %.5f, bdpt mean %.5f +- %.5f\n", b, bErr, mlt - b,
                 m.mean, m.stdErr);
-    EXPECT_NEAR(mlt, m.mean, 4 * se);
-    EXPECT_LT(4 * se, 0.02 * m.mean);  // the check has teeth
+    EXPECT_TRUE(family.Check(t)) << family.Describe(t);
+    const double se = std::hypot(mltMean.stdErr, m.stdErr);
+    EXPECT_LT(family.Critical(t.dof) * se, 0.02 * m.mean);  // the check has teeth
 }
 
-/// Mean, variance and the standard error of the variance (from the fourth central
-/// moment) of i.i.d. values.
-struct Spread {
-    double mean = 0, var = 0, varErr = 0;
-};
-
-Spread SpreadOf(const std::vector<double>& x) {
-    const double n = double(x.size());
-    Spread s;
-    for (double v : x) s.mean += v / n;
-    double m2 = 0, m4 = 0;
-    for (double v : x) {
-        const double d2 = (v - s.mean) * (v - s.mean);
-        m2 += d2 / n;
-        m4 += d2 * d2 / n;
+/// The variances of `batches` consecutive batches of x (each an unbiased estimate).
+std::vector<double> BatchVariances(const std::vector<double>& x, int batches) {
+    std::vector<double> v;
+    const size_t size = x.size() / size_t(batches);
+    for (int k = 0; k < batches; ++k) {
+        std::vector<double> batch(x.begin() + long(k * size), x.begin() + long((k + 1) * size));
+        test::SampleMean m = test::MeanOf(batch);
+        v.push_back(m.stdErr * m.stdErr * double(m.n));
     }
-    s.var = m2 * n / (n - 1);
-    s.varErr = std::sqrt(std::max(0.0, m4 - m2 * m2) / n);
-    return s;
+    return v;
 }
 
 /// One bdpt camera sample's share of the image mean, times the sample count: what goes
@@ -229,22 +231,24 @@ TEST(MltBootstrap, PerSampleVarianceMatchesBdpt) {
     const PdfTransmittance pdfT(*fx.scene);
     for (uint64_t i = 0; i < n; ++i) {
         double w = 0;
-        for (const StrategyResult& r : BootstrapSample(*fx.ctx, 3, i, &rays))
+        for (const StrategyResult& r : BootstrapSample(*fx.ctx, test::Seed(3), i, &rays))
             w += PoolWeight(r);
         boot.push_back(w);
         // The same pixel as bootstrap sample i (stratified), an independent stream.
-        Rng rng(HashSeed(4, 0x62647074, i));
+        Rng rng(HashSeed(test::Seed(4), 0x62647074, i));
         const int p = int(i % uint64_t(pixels));
         bdpt.push_back(BdptSampleValue(*fx.scene, pdfT, p % width, p / width, rng));
     }
-    const Spread b = SpreadOf(boot), d = SpreadOf(bdpt);
-    const double err = std::hypot(b.varErr, d.varErr);
-    std::printf(
-        "per-sample variance: bootstrap %.5f +- %.5f (mean %.5f), bdpt %.5f +- %.5f "
-        "(mean %.5f): ratio %.3f\n",
-        b.var, b.varErr, b.mean, d.var, d.varErr, d.mean, b.var / d.var);
-    EXPECT_NEAR(b.var, d.var, 4 * err);
-    EXPECT_LT(4 * err, 0.25 * d.var);  // resolves a difference of 25%
+    // 32 batches of 4096 samples: whole rounds of the stratified pixels each.
+    const test::SampleMean b = test::MeanOf(BatchVariances(boot, 32));
+    const test::SampleMean d = test::MeanOf(BatchVariances(bdpt, 32));
+    test::Family family(1);
+    const test::TStat t = test::Welch(b, d);
+    const double err = std::hypot(b.stdErr, d.stdErr);
+    std::printf("per-sample variance: bootstrap %.5f +- %.5f, bdpt %.5f +- %.5f: ratio %.3f\n",
+                b.mean, b.stdErr, d.mean, d.stdErr, b.mean / d.mean);
+    EXPECT_TRUE(family.Check(t)) << family.Describe(t);
+    EXPECT_LT(family.Critical(t.dof) * err, 0.25 * d.mean);  // resolves a difference of 25%
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 //   same sequence of path values;
 // - expected-value splatting deposits a total luminance of one per step, so the film
 //   sums to the number of steps (the integrator's scale b / steps relies on it);
-// - mutation choice follows the weights, among the mutations that apply to the path.
+// - mutation choice follows the weights, among the mutations that apply to the path
+//   (binomial counts of 40000 draws, normal limit). False-alarm rate: 2e-6 per test
+//   (Sidak over 1 comparison, and over the 8 types x paths of the second test).
 #include <gtest/gtest.h>
 
 #include "mlt/integrators/mlt/chain.h"
@@ -11,6 +13,7 @@
 #include "mlt/integrators/mlt/propagation_perturbation.h"
 #include "mlt/integrators/mlt/sensor_perturbation.h"
 #include "support/mlt_scenes.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -20,7 +23,7 @@ MutationWeights AllAvailable() { return {1, 1, 1, 1}; }
 TEST(MltChain, ReplayFromASavedStateReproducesThePathValues) {
     test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
     MutationSet mutations(AllAvailable());
-    std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 5, 2);
+    std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 5, test::Seed(2));
     ASSERT_FALSE(starts.empty());
     Chain chain(*fx.ctx, mutations, starts.back(), Rng(HashSeed(4, 5)));
     for (int i = 0; i < 300; ++i) chain.Step(nullptr);
@@ -46,7 +49,7 @@ TEST(MltChain, ReplayFromASavedStateReproducesThePathValues) {
 TEST(MltChain, SplatsSumToTheNumberOfSteps) {
     test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
     MutationSet mutations(AllAvailable());
-    std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 3, 8);
+    std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 3, test::Seed(8));
     ASSERT_FALSE(starts.empty());
     Chain chain(*fx.ctx, mutations, starts[0], Rng(HashSeed(9)));
     SplatBuffer splats(32, 24);
@@ -68,9 +71,11 @@ TEST(MltChain, MutationsAreChosenByWeight) {
     EXPECT_DOUBLE_EQ(set.Probability(MutationType::Bidirectional), 0.75);
     EXPECT_DOUBLE_EQ(set.Probability(MutationType::Light), 0);
     int counts[kMutationTypes] = {};
-    Rng rng(1);
+    Rng rng(test::Seed(1));
     for (int i = 0; i < 40000; ++i) ++counts[int(set.Choose(rng.Uniform()).Type())];
-    EXPECT_NEAR(counts[0] / 40000.0, 0.75, 4 * std::sqrt(0.75 * 0.25 / 40000));
+    test::Family family(1);
+    const double z = (counts[0] / 40000.0 - 0.75) / std::sqrt(0.75 * 0.25 / 40000);
+    EXPECT_TRUE(family.CheckNormal(z)) << family.Describe({z, HUGE_VAL});
     EXPECT_EQ(counts[2] + counts[3], 0);
 }
 
@@ -79,16 +84,17 @@ TEST(MltChain, MutationsAreChosenByWeight) {
 TEST(MltChain, MutationsAreChosenAmongThoseThatApply) {
     test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
     MutationSet set({2, 1, 1, 4});
-    std::vector<MltPath> paths = test::BootstrapPaths(*fx.ctx, 7, 64);
+    std::vector<MltPath> paths = test::BootstrapPaths(*fx.ctx, 7, test::Seed(64));
     const MltPath* surface = nullptr;
     const MltPath* medium = nullptr;
     for (const MltPath& x : paths)
         (PropagationPerturbation::Applies(x) ? medium : surface) = &x;
     ASSERT_TRUE(surface && medium);
+    test::Family family(2 * kMutationTypes);
     for (const MltPath* x : {surface, medium}) {
         const int n = 40000;
         int counts[kMutationTypes] = {};
-        Rng rng(11);
+        Rng rng(test::Seed(11));
         for (int i = 0; i < n; ++i) {
             const Mutation* m = set.Choose(rng.Uniform(), *x);
             ASSERT_NE(m, nullptr);
@@ -98,8 +104,14 @@ TEST(MltChain, MutationsAreChosenAmongThoseThatApply) {
         for (int t = 0; t < kMutationTypes; ++t) {
             const double p = set.Probability(MutationType(t), *x);
             total += p;
-            EXPECT_NEAR(counts[t] / double(n), p, 4 * std::sqrt(p * (1 - p) / n) + 1e-12)
-                << "type " << t << (x == surface ? " surface path" : " medium path");
+            const char* what = x == surface ? " surface path" : " medium path";
+            if (p == 0 || p == 1) {
+                EXPECT_EQ(counts[t], p * n) << "type " << t << what;
+                continue;
+            }
+            const double z = (counts[t] / double(n) - p) / std::sqrt(p * (1 - p) / n);
+            EXPECT_TRUE(family.CheckNormal(z)) << "type " << t << what << ": "
+                                               << family.Describe({z, HUGE_VAL});
         }
         EXPECT_NEAR(total, 1, 1e-12);
     }

@@ -7,6 +7,8 @@
 //   Proposals that leave the window, fail, or land where f = 0 form the decline cell;
 // - detailed balance on sampled pairs in the fog and VDB boxes with glass and a mirror
 //   (singular chains before the eye, and after the light), with T evaluated afresh.
+// False-alarm rate: 2e-6 per chi-square test (one per case, kCaseFalseAlarm); the
+// detailed-balance cases are identities on sampled pairs (1e-9 relative), not tests.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "support/chi2.h"
 #include "support/mlt_scenes.h"
 #include "support/paths.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -34,7 +37,7 @@ const char* kFloor = R"({
 
 /// A bootstrap path light - x_1 - eye with x_1 on the floor (or in the fog).
 MltPath ThreeVertexPath(const MltContext& ctx, bool medium) {
-    for (const MltPath& x : test::BootstrapPaths(ctx, 400, 5))
+    for (const MltPath& x : test::BootstrapPaths(ctx, 400, test::Seed(5)))
         if (x.Vertices() == 3 && (x.v[1].type == VertexType::Medium) == medium) {
             // Away from the image border, so that most perturbations stay in the image.
             Vec2 p = x.pRaster;
@@ -52,6 +55,8 @@ void Check(const test::PointSampler& sample, const test::PointPdf& pdf, Vec2 lo,
     o.hi = hi;
     o.xRes = o.yRes = res;
     o.sampleCount = 200000;
+    o.alpha = test::kCaseFalseAlarm;
+    o.seed = test::Seed(o.seed);
     test::Chi2Result r = test::RectChi2Test(sample, pdf, o);
     EXPECT_TRUE(r.Passed()) << r.details;
     std::printf("%s\n", r.summary.c_str());
@@ -175,6 +180,8 @@ TEST(MltPropagationPerturbation, DistancesHaveTheStatedDensity) {
     o.xRes = 60;
     o.yRes = 1;
     o.sampleCount = 200000;
+    o.alpha = test::kCaseFalseAlarm;
+    o.seed = test::Seed(o.seed);
     test::Chi2Result res = test::RectChi2Test(sample, pdf, o);
     EXPECT_TRUE(res.Passed()) << res.details;
     std::printf("%s\n", res.summary.c_str());
@@ -206,7 +213,7 @@ const char* kMirror = R"({
 
 /// A path with a floor vertex and a mirror vertex (indices `floor`, `mirror`).
 MltPath MirrorPath(const MltContext& ctx, int floor, int mirror) {
-    for (const MltPath& x : test::BootstrapPaths(ctx, 3000, 9))
+    for (const MltPath& x : test::BootstrapPaths(ctx, 3000, test::Seed(9)))
         if (x.Vertices() == 4 && x.v[size_t(floor)].ng.y > 0.5f && x.v[size_t(mirror)].delta) {
             Vec2 p = x.pRaster;
             if (p.x > 16 && p.x < 48 && p.y > 12 && p.y < 36) return x;
@@ -281,12 +288,12 @@ TEST(MltLightPerturbation, ProposalsHaveTheStatedDensityThroughAMirror) {
 
 /// f(x) T(x->y) a(x->y) = f(y) T(y->x) a(y->x) on proposals from bootstrap paths.
 void CheckDetailedBalance(const test::MltFixture& fx, const Mutation& m, int minPairs) {
-    Rng rng(23);
+    Rng rng(test::Seed(23));
     uint64_t rays = 0;
     Sampler s{*fx.ctx, rng, rays};
     int pairs = 0, accepted = 0;
     double worst = 0;
-    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 600, 13)) {
+    for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 600, test::Seed(13))) {
         for (int k = 0; k < 20; ++k) {
             std::optional<Proposal> p = m.Propose(s, x);
             if (!p) continue;
