@@ -15,6 +15,7 @@
 #include "mlt/media/isotropic_phase.h"
 #include "mlt/media/vdb_generate.h"
 #include "support/paths.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -97,7 +98,7 @@ void ExpectTrilinearMatches(const TestGrid& g, const Transform& sceneTransform,
     p.sigmaSMul = RGB(0.9f, 0.8f, 0.7f);
     const auto m = VdbMedium::Load(p);
     const Transform worldFromIndex = sceneTransform * g.gridTransform;
-    Rng rng(7);
+    Rng rng(test::Seed(7));
     int nonZero = 0;
     for (int n = 0; n < 4000; ++n) {
         const Vec3 x = RandomPoint(rng, Grown(m->Bounds(), 0.1f));
@@ -200,7 +201,7 @@ size_t CheckSpans(const Medium& m, const Ray& ray, float tMin, float tMax) {
 
 /// Random rays through (and around) the medium, non-unit directions.
 void CheckRandomRays(const Medium& m, uint64_t seed, int rays) {
-    Rng rng(seed);
+    Rng rng(test::Seed(seed));
     const AABB box = Grown(m.Bounds(), 0.3f);
     for (int r = 0; r < rays; ++r) {
         const Vec3 o = RandomPoint(rng, box), target = RandomPoint(rng, m.Bounds());

@@ -13,6 +13,7 @@
 #include "mlt/media/vdb_file.h"
 #include "mlt/media/vdb_medium.h"
 #include "support/paths.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -67,7 +68,7 @@ TEST(VdbRealAssets, SmokeLoadsWithFiniteValuesAndValidSpans) {
     // The support is one voxel wider than the voxel-centre box of the README.
     EXPECT_NEAR(m->Bounds().lo.x, -33.6f - 0.476f, 0.07f);
     EXPECT_NEAR(m->Bounds().hi.y, 93.1f + 0.476f, 0.07f);
-    Rng rng(3);
+    Rng rng(test::Seed(3));
     float maxSigma = 0;
     for (int n = 0; n < 100000; ++n) {
         const MediumCoefficients c = m->At(RandomPoint(rng, m->Bounds()));
