@@ -102,12 +102,13 @@ TEST(BdptFurnace, DenseForwardSchlickMixWithDeltaTracking) {
 
 // Density scale 2 (pt's test has 6, where bdpt's per-sample deviation is three times
 // larger and a 1% check would take a minute). 32 runs of 16 x 16 at 8 spp per marcher
-// (64 x 64 at 16 before, the same work): these resolve 1.4 to 1.7%, checked at 2.5%.
+// (64 x 64 at 16 before, the same work): these resolve 1.4 to 2.8% over MLT_TEST_SEED
+// 0 to 5 (the standard error over 32 runs is itself noisy), checked at 4%.
 TEST(BdptFurnace, VdbGridWithEveryStrategy) {
     const std::string medium = test::NoiseVdbMedium(test::TempDir("bdpt-vdb-furnace"), 2);
     test::Family family(4);
     for (const char* method : {"equidistant", "stratified", "random_offset", "delta"})
-        CheckMediumFurnace(family, medium, method, 16, 8, 0.025);
+        CheckMediumFurnace(family, medium, method, 16, 8, 0.04);
 }
 
 /// kRuns slab renders at 16 x 16 pixels and spp samples; the slack of 0.2% is the

@@ -84,7 +84,7 @@ TEST(MltChain, MutationsAreChosenByWeight) {
 TEST(MltChain, MutationsAreChosenAmongThoseThatApply) {
     test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
     MutationSet set({2, 1, 1, 4});
-    std::vector<MltPath> paths = test::BootstrapPaths(*fx.ctx, 7, test::Seed(64));
+    std::vector<MltPath> paths = test::BootstrapPaths(*fx.ctx, 64, test::Seed(64));
     const MltPath* surface = nullptr;
     const MltPath* medium = nullptr;
     for (const MltPath& x : paths)
