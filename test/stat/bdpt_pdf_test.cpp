@@ -16,7 +16,9 @@
 #include <iostream>
 #include <map>
 
+#include "mlt/core/math.h"
 #include "mlt/lights/lights.h"
+#include "mlt/materials/dielectric.h"
 #include "mlt/path/connect.h"
 #include "mlt/path/measurement.h"
 #include "mlt/scene/scene_parser.h"
@@ -183,9 +185,19 @@ class BruteForce {
         // A singular lobe: its probability, found by sampling each lobe.
         for (float uLobe : {0.0f, kOneMinusEpsilon}) {
             auto bs = v.bsdf->Sample(woL, uLobe, Vec2(0.5f, 0.5f), mode);
-            if (bs && bs->wi.z * wiL.z > 0) return bs->pdf;
+            if (bs && bs->wi.z * wiL.z > 0)
+                return bs->pdf * LightSideJacobian(v, woL, wiL, mode);
         }
         return 0;
+    }
+    /// A light-side refraction samples w_E = wi from w_L = wo: its delta in w_E is
+    /// J = (eta_E / eta_L)^2 |cos_E| / |cos_L| deltas in w_L, the measure of f.
+    static double LightSideJacobian(const Vertex& v, const Vec3& woL, const Vec3& wiL,
+                                    TransportMode mode) {
+        auto* glass = dynamic_cast<const Dielectric*>(v.bsdf);
+        if (!glass || mode != TransportMode::Importance || woL.z * wiL.z >= 0) return 1;
+        double etaE = wiL.z > 0 ? 1 : glass->Ior(), etaL = woL.z > 0 ? 1 : glass->Ior();
+        return Sqr(etaE / etaL) * std::abs(wiL.z) / std::abs(woL.z);
     }
     const Scene& scene_;
     std::vector<MediumBox> media_;

@@ -14,6 +14,7 @@ constexpr Named kFaults[] = {
     {Fault::MltTransmittance, "mlt-transmittance"},
     {Fault::PtTransmittance, "pt-transmittance"},
     {Fault::SensorJacobian, "sensor-jacobian"},
+    {Fault::WrongRefractionJacobian, "refraction-jacobian"},
 };
 
 Fault ReadFault() {

@@ -11,8 +11,11 @@ RGB EmissionFactor(const Vertex& lv, const Vertex& next) {
 
 RGB ScatterFactor(const Scene& scene, const Vertex& v, const Vertex& towardLight,
                   const Vertex& towardCamera) {
-    if (v.delta) return v.fDelta;
     Vec3 wo = DirectionTo(v, towardCamera), wi = DirectionTo(v, towardLight);
+    if (v.delta) {
+        std::optional<BsdfSample> bs = SingularLobe(v, wo, wi, TransportMode::Radiance);
+        return bs ? bs->f : RGB(0);
+    }
     if (v.type == VertexType::Medium) return scene.Media().ScatterEval(v.mp, wo, wi);
     if (v.type != VertexType::Surface || !v.bsdf) return RGB(0);
     return v.bsdf->Eval(v.frame.ToLocal(wo), v.frame.ToLocal(wi),

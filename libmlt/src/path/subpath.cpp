@@ -151,14 +151,17 @@ void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* 
     TransportMode adjoint = mode == TransportMode::Radiance ? TransportMode::Importance
                                                             : TransportMode::Radiance;
     if (mid.delta) {
-        // Each way with its own Fresnel term (equal in exact arithmetic).
+        // Each way with its own Fresnel term (equal in exact arithmetic), light-side
+        // densities through a refraction times J (SingularLobeDensity).
+        double fwd = mid.deltaPdf;
         if (back) {
             Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
             mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
-            back->pdfRev = ConvertDensity(SingularLobePdf(mid, toNew, toBack, adjoint),
+            fwd = SingularLobeDensity(mid, toBack, toNew, mode);
+            back->pdfRev = ConvertDensity(SingularLobeDensity(mid, toNew, toBack, adjoint),
                                           mid, *back, mid.T);
         }
-        v.pdfFwd = ConvertDensity(mid.deltaPdf, mid, v, v.T);
+        v.pdfFwd = ConvertDensity(fwd, mid, v, v.T);
         return;
     }
     v.pdfFwd = PdfTo(scene, mid, back, v, v.T, mode);

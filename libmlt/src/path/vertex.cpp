@@ -1,5 +1,6 @@
 #include "mlt/path/vertex.h"
 
+#include "mlt/core/fault.h"
 #include "mlt/core/math.h"
 
 namespace mlt {
@@ -84,16 +85,44 @@ double ScatterPdf(const Scene& scene, const Vertex& v, const Vec3& wo, const Vec
 
 }  // namespace
 
-float SingularLobePdf(const Vertex& v, const Vec3& wo, const Vec3& wi,
-                      TransportMode mode) {
+std::optional<BsdfSample> SingularLobe(const Vertex& v, const Vec3& wo, const Vec3& wi,
+                                       TransportMode mode) {
     Vec3 woLocal = v.frame.ToLocal(wo), wiLocal = v.frame.ToLocal(wi);
     // uLobe = 0 takes the first lobe (reflection), the largest uLobe the last one.
     for (float uLobe : {0.0f, kOneMinusEpsilon}) {
         std::optional<BsdfSample> bs =
             v.bsdf->Sample(woLocal, uLobe, Vec2(0.5f, 0.5f), mode);
-        if (bs && bs->wi.z * wiLocal.z > 0) return bs->pdf;
+        if (bs && bs->wi.z * wiLocal.z > 0) return bs;
     }
-    return 0;
+    return std::nullopt;
+}
+
+float SingularLobePdf(const Vertex& v, const Vec3& wo, const Vec3& wi,
+                      TransportMode mode) {
+    std::optional<BsdfSample> bs = SingularLobe(v, wo, wi, mode);
+    return bs ? bs->pdf : 0.0f;
+}
+
+double RefractionJacobian(const Vertex& v, const Vec3& towardLight,
+                          const Vec3& towardCamera) {
+    std::optional<BsdfSample> r =
+        SingularLobe(v, towardCamera, towardLight, TransportMode::Radiance);
+    if (!r || !r->transmission) return 1;  // reflection: the same measure both ways
+    if (FaultActive(Fault::WrongRefractionJacobian)) return 1;
+    // The same lobe in importance mode lacks only radiance's 1 / eta^2 = (eta_E/eta_L)^2.
+    std::optional<BsdfSample> i =
+        SingularLobe(v, towardCamera, towardLight, TransportMode::Importance);
+    if (!i || !(i->f.Average() > 0)) return 0;
+    const double eta2 = double(r->f.Average()) / double(i->f.Average());
+    const Vec3 wE = v.frame.ToLocal(towardCamera), wL = v.frame.ToLocal(towardLight);
+    return eta2 * std::abs(double(wE.z)) / std::abs(double(wL.z));
+}
+
+double SingularLobeDensity(const Vertex& v, const Vec3& wo, const Vec3& wi,
+                           TransportMode mode) {
+    double p = SingularLobePdf(v, wo, wi, mode);
+    if (mode == TransportMode::Importance && p > 0) p *= RefractionJacobian(v, wo, wi);
+    return p;
 }
 
 double PdfTo(const Scene& scene, const Vertex& v, const Vertex* prev, const Vertex& next,

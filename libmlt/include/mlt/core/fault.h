@@ -20,6 +20,11 @@ enum class Fault {
     /// The sensor perturbation's T(x -> y) leaves out the camera's raster-to-solid-angle
     /// Jacobian (the ray density at y's image point): "sensor-jacobian".
     SensorJacobian,
+    /// Delta refractions enter light-side densities (bdpt's MIS, FullPathDensities, the
+    /// light perturbation's T) with their lobe probability alone, without the Jacobian
+    /// J = (eta_E / eta_L)^2 |cos_E| / |cos_L| that puts them in f's measure
+    /// (path/vertex.h: RefractionJacobian): "refraction-jacobian".
+    WrongRefractionJacobian,
 };
 
 /// The fault named by MLT_TEST_FAULT (None when unset or unknown).

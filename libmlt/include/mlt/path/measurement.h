@@ -7,9 +7,12 @@
 /// with the generalised geometry term (cosine 1 at medium vertices, no distance factor
 /// towards a light at infinity), sigma_s f_p at medium vertices and transmittance on
 /// every edge. Vertices are ordered from the light (x0) to the camera (x_k).
-/// Singular vertices contribute their lobe's sampled value (Vertex::fDelta), matching
-/// the lobe-probability densities of path/vertex.h, so f(x) / p(x) equals a subpath's
-/// throughput. BDPT's connections are made of the same factors (path/connect.h).
+/// Singular vertices contribute their lobe's value in radiance mode, a delta in the
+/// light-side direction w_L, evaluated from the vertex's directions (whichever walk made
+/// the vertex): f is a function of the path alone, in one measure. The densities of
+/// path/vertex.h are in that measure (light-side ones through refractions times J), so
+/// f(x) / p(x) equals either subpath's throughput (docs/mlt.md, "Refraction"). BDPT's
+/// connections are made of the same factors (path/connect.h).
 
 #include <functional>
 #include <vector>
@@ -25,7 +28,8 @@ using EdgeTransmittance = std::function<RGB(const Vertex& a, const Vertex& b)>;
 /// `next`.
 RGB EmissionFactor(const Vertex& light, const Vertex& next);
 /// The scattering factor at `v` in the radiance sense: light arrives from `towardLight`
-/// and leaves towards `towardCamera`. f_s on surfaces, sigma_s f_p in media.
+/// and leaves towards `towardCamera`. f_s on surfaces, sigma_s f_p in media, the
+/// radiance-mode lobe value (BsdfSample::f) at singular vertices.
 RGB ScatterFactor(const Scene& scene, const Vertex& v, const Vertex& towardLight,
                   const Vertex& towardCamera);
 /// We(x_k-1 -> x_k): the importance the eye receives from `prev`.

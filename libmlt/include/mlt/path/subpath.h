@@ -79,7 +79,8 @@ bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng);
 /// After a vertex is appended to `path`: pdfFwd of the new vertex, and pdfRev of the one
 /// two back (sampled from the middle one coming from the new one), using the edges'
 /// Vertex::T. Singular scattering counts its lobe probability both ways, each with its
-/// own Fresnel term (equal in exact arithmetic).
+/// own Fresnel term (equal in exact arithmetic), the light side's through a refraction
+/// times J (path/vertex.h: SingularLobeDensity).
 void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* path);
 
 }  // namespace mlt

@@ -8,8 +8,10 @@
 /// transmittance T has density avg(sigma_t T), reaching a surface (or passing to
 /// infinity) has probability avg(T), channel averages as MediaSet's free flights use
 /// (FreeFlight::pdf of the marching strategies). Singular (delta) scattering contributes
-/// its lobe probability as its directional density, in both directions (Fresnel terms
-/// are symmetric), so density ratios keep the geometric factors of the glossy limit.
+/// its lobe probability as its directional density, against a delta in the light-side
+/// direction w_L as f(x) has it (path/measurement.h): a light-side walk samples the
+/// camera-side direction w_E, so its density through a refraction is the lobe
+/// probability times J = dw_L / dw_E (SingularLobeDensity). Reflections need no factor.
 
 #include <cstdint>
 #include <ostream>
@@ -38,7 +40,10 @@ struct Vertex {
         false;           ///< a light vertex at infinity (sun, environment, escaped ray)
     Vec3 wInf;           ///< at infinity: unit direction in which the light travels
     bool delta = false;  ///< scattered by a singular lobe: no connection here
-    RGB fDelta;          ///< delta vertices: the lobe's BsdfSample::f (radiance sense)
+    /// Delta vertices: the lobe's BsdfSample::f in the mode of the walk that sampled it
+    /// (importance sense on light subpaths; diagnostics only: f(x) evaluates the lobe
+    /// in radiance mode from the vertex's directions, path/measurement.h).
+    RGB fDelta;
     float deltaPdf = 0;  ///< delta vertices: the lobe's probability
     RGB beta;            ///< subpath throughput up to this vertex (its own density in)
     RGB T{1};            ///< transmittance, for densities, of the edge from the
@@ -81,11 +86,26 @@ double PropagationDensity(const Vertex& to, const RGB& T);
 /// when `to` is a delta light.
 double ConvertDensity(double pdfDir, const Vertex& from, const Vertex& to, const RGB& T);
 
-/// Probability of the singular lobe of the surface vertex `v` that scatters the unit
-/// world direction wo into wi (the lobe on wi's side): Fresnel reflectance or
-/// transmittance for glass, 1 for a mirror; 0 when no lobe goes that way.
+/// The singular lobe of the surface vertex `v` that scatters the unit world direction
+/// wo into wi (the lobe on wi's side), as Bsdf::Sample gives it in `mode`; empty when
+/// no lobe goes that way.
+std::optional<BsdfSample> SingularLobe(const Vertex& v, const Vec3& wo, const Vec3& wi,
+                                       TransportMode mode);
+/// Probability of that lobe: Fresnel reflectance or transmittance for glass, 1 for a
+/// mirror; 0 when no lobe goes that way.
 float SingularLobePdf(const Vertex& v, const Vec3& wo, const Vec3& wi,
                       TransportMode mode);
+/// J = (eta_E / eta_L)^2 |cos_E| / |cos_L| = dw_L / dw_E at a singular refraction
+/// between the unit directions towards the light (w_L) and the camera (w_E), the eta
+/// ratio from the lobe's values in radiance and importance mode for the same w_E;
+/// exactly 1 for a reflection. A delta in w_E is J deltas in w_L (docs/mlt.md).
+double RefractionJacobian(const Vertex& v, const Vec3& towardLight,
+                          const Vec3& towardCamera);
+/// The directional density of the singular lobe from wo into wi in f's measure (a
+/// delta in the light-side direction, path/measurement.h): SingularLobePdf in radiance
+/// mode; in importance mode (wo towards the light) times RefractionJacobian.
+double SingularLobeDensity(const Vertex& v, const Vec3& wo, const Vec3& wi,
+                           TransportMode mode);
 /// Density with which `v` (reached from `prev`; null for the first vertex of a
 /// subpath) samples `next` through an edge of transmittance T: the camera's ray
 /// density, a light's emission density, a BSDF or phase density; `mode` says which

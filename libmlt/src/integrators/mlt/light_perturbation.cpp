@@ -86,7 +86,8 @@ double LightPerturbation::Transition(const MltContext& ctx, const MltPath& x,
     AngleRange(ctx, &lo, &hi);
     double p = PerturbationSizePdf(theta, lo, hi) / (2 * M_PI * std::sin(theta));
     if (!(p > 0)) return 0;
-    return p * GeometricDensity(y.v, j + 1, k - 1, +1);
+    return p * GeometricDensity(y.v, j + 1, k - 1, +1) *
+           RefractionJacobians(y.v, j + 1, k - 2);
 }
 
 }  // namespace mlt

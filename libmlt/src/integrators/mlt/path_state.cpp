@@ -87,11 +87,13 @@ void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad) {
 namespace {
 
 /// Density of `to`, sampled at `at` (reached from `from`) by a walk in `mode`, through
-/// an edge of transmittance T: singular lobes by their probability (path/vertex.h).
+/// an edge of transmittance T: singular lobes by their probability, light-side ones
+/// through a refraction times J (path/vertex.h: SingularLobeDensity).
 double WalkDensity(const Scene& scene, const Vertex& at, const Vertex& from,
                    const Vertex& to, const RGB& T, TransportMode mode) {
     if (at.delta) {
-        float lobe = SingularLobePdf(at, DirectionTo(at, from), DirectionTo(at, to), mode);
+        double lobe =
+            SingularLobeDensity(at, DirectionTo(at, from), DirectionTo(at, to), mode);
         return ConvertDensity(lobe, at, to, T);
     }
     return PdfTo(scene, at, &from, to, T, mode);

@@ -95,6 +95,17 @@ double GeometricDensity(const std::vector<Vertex>& v, int first, int last, int s
     return p;
 }
 
+double RefractionJacobians(const std::vector<Vertex>& v, int first, int last) {
+    double J = 1;
+    for (int i = first; i <= last; ++i) {
+        const Vertex& at = v[size_t(i)];
+        if (at.delta)
+            J *= RefractionJacobian(at, DirectionTo(at, v[size_t(i - 1)]),
+                                    DirectionTo(at, v[size_t(i + 1)]));
+    }
+    return J;
+}
+
 std::vector<RetraceStep> RetraceSteps(const MltPath& x, int first, int last, int step) {
     std::vector<RetraceStep> steps;
     for (int i = first;; i += step) {

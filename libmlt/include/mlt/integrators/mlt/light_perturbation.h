@@ -9,10 +9,12 @@
 /// eye (a new image point).
 ///
 /// Transition density, with respect to the measure of the regenerated vertices (area
-/// at surfaces, area on the sphere of the kept distance at a medium vertex): the
-/// direction has solid-angle density p(theta) / (2 pi sin theta), symmetric in x and
-/// y, and the retrace has Jacobian GeometricDensity, so
-///   T(x -> y) = p(theta) / (2 pi sin theta) * prod |cos| / d^2 (y_j+1 .. y_k-1).
+/// at surfaces, area on the sphere of the kept distance at a medium vertex; at singular
+/// vertices f's deltas in the light-side directions): the direction has solid-angle
+/// density p(theta) / (2 pi sin theta), symmetric in x and y, and the retrace has
+/// Jacobian GeometricDensity times J at each refraction (RefractionJacobians), so
+///   T(x -> y) = p(theta) / (2 pi sin theta) * prod |cos| / d^2 (y_j+1 .. y_k-1)
+///               * prod J (refractions among y_j+1 .. y_k-2).
 
 #include "mlt/integrators/mlt/mutation.h"
 

@@ -68,8 +68,8 @@ std::ostream& operator<<(std::ostream& os, const MltPath& x);
 /// Sets color, luminance and pRaster of a path whose vertices and edge transmittances
 /// are set, with f from path/measurement.h's factors multiplied in double (luminance 0
 /// when the eye does not see v[k-1], or when f is not finite: `bad`, and the calling
-/// thread's NonFiniteContributions(), then count it). Delta vertices must carry their
-/// lobe's fDelta.
+/// thread's NonFiniteContributions(), then count it). Delta vertices need only their
+/// flag: their lobe is evaluated in radiance mode from the path (path/measurement.h).
 void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad = nullptr);
 /// How many NaN or infinite contributions EvaluatePath has rejected on this thread (a
 /// chain reads it before and after each step: a chain runs on one thread throughout).
@@ -77,8 +77,8 @@ uint64_t NonFiniteContributions();
 
 /// The densities pL[i] (x_i sampled from x_i-1, x_i-2: light side) and pE[i] (from
 /// x_i+1, x_i+2: eye side) of every vertex, in area or volume measure with propagation,
-/// as path/vertex.h states them and the walks of integrators/mlt/walk.h sample them;
-/// delta[i] marks singular vertices. pL of the eye and pE of a delta light are 0.
+/// as path/vertex.h states them and the walks of integrators/mlt/walk.h sample them
+/// (pL through a refraction times J, in f's measure); delta[i] marks singular vertices. pL of the eye and pE of a delta light are 0.
 PathDensities FullPathDensities(const Scene& scene, const MltPath& x);
 
 /// Whether two vertices are the same point of path space: bitwise equal positions and

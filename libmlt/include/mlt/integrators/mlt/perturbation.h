@@ -11,8 +11,10 @@
 /// regenerated vertices; its Jacobian, with respect to the path-space measure of the
 /// regenerated vertices (delta factors dropped as path/vertex.h does), is the product
 /// over them of |cos| / d^2 (1 / d^2 at a medium vertex, whose distance the retrace
-/// keeps), GeometricDensity below. No propagation or lobe probability enters: the
-/// retrace samples neither.
+/// keeps), GeometricDensity below, for a retrace from the eye; a retrace towards the
+/// eye drops deltas in the camera-side directions, and its refractions take J each
+/// (RefractionJacobians). No propagation or lobe probability enters: the retrace
+/// samples neither.
 
 #include <optional>
 #include <vector>
@@ -52,6 +54,12 @@ std::optional<Retraced> Retrace(const Sampler& s, const Vertex& origin, Vec3 w,
 /// prod over the vertices v[first], v[first + step], ..., v[last] of |cos| / d^2 at
 /// each, d the distance from its predecessor v[i - step] (step = +1 or -1).
 double GeometricDensity(const std::vector<Vertex>& v, int first, int last, int step);
+
+/// prod of RefractionJacobian (path/vertex.h) over the singular vertices among
+/// v[first .. last] of a path ordered light to eye: what turns the density of a retrace
+/// towards the eye (deltas in the camera-side directions) into f's measure (deltas in
+/// the light-side directions). 1 without refractions.
+double RefractionJacobians(const std::vector<Vertex>& v, int first, int last);
 
 /// The retrace steps for x.v[first], x.v[first + step], ..., x.v[last], each reached
 /// from x.v[i - step].
