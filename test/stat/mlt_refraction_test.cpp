@@ -144,7 +144,8 @@ double RatioFresh(const Scene& scene, const MltPath& x, const MltPath& y) {
 
 /// Paths light - S - S - floor - eye from the bootstrap's strategies: `fromLight` light
 /// tracing (t = 1), else s = 0 (the eye subpath reaches the light).
-std::vector<MltPath> Paths(const MltContext& ctx, bool fromLight, int count, uint64_t seed) {
+std::vector<MltPath> Paths(const MltContext& ctx, bool fromLight, int count,
+                           uint64_t seed) {
     std::vector<MltPath> paths;
     uint64_t rays = 0;
     for (uint64_t i = 0; int(paths.size()) < count && i < 400000; ++i)
@@ -169,8 +170,8 @@ struct Balance {
 };
 
 /// The code's ratio against the independent one on proposals of `m` from `paths`.
-Balance Check(const test::MltFixture& fx, const Mutation& m, const std::vector<MltPath>& paths,
-              bool fresh, uint64_t seed) {
+Balance Check(const test::MltFixture& fx, const Mutation& m,
+              const std::vector<MltPath>& paths, bool fresh, uint64_t seed) {
     Rng rng(seed);
     uint64_t rays = 0;
     Sampler s{*fx.ctx, rng, rays};
@@ -179,7 +180,8 @@ Balance Check(const test::MltFixture& fx, const Mutation& m, const std::vector<M
     for (const MltPath& x : paths)
         for (int k = 0; k < (fresh ? 2000 : 10); ++k) {
             std::optional<Proposal> p = m.Propose(s, x);
-            if (!p || !TwoRefractions(p->y) || (fresh && !SharesOnlyTheEye(x, p->y))) continue;
+            if (!p || !TwoRefractions(p->y)) continue;
+            if (fresh && !SharesOnlyTheEye(x, p->y)) continue;
             double code = p->y.luminance * m.Transition(*fx.ctx, p->y, x) /
                           (x.luminance * m.Transition(*fx.ctx, x, p->y));
             double indep = fresh ? RatioFresh(scene, x, p->y) : RatioLight(scene, x, p->y);

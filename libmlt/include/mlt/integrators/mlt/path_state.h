@@ -78,7 +78,8 @@ uint64_t NonFiniteContributions();
 /// The densities pL[i] (x_i sampled from x_i-1, x_i-2: light side) and pE[i] (from
 /// x_i+1, x_i+2: eye side) of every vertex, in area or volume measure with propagation,
 /// as path/vertex.h states them and the walks of integrators/mlt/walk.h sample them
-/// (pL through a refraction times J, in f's measure); delta[i] marks singular vertices. pL of the eye and pE of a delta light are 0.
+/// (pL through a refraction times J, in f's measure); delta[i] marks singular vertices.
+/// pL of the eye and pE of a delta light are 0.
 PathDensities FullPathDensities(const Scene& scene, const MltPath& x);
 
 /// Whether two vertices are the same point of path space: bitwise equal positions and
