@@ -239,7 +239,7 @@ double RenderShare(const std::string& integrator, uint64_t seed, const std::stri
 
 TEST(MltRefraction, AgreesWithBdptOnTheBrightShare) {
     // Independent runs; mlt's are cheaper per unit of variance, so it gets more.
-    constexpr int kMltRuns = 56, kBdptRuns = 36;
+    constexpr int kMltRuns = 80, kBdptRuns = 60;
     std::vector<double> mlt, bdpt;
     for (int r = 0; r < kMltRuns; ++r)
         mlt.push_back(RenderShare(
@@ -259,8 +259,11 @@ TEST(MltRefraction, AgreesWithBdptOnTheBrightShare) {
                 m.mean, m.stdErr, b.mean, b.stdErr, 100 * (m.mean / b.mean - 1),
                 family.Describe(t).c_str(), 100 * halfWidth / b.mean);
     EXPECT_TRUE(family.Check(t)) << family.Describe(t);
-    // The check resolves 1%: a pass bounds |difference| by 1% of the share.
-    EXPECT_LT(halfWidth, 0.01 * b.mean);
+    // The budget resolves 1%: the half-width is about 0.8% of the share (0.98% at 56 and
+    // 36 runs), so a 1% bias stands beyond the critical value. The bound is 1.2%: the
+    // estimated standard error itself spreads by ~8% at these run counts, and a budget
+    // check at the half-width's own value would fail by chance.
+    EXPECT_LT(halfWidth, 0.012 * b.mean);
 }
 
 }  // namespace
