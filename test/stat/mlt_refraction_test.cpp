@@ -25,6 +25,7 @@
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/integrators/mlt/mutations.h"
 #include "mlt/scene/scene_parser.h"
+#include "support/block_stats.h"
 #include "support/mlt_scenes.h"
 #include "support/stat_rule.h"
 
@@ -218,14 +219,7 @@ constexpr int kSize = 16;
 
 /// The share of the image's luminance in its bright half (the columns nearer the light).
 double BrightShare(const Image& img) {
-    double bright = 0, all = 0;
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
-            double l = img.at(x, y).Luminance();
-            all += l;
-            if (x >= img.width / 2) bright += l;
-        }
-    return all > 0 ? bright / all : 0;
+    return test::LuminanceShare(img, [&](int x, int) { return x >= img.width / 2; });
 }
 
 double RenderShare(const std::string& integrator, uint64_t seed, const std::string& keys) {

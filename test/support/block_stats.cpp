@@ -25,17 +25,22 @@ std::vector<double> BlockMeans(const Image& img) {
     return sum;
 }
 
-double CentreShare(const Image& img) {
-    double centre = 0, total = 0;
+double LuminanceShare(const Image& img, const std::function<bool(int x, int y)>& inRegion) {
+    double part = 0, total = 0;
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
             double l = img.at(x, y).Luminance();
             total += l;
-            if (4 * x >= img.width && 4 * x < 3 * img.width && 4 * y >= img.height &&
-                4 * y < 3 * img.height)
-                centre += l;
+            if (inRegion(x, y)) part += l;
         }
-    return total > 0 ? centre / total : 0;
+    return total > 0 ? part / total : 0;
+}
+
+double CentreShare(const Image& img) {
+    return LuminanceShare(img, [&](int x, int y) {
+        return 4 * x >= img.width && 4 * x < 3 * img.width && 4 * y >= img.height &&
+               4 * y < 3 * img.height;
+    });
 }
 
 int AgreementComparisons(int width, int height, bool image) {

@@ -4,6 +4,7 @@
 /// Welch's t of the image mean and of every block mean, judged at the case's Sidak
 /// level (support/stat_rule.h).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ std::vector<double> BlockMeans(const Image& img);
 /// Number of blocks of a width x height image.
 int BlockCount(int width, int height);
 
+/// The share of the image's luminance in the pixels (x, y) where `inRegion` holds.
+double LuminanceShare(const Image& img, const std::function<bool(int x, int y)>& inRegion);
 /// Mean luminance of the centre of the image (the middle half in x and in y) over the
 /// image mean: blocks see the level of each part of the image, this its radial profile,
 /// which stays the same in 2 x 2 blocks when an error is symmetric about the view axis
