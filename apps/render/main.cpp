@@ -3,6 +3,7 @@
 // 130 interrupted by Ctrl-C (the image of the work done is still written).
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <atomic>
 #include <unistd.h>
 
@@ -29,20 +30,49 @@ extern "C" void OnInterrupt(int) {
     std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
 }
 
+/// A flag that sets one value of the scene: it becomes an override of `pointer`, so the
+/// parser checks it by the scene file's own rules and its errors name the flag.
+struct SceneFlag {
+    const char* name;
+    const char* pointer;
+    const char* help;
+    bool text;  ///< a JSON string (quoted here); else the value is JSON as typed
+};
+
+constexpr SceneFlag kSceneFlags[] = {
+    {"--integrator", "/render/integrator", "pt, bdpt or mlt (render.integrator)", true},
+    {"--spp", "/render/spp", "Samples per pixel (render.spp)", false},
+    {"--max-depth", "/render/max_depth", "Maximum scattering events (render.max_depth)", false},
+    {"--time-limit", "/render/time_limit",
+     "Stop after this many seconds and write what is done (render.time_limit)", false},
+    {"--threads", "/render/threads", "Worker threads, 0 = all (render.threads)", false},
+    {"--seed", "/render/seed", "Random seed (render.seed)", false},
+    {"--width", "/film/width", "Image width in pixels (film.width)", false},
+    {"--height", "/film/height", "Image height in pixels (film.height)", false},
+    {"--exposure", "/film/exposure", "PNG exposure in stops (film.exposure)", false},
+    {"--marcher", "/render/marcher/method",
+     "equidistant, stratified, random_offset or delta (render.marcher.method)", true},
+    {"--step", "/render/marcher/step", "Marching step in voxels (render.marcher.step)", false},
+    {"--mutations-per-pixel", "/render/mutations_per_pixel",
+     "mlt: mutations per pixel over all chains (render.mutations_per_pixel)", false},
+    {"--bootstrap-samples", "/render/bootstrap_samples",
+     "mlt: BDPT samples that estimate b and seed the chains (render.bootstrap_samples)",
+     false},
+    {"--chains", "/render/chains",
+     "mlt: independent Markov chains, 0 = automatic (render.chains)", false},
+    {"--mutation-weights", "/render/mutation_weights",
+     "mlt: comma-separated weights of the mutations, in the order of render.mutation_weights "
+     "in docs/scene-format.md (bidirectional,sensor,light,propagation)",
+     false},
+    {"--dmin", "/render/dmin", "mlt: smallest perturbation, pixels (render.dmin)", false},
+    {"--dmax", "/render/dmax",
+     "mlt: largest perturbation, pixels; 0 = 5% of width + height (render.dmax)", false},
+};
+constexpr size_t kSceneFlagCount = sizeof kSceneFlags / sizeof kSceneFlags[0];
+
 struct Options {
     std::string scene, exr, png;
-    std::optional<std::string> integrator;
-    std::optional<int> spp, threads, width, height, maxDepth;
-    std::optional<double> timeLimit;
-    std::optional<uint64_t> seed;
-    std::optional<float> exposure;
-    std::optional<std::string> marcher;
-    std::optional<float> step;
-    // mlt
-    std::optional<double> mutationsPerPixel;
-    std::optional<int> bootstrapSamples, chains;
-    std::optional<std::string> mutationWeights;
-    std::optional<float> dmin, dmax;
+    std::array<std::optional<std::string>, kSceneFlagCount> flags;
     std::vector<std::string> sets;
     bool quiet = false;
 };
@@ -51,133 +81,75 @@ void AddOptions(CLI::App& app, Options& o) {
     app.add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
     app.add_option("-o,--output", o.exr, "Output EXR (default: <scene name>.exr)");
     app.add_option("--png", o.png, "Also write an sRGB PNG preview here");
-    app.add_option("--integrator", o.integrator, "pt, bdpt or mlt (overrides render.integrator)");
-    app.add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)");
-    app.add_option("--max-depth", o.maxDepth, "Maximum scattering events (render.max_depth)");
-    app.add_option("--time-limit", o.timeLimit,
-                   "Stop after this many seconds and write what is done (render.time_limit)");
-    app.add_option("--threads", o.threads, "Worker threads, 0 = all (render.threads)");
-    app.add_option("--seed", o.seed, "Random seed (render.seed)");
-    app.add_option("--width", o.width, "Image width in pixels (film.width)");
-    app.add_option("--height", o.height, "Image height in pixels (film.height)");
-    app.add_option("--exposure", o.exposure, "PNG exposure in stops (film.exposure)");
-    app.add_option("--marcher", o.marcher,
-                   "equidistant, stratified, random_offset or delta (render.marcher.method)");
-    app.add_option("--step", o.step, "Marching step in voxels (render.marcher.step)");
-    app.add_option("--mutations-per-pixel", o.mutationsPerPixel,
-                   "mlt: mutations per pixel over all chains (render.mutations_per_pixel)");
-    app.add_option("--bootstrap-samples", o.bootstrapSamples,
-                   "mlt: BDPT samples that estimate b and seed the chains "
-                   "(render.bootstrap_samples)");
-    app.add_option("--chains", o.chains,
-                   "mlt: independent Markov chains, 0 = automatic (render.chains)");
-    app.add_option("--mutation-weights", o.mutationWeights,
-                   "mlt: B,S,L,P weights of the bidirectional mutation and the sensor, light "
-                   "and propagation perturbations (render.mutation_weights)");
-    app.add_option("--dmin", o.dmin, "mlt: smallest perturbation, pixels (render.dmin)");
-    app.add_option("--dmax", o.dmax,
-                   "mlt: largest perturbation, pixels; 0 = 5% of width + height (render.dmax)");
+    for (size_t i = 0; i < kSceneFlagCount; ++i)
+        app.add_option(kSceneFlags[i].name, o.flags[i], kSceneFlags[i].help);
     app.add_option("--set", o.sets,
                    "POINTER=VALUE: replace a value of the scene file before parsing, e.g. "
                    "--set /media/0/file=/data/smoke.vdb (VALUE is JSON, or else a string)");
     app.add_flag("-q,--quiet", o.quiet, "No progress output");
 }
 
-template <typename T>
-void Require(bool ok, const std::string& flag, const T& value, const std::string& what) {
-    if (ok) return;
-    std::ostringstream os;
-    os << "must be " << what << ", got " << value;
-    throw mlt::InputError("", flag, os.str());
-}
-
-/// "B,S,L,P": four non-negative weights, B (bidirectional) positive.
-mlt::MutationWeightsDesc ParseMutationWeights(const std::string& text) {
-    std::vector<double> w;
+/// "B,S,L,P" (one number per row of kMutationKinds) as the JSON object of
+/// render.mutation_weights; the parser checks the values.
+std::string MutationWeightsJson(const std::string& text) {
+    std::ostringstream json;
     std::stringstream ss(text);
     std::string item;
-    while (std::getline(ss, item, ',')) {
+    size_t i = 0;
+    json << "{";
+    for (; std::getline(ss, item, ','); ++i) {
         char* end = nullptr;
         double v = std::strtod(item.c_str(), &end);
-        if (item.empty() || *end != '\0' || !(v >= 0) || !std::isfinite(v))
-            throw mlt::InputError("", "--mutation-weights",
-                                  "expected four non-negative numbers B,S,L,P, got '" + text + "'");
-        w.push_back(v);
+        if (i >= mlt::kMutationKinds.size() || item.empty() || *end != '\0' ||
+            !std::isfinite(v))
+            break;
+        char number[32];
+        std::snprintf(number, sizeof number, "%.17g", v);
+        json << (i ? ", " : "") << '"' << mlt::kMutationKinds[i].name << "\": " << number;
     }
-    if (w.size() != 4 || !(w[0] + w[1] + w[2] + w[3] > 0))
+    if (i != mlt::kMutationKinds.size() || ss.good() || text.empty() || text.back() == ',')
         throw mlt::InputError("", "--mutation-weights",
-                              "expected four non-negative numbers B,S,L,P, not all zero, got '" +
-                                  text + "'");
-    if (!(w[0] > 0))
-        throw mlt::InputError("", "--mutation-weights",
-                              "B must be > 0: the perturbations alone keep a path's length and "
-                              "light end, so the chains would not reach every path");
-    return {w[0], w[1], w[2], w[3]};
+                              "expected " + std::to_string(mlt::kMutationKinds.size()) +
+                                  " comma-separated numbers, got '" + text + "'");
+    json << "}";
+    return json.str();
 }
 
-/// The mlt flags override the scene file's render block.
-void ApplyMltOverrides(const Options& o, mlt::RenderDesc& r) {
-    if (o.mutationsPerPixel) {
-        Require(*o.mutationsPerPixel > 0 && std::isfinite(*o.mutationsPerPixel),
-                "--mutations-per-pixel", *o.mutationsPerPixel, "> 0");
-        r.mutationsPerPixel = *o.mutationsPerPixel;
+/// A JSON string literal holding `text`.
+std::string JsonString(const std::string& text) {
+    std::string s = "\"";
+    for (char c : text) {
+        if (c == '"' || c == '\\') s += '\\';
+        if (static_cast<unsigned char>(c) < 0x20) {
+            char esc[8];
+            std::snprintf(esc, sizeof esc, "\\u%04x", c);
+            s += esc;
+            continue;
+        }
+        s += c;
     }
-    if (o.bootstrapSamples) {
-        Require(*o.bootstrapSamples > 0, "--bootstrap-samples", *o.bootstrapSamples, "> 0");
-        r.bootstrapSamples = *o.bootstrapSamples;
-    }
-    if (o.chains) {
-        Require(*o.chains >= 0, "--chains", *o.chains, ">= 0");
-        r.chains = *o.chains;
-    }
-    if (o.mutationWeights) r.mutationWeights = ParseMutationWeights(*o.mutationWeights);
-    if (o.dmin) {
-        Require(*o.dmin > 0 && std::isfinite(*o.dmin), "--dmin", *o.dmin, "> 0");
-        r.dmin = *o.dmin;
-    }
-    if (o.dmax) {
-        Require(*o.dmax >= 0 && std::isfinite(*o.dmax), "--dmax", *o.dmax, ">= 0");
-        r.dmax = *o.dmax;
-    }
-    if (r.dmax > 0 && !(r.dmax > r.dmin))
-        throw mlt::InputError("", o.dmax ? "--dmax" : "--dmin",
-                              "dmax must be larger than dmin (or 0 for the default)");
+    return s + "\"";
 }
 
-/// Command-line values override the scene file's.
-void ApplyOverrides(const Options& o, mlt::SceneDesc& desc) {
-    mlt::RenderDesc& r = desc.render;
-    if (o.integrator) r.integrator = *o.integrator;
-    if (o.spp) { Require(*o.spp > 0, "--spp", *o.spp, "> 0"); r.spp = *o.spp; }
-    if (o.maxDepth) {
-        Require(*o.maxDepth >= 0, "--max-depth", *o.maxDepth, ">= 0");
-        r.maxDepth = *o.maxDepth;
+/// --set values first, then the flags (which win), in the order of kSceneFlags.
+std::vector<mlt::SceneOverride> Overrides(const Options& o) {
+    std::vector<mlt::SceneOverride> overrides;
+    for (const std::string& s : o.sets) {
+        size_t eq = s.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw mlt::InputError("", "--set", "expected POINTER=VALUE, got '" + s + "'");
+        overrides.push_back({s.substr(0, eq), s.substr(eq + 1), ""});
     }
-    if (o.timeLimit) {
-        Require(*o.timeLimit >= 0 && std::isfinite(*o.timeLimit), "--time-limit", *o.timeLimit,
-                ">= 0");
-        r.timeLimit = *o.timeLimit;
+    for (size_t i = 0; i < kSceneFlagCount; ++i) {
+        if (!o.flags[i]) continue;
+        const SceneFlag& f = kSceneFlags[i];
+        std::string value = f.text ? JsonString(*o.flags[i])
+                            : std::string(f.name) == "--mutation-weights"
+                                ? MutationWeightsJson(*o.flags[i])
+                                : *o.flags[i];
+        overrides.push_back({f.pointer, value, f.name});
     }
-    if (o.threads) { Require(*o.threads >= 0, "--threads", *o.threads, ">= 0"); r.threads = *o.threads; }
-    if (o.seed) r.seed = *o.seed;
-    if (o.marcher) {
-        mlt::MarchMethod m;
-        if (!mlt::ParseMarchMethod(*o.marcher, &m))
-            throw mlt::InputError("", "--marcher", "unknown marcher '" + *o.marcher +
-                                  "' (equidistant, stratified, random_offset, delta)");
-        r.marcher.method = *o.marcher;
-    }
-    if (o.step) {
-        Require(*o.step > 0 && std::isfinite(*o.step), "--step", *o.step, "> 0");
-        r.marcher.step = *o.step;
-    }
-    ApplyMltOverrides(o, r);
-    if (o.width) { Require(*o.width > 0, "--width", *o.width, "> 0"); desc.film.width = *o.width; }
-    if (o.height) { Require(*o.height > 0, "--height", *o.height, "> 0"); desc.film.height = *o.height; }
-    if (o.exposure) {
-        Require(std::isfinite(*o.exposure), "--exposure", *o.exposure, "finite");
-        desc.film.exposure = *o.exposure;
-    }
+    return overrides;
 }
 
 void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int threads,
@@ -203,8 +175,8 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
         const mlt::RenderDesc& r = desc.render;
         m["mlt/mutations_per_pixel"] = std::to_string(r.mutationsPerPixel);
         std::ostringstream w;
-        w << r.mutationWeights.bidirectional << "," << r.mutationWeights.sensor << ","
-          << r.mutationWeights.light << "," << r.mutationWeights.propagation;
+        for (const mlt::MutationKind& k : mlt::kMutationKinds)
+            w << (k.type == mlt::MutationType(0) ? "" : ",") << r.mutationWeights[size_t(k.type)];
         m["mlt/mutation_weights"] = w.str();
         m["mlt/dmin"] = std::to_string(r.dmin);
     }
@@ -222,9 +194,10 @@ void PrintMltStats(const mlt::Image& img) {
                  get("mutations").c_str(), get("mutations_per_second").c_str(),
                  get("rejected_nan_inf").c_str());
     std::fprintf(stderr, "mlt: acceptance");
-    for (const char* t : {"bidirectional", "sensor", "light", "propagation"})
-        std::fprintf(stderr, " %s %s (of %s)", t, get(std::string("acceptance/") + t).c_str(),
-                     get(std::string("proposed/") + t).c_str());
+    for (const mlt::MutationKind& k : mlt::kMutationKinds)
+        std::fprintf(stderr, " %s %s (of %s)", k.name,
+                     get(std::string("acceptance/") + k.name).c_str(),
+                     get(std::string("proposed/") + k.name).c_str());
     std::fprintf(stderr, "\n");
 }
 
@@ -239,18 +212,9 @@ void CheckOutputFolder(const std::string& path, const std::string& flag) {
 }
 
 int Run(const Options& o) {
-    std::vector<mlt::SceneOverride> overrides;
-    for (const std::string& s : o.sets) {
-        size_t eq = s.find('=');
-        if (eq == std::string::npos || eq == 0)
-            throw mlt::InputError("", "--set", "expected POINTER=VALUE, got '" + s + "'");
-        overrides.push_back({s.substr(0, eq), s.substr(eq + 1)});
-    }
-    mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene, overrides);
-    ApplyOverrides(o, desc);
-    std::string field = o.integrator ? "--integrator" : "/render/integrator";
-    auto integrator = mlt::MakeIntegrator(desc.render.integrator,
-                                          o.integrator ? "" : desc.file, field);
+    mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene, Overrides(o));
+    auto integrator =
+        mlt::MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
     std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
     std::string exrPath = o.exr.empty()
                               ? std::filesystem::path(o.scene).stem().string() + ".exr"
@@ -290,7 +254,14 @@ int main(int argc, char** argv) {
     CLI::App app{"mlt-render: physically based rendering of scenes with participating media"};
     Options o;
     AddOptions(app, o);
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help
+        // Command-line errors as every other input error: one line, exit code 1.
+        std::fprintf(stderr, "mlt-render: %s (see --help)\n", e.what());
+        return 1;
+    }
     try {
         return Run(o);
     } catch (const mlt::InputError& e) {

@@ -62,6 +62,58 @@ TEST(RenderApp, BadCommandLineValueNamesTheFlag) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
 }
 
+// Every flag is an override the parser checks by the scene file's rules: a bad value is
+// one line naming the flag, exit code 1, no output; so are command-line syntax errors
+// (before: CLI11's two lines and exit code 105 or 104).
+TEST(RenderApp, FlagErrorsAreOneLineNamingTheFlag) {
+    std::string dir = test::TempDir("flag-errors");
+    struct Case {
+        const char* flags;
+        const char* named;
+    };
+    for (const Case& c : {Case{"--seed -1", "--seed"},
+                          Case{"--seed 18446744073709551616", "--seed"},
+                          Case{"--spp 1e30", "--spp"}, Case{"--spp abc", "--spp"},
+                          Case{"--width 100000", "--width"}, Case{"--threads -2", "--threads"},
+                          Case{"--marcher wobbly", "--marcher"},
+                          Case{"--integrator xyz", "--integrator"},
+                          Case{"--exposure nan", "--exposure"},
+                          Case{"--no-such-flag 3", "--no-such-flag"},
+                          Case{"--spp", "--spp"}}) {
+        auto r = test::RunCommand(Render() + Cornell() + " -q -o " + dir + "/x.exr " + c.flags);
+        EXPECT_EQ(r.exitCode, 1) << c.flags << ": " << r.output;
+        EXPECT_NE(r.output.find(c.named), std::string::npos) << c.flags << ": " << r.output;
+        std::string out = r.output;
+        while (!out.empty() && out.back() == '\n') out.pop_back();
+        EXPECT_EQ(out.find('\n'), std::string::npos) << c.flags << ": " << r.output;
+        EXPECT_EQ(out.rfind("mlt-render: ", 0), 0u) << c.flags << ": " << r.output;
+        EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr")) << c.flags;
+    }
+}
+
+// A flag sets its value even where the scene file has no such block (a scene with no
+// render or film section at all).
+TEST(RenderApp, FlagsCreateMissingBlocks) {
+    std::string dir = test::TempDir("flag-blocks");
+    std::string scene = dir + "/bare.json";
+    {
+        std::FILE* f = std::fopen(scene.c_str(), "w");
+        ASSERT_TRUE(f);
+        std::fputs(R"({"camera": {"eye": [0, 0, 3], "look_at": [0, 0, 0]},
+                      "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1,
+                                  "material": "m", "emission": 1}],
+                      "materials": {"m": {"type": "lambert", "albedo": 0.5}}})",
+                   f);
+        std::fclose(f);
+    }
+    auto r = test::RunCommand(Render() + scene + " -q --marcher delta --step 2 --width 8 " +
+                              "--height 8 --spp 1 --seed 3 -o " + dir + "/x.exr");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    mlt::Image img = mlt::ReadExr(dir + "/x.exr");
+    EXPECT_EQ(img.width, 8);
+    EXPECT_EQ(img.metadata.at("mlt/seed"), "3");
+}
+
 TEST(RenderApp, HelpDocumentsEveryFlag) {
     auto r = test::RunCommand(Render() + "--help");
     EXPECT_EQ(r.exitCode, 0);

@@ -55,7 +55,7 @@ void CheckRegrowthHistogram(const test::MltFixture& fx, const MltPath& x, int i,
     uint64_t rays = 0;
     test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
         Sampler s{*fx.ctx, rng, rays};
-        std::optional<Proposal> p = mutation.Propose(s, x);
+        std::optional<Proposal> p = ProposeAndEvaluate(mutation, s, x);
         if (!p || p->y.Vertices() != x.Vertices() || SamePath(x, p->y)) return std::nullopt;
         for (int j = 0; j < x.Vertices(); ++j)
             if ((j == i) == SameVertex(x.v[size_t(j)], p->y.v[size_t(j)])) return std::nullopt;
@@ -112,7 +112,7 @@ void CheckDetailedBalance(const test::MltFixture& fx) {
     double worst = 0;
     for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 300, test::Seed(7))) {
         for (int k = 0; k < 40; ++k) {
-            std::optional<Proposal> p = mutation.Propose(s, x);
+            std::optional<Proposal> p = ProposeAndEvaluate(mutation, s, x);
             if (!p || SamePath(x, p->y)) continue;
             double txy = mutation.Transition(*fx.ctx, x, p->y);
             double tyx = mutation.Transition(*fx.ctx, p->y, x);
@@ -183,7 +183,7 @@ TEST(MltBidirectional, ProposalsHaveTheStatedDensityForASkyVertex) {
     uint64_t rays = 0;
     test::DirectionSampler sample = [&](Rng& rng) -> std::optional<Vec3> {
         Sampler s{*fx.ctx, rng, rays};
-        std::optional<Proposal> p = mutation.Propose(s, x);
+        std::optional<Proposal> p = ProposeAndEvaluate(mutation, s, x);
         if (!p || p->y.Vertices() != 3 || !SameVertex(p->y.v[1], x.v[1])) return std::nullopt;
         const Vertex& y0 = p->y.v[0];
         if (!y0.infinite || y0.lightIndex != sky || SameVertex(y0, x.v[0])) return std::nullopt;

@@ -69,7 +69,7 @@ void CheckOnFloor(const test::MltFixture& fx, const Mutation& m, const MltPath& 
     Vec2 lo(c.x - h, c.z - h), hi(c.x + h, c.z + h);
     test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
         Sampler s{*fx.ctx, rng, rays};
-        std::optional<Proposal> p = m.Propose(s, x);
+        std::optional<Proposal> p = ProposeAndEvaluate(m, s, x);
         if (!p) return std::nullopt;
         Vec3 q = p->y.v[1].p;
         if (p->y.v[1].type != VertexType::Surface || q.x < lo.x || q.x >= hi.x || q.z < lo.y ||
@@ -98,7 +98,7 @@ void CheckOnSphere(const test::MltFixture& fx, const Mutation& m, const MltPath&
     const Frame frame = Frame::FromZ(Normalize(x.v[1].p - centre));
     test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
         Sampler s{*fx.ctx, rng, rays};
-        std::optional<Proposal> p = m.Propose(s, x);
+        std::optional<Proposal> p = ProposeAndEvaluate(m, s, x);
         if (!p) return std::nullopt;
         Vec3 l = frame.ToLocal(Normalize(p->y.v[1].p - centre));
         if (l.z <= 0) return std::nullopt;
@@ -163,7 +163,7 @@ TEST(MltPropagationPerturbation, DistancesHaveTheStatedDensity) {
     // One free dimension: r, as the first coordinate; the second is a dummy in [0, 1).
     test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
         Sampler s{*fx.ctx, rng, rays};
-        std::optional<Proposal> p = m.Propose(s, x);
+        std::optional<Proposal> p = ProposeAndEvaluate(m, s, x);
         if (!p) return std::nullopt;
         return Vec2(Distance(from, p->y.v[1].p), 0.5f);
     };
@@ -262,7 +262,7 @@ void CheckViaMirror(const Mutation& m, int floor, int mirror, int end) {
     uint64_t rays = 0;
     test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
         Sampler s{*fx.ctx, rng, rays};
-        std::optional<Proposal> p = m.Propose(s, x);
+        std::optional<Proposal> p = ProposeAndEvaluate(m, s, x);
         if (!p) return std::nullopt;
         Vec3 q = p->y.v[size_t(floor)].p;
         if (q.x < lo.x || q.x >= hi.x || q.z < lo.y || q.z >= hi.y) return std::nullopt;
@@ -295,7 +295,7 @@ void CheckDetailedBalance(const test::MltFixture& fx, const Mutation& m, int min
     double worst = 0;
     for (const MltPath& x : test::BootstrapPaths(*fx.ctx, 600, test::Seed(13))) {
         for (int k = 0; k < 20; ++k) {
-            std::optional<Proposal> p = m.Propose(s, x);
+            std::optional<Proposal> p = ProposeAndEvaluate(m, s, x);
             if (!p) continue;
             double txy = m.Transition(*fx.ctx, x, p->y), tyx = m.Transition(*fx.ctx, p->y, x);
             EXPECT_EQ(txy, p->transitionForward);

@@ -180,7 +180,7 @@ Balance Check(const test::MltFixture& fx, const Mutation& m,
     const Scene& scene = fx.ctx->scene;
     for (const MltPath& x : paths)
         for (int k = 0; k < (fresh ? 2000 : 10); ++k) {
-            std::optional<Proposal> p = m.Propose(s, x);
+            std::optional<Proposal> p = ProposeAndEvaluate(m, s, x);
             if (!p || !TwoRefractions(p->y)) continue;
             if (fresh && !SharesOnlyTheEye(x, p->y)) continue;
             double code = p->y.luminance * m.Transition(*fx.ctx, p->y, x) /

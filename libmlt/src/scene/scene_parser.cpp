@@ -44,6 +44,18 @@ SceneDesc ParseSceneFile(const std::string& path, const std::vector<SceneOverrid
 
 namespace {
 
+/// The flag override (last one first: later ones win) that set `field` or a parent of it.
+const SceneOverride* FlagBehind(const std::vector<SceneOverride>& overrides,
+                                const std::string& field) {
+    for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
+        const std::string& p = it->pointer;
+        bool under = field.compare(0, p.size(), p) == 0 &&
+                     (field.size() == p.size() || field[p.size()] == '/');
+        if (under) return it->flag.empty() ? nullptr : &*it;
+    }
+    return nullptr;
+}
+
 void ApplyOverride(json::Json& document, const SceneOverride& o) {
     json::Json value;
     try {
@@ -53,21 +65,20 @@ void ApplyOverride(json::Json& document, const SceneOverride& o) {
     }
     try {
         json::Json::json_pointer pointer(o.pointer);
-        if (!pointer.empty() && !document.contains(pointer.parent_pointer()))
+        if (o.flag.empty() && !pointer.empty() && !document.contains(pointer.parent_pointer()))
             throw InputError("", "--set", "'" + o.pointer + "' has no parent in the scene");
         document[pointer] = value;
     } catch (const json::Json::exception& e) {
-        throw InputError("", "--set", "bad JSON pointer '" + o.pointer + "': " + e.what());
+        throw InputError("", o.flag.empty() ? "--set" : o.flag,
+                         "bad JSON pointer '" + o.pointer + "': " + e.what());
     }
 }
 
 }  // namespace
 
-SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel,
-                           const std::string& directory,
-                           const std::vector<SceneOverride>& overrides) {
-    json::Json document = json::ParseText(text, fileLabel);
-    for (const SceneOverride& o : overrides) ApplyOverride(document, o);
+namespace {
+SceneDesc ParseDocument(json::Json& document, const std::string& fileLabel,
+                        const std::string& directory) {
     json::Object root(json::Value(document, "", fileLabel));
 
     // Look every section up first, so that a misspelt section name is reported before
@@ -95,6 +106,22 @@ SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel
     if (lights) scene.lights = json::ParseLights(*lights);
     if (media) scene.media = json::ParseMedia(*media, directory);
     return scene;
+}
+
+}  // namespace
+
+SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel,
+                           const std::string& directory,
+                           const std::vector<SceneOverride>& overrides) {
+    json::Json document = json::ParseText(text, fileLabel);
+    for (const SceneOverride& o : overrides) ApplyOverride(document, o);
+    try {
+        return ParseDocument(document, fileLabel, directory);
+    } catch (const InputError& e) {
+        const SceneOverride* flag = FlagBehind(overrides, e.field());
+        if (!flag || e.file() != fileLabel) throw;
+        throw InputError("", flag->flag, e.message());
+    }
 }
 
 namespace json {

@@ -23,18 +23,16 @@ void CheckViewFrame(const CameraDesc& camera, Object& o) {
         upAt.Fail("up is parallel to the view direction (look_at - eye)");
 }
 
-MutationWeightsDesc ParseMutationWeights(const Value& value) {
+MutationWeights ParseMutationWeights(const Value& value) {
     Object o(value);
-    MutationWeightsDesc w;
-    w.bidirectional = o.Number("bidirectional", w.bidirectional, Range::AtLeast(0));
-    w.sensor = o.Number("sensor", w.sensor, Range::AtLeast(0));
-    w.light = o.Number("light", w.light, Range::AtLeast(0));
-    w.propagation = o.Number("propagation", w.propagation, Range::AtLeast(0));
+    MutationWeights w = DefaultMutationWeights();
+    for (const MutationKind& k : kMutationKinds)
+        w[size_t(k.type)] = o.Number(k.name, w[size_t(k.type)], Range::AtLeast(0));
     o.RejectUnknownKeys();
     // The perturbations keep a path's length and its light end: without the
     // bidirectional mutation a chain cannot reach every path (not ergodic, biased).
-    if (!(w.bidirectional > 0))
-        o.Find("bidirectional")->Fail(
+    if (!(w[size_t(MutationType::Bidirectional)] > 0))
+        o.Find(ToString(MutationType::Bidirectional))->Fail(
             "must be > 0: the perturbations alone keep a path's length and light end, so "
             "the chains would not reach every path");
     return w;

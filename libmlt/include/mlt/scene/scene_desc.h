@@ -14,6 +14,7 @@
 #include "mlt/core/spectrum.h"
 #include "mlt/core/transform.h"
 #include "mlt/core/vec.h"
+#include "mlt/scene/mutation_kinds.h"
 
 namespace mlt {
 
@@ -42,10 +43,6 @@ struct MarcherDesc {
     float stepGrowth = 0;  ///< step grows by this fraction per unit of distance to the camera
 };
 
-/// mlt: the weights of the four mutations (chosen in proportion to them; 0 = never).
-struct MutationWeightsDesc {
-    double bidirectional = 1, sensor = 1, light = 1, propagation = 1;
-};
 
 /// The `render` block; command-line flags override it (see RenderOptions).
 struct RenderDesc {
@@ -59,7 +56,7 @@ struct RenderDesc {
     int threads = 0;       ///< 0 = all hardware threads
     int bootstrapSamples = 100000;  ///< mlt: BDPT paths drawn to estimate b and seed chains
     int chains = 0;  ///< mlt: independent Markov chains; 0 = chosen from the mutation count
-    MutationWeightsDesc mutationWeights;  ///< mlt
+    MutationWeights mutationWeights = DefaultMutationWeights();  ///< mlt (mutation_kinds.h)
     float dmin = 0.1f;  ///< mlt: smallest perturbation, pixels
     float dmax = 0;     ///< mlt: largest perturbation, pixels; 0 = 5% of width + height
     MarcherDesc marcher;

@@ -15,8 +15,14 @@ namespace mlt {
 /// A command-line edit of the scene document before it is parsed (`--set`): the value
 /// at JSON pointer `pointer` (e.g. "/media/0/file") is replaced by `value`, read as JSON
 /// when it is valid JSON and as a string otherwise. Parents must exist.
+/// A value replaced before parsing: `value` is JSON (or else a plain string) put at the
+/// JSON pointer `pointer`, and then checked as if the file held it.
 struct SceneOverride {
     std::string pointer, value;
+    /// The command-line flag it came from ("" for --set): errors at or under `pointer`
+    /// then name the flag instead of the file, and missing parent objects are created
+    /// (--set requires the parent to exist, so that a misspelt pointer is an error).
+    std::string flag;
 };
 
 /// Reads and parses the scene file at `path`; relative asset paths are resolved against

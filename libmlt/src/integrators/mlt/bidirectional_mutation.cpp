@@ -165,27 +165,17 @@ int BidirectionalMutation::DeletionPlaces(int kd, int k) {
     return kd == 1 ? k : k - kd + 2;
 }
 
-std::optional<Proposal> BidirectionalMutation::Propose(const Sampler& s,
-                                                       const MltPath& x) const {
+std::optional<MltPath> BidirectionalMutation::Propose(const Sampler& s,
+                                                      const MltPath& x) const {
     std::optional<Plan> plan = ChoosePlan(s, x.Vertices());
     if (!plan || !Regrowable(x, plan->l, plan->m, plan->ls, plan->Tn())) return std::nullopt;
-    Proposal prop;
-    MltPath& y = prop.y;
+    MltPath y;
     std::vector<Vertex> kept, grown;
     std::vector<RGB> grownT;
     if (!GrowLightSide(s, x, *plan, &y)) return std::nullopt;
     if (!GrowEyeSide(s, x, *plan, &kept, &grown, &grownT)) return std::nullopt;
     if (!Join(s, x, *plan, kept, grown, grownT, &y)) return std::nullopt;
-    EvaluatePath(s.ctx.scene, &y);
-    if (!(y.luminance > 0)) return std::nullopt;
-    if (SamePath(x, y)) {
-        prop.transitionForward = prop.transitionReverse = 1;
-        return prop;
-    }
-    prop.transitionForward = Transition(s.ctx, x, y);
-    prop.transitionReverse = Transition(s.ctx, y, x);
-    if (!(prop.transitionForward > 0)) return std::nullopt;
-    return prop;
+    return y;
 }
 
 namespace {

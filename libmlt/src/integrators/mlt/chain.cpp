@@ -92,7 +92,7 @@ void Chain::Step(SplatBuffer* splats) {
     ++counts.proposed;
     Sampler s{ctx_, rng_, stats_.rays};
     const uint64_t nonFinite = NonFiniteContributions();
-    std::optional<Proposal> p = m.Propose(s, x_);
+    std::optional<Proposal> p = ProposeAndEvaluate(m, s, x_);
     stats_.bad += NonFiniteContributions() - nonFinite;
     double a = 0;
     if (p) {

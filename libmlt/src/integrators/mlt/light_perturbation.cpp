@@ -39,7 +39,7 @@ double Angle(const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-std::optional<Proposal> LightPerturbation::Propose(const Sampler& s, const MltPath& x) const {
+std::optional<MltPath> LightPerturbation::Propose(const Sampler& s, const MltPath& x) const {
     const int j = PerturbedVertex(x);
     if (j < 0) return std::nullopt;
     const int k = x.Vertices() - 1;
@@ -63,14 +63,7 @@ std::optional<Proposal> LightPerturbation::Propose(const Sampler& s, const MltPa
     if (!s.ctx.scene.Unoccluded(last.p, last.ng, eye.p, eye.ng)) return std::nullopt;
     y.T.push_back(s.ctx.media.Transmittance(last.p, eye.p));
     y.v.push_back(eye);
-    EvaluatePath(s.ctx.scene, &y);
-    if (!(y.luminance > 0)) return std::nullopt;
-    Proposal p;
-    p.transitionForward = Transition(s.ctx, x, y);
-    p.transitionReverse = Transition(s.ctx, y, x);
-    if (!(p.transitionForward > 0)) return std::nullopt;
-    p.y = std::move(y);
-    return p;
+    return y;
 }
 
 double LightPerturbation::Transition(const MltContext& ctx, const MltPath& x,

@@ -31,11 +31,6 @@ MltSettings MakeSettings(const Scene& scene) {
     return s;
 }
 
-MutationWeights Weights(const RenderDesc& rd) {
-    const MutationWeightsDesc& w = rd.mutationWeights;
-    return {w.bidirectional, w.sensor, w.light, w.propagation};
-}
-
 /// The number of chains: the scene's, or enough to keep every thread busy and each
 /// chain a few thousand mutations long. Never depends on the thread count.
 int ChainCount(const RenderDesc& rd, uint64_t mutations) {
@@ -246,7 +241,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderContr
     ChainStats st;
     const auto chainStart = Clock::now();
     if (bs.b > 0 && !bs.pool.empty() && total > 0) {
-        MutationSet mutations(Weights(rd));
+        MutationSet mutations(rd.mutationWeights);
         std::atomic<uint64_t> done{0};
         ChainJob job{ctx, mutations, bs, rd.seed, total, chains, stop, &done, &control};
         RunChains(job, pool, &film, &st);

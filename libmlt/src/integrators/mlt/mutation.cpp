@@ -5,13 +5,22 @@
 
 namespace mlt {
 
-const char* ToString(MutationType t) {
-    switch (t) {
-        case MutationType::Bidirectional: return "bidirectional";
-        case MutationType::Sensor: return "sensor";
-        case MutationType::Light: return "light";
-        default: return "propagation";
+std::optional<Proposal> ProposeAndEvaluate(const Mutation& m, const Sampler& s,
+                                           const MltPath& x) {
+    std::optional<MltPath> y = m.Propose(s, x);
+    if (!y) return std::nullopt;
+    EvaluatePath(s.ctx.scene, &*y);
+    if (!(y->luminance > 0)) return std::nullopt;
+    Proposal p;
+    if (SamePath(x, *y)) {
+        p.transitionForward = p.transitionReverse = 1;
+    } else {
+        p.transitionForward = m.Transition(s.ctx, x, *y);
+        p.transitionReverse = m.Transition(s.ctx, *y, x);
+        if (!(p.transitionForward > 0)) return std::nullopt;
     }
+    p.y = std::move(*y);
+    return p;
 }
 
 double Acceptance(const MltPath& x, const Proposal& p) {

@@ -16,7 +16,7 @@ double PropagationPerturbation::Scale(const MltContext& ctx, const MltPath& x) {
     return double(ctx.PixelAngle()) * Distance(x.v[size_t(x.Vertices() - 2)].p, x.Eye().p);
 }
 
-std::optional<Proposal> PropagationPerturbation::Propose(const Sampler& s,
+std::optional<MltPath> PropagationPerturbation::Propose(const Sampler& s,
                                                          const MltPath& x) const {
     if (!Applies(x)) return std::nullopt;
     const int k = x.Vertices() - 1;
@@ -40,18 +40,11 @@ std::optional<Proposal> PropagationPerturbation::Propose(const Sampler& s,
     }
     ++s.rays;
     if (!scene.Unoccluded(p, Vec3(0), eye.p, eye.ng)) return std::nullopt;
-    Proposal prop;
-    MltPath& y = prop.y;
-    y = x;
+    MltPath y = x;
     y.v[size_t(k - 1)] = MediumVertex(p, mp, RGB(1));
     y.T[size_t(k - 2)] = s.ctx.media.Transmittance(from.p, p);
     y.T[size_t(k - 1)] = s.ctx.media.Transmittance(p, eye.p);
-    EvaluatePath(scene, &y);
-    if (!(y.luminance > 0)) return std::nullopt;
-    prop.transitionForward = Transition(s.ctx, x, y);
-    prop.transitionReverse = Transition(s.ctx, y, x);
-    if (!(prop.transitionForward > 0)) return std::nullopt;
-    return prop;
+    return y;
 }
 
 double PropagationPerturbation::Transition(const MltContext& ctx, const MltPath& x,

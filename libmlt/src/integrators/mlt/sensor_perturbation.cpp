@@ -45,7 +45,7 @@ std::optional<MltPath> Assemble(const Sampler& s, const MltPath& x, int j, const
 
 }  // namespace
 
-std::optional<Proposal> SensorPerturbation::Propose(const Sampler& s, const MltPath& x) const {
+std::optional<MltPath> SensorPerturbation::Propose(const Sampler& s, const MltPath& x) const {
     const int j = ReconnectionVertex(x);
     if (j < 0) return std::nullopt;
     const int k = x.Vertices() - 1;
@@ -61,16 +61,7 @@ std::optional<Proposal> SensorPerturbation::Propose(const Sampler& s, const MltP
     std::optional<Retraced> r =
         Retrace(s, x.Eye(), w, RetraceSteps(x, k - 1, j, -1), TransportMode::Radiance);
     if (!r) return std::nullopt;
-    std::optional<MltPath> y = Assemble(s, x, j, *r);
-    if (!y) return std::nullopt;
-    EvaluatePath(s.ctx.scene, &*y);
-    if (!(y->luminance > 0)) return std::nullopt;
-    Proposal p;
-    p.transitionForward = Transition(s.ctx, x, *y);
-    p.transitionReverse = Transition(s.ctx, *y, x);
-    if (!(p.transitionForward > 0)) return std::nullopt;
-    p.y = std::move(*y);
-    return p;
+    return Assemble(s, x, j, *r);
 }
 
 double SensorPerturbation::Transition(const MltContext& ctx, const MltPath& x,

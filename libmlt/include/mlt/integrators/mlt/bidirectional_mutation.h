@@ -30,7 +30,7 @@ namespace mlt {
 class BidirectionalMutation : public Mutation {
 public:
     MutationType Type() const override { return MutationType::Bidirectional; }
-    std::optional<Proposal> Propose(const Sampler& s, const MltPath& x) const override;
+    std::optional<MltPath> Propose(const Sampler& s, const MltPath& x) const override;
     bool AppliesTo(const MltPath& x) const override { return x.Vertices() >= 3; }
     double Transition(const MltContext& ctx, const MltPath& x,
                       const MltPath& y) const override;

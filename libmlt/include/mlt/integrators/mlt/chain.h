@@ -15,9 +15,6 @@
 
 namespace mlt {
 
-/// Mutation weights, in MutationType order; need not sum to one.
-using MutationWeights = std::array<double, kMutationTypes>;
-
 /// The mutations of a render and the probabilities of choosing each. Immutable.
 class MutationSet {
 public:

@@ -23,7 +23,7 @@ namespace mlt {
 class LightPerturbation : public Mutation {
 public:
     MutationType Type() const override { return MutationType::Light; }
-    std::optional<Proposal> Propose(const Sampler& s, const MltPath& x) const override;
+    std::optional<MltPath> Propose(const Sampler& s, const MltPath& x) const override;
     bool AppliesTo(const MltPath& x) const override { return PerturbedVertex(x) >= 0; }
     double Transition(const MltContext& ctx, const MltPath& x,
                       const MltPath& y) const override;

@@ -20,12 +20,10 @@
 #include <optional>
 
 #include "mlt/integrators/mlt/path_state.h"
+#include "mlt/scene/mutation_kinds.h"
 
 namespace mlt {
 
-enum class MutationType { Bidirectional = 0, Sensor, Light, Propagation };
-constexpr int kMutationTypes = 4;
-const char* ToString(MutationType t);
 
 struct Proposal {
     MltPath y;
@@ -37,10 +35,10 @@ class Mutation {
 public:
     virtual ~Mutation() = default;
     virtual MutationType Type() const = 0;
-    /// Proposes y from x; empty when the mutation does not apply to x or the proposal
-    /// fails (the chain counts both as rejections). y is evaluated (f, luminance,
-    /// image point) and has f > 0.
-    virtual std::optional<Proposal> Propose(const Sampler& s, const MltPath& x) const = 0;
+    /// Proposes y from x: its vertices and edge transmittances, not yet evaluated
+    /// (ProposeAndEvaluate does that once for every mutation); empty when the mutation
+    /// does not apply to x or the proposal fails (the chain counts both as rejections).
+    virtual std::optional<MltPath> Propose(const Sampler& s, const MltPath& x) const = 0;
     /// T(x -> y), as Propose samples y from x; 0 when it cannot produce y from x.
     virtual double Transition(const MltContext& ctx, const MltPath& x,
                               const MltPath& y) const = 0;
@@ -49,6 +47,12 @@ public:
     /// choose only among the mutations that can move x.
     virtual bool AppliesTo(const MltPath& x) const = 0;
 };
+
+/// y proposed by `m` from x, evaluated (f, luminance, image point), with T(x -> y) and
+/// T(y -> x) from m.Transition: empty when f(y) = 0 or T(x -> y) = 0. A y that repeats
+/// x exactly (a mutation may regenerate the only point light) gets T = 1 both ways.
+std::optional<Proposal> ProposeAndEvaluate(const Mutation& m, const Sampler& s,
+                                           const MltPath& x);
 
 /// a(x -> y) = min(1, f(y) T(y -> x) / (f(x) T(x -> y))), with f the luminance.
 double Acceptance(const MltPath& x, const Proposal& p);

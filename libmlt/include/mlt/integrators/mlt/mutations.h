@@ -1,7 +1,8 @@
 #pragma once
-/// The list of mutations. Adding one touches: its class (own header and file), this
-/// list, MakeMutation in src/integrators/mlt/mutations.cpp, its weight in the render
-/// settings (scene/scene_desc.h, the parser, the CLI), and its tests.
+/// The list of mutations. Adding one touches: its class (own header and file), its row
+/// in scene/mutation_kinds.h (name, weight key, default weight: the parser, the
+/// command line and the statistics read it), this list, its factory line in
+/// src/integrators/mlt/mutations.cpp, and its tests.
 
 #include <memory>
 

@@ -27,7 +27,7 @@ namespace mlt {
 class PropagationPerturbation : public Mutation {
 public:
     MutationType Type() const override { return MutationType::Propagation; }
-    std::optional<Proposal> Propose(const Sampler& s, const MltPath& x) const override;
+    std::optional<MltPath> Propose(const Sampler& s, const MltPath& x) const override;
     bool AppliesTo(const MltPath& x) const override { return Applies(x); }
     /// q(r_x -> r_y) / r_y^2 (see above); 0 unless y is x with x_k-1 moved along the
     /// line from x_k-2.
