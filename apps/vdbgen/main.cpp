@@ -14,6 +14,7 @@ namespace {
 const std::map<std::string, mlt::ProceduralVolume> kKinds = {
     {"cloud", mlt::ProceduralVolume::Cloud},
     {"plume", mlt::ProceduralVolume::Plume},
+    {"smoke", mlt::ProceduralVolume::Smoke},
     {"box", mlt::ProceduralVolume::Box},
     {"slab", mlt::ProceduralVolume::Slab}};
 
@@ -26,11 +27,12 @@ void AddOptions(CLI::App& app, Options& o) {
     app.add_option("KIND", o.kind,
                    "cloud: noise-displaced sphere with a soft edge, world box [-1,1]^3; "
                    "plume: rising, widening, twisting smoke column, world box "
-                   "[-0.5,0.5] x [0,2] x [-0.5,0.5]; box: density 1 in the cube "
-                   "[-0.5,0.5]^3; slab: density rising linearly with y from 0 to 1 in "
-                   "the same cube")
+                   "[-0.5,0.5] x [0,2] x [-0.5,0.5]; smoke: billowing, leaning, "
+                   "turbulent smoke column, world box [-0.6,0.6] x [0,1.8] x "
+                   "[-0.6,0.6]; box: density 1 in the cube [-0.5,0.5]^3; slab: density "
+                   "rising linearly with y from 0 to 1 in the same cube")
         ->required()
-        ->check(CLI::IsMember({"cloud", "plume", "box", "slab"}));
+        ->check(CLI::IsMember({"cloud", "plume", "smoke", "box", "slab"}));
     app.add_option("--resolution", o.resolution,
                    "voxels along the longest side of the world box (default 64; the "
                    "voxel size is that side / resolution)")

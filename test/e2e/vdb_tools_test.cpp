@@ -26,7 +26,7 @@ std::string Value(const std::string& text, const std::string& key) {
 
 TEST(VdbTools, GeneratedFileIsDescribed) {
     const std::string dir = test::TempDir("vdb_tools_gen");
-    for (const char* kind : {"cloud", "plume", "box", "slab"}) {
+    for (const char* kind : {"cloud", "plume", "smoke", "box", "slab"}) {
         const std::string file = dir + "/" + kind + ".vdb";
         const RunResult gen =
             RunTool(MLT_VDBGEN_EXE, dir,
@@ -82,7 +82,8 @@ TEST(VdbTools, GenRejectsUnknownKindAndDocumentsAll) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.vdb"));
     const RunResult help = RunTool(MLT_VDBGEN_EXE, dir, "--help");
     EXPECT_EQ(help.exitCode, 0);
-    for (const char* word : {"cloud", "plume", "box", "slab", "--resolution", "-o"})
+    for (const char* word :
+         {"cloud", "plume", "smoke", "box", "slab", "--resolution", "-o"})
         EXPECT_NE(help.out.find(word), std::string::npos) << word << "\n" << help.out;
 }
 

@@ -103,6 +103,30 @@ double PlumeDensity(const Vec3d& p) {
     return core * fade * (1 - 0.6 * h) * (0.7 + 0.3 * Fbm(p * 9, 3, kSeed + 37));
 }
 
+/// A billowing smoke column rising from a small source at y = 0: the column widens
+/// with height and leans with a slow drift, its surface is displaced by large puffs,
+/// and turbulence (a noise warp of the domain) grows with height; inside it, wisps
+/// and gaps thin out towards a ragged, fading top.
+double SmokeDensity(const Vec3d& p) {
+    const double h = p[1] / 1.8;  // height in [0, 1]
+    const double warp = 0.02 + 0.2 * h;
+    const Vec3d q =
+        p + warp * Vec3d(Fbm(p * 2.5, 4, kSeed + 41), 0.5 * Fbm(p * 2.5, 4, kSeed + 43),
+                         Fbm(p * 2.5, 4, kSeed + 47));
+    const double drift = Fbm(Vec3d(0, q[1] * 1.2, 0), 2, kSeed + 53);
+    const double cx = 0.12 * h * h + 0.08 * h * drift;
+    const double cz = 0.06 * h * Fbm(Vec3d(7, q[1] * 1.2, 0), 2, kSeed + 59);
+    const double puffs = 1 + 0.9 * Fbm(q * Vec3d(2.4, 1.8, 2.4), 4, kSeed + 61);
+    const double radius = (0.05 + 0.34 * std::pow(h, 0.8)) * puffs;
+    const double dist = std::hypot(q[0] - cx, q[2] - cz);
+    const double body = SmoothStep((radius - dist) / (0.4 * radius + 0.01));
+    if (body <= 0) return 0;
+    const double top = 0.85 + 0.35 * Fbm(q * 2.5, 3, kSeed + 67);
+    const double fade = SmoothStep(h / 0.02) * SmoothStep((top - h) / 0.3);
+    const double wisps = SmoothStep((Fbm(q * 6, 4, kSeed + 71) + 0.2) / 0.4);
+    return body * fade * (1 - 0.5 * h) * (0.2 + 0.8 * wisps);
+}
+
 /// The world box of each kind; its longest side holds `resolution` voxels.
 void WorldBox(ProceduralVolume kind, Vec3d* lo, Vec3d* hi) {
     switch (kind) {
@@ -111,6 +135,9 @@ void WorldBox(ProceduralVolume kind, Vec3d* lo, Vec3d* hi) {
             return;
         case ProceduralVolume::Plume:
             *lo = {-0.5, 0, -0.5}, *hi = {0.5, 2, 0.5};
+            return;
+        case ProceduralVolume::Smoke:
+            *lo = {-0.6, 0, -0.6}, *hi = {0.6, 1.8, 0.6};
             return;
         default:
             *lo = Vec3d(-0.5), *hi = Vec3d(0.5);
@@ -124,6 +151,8 @@ double Density(ProceduralVolume kind, const Vec3d& p, const Vec3d& lo, const Vec
             return CloudDensity(p);
         case ProceduralVolume::Plume:
             return PlumeDensity(p);
+        case ProceduralVolume::Smoke:
+            return SmokeDensity(p);
         case ProceduralVolume::Box:
             return 1;
         case ProceduralVolume::Slab:
@@ -138,6 +167,8 @@ const char* KindName(ProceduralVolume kind) {
             return "cloud";
         case ProceduralVolume::Plume:
             return "plume";
+        case ProceduralVolume::Smoke:
+            return "smoke";
         case ProceduralVolume::Box:
             return "box";
         default:

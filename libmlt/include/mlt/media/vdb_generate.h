@@ -15,10 +15,12 @@ namespace mlt {
 /// - Cloud: a noise-displaced sphere with a soft edge, world box [-1, 1]^3.
 /// - Plume: a rising, widening, twisting column of smoke, world box [-0.5, 0.5] x
 ///   [0, 2] x [-0.5, 0.5].
+/// - Smoke: a billowing smoke column (rising, widening, leaning, turbulent puffs),
+///   world box [-0.6, 0.6] x [0, 1.8] x [-0.6, 0.6].
 /// - Box: density 1 in every voxel of the cube [-0.5, 0.5]^3.
 /// - Slab: density growing linearly with y from 0 (y = -0.5) to 1 (y = 0.5) in the
 ///   cube [-0.5, 0.5]^3.
-enum class ProceduralVolume { Cloud, Plume, Box, Slab };
+enum class ProceduralVolume { Cloud, Plume, Smoke, Box, Slab };
 
 /// Writes a FloatGrid "density" (class fog volume, values in [0, 1], background 0)
 /// of kind `kind` with `resolution` voxels along the longest side of its world box
