@@ -1,6 +1,5 @@
 // Every shipped scene renders with mlt (small, few mutations): finite pixels, and no
 // NaN or Inf contribution rejected by the chains (EXR metadata mlt/rejected_nan_inf).
-// smoke.json reads OpenVDB's sample smoke from ../shared/assets; skipped without it.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,8 +16,6 @@ class MltShippedScene : public testing::TestWithParam<std::string> {};
 
 TEST_P(MltShippedScene, RendersWithoutNanOrInf) {
     const std::string name = GetParam();
-    if (name == "smoke" && !test::SharedAvailable("assets/smoke.vdb"))
-        GTEST_SKIP() << "skipped: ../shared/assets/smoke.vdb is not there";
     std::string dir = test::TempDir("mlt-scene-" + name);
     test::CommandResult r = test::RunCommand(
         std::string(MLT_RENDER_EXE) + " " + test::SourcePath("scenes/" + name + ".json") +

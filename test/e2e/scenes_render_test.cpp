@@ -1,5 +1,4 @@
 // Every shipped scene renders (small, few samples) with no NaN, Inf or bad sample.
-// smoke.json reads OpenVDB's sample smoke from ../shared/assets; skipped without it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,8 +22,6 @@ class ShippedScene : public testing::TestWithParam<SceneCase> {};
 
 TEST_P(ShippedScene, RendersFinite) {
     const std::string name = GetParam().name, integrator = GetParam().integrator;
-    if (name == "smoke" && !test::SharedAvailable("assets/smoke.vdb"))
-        GTEST_SKIP() << "skipped: ../shared/assets/smoke.vdb is not there";
     std::string dir = test::TempDir("scene-" + name + "-" + integrator);
     std::string budget = integrator == "mlt"
                              ? " --mutations-per-pixel 2 --bootstrap-samples 2000"
