@@ -1,5 +1,6 @@
 // Writing .vdb files: procedural fog volumes and grids from a function.
-// One of the few translation units that include OpenVDB (see STYLE.md, principle 2).
+// One of the few translation units that include OpenVDB (docs/design.md,
+// "Third-party libraries").
 
 #include "mlt/media/vdb_generate.h"
 

@@ -1,5 +1,6 @@
 // VdbMedium: loading and validation, the majorant grid and its DDA, trilinear look-ups.
-// One of the few translation units that include OpenVDB (see STYLE.md, principle 2).
+// One of the few translation units that include OpenVDB (docs/design.md,
+// "Third-party libraries").
 
 #include "mlt/media/vdb_medium.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The two kinds of error (STYLE.md, principle 9).
+/// The two kinds of error (docs/design.md, "Conventions").
 /// - InputError: bad user input (scene file, asset, option). It carries the file and
 ///   the field so that the application can print one clear line and exit non-zero.
 /// - MLT_CHECK: a broken programmer invariant; throws std::logic_error. The library

@@ -1,6 +1,6 @@
 #pragma once
 /// All the media of a scene, and propagation through them: free-flight sampling and
-/// transmittance along a ray, by one of four strategies (paper-notes.md section 3):
+/// transmittance along a ray, by one of four strategies (docs/algorithm.md section 3):
 ///
 /// - equidistant, stratified, random_offset: ray marching of the optical depth on a
 ///   lattice of step `step * voxel size` that starts where the ray enters the media;
@@ -93,7 +93,7 @@ public:
     MediumPoint At(const Vec3& p) const;
 
     /// Scattering factor of a medium vertex, sum of sigma_s f_p over the media there
-    /// (paper-notes.md section 2), for unit world directions wo, wi.
+    /// (docs/algorithm.md section 2), for unit world directions wo, wi.
     RGB ScatterEval(const MediumPoint& mp, const Vec3& wo, const Vec3& wi) const;
     /// Density of SampleScatter: the phase functions mixed in proportion to the
     /// average of each medium's sigma_s.

@@ -1,5 +1,5 @@
 #pragma once
-/// The measurement contribution f(x) of a whole path (paper-notes.md section 2):
+/// The measurement contribution f(x) of a whole path (docs/algorithm.md section 2):
 ///
 ///   f(x) = Le(x0 -> x1) prod_i G(x_i <-> x_i+1) T(x_i <-> x_i+1)
 ///          prod_{0<i<k} f(x_i-1 -> x_i -> x_i+1) We(x_k-1 -> x_k)

@@ -1,6 +1,6 @@
 #pragma once
 /// Path vertices of every kind (camera, light, surface, medium) with what the path
-/// integral needs (paper-notes.md section 2), and the densities of sampling one vertex
+/// integral needs (docs/algorithm.md section 2), and the densities of sampling one vertex
 /// from another in area measure (surfaces) or volume measure (media); a light vertex at
 /// infinity is a direction, measured in solid angle.
 ///

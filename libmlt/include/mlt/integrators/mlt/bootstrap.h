@@ -1,5 +1,5 @@
 #pragma once
-/// The start-up of Metropolis light transport (paper-notes.md section 4; Veach 1997,
+/// The start-up of Metropolis light transport (docs/algorithm.md section 4; Veach 1997,
 /// 11.3): n bidirectional samples (every strategy (s, t) of one camera and one light
 /// subpath, power-heuristic MIS, in the cell model of the media) estimate the image
 /// power b = integral of f over paths of two or more edges, and form a pool of full

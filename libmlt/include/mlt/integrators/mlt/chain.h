@@ -1,5 +1,5 @@
 #pragma once
-/// One Markov chain of Metropolis light transport (paper-notes.md section 4): mutations
+/// One Markov chain of Metropolis light transport (docs/algorithm.md, 4): mutations
 /// chosen by constant weights, accepted with a(x -> y), and expected-value splatting
 /// (Veach 1997, 11.5): each step deposits (1 - a) at x's image point and a at y's, each
 /// as f / luminance(f), so that the film sums to the number of steps; the integrator

@@ -1,5 +1,5 @@
 #pragma once
-/// The mutation interface of Metropolis light transport (paper-notes.md section 5).
+/// The mutation interface of Metropolis light transport (docs/algorithm.md section 5).
 /// Implementations, one file each: BidirectionalMutation, SensorPerturbation,
 /// LightPerturbation, PropagationPerturbation (integrators/mlt/mutations.h lists them).
 ///

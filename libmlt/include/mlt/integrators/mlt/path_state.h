@@ -1,6 +1,6 @@
 #pragma once
 /// The state of a Metropolis chain: one full path x_0 (on a light) ... x_k (the eye)
-/// in path space (paper-notes.md section 2), with the transmittance of each edge in the
+/// in path space (docs/algorithm.md, 2), with the transmittance of each edge in the
 /// cell model of the media (integrators/mlt/cell_media.h), its contribution f(x)
 /// (RGB, from path/measurement.h), the scalar f the chain targets (luminance) and its
 /// image point; and what every mutation needs around it: the context of a render, and

@@ -1,5 +1,5 @@
 #pragma once
-/// What the perturbations (sensor, light, propagation) share (paper-notes.md 5; Pauly
+/// What the perturbations (sensor, light, propagation) share (docs/algorithm.md 5; Pauly
 /// et al. 2000, 5.2): the size distribution p(D) proportional to 1/D on [Dmin, Dmax],
 /// and the deterministic retrace of a path section with the same scattering modes and
 /// characteristic: each singular vertex is found again on a singular surface and

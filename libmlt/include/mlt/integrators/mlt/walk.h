@@ -1,5 +1,5 @@
 #pragma once
-/// Scattering and propagation events in the cell model of the media (paper-notes.md
+/// Scattering and propagation events in the cell model of the media (docs/algorithm.md
 /// section 3): the random walks of the bootstrap's subpaths and of the bidirectional
 /// mutation. Each event samples exactly the density that FullPathDensities
 /// (integrators/mlt/path_state.h) states: a BSDF or phase-function direction, then
