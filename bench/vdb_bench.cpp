@@ -1,7 +1,8 @@
 // VdbMedium throughput: random and coherent trilinear look-ups, the cost of an empty
-// macro cell in the DDA, and look-ups on the real smoke.vdb (when ../shared is there).
-// Prints figures; asserts nothing. deps.md: bare OpenVDB trilinear ~2.3 M random
-// look-ups/s on a 256^3 grid, ~10.5 M on 128^3; a bare march ~8.6 M steps/s.
+// macro cell in the DDA, and look-ups on the shipped vdb_assets/smoke.vdb (sparse,
+// half floats). Prints figures; asserts nothing. Measured earlier for comparison: bare
+// OpenVDB trilinear ~2.3 M random look-ups/s on a 256^3 grid, ~10.5 M on 128^3; a bare
+// march ~8.6 M steps/s.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -81,9 +82,8 @@ int main() {
                                                        std::sin(0.07 * k));
                               });
     Lookups(*Load(path), "dense 128^3 grid");
-    std::string smoke = std::string(MLT_SOURCE_DIR) + "/../shared/assets/smoke.vdb";
-    if (std::filesystem::exists(smoke)) Lookups(*Load(smoke), "smoke.vdb (half floats)");
-    else std::printf("smoke.vdb: skipped, %s not found\n", smoke.c_str());
+    Lookups(*Load(std::string(MLT_SOURCE_DIR) + "/vdb_assets/smoke.vdb"),
+            "vdb_assets/smoke.vdb (sparse, half floats)");
     EmptyDda(dir);
     return 0;
 }

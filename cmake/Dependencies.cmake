@@ -1,4 +1,5 @@
-# Finds every third-party library from the Debian 12 packages (see docs/building.md).
+# Finds every third-party library from the Debian 12 packages (scripts/demo.sh and
+# scripts/test.sh install them; README.md, "Two commands").
 # Order matters: the CONFIG look-ups for TBB, Imath and OpenEXR come before OpenVDB,
 # whose own find modules would otherwise take over.
 find_package(Threads REQUIRED)

@@ -1,17 +1,20 @@
 #pragma once
 /// Metropolis light transport in path space, extended to participating media (`mlt`;
-/// Pauly, Kollig and Keller 2000; Veach 1997 ch. 11; paper-notes.md sections 4-5).
+/// Pauly, Kollig and Keller 2000; Veach 1997 ch. 11; docs/algorithm.md sections 4-5).
 ///
 /// 1. Paths of one edge (emitters seen directly) are ray traced (RenderDirect); paths
 ///    from emitting media are rendered by camera subpaths (medium_emission.h).
 /// 2. A bidirectional bootstrap estimates b and fills a pool of weighted paths
 ///    (integrators/mlt/bootstrap.h).
-/// 3. Independent chains (`chains`, one ThreadPool task each, Rng(HashSeed(seed, tag,
-///    chain))) start from pool paths drawn in proportion to weight and run their share
-///    of `mutations_per_pixel * pixels` mutations (integrators/mlt/chain.h), each into
-///    its own film; the films are summed in chain order, so an image is bit-identical
-///    for any thread count, and scaled by pixels * b / (mutations done).
-/// 4. A time limit or cancellation stops every chain; the scale uses the mutations done.
+/// 3. Independent chains (`chains`, each with Rng(HashSeed(seed, tag, chain))) start
+///    from pool paths drawn in proportion to weight and run their share of
+///    `mutations_per_pixel * pixels` mutations (integrators/mlt/chain.h) in rounds of
+///    4096: one ThreadPool task per chain and round, its splats in a small buffer that
+///    is added to the one film in task order, so an image is bit-identical for any
+///    thread count. The film is scaled by pixels * b / (mutations done).
+/// 4. A time limit or cancellation stops every chain; under a time limit the medium
+///    emission may use a quarter of it and the bootstrap a third, and the scale uses
+///    the mutations done. The implementation: integrators/mlt/mlt_integrator.cpp.
 ///
 /// The media are the cell model of integrators/mlt/cell_media.h (exact densities).
 /// Lights: area, point, spot, sun and environment; emitting media outside the chains
