@@ -1,4 +1,5 @@
-add_executable(mlt-render render/main.cpp render/progress.cpp)
+add_executable(mlt-render render/main.cpp render/interrupt.cpp render/outputs.cpp
+  render/progress.cpp)
 target_link_libraries(mlt-render PRIVATE mlt CLI11::CLI11)
 
 add_executable(mlt-imgtool imgtool/main.cpp)

@@ -1,14 +1,12 @@
 // mlt-render: renders a scene file to an EXR (and optionally a PNG preview).
 // Exit codes: 0 done (or stopped by --time-limit), 1 bad input or I/O error,
-// 130 interrupted by Ctrl-C (the image of the work done is still written).
+// 130 interrupted by Ctrl-C, 143 by SIGTERM (the image of the work done is still
+// written unless the signal came while loading, or twice: interrupt.h).
 #include <CLI/CLI.hpp>
 
 #include <array>
-#include <atomic>
-#include <unistd.h>
 
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -19,16 +17,11 @@
 #include "mlt/io/exr.h"
 #include "mlt/io/png.h"
 #include "mlt/scene/scene_parser.h"
+#include "interrupt.h"
+#include "outputs.h"
 #include "progress.h"
 
 namespace {
-
-std::atomic<bool> gCancel{false};
-
-extern "C" void OnInterrupt(int) {
-    gCancel = true;
-    std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
-}
 
 /// A flag that sets one value of the scene: it becomes an override of `pointer`, so the
 /// parser checks it by the scene file's own rules and its errors name the flag.
@@ -201,38 +194,29 @@ void PrintMltStats(const mlt::Image& img) {
     std::fprintf(stderr, "\n");
 }
 
-/// Fails before rendering, not after, when an output folder is missing.
-void CheckOutputFolder(const std::string& path, const std::string& flag) {
-    std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    if (folder.empty()) folder = ".";
-    if (!std::filesystem::is_directory(folder))
-        throw mlt::InputError("", flag, "folder '" + folder.string() + "' does not exist");
-    if (access(folder.c_str(), W_OK) != 0)
-        throw mlt::InputError("", flag, "folder '" + folder.string() + "' is not writable");
-}
-
 int Run(const Options& o) {
     mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene, Overrides(o));
     auto integrator =
         mlt::MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
-    std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
     std::string exrPath = o.exr.empty()
                               ? std::filesystem::path(o.scene).stem().string() + ".exr"
                               : o.exr;
-    CheckOutputFolder(exrPath, "--output");
-    if (!o.png.empty()) CheckOutputFolder(o.png, "--png");
+    std::vector<mlt::app::OutputFile> outputs = {{exrPath, "--output"}};
+    if (!o.png.empty()) outputs.push_back({o.png, "--png"});
+    mlt::app::CheckOutputs(outputs, desc);
+    std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
 
     mlt::ThreadPool pool(desc.render.threads);
     mlt::app::Progress progress(o.quiet);
     mlt::RenderControl control;
-    control.cancel = &gCancel;
+    control.cancel = &mlt::app::CancelFlag();
     control.timeLimit = desc.render.timeLimit;
     control.progress = [&](double f) { progress.Update(f); };
-    std::signal(SIGINT, OnInterrupt);
+    mlt::app::SetPhase(mlt::app::Phase::Rendering);
     mlt::RenderResult result = integrator->Render(*scene, pool, control);
-    std::signal(SIGINT, SIG_DFL);
     progress.Finish();
 
+    mlt::app::SetPhase(mlt::app::Phase::Writing);
     AddMetadata(desc, result.stats, pool.Threads(), result.image);
     mlt::WriteExr(exrPath, result.image);
     if (!o.png.empty()) mlt::WritePng(o.png, result.image, desc.film.exposure);
@@ -245,12 +229,13 @@ int Run(const Options& o) {
                      (unsigned long long)st.badSamples, st.interrupted ? ", interrupted" : "",
                      exrPath.c_str());
     if (!o.quiet && desc.render.integrator == "mlt") PrintMltStats(result.image);
-    return gCancel ? 130 : 0;
+    return mlt::app::InterruptExitCode();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    mlt::app::InstallInterruptHandlers();
     CLI::App app{"mlt-render: physically based rendering of scenes with participating media"};
     Options o;
     AddOptions(app, o);

@@ -31,7 +31,47 @@ void RemoveQuietly(const fs::path& p) {
     fs::remove(p, ec);
 }
 
+/// The temporary files being written, for RemovePendingTempFiles: a slot is claimed
+/// (taken), its path copied, then published (ready); a signal handler reads only
+/// published slots.
+struct PendingSlot {
+    std::atomic<bool> taken{false}, ready{false};
+    char path[4096];
+};
+PendingSlot gPending[16];
+
+/// Tracks one temporary file for the lifetime of the object.
+class PendingTemp {
+public:
+    explicit PendingTemp(const std::string& path) {
+        if (path.size() >= sizeof gPending[0].path) return;
+        for (PendingSlot& s : gPending) {
+            bool expected = false;
+            if (!s.taken.compare_exchange_strong(expected, true)) continue;
+            std::memcpy(s.path, path.c_str(), path.size() + 1);
+            s.ready.store(true, std::memory_order_release);
+            slot_ = &s;
+            return;
+        }
+    }
+    ~PendingTemp() {
+        if (!slot_) return;
+        slot_->ready.store(false, std::memory_order_release);
+        slot_->taken.store(false, std::memory_order_release);
+    }
+    PendingTemp(const PendingTemp&) = delete;
+    PendingTemp& operator=(const PendingTemp&) = delete;
+
+private:
+    PendingSlot* slot_ = nullptr;
+};
+
 }  // namespace
+
+void RemovePendingTempFiles() noexcept {
+    for (PendingSlot& s : gPending)
+        if (s.ready.load(std::memory_order_acquire)) ::unlink(s.path);
+}
 
 std::string AtomicTempPath(const std::string& path) {
     static std::atomic<unsigned long> counter{0};
@@ -49,6 +89,7 @@ void WriteFileAtomically(const std::string& path,
     if (!dir.empty() && !fs::is_directory(dir, ec))
         throw InputError(path, "", "the folder " + dir.string() + " does not exist");
     const fs::path tmp = AtomicTempPath(path);
+    PendingTemp pending(tmp.string());
     try {
         write(tmp.string());
     } catch (...) {

@@ -17,6 +17,12 @@ namespace mlt {
 void WriteFileAtomically(const std::string& path,
                          const std::function<void(const std::string& tmpPath)>& write);
 
+/// Removes the temporary files of the WriteFileAtomically calls in progress. Only
+/// unlink(2) on a fixed table: async-signal-safe, for a signal handler that ends the
+/// process at once (a temporary file never outlives the process). At most 16 writes
+/// in flight are tracked; more are written but not cleaned up this way.
+void RemovePendingTempFiles() noexcept;
+
 /// The temporary name WriteFileAtomically uses for `path`: `<dir>/.<stem>.tmp-<pid>-<n>
 /// <ext>`, unique within the process. Exposed for tests.
 std::string AtomicTempPath(const std::string& path);
