@@ -14,6 +14,7 @@
 
 #include "mlt/core/error.h"
 #include "mlt/integrators/integrators.h"
+#include "mlt/integrators/memory_estimate.h"
 #include "mlt/io/exr.h"
 #include "mlt/io/png.h"
 #include "mlt/scene/scene_parser.h"
@@ -58,6 +59,10 @@ constexpr SceneFlag kSceneFlags[] = {
      "in docs/scene-format.md (bidirectional,sensor,light,propagation)",
      false},
     {"--dmin", "/render/dmin", "mlt: smallest perturbation, pixels (render.dmin)", false},
+    {"--max-memory", "/render/max_memory",
+     "Refuse a render estimated to need more than this many MB (render.max_memory; 0 = "
+     "the memory available)",
+     false},
     {"--dmax", "/render/dmax",
      "mlt: largest perturbation, pixels; 0 = 5% of width + height (render.dmax)", false},
 };
@@ -195,7 +200,13 @@ void PrintMltStats(const mlt::Image& img) {
 }
 
 int Run(const Options& o) {
-    mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene, Overrides(o));
+    const std::vector<mlt::SceneOverride> overrides = Overrides(o);
+    mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene, overrides);
+    try {
+        mlt::CheckRenderMemory(desc);
+    } catch (const mlt::InputError& e) {
+        throw mlt::NamingFlag(e, desc.file, overrides);
+    }
     auto integrator =
         mlt::MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
     std::string exrPath = o.exr.empty()

@@ -79,6 +79,14 @@ TEST(RenderApp, FlagErrorsAreOneLineNamingTheFlag) {
                           Case{"--integrator xyz", "--integrator"},
                           Case{"--exposure nan", "--exposure"},
                           Case{"--no-such-flag 3", "--no-such-flag"},
+                          Case{"--threads 100000", "--threads"},
+                          Case{"--integrator mlt --dmax 1e30", "--dmax"},
+                          Case{"--integrator mlt --dmin 5000", "--dmin"},
+                          Case{"--integrator mlt --mutations-per-pixel 1e30",
+                               "--mutations-per-pixel"},
+                          Case{"--integrator mlt --bootstrap-samples 2147483647",
+                               "--bootstrap-samples"},
+                          Case{"--max-memory 10", "--max-memory"},
                           Case{"--spp", "--spp"}}) {
         auto r = test::RunCommand(Render() + Cornell() + " -q -o " + dir + "/x.exr " + c.flags);
         EXPECT_EQ(r.exitCode, 1) << c.flags << ": " << r.output;
@@ -89,6 +97,18 @@ TEST(RenderApp, FlagErrorsAreOneLineNamingTheFlag) {
         EXPECT_EQ(out.rfind("mlt-render: ", 0), 0u) << c.flags << ": " << r.output;
         EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr")) << c.flags;
     }
+}
+
+// A film too large for the machine is refused from the estimate, before anything is
+// allocated (before: 32768^2 tried to allocate 94 GB).
+TEST(RenderApp, TooLargeForTheMachineIsRefusedUpFront) {
+    std::string dir = test::TempDir("too-large");
+    auto r = test::RunCommand(Render() + Cornell() + " -q --width 32768 --height 32768 -o " +
+                              dir + "/x.exr");
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("the render needs about"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("/film"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
 }
 
 // A flag sets its value even where the scene file has no such block (a scene with no

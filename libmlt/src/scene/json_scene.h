@@ -15,6 +15,11 @@ namespace mlt::json {
 CameraDesc ParseCamera(const Value& value);
 FilmDesc ParseFilm(const Value& value);
 RenderDesc ParseRender(const Value& value);
+/// The render block's bounds that depend on the film (perturbation sizes, mutation count).
+void CheckRenderAgainstFilm(const RenderDesc& render, const FilmDesc& film, Object& block);
+/// Largest worker thread count and perturbation size in pixels accepted.
+constexpr int kMaxThreads = 4096;
+constexpr double kMaxPerturbation = 65536;
 
 /// `materials`: an object from name to material (scene_parser_materials.cpp).
 std::map<std::string, MaterialDesc> ParseMaterials(const Value& value);

@@ -36,15 +36,6 @@ std::string ReadFile(const std::string& path) {
 
 }  // namespace
 
-SceneDesc ParseSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides) {
-    std::string text = ReadFile(path);
-    return ParseSceneString(text, path, std::filesystem::path(path).parent_path().string(),
-                            overrides);
-}
-
-namespace {
-
-/// The flag override (last one first: later ones win) that set `field` or a parent of it.
 const SceneOverride* FlagBehind(const std::vector<SceneOverride>& overrides,
                                 const std::string& field) {
     for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
@@ -55,6 +46,20 @@ const SceneOverride* FlagBehind(const std::vector<SceneOverride>& overrides,
     }
     return nullptr;
 }
+
+InputError NamingFlag(const InputError& e, const std::string& fileLabel,
+                      const std::vector<SceneOverride>& overrides) {
+    const SceneOverride* flag = e.file() == fileLabel ? FlagBehind(overrides, e.field()) : nullptr;
+    return flag ? InputError("", flag->flag, e.message()) : e;
+}
+
+SceneDesc ParseSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides) {
+    std::string text = ReadFile(path);
+    return ParseSceneString(text, path, std::filesystem::path(path).parent_path().string(),
+                            overrides);
+}
+
+namespace {
 
 void ApplyOverride(json::Json& document, const SceneOverride& o) {
     json::Json value;
@@ -100,7 +105,11 @@ SceneDesc ParseDocument(json::Json& document, const std::string& fileLabel,
     scene.render.marcher.loc = {fileLabel, "/render/marcher"};
     if (camera) scene.camera = json::ParseCamera(*camera);
     if (film) scene.film = json::ParseFilm(*film);
-    if (render) scene.render = json::ParseRender(*render);
+    if (render) {
+        scene.render = json::ParseRender(*render);
+        json::Object block(*render);
+        json::CheckRenderAgainstFilm(scene.render, scene.film, block);
+    }
     if (materials) scene.materials = json::ParseMaterials(*materials);
     if (shapes) scene.shapes = json::ParseShapes(*shapes, scene.materials, directory);
     if (lights) scene.lights = json::ParseLights(*lights);
@@ -118,9 +127,7 @@ SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel
     try {
         return ParseDocument(document, fileLabel, directory);
     } catch (const InputError& e) {
-        const SceneOverride* flag = FlagBehind(overrides, e.field());
-        if (!flag || e.file() != fileLabel) throw;
-        throw InputError("", flag->flag, e.message());
+        throw NamingFlag(e, fileLabel, overrides);
     }
 }
 

@@ -79,6 +79,23 @@ FilmDesc ParseFilm(const Value& value) {
     return f;
 }
 
+void CheckRenderAgainstFilm(const RenderDesc& r, const FilmDesc& f, Object& render) {
+    // A perturbation wider than the image moves a path anywhere on it (the bidirectional
+    // mutation's job) and a huge one sends non-finite rays; the bound is the image's
+    // width + height in pixels.
+    const double extent = double(f.width) + double(f.height);
+    for (const char* key : {"dmin", "dmax"})
+        if (std::optional<Value> v = render.Find(key))
+            if (v->Number(Range::AtLeast(0)) > extent)
+                v->Fail("must be at most the film's width + height (" +
+                        std::to_string(int(extent)) + " pixels)");
+    // Mutation counts are exact in double and in the chains' 64-bit counters.
+    if (r.mutationsPerPixel * double(f.width) * double(f.height) > 9007199254740992.0)
+        render.Find("mutations_per_pixel")
+            .value_or(render.Self())
+            .Fail("times the film's pixels must be at most 2^53 mutations");
+}
+
 RenderDesc ParseRender(const Value& value) {
     Object o(value);
     RenderDesc r;
@@ -89,17 +106,18 @@ RenderDesc ParseRender(const Value& value) {
     if (std::optional<Value> seed = o.Find("seed")) r.seed = seed->UInt64();
     r.spp = o.Int("spp", r.spp, Range::AtLeast(1));
     r.mutationsPerPixel =
-        o.Number("mutations_per_pixel", r.mutationsPerPixel, Range::Above(0));
+        o.Number("mutations_per_pixel", r.mutationsPerPixel, Range::Open(0, 1e9));
     r.maxDepth = o.Int("max_depth", r.maxDepth, Range::AtLeast(0));
     r.timeLimit = o.Number("time_limit", r.timeLimit, Range::AtLeast(0));
-    r.threads = o.Int("threads", r.threads, Range::AtLeast(0));
+    r.threads = o.Int("threads", r.threads, Range::Closed(0, kMaxThreads));
     r.bootstrapSamples =
         o.Int("bootstrap_samples", r.bootstrapSamples, Range::AtLeast(1));
     r.chains = o.Int("chains", r.chains, Range::AtLeast(0));
     if (std::optional<Value> weights = o.Find("mutation_weights"))
         r.mutationWeights = ParseMutationWeights(*weights);
-    r.dmin = float(o.Number("dmin", r.dmin, Range::Above(0)));
-    r.dmax = float(o.Number("dmax", r.dmax, Range::AtLeast(0)));
+    r.dmin = float(o.Number("dmin", r.dmin, Range::Open(0, kMaxPerturbation)));
+    r.dmax = float(o.Number("dmax", r.dmax, Range::Closed(0, kMaxPerturbation)));
+    r.maxMemoryMB = o.Number("max_memory", r.maxMemoryMB, Range::Closed(0, 1e9));
     if (r.dmax > 0 && !(r.dmax > r.dmin))
         o.Find("dmax")->Fail("dmax must be larger than dmin (or 0 for the default)");
     if (std::optional<Value> marcher = o.Find("marcher"))

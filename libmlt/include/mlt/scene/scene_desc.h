@@ -54,6 +54,7 @@ struct RenderDesc {
     int maxDepth = 64;
     double timeLimit = 0;  ///< seconds; 0 = none
     int threads = 0;       ///< 0 = all hardware threads
+    double maxMemoryMB = 0;  ///< refuse renders estimated to need more; 0 = what is available
     int bootstrapSamples = 100000;  ///< mlt: BDPT paths drawn to estimate b and seed chains
     int chains = 0;  ///< mlt: independent Markov chains; 0 = chosen from the mutation count
     MutationWeights mutationWeights = DefaultMutationWeights();  ///< mlt (mutation_kinds.h)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mlt/core/error.h"
 #include "mlt/scene/scene_desc.h"
 
 namespace mlt {
@@ -22,8 +23,17 @@ struct SceneOverride {
     /// The command-line flag it came from ("" for --set): errors at or under `pointer`
     /// then name the flag instead of the file, and missing parent objects are created
     /// (--set requires the parent to exist, so that a misspelt pointer is an error).
-    std::string flag;
+    std::string flag = {};
 };
+
+/// The last override with a flag that set `field` (a JSON pointer) or a parent of it;
+/// null when none did, or when a --set (no flag) did last.
+const SceneOverride* FlagBehind(const std::vector<SceneOverride>& overrides,
+                                const std::string& field);
+/// `e` renamed to the flag behind its field when it is about the scene `fileLabel` and
+/// a flag set that field (for checks made after parsing); `e` itself otherwise.
+InputError NamingFlag(const InputError& e, const std::string& fileLabel,
+                      const std::vector<SceneOverride>& overrides);
 
 /// Reads and parses the scene file at `path`; relative asset paths are resolved against
 /// the file's folder. Throws InputError(path, jsonPointer, message) when the file cannot
