@@ -11,6 +11,7 @@ endif()
 
 option(MLT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MLT_BUILD_BENCH "Build the benchmarks" ON)
+option(MLT_WERROR "Treat warnings in the library and the apps as errors (CI sets it)" OFF)
 
 include(cmake/Dependencies.cmake)
 

@@ -16,3 +16,6 @@ target_link_libraries(mlt
     nlohmann_json::nlohmann_json
     tinyobjloader::tinyobjloader
     PNG::PNG)
+if(MLT_WERROR)
+  target_compile_options(mlt PRIVATE -Werror)
+endif()

@@ -8,6 +8,7 @@ packages=(
   libembree-dev libopenexr-dev libimath-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libtinyobjloader-dev libpng-dev
+  clang-format git
 )
 
 missing=()
