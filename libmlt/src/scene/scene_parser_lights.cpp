@@ -13,7 +13,7 @@ const Range kNonNegative = Range::AtLeast(0);
 void ParseSpot(Object& o, LightDesc* l) {
     l->position = o.Vector3("position", l->position);
     if (std::optional<Value> d = o.Find("direction")) l->direction = UnitVector(*d);
-    l->intensity = o.Colour("intensity", l->intensity, kNonNegative);
+    l->intensity = o.Colour("intensity", l->intensity, EmissionRange());
     l->coneAngle = float(o.Number("cone_angle", l->coneAngle, Range::Open(0, 180)));
     std::optional<Value> falloff = o.Find("falloff_angle");
     // Without an explicit falloff_angle, the default is clipped to the cone.
@@ -36,17 +36,17 @@ std::vector<LightDesc> ParseLights(const Value& value) {
         l.type = type.Choice({"point", "spot", "sun", "environment"}, "light type");
         if (l.type == "point") {
             l.position = o.Vector3("position", l.position);
-            l.intensity = o.Colour("intensity", l.intensity, kNonNegative);
+            l.intensity = o.Colour("intensity", l.intensity, EmissionRange());
         } else if (l.type == "spot") {
             ParseSpot(o, &l);
         } else if (l.type == "sun") {
             if (std::optional<Value> d = o.Find("direction"))
                 l.direction = UnitVector(*d);
-            l.irradiance = o.Colour("irradiance", l.irradiance, kNonNegative);
+            l.irradiance = o.Colour("irradiance", l.irradiance, EmissionRange());
             l.angularRadius =
                 float(o.Number("angular_radius", l.angularRadius, Range::Closed(0, 90)));
         } else {
-            l.radiance = o.Colour("radiance", l.radiance, kNonNegative);
+            l.radiance = o.Colour("radiance", l.radiance, EmissionRange());
         }
         o.RejectUnknownKeys();
         lights.push_back(l);

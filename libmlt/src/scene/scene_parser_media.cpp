@@ -78,7 +78,7 @@ std::optional<std::pair<Vec3, Vec3>> ParseBounds(Object& o) {
 void ParseHomogeneous(Object& o, MediumDesc* m) {
     m->sigma_a = o.Colour("sigma_a", RGB(0), kNonNegative);
     m->sigma_s = o.Colour("sigma_s", RGB(0), kNonNegative);
-    m->emission = o.Colour("emission", RGB(0), kNonNegative);
+    m->emission = o.Colour("emission", RGB(0), EmissionRange());
 }
 
 void ParseVdb(Object& o, const Value& self, const std::string& directory, MediumDesc* m) {
@@ -101,8 +101,8 @@ void ParseVdb(Object& o, const Value& self, const std::string& directory, Medium
         m->sigma_a = RGB(1) - a;
     }
     if (std::optional<Value> eg = o.Find("emission_grid")) m->emissionGrid = eg->String();
-    m->emissionScale = float(o.Number("emission_scale", 1, kNonNegative));
-    m->emission = o.Colour("emission", RGB(1), kNonNegative);
+    m->emissionScale = float(o.Number("emission_scale", 1, EmissionRange()));
+    m->emission = o.Colour("emission", RGB(1), EmissionRange());
     m->levelSetToFog = o.Bool("level_set_to_fog", false);
 }
 

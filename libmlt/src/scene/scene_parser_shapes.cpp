@@ -92,7 +92,7 @@ ShapeDesc ParseShape(const Value& value,
     s.type = o.Require("type").Choice({"obj", "quad", "box", "sphere"}, "shape type");
     ParseGeometry(o, directory, &s);
     ParseMaterialRef(o, materials, &s);
-    s.emission = o.Colour("emission", s.emission, Range::AtLeast(0));
+    s.emission = o.Colour("emission", s.emission, EmissionRange());
     s.twoSided = o.Bool("two_sided", s.twoSided);
     // A quad faces its `normal`; meshes keep their file's winding.
     if (s.type == "box" || s.type == "sphere")
