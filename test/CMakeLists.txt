@@ -36,3 +36,13 @@ if(TARGET mlt_e2e_tests)
     endif()
   endforeach()
 endif()
+
+# Scale tests, run once more on their own under a TIMEOUT that a linear parser meets
+# with a wide margin (about 1 s in Release) and a quadratic one misses: no test
+# asserts a time itself.
+if(TARGET mlt_unit_tests)
+  add_test(NAME unit.scale.SceneParser
+    COMMAND mlt_unit_tests --gtest_filter=SceneParserScale.*
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(unit.scale.SceneParser PROPERTIES TIMEOUT 20 LABELS unit)
+endif()

@@ -191,20 +191,29 @@ Object::Object(const Value& value) : value_(value) {
     if (!value.IsObject()) value.FailExpected("an object");
 }
 
+const Json* Object::Member(const std::string& key) {
+    if (!indexed_) {
+        const Json& raw = value_.Raw();
+        index_.reserve(raw.size());
+        for (auto it = raw.begin(); it != raw.end(); ++it) index_.emplace(it.key(), &*it);
+        indexed_ = true;
+    }
+    auto it = index_.find(key);
+    return it == index_.end() ? nullptr : it->second;
+}
+
 std::optional<Value> Object::Find(const std::string& key) {
-    if (std::find(known_.begin(), known_.end(), key) == known_.end())
-        known_.push_back(key);
-    auto it = value_.Raw().find(key);
-    if (it == value_.Raw().end()) return std::nullopt;
-    return Value(*it, value_.ChildPath(key), value_.File());
+    if (knownSet_.insert(key).second) known_.push_back(key);
+    const Json* member = Member(key);
+    if (!member) return std::nullopt;
+    return Value(*member, value_.ChildPath(key), value_.File());
 }
 
 Value Object::Require(const std::string& key) {
     if (std::optional<Value> v = Find(key)) return *v;
     // A present key that nobody asked for and that looks like this one is a typo.
     for (const std::string& present : Keys()) {
-        bool isKnown = std::find(known_.begin(), known_.end(), present) != known_.end();
-        if (!isKnown && ClosestMatch(present, {key}) == key)
+        if (knownSet_.count(present) == 0 && ClosestMatch(present, {key}) == key)
             FailUnknownKey(present, {key});
     }
     throw InputError(value_.File(), value_.ChildPath(key),
@@ -220,8 +229,7 @@ std::vector<std::string> Object::Keys() const {
 
 void Object::RejectUnknownKeys() const {
     for (const std::string& key : Keys()) {
-        if (std::find(known_.begin(), known_.end(), key) == known_.end())
-            FailUnknownKey(key, known_);
+        if (knownSet_.count(key) == 0) FailUnknownKey(key, known_);
     }
 }
 

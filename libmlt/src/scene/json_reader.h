@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "mlt/core/spectrum.h"
@@ -150,8 +152,15 @@ class Object {
     [[noreturn]] void FailUnknownKey(const std::string& key,
                                      const std::vector<std::string>& candidates) const;
 
+    /// The members by key, built on the first look-up: ordered_json's own find is a
+    /// linear search, which made objects of n keys (20,000 materials) cost n^2.
+    const Json* Member(const std::string& key);
+
     Value value_;
-    std::vector<std::string> known_;
+    std::vector<std::string> known_;  ///< in the order asked, for suggestions
+    std::unordered_set<std::string> knownSet_;
+    std::unordered_map<std::string, const Json*> index_;
+    bool indexed_ = false;
 };
 
 }  // namespace mlt::json

@@ -12,32 +12,24 @@
 namespace mlt::json {
 namespace {
 
-/// A DOM-building SAX handler that tracks where in the document it is.
+/// A DOM-building SAX handler that tracks where in the document it is. It builds the
+/// DOM itself: nlohmann's builder inserts each key with ordered_map's linear search,
+/// quadratic in the size of an object; keys here are known to be new (a key given twice
+/// is an error), so a member is appended in constant time.
 class TrackingBuilder {
   public:
-    using Base = nlohmann::detail::json_sax_dom_parser<Json>;
-
     TrackingBuilder(Json* result, const std::string& text, const std::string& file)
-        : dom_(*result, false), text_(text), file_(file) {}
+        : result_(result), text_(text), file_(file) {}
 
-    bool null() { return Scalar(dom_.null()); }
-    bool boolean(bool v) { return Scalar(dom_.boolean(v)); }
-    bool number_integer(Json::number_integer_t v) {
-        return Scalar(dom_.number_integer(v));
-    }
-    bool number_unsigned(Json::number_unsigned_t v) {
-        return Scalar(dom_.number_unsigned(v));
-    }
-    bool number_float(Json::number_float_t v, const Json::string_t& s) {
-        return Scalar(dom_.number_float(v, s));
-    }
-    bool string(Json::string_t& v) { return Scalar(dom_.string(v)); }
-    bool binary(Json::binary_t& v) { return Scalar(dom_.binary(v)); }
+    bool null() { return Scalar(nullptr); }
+    bool boolean(bool v) { return Scalar(v); }
+    bool number_integer(Json::number_integer_t v) { return Scalar(v); }
+    bool number_unsigned(Json::number_unsigned_t v) { return Scalar(v); }
+    bool number_float(Json::number_float_t v, const Json::string_t&) { return Scalar(v); }
+    bool string(Json::string_t& v) { return Scalar(std::move(v)); }
+    bool binary(Json::binary_t& v) { return Scalar(Json::binary(std::move(v))); }
 
-    bool start_object(std::size_t n) {
-        frames_.push_back(Frame{});
-        return dom_.start_object(n);
-    }
+    bool start_object(std::size_t) { return StartContainer(Json::object(), false); }
     bool key(Json::string_t& k) {
         Frame& top = frames_.back();
         if (!top.keys.insert(k).second) {
@@ -46,15 +38,15 @@ class TrackingBuilder {
                              "key '" + k + "' is given twice in the same object");
         }
         top.key = k;
-        return dom_.key(k);
+        auto& members = static_cast<Json::object_t::Container&>(
+            *top.node->get_ptr<Json::object_t*>());
+        members.emplace_back(k, nullptr);
+        top.member = &members.back().second;
+        return true;
     }
-    bool end_object() { return EndContainer(dom_.end_object()); }
-    bool start_array(std::size_t n) {
-        frames_.emplace_back();
-        frames_.back().isArray = true;
-        return dom_.start_array(n);
-    }
-    bool end_array() { return EndContainer(dom_.end_array()); }
+    bool end_object() { return EndContainer(); }
+    bool start_array(std::size_t) { return StartContainer(Json::array(), true); }
+    bool end_array() { return EndContainer(); }
 
     bool parse_error(std::size_t position, const std::string& lastToken,
                      const nlohmann::detail::exception& ex) {
@@ -73,6 +65,8 @@ class TrackingBuilder {
 
   private:
     struct Frame {
+        Json* node = nullptr;    // the array or object being filled
+        Json* member = nullptr;  // object: the value of the member being read
         bool isArray = false;
         size_t index = 0;  // array: the element being read
         std::string key;   // object: the member being read
@@ -89,13 +83,36 @@ class TrackingBuilder {
         }
         return path;
     }
-    bool Scalar(bool ok) {
-        if (!frames_.empty() && frames_.back().isArray) ++frames_.back().index;
-        return ok;
+    /// Where the next value goes: the root, a new array element or the member whose
+    /// key was just read. (Pointers stay valid: a container only grows while it is the
+    /// innermost one, when no pointer into its elements is held.)
+    Json* Slot() {
+        if (frames_.empty()) return result_;
+        Frame& top = frames_.back();
+        if (!top.isArray) return top.member;
+        top.node->emplace_back();
+        return &top.node->back();
     }
-    bool EndContainer(bool ok) {
+    bool Scalar(Json&& v) {
+        *Slot() = std::move(v);
+        Advance();
+        return true;
+    }
+    bool StartContainer(Json&& empty, bool isArray) {
+        Json* node = Slot();
+        *node = std::move(empty);
+        frames_.emplace_back();
+        frames_.back().node = node;
+        frames_.back().isArray = isArray;
+        return true;
+    }
+    bool EndContainer() {
         frames_.pop_back();
-        return Scalar(ok);
+        Advance();
+        return true;
+    }
+    void Advance() {
+        if (!frames_.empty() && frames_.back().isArray) ++frames_.back().index;
     }
     /// Where to point at: the start of the offending token when nlohmann's last token
     /// is a whole literal, string or number ending at `position` (the characters read);
@@ -123,15 +140,56 @@ class TrackingBuilder {
         return bracket == std::string::npos ? what : what.substr(bracket + 2);
     }
 
-    Base dom_;
+    Json* result_;
     std::vector<Frame> frames_;
     const std::string& text_;
     const std::string& file_;
 };
 
+/// The deepest nesting of arrays and objects a document may have. Scenes use fewer than
+/// ten levels; the limit keeps whatever recurses over a document (nlohmann's DOM, our
+/// error paths) far from the end of the stack on any input.
+constexpr size_t kMaxDepth = 256;
+
+[[noreturn]] void FailAt(const std::string& text, size_t offset, const std::string& file,
+                         const std::string& message) {
+    TextPos at = LineColumn(text, offset);
+    throw InputError(file, "", message + " at line " + std::to_string(at.line) +
+                                   ", column " + std::to_string(at.column));
+}
+
+/// One pass before parsing: refuses NUL bytes (nlohmann stops at the first one, so
+/// whatever follows it would be ignored) and nesting deeper than kMaxDepth.
+void CheckStructure(const std::string& text, const std::string& file) {
+    size_t depth = 0;
+    bool inString = false, escaped = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '\0') FailAt(text, i, file, "NUL byte (the file is not JSON text)");
+        if (inString) {
+            if (escaped)
+                escaped = false;
+            else if (c == '\\')
+                escaped = true;
+            else if (c == '"')
+                inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxDepth)
+                FailAt(text, i, file,
+                       "arrays and objects nested deeper than " +
+                           std::to_string(kMaxDepth) + " levels");
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+}
+
 }  // namespace
 
 Json ParseText(const std::string& text, const std::string& file) {
+    CheckStructure(text, file);
     Json result;
     TrackingBuilder builder(&result, text, file);
     bool ok = Json::sax_parse(text, &builder);

@@ -10,6 +10,7 @@
 
 #include "json_scene.h"
 #include "mlt/core/error.h"
+#include "mlt/io/input_file.h"
 
 namespace mlt {
 namespace {
@@ -19,18 +20,25 @@ std::string ReadFile(const std::string& path) {
     auto fail = [&](const std::string& reason) {
         throw InputError(path, "", "cannot open scene file: " + reason);
     };
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) fail("it is a directory");
+    uint64_t bytes = 0;
+    std::string problem = InputFileProblem(path, kMaxSceneFileBytes, &bytes);
+    // A missing file keeps the system's wording ("No such file or directory").
+    if (!problem.empty() && problem != "no such file") fail(problem);
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) fail(std::strerror(errno));
     std::string text;
+    text.reserve(bytes);
     char buffer[65536];
     size_t n;
-    while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
+    // Never much past the limit, should the file grow while it is read.
+    while (text.size() <= kMaxSceneFileBytes && (n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
+        text.append(buffer, n);
     bool failed = std::ferror(f) != 0;
     int error = errno;
     std::fclose(f);
     if (failed) fail(std::strerror(error));
+    if (text.size() > kMaxSceneFileBytes)
+        fail("it grew past the limit of " + FormatBytes(kMaxSceneFileBytes) + " while read");
     return text;
 }
 
