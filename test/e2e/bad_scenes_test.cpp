@@ -13,7 +13,7 @@ namespace mlt {
 namespace {
 
 struct Case {
-    std::string file, field, message;
+    std::string file, field, message, named;  ///< named: the file the line must name
 };
 
 std::vector<Case> LoadManifest() {
@@ -26,7 +26,8 @@ std::vector<Case> LoadManifest() {
         std::stringstream ss(line);
         std::string col;
         while (std::getline(ss, col, '\t')) cols.push_back(col);
-        if (cols.size() >= 3) cases.push_back({cols[0], cols[1], cols[2]});
+        if (cols.size() >= 3)
+            cases.push_back({cols[0], cols[1], cols[2], cols.size() > 4 ? cols[4] : cols[0]});
     }
     return cases;
 }
@@ -46,10 +47,7 @@ TEST(BadScenes, EachFailsWithOneLineAndNoOutput) {
         while (!out.empty() && out.back() == '\n') out.pop_back();
         EXPECT_EQ(out.find('\n'), std::string::npos) << c.file << ": " << r.output;
         EXPECT_EQ(out.rfind("mlt-render: ", 0), 0u) << out;
-        std::string named = c.file == "empty_obj.json"     ? "empty_mesh.obj"
-                            : c.file == "missing_obj.json" ? ".obj"
-                                                           : c.file;
-        EXPECT_NE(out.find(named), std::string::npos) << c.file << ": " << out;
+        EXPECT_NE(out.find(c.named), std::string::npos) << c.file << ": " << out;
         if (!c.field.empty()) {
             EXPECT_NE(out.find(": " + c.field + ": "), std::string::npos) << c.file << ": " << out;
         }

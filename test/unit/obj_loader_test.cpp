@@ -95,5 +95,79 @@ TEST(ObjLoader, FaceWithMissingVertexOrParseErrorThrowsInputError) {
     }
 }
 
+/// The message of the InputError that loading `text` (as bad.obj) throws.
+std::string LoadMessage(const std::string& text, const Transform& toWorld = Transform()) {
+    std::string path = WriteFile(test::TempDir("obj_loader_hostile"), "bad.obj", text);
+    try {
+        LoadObj(path, toWorld);
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), path);
+        return e.message();
+    }
+    ADD_FAILURE() << "no error for " << text;
+    return "";
+}
+
+const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+// Issue 11, class 9: tinyobjloader read these as numbers (nan, inf) or as 0.
+TEST(ObjLoaderHostile, GarbageVerticesAreRefusedWithTheirLine) {
+    const std::string face = "f 1 2 3\n";
+    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "v nan 0 0\n" + face),
+              "line 4: vertex coordinate 'nan' is not finite");
+    EXPECT_EQ(LoadMessage("v 0 0 0\nv 1 -inf 0\nv 0 1 0\n" + face),
+              "line 2: vertex coordinate '-inf' is not finite");
+    EXPECT_EQ(LoadMessage("v 0 0 0\nv 1 0 0\nv x y z\n" + face),
+              "line 3: 'x' is not a number");
+    EXPECT_EQ(LoadMessage("v 0 0 0\nv 1 0\nv 0 1 0\n" + face),
+              "line 2: a vertex needs 3 coordinates, got 2 values");
+    EXPECT_EQ(LoadMessage("v 0 0 0\nv 1 0 0\nv 0 1 0 1 1\n" + face),
+              "line 3: a vertex needs 3 coordinates, got 5 values");
+    // Accepted forms: x y z w, vertex colours, CRLF line ends, faces before vertices.
+    std::string path = WriteFile(test::TempDir("obj_loader_hostile"), "ok.obj",
+                                 "f 1 2 3\r\nv 0 0 0 1\r\nv 1 0 0 1 0 0\r\nv 0 1 0\r\n");
+    EXPECT_EQ(LoadObj(path, Transform()).TriangleCount(), 1u);
+}
+
+// Class 10: 99999999999999 overflowed tinyobjloader's int and was reported as vertex
+// 276447231.
+TEST(ObjLoaderHostile, IndicesOutOfRangeAreReportedAsWritten) {
+    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "\nf 1 2 99999999999999\n"),
+              "line 5: vertex index 99999999999999 is out of range; the file has 3 vertices");
+    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f 1 2 999999999999999999999\n"),
+              "line 4: vertex index 999999999999999999999 is out of range (indices start "
+              "at 1)");
+    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f 0 1 2\n"),
+              "line 4: vertex index 0 is out of range (indices start at 1)");
+    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f -1 -2 -4\n"),
+              "line 4: vertex index -4 is out of range; 3 vertices are defined before this "
+              "line");
+    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f 1 2 x/1\n"),
+              "line 4: 'x/1' is not a vertex index");
+}
+
+// Class 8: 1e30 coordinates made the light distribution's weights infinite (an
+// internal check naming a source path) and Embree's rays invalid (an abort).
+TEST(ObjLoaderHostile, CoordinatesBeyondTheWorldLimitAreRefused) {
+    EXPECT_EQ(LoadMessage("v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n"),
+              "line 2: vertex 2 lies at x = 1e+30 in world space; coordinates must be "
+              "within +-1e+15");
+    // The limit applies in world space, after the scene's transform.
+    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f 1 2 3\n",
+                          Transform::Scale(Vec3(1, 1e16f, 1))),
+              "line 3: vertex 3 lies at y = 1e+16 in world space; coordinates must be "
+              "within +-1e+15");
+}
+
+// Class 6: /dev/zero was read until memory ran out; a FIFO blocked forever.
+TEST(ObjLoaderHostile, SpecialFilesAreRefused) {
+    try {
+        LoadObj("/dev/zero", Transform());
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.message(), "cannot open OBJ file: not a regular file");
+    }
+}
+
 }  // namespace
 }  // namespace mlt

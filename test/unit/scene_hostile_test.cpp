@@ -90,5 +90,36 @@ TEST(SceneHostile, SpecialFilesAreRefused) {
               "cannot open scene file: it is a directory");
 }
 
+// Class 8: the view check had an absolute floor (1e-6 units), so a valid scene 1e-7
+// units across was refused as "look_at equals eye".
+TEST(SceneHostile, CameraToleranceIsRelative) {
+    SceneDesc tiny = ParseSceneString(
+        R"({"camera": {"eye": [0, 5e-8, 2e-7], "look_at": [0, 5e-8, 0]}})", "scene.json",
+        "/scenes");
+    EXPECT_FLOAT_EQ(tiny.camera.eye.z, 2e-7f);
+    EXPECT_EQ(ParseError(R"({"camera": {"eye": [1e-7, 0, 0], "look_at": [1e-7, 0, 0]}})")
+                  .field(),
+              "/camera/look_at");
+    EXPECT_EQ(ParseError(R"({"camera": {"eye": [0, 0, 0], "look_at": [0, 0, 0]}})").field(),
+              "/camera/look_at");
+    // 1e7 units from the origin, 1e-3 apart: the same point in float.
+    EXPECT_EQ(ParseError(R"({"camera": {"eye": [1e7, 0, 0], "look_at": [10000000.001, 0, 0]}})")
+                  .field(),
+              "/camera/look_at");
+}
+
+// Class 8: internal checks reach users as "internal error: ..."; they name a source
+// file, never a path of the build machine.
+TEST(SceneHostile, InternalChecksNameNoSourcePath) {
+    try {
+        MLT_CHECK(1 + 1 == 3);
+        ADD_FAILURE() << "no exception";
+    } catch (const std::logic_error& e) {
+        EXPECT_EQ(std::string(e.what()).find('/'), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("scene_hostile_test.cpp:"), std::string::npos)
+            << e.what();
+    }
+}
+
 }  // namespace
 }  // namespace mlt

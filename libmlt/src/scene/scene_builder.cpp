@@ -1,6 +1,7 @@
 // Stage 2: SceneDesc -> Scene. Creates materials, shapes (meshes in world space),
 // lights, and the ray caster; reports what the parser could not check.
 #include <cmath>
+#include <sstream>
 
 #include "mlt/core/error.h"
 #include "mlt/lights/lights.h"
@@ -59,6 +60,32 @@ Vec3 QuadAxis(const ShapeDesc& s) {
 
 }  // namespace
 
+namespace {
+
+/// Fails unless the world box `b` of shape `s` is within kMaxWorldCoordinate (OBJ
+/// meshes are checked per vertex, with its line, by LoadObj).
+void CheckExtent(const AABB& b, const ShapeDesc& s) {
+    for (int a = 0; a < 3; ++a) {
+        const float lo = std::abs(b.lo[a]), hi = std::abs(b.hi[a]);
+        if (lo <= kMaxWorldCoordinate && hi <= kMaxWorldCoordinate) continue;  // not NaN
+        const float x = lo <= kMaxWorldCoordinate ? hi : lo;
+        std::ostringstream os;
+        os << "the shape reaches " << "xyz"[a] << " = " << x
+           << " in world space; coordinates must be within +-" << kMaxWorldCoordinate;
+        throw InputError(s.loc.file, s.loc.path, os.str());
+    }
+}
+
+/// A mesh shape, its positions checked before any area is computed from them.
+Shape CheckedMesh(TriangleMesh mesh, const ShapeDesc& s) {
+    AABB b;
+    for (const Vec3& p : mesh.positions) b.Expand(p);
+    CheckExtent(b, s);
+    return Shape(std::move(mesh));
+}
+
+}  // namespace
+
 Shape SceneBuilder::MakeShape(const ShapeDesc& s) const {
     if (s.type == "obj") {
         try {
@@ -70,10 +97,12 @@ Shape SceneBuilder::MakeShape(const ShapeDesc& s) const {
     }
     if (s.type == "quad") {
         Vec3 n = Normalize(s.normal), u = QuadAxis(s);
-        return Shape(TransformMesh(MakeQuad(s.center, n, u, s.size.x, s.size.y), s.transform));
+        return CheckedMesh(
+            TransformMesh(MakeQuad(s.center, n, u, s.size.x, s.size.y), s.transform), s);
     }
     if (s.type == "box")
-        return Shape(TransformMesh(MakeBox(s.min, s.max, s.flipNormals), s.transform));
+        return CheckedMesh(TransformMesh(MakeBox(s.min, s.max, s.flipNormals), s.transform),
+                           s);
     if (s.type == "sphere") {
         const Transform& t = s.transform;
         Vec3 ax = t.ApplyVector({1, 0, 0}), ay = t.ApplyVector({0, 1, 0}),
@@ -85,6 +114,7 @@ Shape SceneBuilder::MakeShape(const ShapeDesc& s) const {
                              "a sphere's transform must scale uniformly (use an obj mesh "
                              "for an ellipsoid)");
         Sphere sp{t.ApplyPoint(s.center), s.radius * sx, s.flipNormals};
+        CheckExtent(AABB(sp.center - Vec3(sp.radius), sp.center + Vec3(sp.radius)), s);
         return Shape(sp);
     }
     throw InputError(s.loc.file, s.loc.path + "/type", "unknown shape type '" + s.type + "'");

@@ -11,7 +11,9 @@ namespace {
 void CheckViewFrame(const CameraDesc& camera, Object& o) {
     Vec3 view = camera.lookAt - camera.eye;
     float viewLength = Length(view);
-    if (!(viewLength > 1e-6f * std::max(1.0f, Length(camera.eye)))) {
+    // Relative to the positions: a scene 1e-7 units across is as valid as one 1e7.
+    float scale = std::max(Length(camera.eye), Length(camera.lookAt));
+    if (!(viewLength > 1e-6f * scale) || !(viewLength > 0)) {
         o.Find("look_at").value_or(o.Self()).Fail(
             "look_at equals eye, so the view direction is undefined");
     }

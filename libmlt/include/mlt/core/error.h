@@ -35,15 +35,25 @@ private:
     std::string file_, field_, message_;
 };
 
+/// The file name of a source path, without its folders: messages that may reach a
+/// user carry no build paths.
+constexpr const char* SourceFileName(const char* path) {
+    const char* name = path;
+    for (const char* p = path; *p; ++p)
+        if (*p == '/' || *p == '\\') name = p + 1;
+    return name;
+}
+
 }  // namespace mlt
 
-#define MLT_CHECK(cond)                                                              \
-    do {                                                                             \
-        if (!(cond)) {                                                               \
-            std::ostringstream mlt_check_os;                                         \
-            mlt_check_os << __FILE__ << ":" << __LINE__ << ": check failed: " #cond; \
-            throw std::logic_error(mlt_check_os.str());                              \
-        }                                                                            \
+#define MLT_CHECK(cond)                                                            \
+    do {                                                                           \
+        if (!(cond)) {                                                             \
+            std::ostringstream mlt_check_os;                                       \
+            mlt_check_os << "check failed: " #cond " ("                            \
+                         << ::mlt::SourceFileName(__FILE__) << ":" << __LINE__ << ")"; \
+            throw std::logic_error(mlt_check_os.str());                            \
+        }                                                                          \
     } while (0)
 
 #ifdef NDEBUG
