@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
+#include "mlt/media/vdb_generate.h"
 #include "support/paths.h"
 #include "support/run_tool.h"
 
@@ -72,6 +74,29 @@ TEST(VdbTools, InfoOnJunkIsOneLine) {
     EXPECT_EQ(r.exitCode, 1);
     EXPECT_EQ(r.err.rfind("mlt-vdbinfo: " + file + ": ", 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// Issue 11, class 6: a file without grids, or cut after its header, printed nothing
+// and exited 0.
+TEST(VdbTools, InfoOnFileWithoutGridsOrCutShortFails) {
+    const std::string dir = test::TempDir("vdb_tools_no_grids");
+    const std::string file = dir + "/none.vdb";
+    WriteVdbFromFunctions(file, {1, 1, 1}, Transform(), {});
+    const RunResult r = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "mlt-vdbinfo: " + file + ": the file has no grids\n");
+    std::string bytes;
+    {
+        std::ifstream in(file, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes.substr(0, 57);
+    const RunResult cut = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
+    EXPECT_EQ(cut.exitCode, 1);
+    EXPECT_EQ(cut.out, "");
+    EXPECT_NE(cut.err.find(": damaged: file metadata at byte 57"), std::string::npos)
+        << cut.err;
 }
 
 TEST(VdbTools, GenRejectsUnknownKindAndDocumentsAll) {

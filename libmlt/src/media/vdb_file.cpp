@@ -5,9 +5,8 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Count.h>
 
-#include <filesystem>
-
 #include "mlt/core/error.h"
+#include "vdb_check.h"
 
 namespace mlt {
 namespace {
@@ -78,19 +77,23 @@ std::string ToString(VdbGridClass c) {
 
 std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path) {
     openvdb::initialize();
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw InputError(path, "", "no such file");
+    const std::string problem = vdb::LayoutProblem(path, /*needGrids=*/true);
+    if (!problem.empty()) throw InputError(path, "", problem);
     std::vector<VdbGridInfo> infos;
     try {
         openvdb::io::File file(path);
         file.open(/*delayLoad=*/false);
         const openvdb::GridPtrVecPtr grids = file.getGrids();
-        for (const openvdb::GridBase::Ptr& grid : *grids)
+        for (const openvdb::GridBase::Ptr& grid : *grids) {
+            const std::string damage = vdb::ConsistencyProblem(*grid);
+            if (!damage.empty()) throw InputError(path, "", damage);
             infos.push_back(Describe(*grid));
+        }
         file.close();
+    } catch (const InputError&) {
+        throw;
     } catch (const std::exception& e) {
-        throw InputError(path, "", std::string("not a readable VDB file: ") + e.what());
+        throw InputError(path, "", "not a readable VDB file: " + vdb::ReadFailure(e));
     }
     return infos;
 }

@@ -243,4 +243,16 @@ void WriteVdbFromFunction(const std::string& path, const std::string& gridName,
     WriteVdbFromFunctions(path, dims, indexToWorld, {{gridName, value, asLevelSet}});
 }
 
+void WriteVdbVoxels(const std::string& path, const std::string& gridName,
+                    const std::vector<VdbVoxel>& voxels, float background) {
+    openvdb::initialize();
+    FloatGrid::Ptr grid = FloatGrid::create(background);
+    auto acc = grid->getAccessor();
+    for (const VdbVoxel& v : voxels)
+        acc.setValueOn(openvdb::Coord(v.ijk[0], v.ijk[1], v.ijk[2]), v.value);
+    grid->setName(gridName);
+    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    WriteGrids(path, {grid});
+}
+
 }  // namespace mlt

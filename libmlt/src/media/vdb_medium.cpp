@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "mlt/core/error.h"
+#include "vdb_check.h"
 
 namespace mlt {
 namespace {
@@ -186,22 +187,28 @@ struct ErrorSite {
 
 std::string Quoted(const std::string& s) { return "'" + s + "'"; }
 
+/// `quantity` names what the values are ("a density", "an emission") in messages. The
+/// background comes first: a NaN background would be counted as billions of NaN voxels
+/// (every inactive tile holds it).
 void CheckValues(const GridScan& s, const FloatTree& tree, const std::string& what,
-                 const ErrorSite& site) {
+                 const std::string& quantity, const ErrorSite& site) {
+    if (tree.background() != 0) {
+        std::ostringstream os;
+        os << what << " has background value " << tree.background();
+        if (std::isfinite(tree.background()))
+            os << ", not 0, so it would fill all space (a level set without its class? "
+                  "convert it to a fog volume)";
+        else
+            os << "; " << quantity << " must be finite, and the background 0";
+        site.Fail(os.str());
+    }
     if (s.nonFinite > 0)
         site.Fail(what + " has " + std::to_string(s.nonFinite) +
-                  " NaN or infinite voxel values; a density must be finite");
+                  " NaN or infinite voxel values; " + quantity + " must be finite");
     if (s.negative > 0) {
         std::ostringstream os;
         os << what << " has " << s.negative << " negative voxel values (down to "
-           << s.mostNegative << "); a density must be >= 0";
-        site.Fail(os.str());
-    }
-    if (tree.background() != 0) {
-        std::ostringstream os;
-        os << what << " has background value " << tree.background()
-           << ", not 0, so it would fill all space (a level set without its class? "
-              "convert it to a fog volume)";
+           << s.mostNegative << "); " << quantity << " must be >= 0";
         site.Fail(os.str());
     }
     if (s.support.empty()) site.Fail(what + " is empty: it has no non-zero values");
@@ -211,14 +218,15 @@ void CheckValues(const GridScan& s, const FloatTree& tree, const std::string& wh
 
 openvdb::io::File OpenVdbFile(const std::string& path, const ErrorSite& site) {
     openvdb::initialize();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
+    const std::string problem = vdb::LayoutProblem(path, /*needGrids=*/false);
+    if (problem == "no such file")
         site.Fail("cannot open VDB file " + Quoted(path) + ": no such file");
+    if (!problem.empty()) site.Fail("cannot read VDB file " + Quoted(path) + ": " + problem);
     openvdb::io::File file(path);
     try {
         file.open(/*delayLoad=*/false);
     } catch (const std::exception& e) {
-        site.Fail("cannot read VDB file " + Quoted(path) + ": " + e.what());
+        site.Fail("cannot read VDB file " + Quoted(path) + ": " + vdb::ReadFailure(e));
     }
     return file;
 }
@@ -259,8 +267,10 @@ FloatGrid::Ptr ReadFloatGrid(openvdb::io::File& file, const std::string& name,
     try {
         base = file.readGrid(name);
     } catch (const std::exception& e) {
-        site.Fail("cannot read " + what + ": " + e.what());
+        site.Fail("cannot read " + what + ": " + vdb::ReadFailure(e));
     }
+    const std::string damage = vdb::ConsistencyProblem(*base);
+    if (!damage.empty()) site.Fail(Quoted(file.filename()) + " is " + damage);
     FloatGrid::Ptr grid = openvdb::gridPtrCast<FloatGrid>(base);
     if (!grid)
         site.Fail(what + " holds " + base->valueType() +
@@ -282,8 +292,9 @@ FloatGrid::Ptr ReadFloatGrid(openvdb::io::File& file, const std::string& name,
 
 //////////////////////////////////////// The majorant grid
 
-int FloorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-int CeilDiv(int a, int b) { return -FloorDiv(-a, b); }
+/// In 64 bits: voxel coordinates reach the ends of int, and the sums below overflow it.
+int64_t FloorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int64_t CeilDiv(int64_t a, int64_t b) { return -FloorDiv(-a, b); }
 
 /// Dense macro cells of S^3 voxels (S = 1 << shift), cell c covering the index-space
 /// interval [c S, c S + S) along each axis. A cell holds the largest voxel value over
@@ -292,14 +303,16 @@ int CeilDiv(int a, int b) { return -FloorDiv(-a, b); }
 class MacroGrid {
 public:
     MacroGrid() = default;
+    /// At most 2^24 cells, whatever the extent: cells grow until they fit (voxels
+    /// 2^31 apart once asked for 8.6e9 cells, and std::bad_alloc).
     MacroGrid(const CoordBBox& support, bool withEmission) {
         while (true) {
-            const int s = 1 << shift_;
+            const int64_t s = int64_t(1) << shift_;
             for (int a = 0; a < 3; ++a) {
-                lo_[a] = CeilDiv(support.min()[a] - s - 1, s);
-                dims_[a] = FloorDiv(support.max()[a] + 1, s) - lo_[a] + 1;
+                lo_[a] = int(CeilDiv(int64_t(support.min()[a]) - s - 1, s));
+                dims_[a] = int(FloorDiv(int64_t(support.max()[a]) + 1, s) - lo_[a] + 1);
             }
-            if (CellCount() <= (size_t(1) << 24) || shift_ >= 20) break;
+            if (CellCount() <= (size_t(1) << 24)) break;
             ++shift_;
         }
         maxDensity_.assign(CellCount(), 0.0f);
@@ -312,11 +325,13 @@ public:
     /// Raises the cells influenced by the index box `voxels` to `v` (density) or marks
     /// them emissive.
     void Splat(const CoordBBox& voxels, float v, bool emission) {
-        const int s = 1 << shift_;
+        const int64_t s = int64_t(1) << shift_;
         int c0[3], c1[3];
         for (int a = 0; a < 3; ++a) {
-            c0[a] = std::max(CeilDiv(voxels.min()[a] - s - 1, s) - lo_[a], 0);
-            c1[a] = std::min(FloorDiv(voxels.max()[a] + 1, s) - lo_[a], dims_[a] - 1);
+            c0[a] = int(std::max<int64_t>(
+                CeilDiv(int64_t(voxels.min()[a]) - s - 1, s) - lo_[a], 0));
+            c1[a] = int(std::min<int64_t>(FloorDiv(int64_t(voxels.max()[a]) + 1, s) - lo_[a],
+                                          dims_[a] - 1));
         }
         for (int z = c0[2]; z <= c1[2]; ++z)
             for (int y = c0[1]; y <= c1[1]; ++y)
@@ -432,7 +447,7 @@ FloatGrid::Ptr ReadEmissionGrid(openvdb::io::File& file, const VdbMediumParams& 
         site.Fail(what + " has a different transform from density grid " +
                   Quoted(p.grid) + "; both must share one index space");
     *scan = ScanTree(grid->tree());
-    CheckValues(*scan, grid->tree(), what, site);
+    CheckValues(*scan, grid->tree(), what, "an emission", site);
     return grid;
 }
 
@@ -481,7 +496,8 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     FloatGrid::Ptr density =
         ReadFloatGrid(file, params.grid, params.levelSetToFog, gridSite);
     m->densityScan = ScanTree(density->tree());
-    CheckValues(m->densityScan, density->tree(), "grid " + Quoted(params.grid), gridSite);
+    CheckValues(m->densityScan, density->tree(), "grid " + Quoted(params.grid), "a density",
+                gridSite);
     CoordBBox support = m->densityScan.support;
     FloatGrid::Ptr emission;
     if (!params.emissionGrid.empty()) {

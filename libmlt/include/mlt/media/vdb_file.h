@@ -37,8 +37,9 @@ struct VdbGridInfo {
 };
 
 /// Reads every grid of `path` (trees included: counts and ranges need them).
-/// Throws InputError(path, "", ...) when the file is missing or not a readable VDB
-/// file. Thread-safe.
+/// Throws InputError(path, "", ...) when the file is missing, not a regular file, not
+/// a readable VDB file, damaged ("damaged: ...") or holds no grid ("the file has no
+/// grids"). Thread-safe.
 std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path);
 
 }  // namespace mlt

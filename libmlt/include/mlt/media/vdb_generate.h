@@ -54,4 +54,17 @@ void WriteVdbFromFunction(const std::string& path, const std::string& gridName,
                           const std::function<float(int i, int j, int k)>& value,
                           bool asLevelSet = false);
 
+/// One active voxel for WriteVdbVoxels.
+struct VdbVoxel {
+    std::array<int, 3> ijk;
+    float value;
+};
+
+/// Writes one FloatGrid `gridName` (fog volume, full float, identity transform) with
+/// exactly `voxels` active over the background `background`, which may be NaN: for
+/// tests of extreme extents and backgrounds. Throws InputError naming `path` when it
+/// cannot be written.
+void WriteVdbVoxels(const std::string& path, const std::string& gridName,
+                    const std::vector<VdbVoxel>& voxels, float background = 0);
+
 }  // namespace mlt
