@@ -121,5 +121,54 @@ TEST(SceneHostile, InternalChecksNameNoSourcePath) {
     }
 }
 
+/// The InputError that applying `--set pointer=value` to a small scene throws.
+InputError OverrideError(const std::string& pointer, const std::string& value) {
+    const std::string scene =
+        R"({"materials": {"m": {"type": "lambert"}}, "shapes": [)"
+        R"({"type": "sphere", "material": "m"}, {"type": "sphere", "material": "m"}]})";
+    try {
+        ParseSceneString(scene, "scene.json", "/scenes", {{pointer, value}});
+    } catch (const InputError& e) {
+        return e;
+    }
+    ADD_FAILURE() << "no error for " << pointer;
+    return InputError("", "", "");
+}
+
+// Class 10: an index past the end filled the gap with nulls, reported at the first
+// null's index (/shapes/2) instead of the index given.
+TEST(SceneHostile, SetPastTheEndNamesTheIndexGiven) {
+    const std::string sphere = R"({"type": "sphere", "material": "m"})";
+    InputError e = OverrideError("/shapes/5", sphere);
+    EXPECT_EQ(e.field(), "--set");
+    EXPECT_EQ(e.message(),
+              "'/shapes/5': index 5 is past the end of /shapes, which has 2 elements "
+              "(/shapes/2 or /shapes/- appends one)");
+    EXPECT_EQ(OverrideError("/shapes/9/radius", "1").message(),
+              "'/shapes/9/radius': index 9 is past the end of /shapes, which has 2 "
+              "elements");
+    EXPECT_EQ(OverrideError("/shapes/01/radius", "1").message(),
+              "'/shapes/01/radius': '01' is not an index of the array /shapes");
+    EXPECT_EQ(OverrideError("/film/width/3", "1").message(),
+              "'/film/width/3': the scene has no 'film'");
+    EXPECT_EQ(OverrideError("/shapes/0/radius/x", "1").message(),
+              "'/shapes/0/radius/x': /shapes/0 has no 'radius'");
+    EXPECT_EQ(OverrideError("/shapes/0/material/x", "1").message(),
+              "'/shapes/0/material/x': /shapes/0/material is not an object or an array");
+    EXPECT_EQ(OverrideError("/shapes/0/radius", "1e999").message(),
+              "'/shapes/0/radius': the value is refused: number 1e999 is out of range (line "
+              "1, column 1); numbers must be finite");
+    EXPECT_NE(OverrideError("/shapes/0/radius", std::string(1000, '[')).message().find(
+                  "nested deeper than 256 levels"),
+              std::string::npos);
+    // Appending, at the size or with '-', and replacing stay possible.
+    const std::string scene =
+        R"({"materials": {"m": {"type": "lambert"}}, "shapes": [)" + sphere + "]}";
+    for (const char* pointer : {"/shapes/1", "/shapes/-", "/shapes/0"}) {
+        SceneDesc d = ParseSceneString(scene, "scene.json", "/scenes", {{pointer, sphere}});
+        EXPECT_EQ(d.shapes.size(), std::string(pointer) == "/shapes/0" ? 1u : 2u) << pointer;
+    }
+}
+
 }  // namespace
 }  // namespace mlt

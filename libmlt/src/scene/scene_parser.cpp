@@ -52,21 +52,88 @@ SceneDesc ParseSceneFile(const std::string& path, const std::vector<SceneOverrid
 
 namespace {
 
+[[noreturn]] void FailOverride(const SceneOverride& o, const std::string& why) {
+    throw InputError("", "--set", "'" + o.pointer + "': " + why);
+}
+
+/// The JSON pointer's reference tokens, unescaped (RFC 6901).
+std::vector<std::string> PointerTokens(const SceneOverride& o) {
+    if (!o.pointer.empty() && o.pointer[0] != '/')
+        FailOverride(o, "a JSON pointer starts with '/'");
+    std::vector<std::string> tokens;
+    for (size_t at = 0; at < o.pointer.size();) {
+        const size_t end = std::min(o.pointer.find('/', at + 1), o.pointer.size());
+        std::string t;
+        for (size_t i = at + 1; i < end; ++i) {
+            const char c = o.pointer[i];
+            if (c != '~') {
+                t += c;
+            } else if (i + 1 < end && (o.pointer[i + 1] == '0' || o.pointer[i + 1] == '1')) {
+                t += o.pointer[++i] == '0' ? '~' : '/';
+            } else {
+                FailOverride(o, "'~' must be followed by 0 or 1");
+            }
+        }
+        tokens.push_back(t);
+        at = end;
+    }
+    return tokens;
+}
+
+/// The array index `token` names, checked against `size` (`size` itself, or "-",
+/// appends when `last`).
+size_t ArrayIndex(const SceneOverride& o, const std::string& token, size_t size,
+                  const std::string& at, bool last) {
+    if (last && token == "-") return size;
+    const bool digits = !token.empty() && token.size() <= 9 &&
+                        token.find_first_not_of("0123456789") == std::string::npos &&
+                        (token == "0" || token[0] != '0');
+    if (!digits) FailOverride(o, "'" + token + "' is not an index of the array " + at);
+    const size_t i = std::stoul(token);
+    if (i < size || (last && i == size)) return i;
+    FailOverride(o, "index " + token + " is past the end of " + at + ", which has " +
+                        std::to_string(size) + " elements" +
+                        (last ? " (" + at + "/" + std::to_string(size) + " or " + at +
+                                    "/- appends one)"
+                              : ""));
+}
+
+/// Sets the value at the override's pointer. Every token but the last must exist; the
+/// last may add an object member or append to an array, never skip elements (which
+/// would fill them with nulls, reported at the wrong index).
 void ApplyOverride(json::Json& document, const SceneOverride& o) {
     json::Json value;
     try {
-        value = json::Json::parse(o.value);
-    } catch (const json::Json::parse_error&) {
-        value = o.value;  // not JSON: a plain string, such as a file path
+        value = json::ParseText(o.value, "");  // with its limits on depth and numbers
+    } catch (const InputError& e) {
+        // Not JSON: a plain string, such as a file path. JSON that breaks a limit
+        // (nesting, a number past a double's range, a key twice) is an error.
+        if (e.message().rfind("JSON syntax error", 0) != 0)
+            FailOverride(o, "the value " + std::string(e.field().empty() ? "" : "at ") +
+                                e.field() + (e.field().empty() ? "" : " ") + "is refused: " +
+                                e.message());
+        value = o.value;
     }
-    try {
-        json::Json::json_pointer pointer(o.pointer);
-        if (!pointer.empty() && !document.contains(pointer.parent_pointer()))
-            throw InputError("", "--set", "'" + o.pointer + "' has no parent in the scene");
-        document[pointer] = value;
-    } catch (const json::Json::exception& e) {
-        throw InputError("", "--set", "bad JSON pointer '" + o.pointer + "': " + e.what());
+    json::Json* node = &document;
+    std::string at;  // the pointer of *node, for messages
+    const std::vector<std::string> tokens = PointerTokens(o);
+    for (size_t k = 0; k < tokens.size(); ++k) {
+        const std::string& t = tokens[k];
+        const bool last = k + 1 == tokens.size();
+        const std::string where = at.empty() ? "the scene" : at;
+        if (node->is_array()) {
+            const size_t i = ArrayIndex(o, t, node->size(), where, last);
+            if (i == node->size()) node->push_back(nullptr);
+            node = &(*node)[i];
+        } else if (node->is_object()) {
+            if (!last && !node->contains(t)) FailOverride(o, where + " has no '" + t + "'");
+            node = &(*node)[t];
+        } else {
+            FailOverride(o, where + " is not an object or an array");
+        }
+        at += "/" + json::PointerToken(t);
     }
+    *node = std::move(value);
 }
 
 }  // namespace
