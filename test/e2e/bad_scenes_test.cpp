@@ -27,7 +27,8 @@ std::vector<Case> LoadManifest() {
         std::string col;
         while (std::getline(ss, col, '\t')) cols.push_back(col);
         if (cols.size() >= 3)
-            cases.push_back({cols[0], cols[1], cols[2], cols.size() > 4 ? cols[4] : cols[0]});
+            cases.push_back(
+                {cols[0], cols[1], cols[2], cols.size() > 4 ? cols[4] : cols[0]});
     }
     return cases;
 }

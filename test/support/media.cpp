@@ -3,6 +3,7 @@
 #include <atomic>
 
 #include "mlt/media/vdb_generate.h"
+#include "support/input_error.h"
 #include "support/paths.h"
 
 namespace mlt::test {
@@ -38,6 +39,19 @@ MediumPtr VdbCube(int n, const std::function<float(int, int, int)>& value, float
     p.sceneFile = "test";
     p.jsonPath = "/media/0";
     return VdbMedium::Load(p);
+}
+
+VdbMediumParams VdbParams(const std::string& file) {
+    VdbMediumParams p;
+    p.file = file;
+    p.phase = std::make_shared<IsotropicPhase>();
+    p.sceneFile = "scene.json";
+    p.jsonPath = "/media/0";
+    return p;
+}
+
+InputError VdbLoadError(const VdbMediumParams& p) {
+    return InputErrorOf([&] { VdbMedium::Load(p); });
 }
 
 MediaSet SetOf(MediumPtr medium, const MarchSettings& march) {

@@ -4,8 +4,10 @@
 #include <functional>
 #include <string>
 
+#include "mlt/core/error.h"
 #include "mlt/media/media.h"
 #include "mlt/media/media_set.h"
+#include "mlt/media/vdb_medium.h"
 
 namespace mlt::test {
 
@@ -21,5 +23,12 @@ MediumPtr VdbCube(int n, const std::function<float(int, int, int)>& value, float
                   float albedo = 1.0f);
 
 MediaSet SetOf(MediumPtr medium, const MarchSettings& march);
+
+/// Loading parameters for `file` (grid "density", isotropic phase), reported as
+/// scene.json, /media/0.
+VdbMediumParams VdbParams(const std::string& file);
+
+/// The InputError that VdbMedium::Load(p) throws (a test failure if none).
+InputError VdbLoadError(const VdbMediumParams& p);
 
 }  // namespace mlt::test

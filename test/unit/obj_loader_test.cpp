@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "mlt/core/error.h"
+#include "support/input_error.h"
 #include "support/paths.h"
 
 namespace mlt {
@@ -98,14 +99,9 @@ TEST(ObjLoader, FaceWithMissingVertexOrParseErrorThrowsInputError) {
 /// The message of the InputError that loading `text` (as bad.obj) throws.
 std::string LoadMessage(const std::string& text, const Transform& toWorld = Transform()) {
     std::string path = WriteFile(test::TempDir("obj_loader_hostile"), "bad.obj", text);
-    try {
-        LoadObj(path, toWorld);
-    } catch (const InputError& e) {
-        EXPECT_EQ(e.file(), path);
-        return e.message();
-    }
-    ADD_FAILURE() << "no error for " << text;
-    return "";
+    const InputError e = test::InputErrorOf([&] { LoadObj(path, toWorld); });
+    EXPECT_EQ(e.file(), path) << text;
+    return e.message();
 }
 
 const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
@@ -132,16 +128,18 @@ TEST(ObjLoaderHostile, GarbageVerticesAreRefusedWithTheirLine) {
 // Class 10: 99999999999999 overflowed tinyobjloader's int and was reported as vertex
 // 276447231.
 TEST(ObjLoaderHostile, IndicesOutOfRangeAreReportedAsWritten) {
-    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "\nf 1 2 99999999999999\n"),
-              "line 5: vertex index 99999999999999 is out of range; the file has 3 vertices");
+    EXPECT_EQ(
+        LoadMessage(std::string(kTriangle) + "\nf 1 2 99999999999999\n"),
+        "line 5: vertex index 99999999999999 is out of range; the file has 3 vertices");
     EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f 1 2 999999999999999999999\n"),
               "line 4: vertex index 999999999999999999999 is out of range (indices start "
               "at 1)");
     EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f 0 1 2\n"),
               "line 4: vertex index 0 is out of range (indices start at 1)");
-    EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f -1 -2 -4\n"),
-              "line 4: vertex index -4 is out of range; 3 vertices are defined before this "
-              "line");
+    EXPECT_EQ(
+        LoadMessage(std::string(kTriangle) + "f -1 -2 -4\n"),
+        "line 4: vertex index -4 is out of range; 3 vertices are defined before this "
+        "line");
     EXPECT_EQ(LoadMessage(std::string(kTriangle) + "f 1 2 x/1\n"),
               "line 4: 'x/1' is not a vertex index");
 }
@@ -161,12 +159,8 @@ TEST(ObjLoaderHostile, CoordinatesBeyondTheWorldLimitAreRefused) {
 
 // Class 6: /dev/zero was read until memory ran out; a FIFO blocked forever.
 TEST(ObjLoaderHostile, SpecialFilesAreRefused) {
-    try {
-        LoadObj("/dev/zero", Transform());
-        ADD_FAILURE() << "no error";
-    } catch (const InputError& e) {
-        EXPECT_EQ(e.message(), "cannot open OBJ file: not a regular file");
-    }
+    EXPECT_EQ(test::InputErrorOf([] { LoadObj("/dev/zero", Transform()); }).message(),
+              "cannot open OBJ file: not a regular file");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "mlt/core/error.h"
 #include "mlt/scene/scene_parser.h"
+#include "support/input_error.h"
 #include "support/paths.h"
 
 namespace mlt {
@@ -15,23 +16,11 @@ namespace {
 
 /// The InputError that parsing `json` throws (a failure if none).
 InputError ParseError(const std::string& json) {
-    try {
-        ParseSceneString(json, "scene.json", "/scenes");
-    } catch (const InputError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no error";
-    return InputError("", "", "");
+    return test::InputErrorOf([&] { ParseSceneString(json, "scene.json", "/scenes"); });
 }
 
 InputError FileError(const std::string& path) {
-    try {
-        ParseSceneFile(path);
-    } catch (const InputError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no error for " << path;
-    return InputError("", "", "");
+    return test::InputErrorOf([&] { ParseSceneFile(path); });
 }
 
 // Class 1: 100,000 levels of nesting once overflowed the stack.
@@ -43,8 +32,9 @@ TEST(SceneHostile, DeepNestingIsRefusedWithItsPosition) {
               "arrays and objects nested deeper than 256 levels at line 1, column 257");
     std::string objects = "{\"media\":\n";
     for (int i = 0; i < 100000; ++i) objects += "{\"a\":";
-    EXPECT_NE(ParseError(objects).message().find("nested deeper than 256 levels at line 2"),
-              std::string::npos);
+    EXPECT_NE(
+        ParseError(objects).message().find("nested deeper than 256 levels at line 2"),
+        std::string::npos);
     // Brackets inside strings do not count.
     EXPECT_NO_THROW(ParseSceneString(
         "{\"materials\": {\"" + std::string(1000, '[') + "\": {\"type\": \"lambert\"}}}",
@@ -100,12 +90,14 @@ TEST(SceneHostile, CameraToleranceIsRelative) {
     EXPECT_EQ(ParseError(R"({"camera": {"eye": [1e-7, 0, 0], "look_at": [1e-7, 0, 0]}})")
                   .field(),
               "/camera/look_at");
-    EXPECT_EQ(ParseError(R"({"camera": {"eye": [0, 0, 0], "look_at": [0, 0, 0]}})").field(),
-              "/camera/look_at");
+    EXPECT_EQ(
+        ParseError(R"({"camera": {"eye": [0, 0, 0], "look_at": [0, 0, 0]}})").field(),
+        "/camera/look_at");
     // 1e7 units from the origin, 1e-3 apart: the same point in float.
-    EXPECT_EQ(ParseError(R"({"camera": {"eye": [1e7, 0, 0], "look_at": [10000000.001, 0, 0]}})")
-                  .field(),
-              "/camera/look_at");
+    EXPECT_EQ(
+        ParseError(R"({"camera": {"eye": [1e7, 0, 0], "look_at": [10000000.001, 0, 0]}})")
+            .field(),
+        "/camera/look_at");
 }
 
 // Class 8: internal checks reach users as "internal error: ..."; they name a source
@@ -116,7 +108,8 @@ TEST(SceneHostile, InternalChecksNameNoSourcePath) {
         ADD_FAILURE() << "no exception";
     } catch (const std::logic_error& e) {
         EXPECT_EQ(std::string(e.what()).find('/'), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("scene_hostile_test.cpp:"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("scene_hostile_test.cpp:"),
+                  std::string::npos)
             << e.what();
     }
 }
@@ -126,13 +119,9 @@ InputError OverrideError(const std::string& pointer, const std::string& value) {
     const std::string scene =
         R"({"materials": {"m": {"type": "lambert"}}, "shapes": [)"
         R"({"type": "sphere", "material": "m"}, {"type": "sphere", "material": "m"}]})";
-    try {
+    return test::InputErrorOf([&] {
         ParseSceneString(scene, "scene.json", "/scenes", {{pointer, value}});
-    } catch (const InputError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no error for " << pointer;
-    return InputError("", "", "");
+    });
 }
 
 // Class 10: an index past the end filled the gap with nulls, reported at the first
@@ -155,18 +144,22 @@ TEST(SceneHostile, SetPastTheEndNamesTheIndexGiven) {
               "'/shapes/0/radius/x': /shapes/0 has no 'radius'");
     EXPECT_EQ(OverrideError("/shapes/0/material/x", "1").message(),
               "'/shapes/0/material/x': /shapes/0/material is not an object or an array");
-    EXPECT_EQ(OverrideError("/shapes/0/radius", "1e999").message(),
-              "'/shapes/0/radius': the value is refused: number 1e999 is out of range (line "
-              "1, column 1); numbers must be finite");
-    EXPECT_NE(OverrideError("/shapes/0/radius", std::string(1000, '[')).message().find(
-                  "nested deeper than 256 levels"),
+    EXPECT_EQ(
+        OverrideError("/shapes/0/radius", "1e999").message(),
+        "'/shapes/0/radius': the value is refused: number 1e999 is out of range (line "
+        "1, column 1); numbers must be finite");
+    EXPECT_NE(OverrideError("/shapes/0/radius", std::string(1000, '['))
+                  .message()
+                  .find("nested deeper than 256 levels"),
               std::string::npos);
     // Appending, at the size or with '-', and replacing stay possible.
     const std::string scene =
         R"({"materials": {"m": {"type": "lambert"}}, "shapes": [)" + sphere + "]}";
     for (const char* pointer : {"/shapes/1", "/shapes/-", "/shapes/0"}) {
-        SceneDesc d = ParseSceneString(scene, "scene.json", "/scenes", {{pointer, sphere}});
-        EXPECT_EQ(d.shapes.size(), std::string(pointer) == "/shapes/0" ? 1u : 2u) << pointer;
+        SceneDesc d =
+            ParseSceneString(scene, "scene.json", "/scenes", {{pointer, sphere}});
+        EXPECT_EQ(d.shapes.size(), std::string(pointer) == "/shapes/0" ? 1u : 2u)
+            << pointer;
     }
 }
 

@@ -8,42 +8,21 @@
 #include <iterator>
 
 #include "mlt/core/error.h"
-#include "mlt/media/isotropic_phase.h"
 #include "mlt/media/vdb_file.h"
 #include "mlt/media/vdb_generate.h"
 #include "mlt/media/vdb_medium.h"
+#include "support/input_error.h"
+#include "support/media.h"
 #include "support/paths.h"
 
 namespace mlt {
 namespace {
 
-VdbMediumParams Params(const std::string& file) {
-    VdbMediumParams p;
-    p.file = file;
-    p.phase = std::make_shared<IsotropicPhase>();
-    p.sceneFile = "scene.json";
-    p.jsonPath = "/media/0";
-    return p;
-}
-
-InputError LoadError(const VdbMediumParams& p) {
-    try {
-        VdbMedium::Load(p);
-    } catch (const InputError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no InputError for " << p.file;
-    return InputError("", "", "");
-}
+using test::VdbLoadError;
+using test::VdbParams;
 
 InputError DescribeError(const std::string& path) {
-    try {
-        DescribeVdbFile(path);
-    } catch (const InputError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no InputError for " << path;
-    return InputError("", "", "");
+    return test::InputErrorOf([&] { DescribeVdbFile(path); });
 }
 
 /// A valid 8^3 grid "density" of ones, written to dir/name.
@@ -78,12 +57,13 @@ TEST(VdbHostile, TruncatedFilesAreReportedAsDamaged) {
     const std::string bytes = ReadBytes(path);
     const std::string cut = test::TempDir("vdb_hostile_trunc") + "/cut.vdb";
     WriteBytes(cut, bytes.substr(0, 200));
-    const InputError e = LoadError(Params(cut));
+    const InputError e = VdbLoadError(VdbParams(cut));
     EXPECT_EQ(e.field(), "/media/0/file");
     EXPECT_NE(e.message().find("damaged: grid 'density' is said to span bytes"),
               std::string::npos)
         << e.message();
-    EXPECT_NE(e.message().find("past the end of the file at byte 200"), std::string::npos);
+    EXPECT_NE(e.message().find("past the end of the file at byte 200"),
+              std::string::npos);
     EXPECT_NE(DescribeError(cut).message().find("past the end of the file at byte 200"),
               std::string::npos);
     WriteBytes(cut, bytes.substr(0, 60));
@@ -91,7 +71,8 @@ TEST(VdbHostile, TruncatedFilesAreReportedAsDamaged) {
               "damaged: file metadata at byte 57 needs 4 bytes, but the file ends at "
               "byte 60");
     WriteBytes(cut, bytes.substr(0, 10));
-    EXPECT_NE(DescribeError(cut).message().find("damaged: the header"), std::string::npos);
+    EXPECT_NE(DescribeError(cut).message().find("damaged: the header"),
+              std::string::npos);
 }
 
 // Sizes declared in the file are checked against the file before anything is read.
@@ -104,7 +85,7 @@ TEST(VdbHostile, DeclaredSizesPastTheEndAreRefused) {
     const std::string m = DescribeError(path).message();
     EXPECT_NE(m.find("damaged: file metadata at byte"), std::string::npos) << m;
     EXPECT_NE(m.find("needs 4294967280 bytes"), std::string::npos) << m;
-    EXPECT_NE(LoadError(Params(path)).message().find("damaged"), std::string::npos);
+    EXPECT_NE(VdbLoadError(VdbParams(path)).message().find("damaged"), std::string::npos);
 }
 
 // Damage that OpenVDB reads without complaint, caught by the statistics written with
@@ -112,11 +93,12 @@ TEST(VdbHostile, DeclaredSizesPastTheEndAreRefused) {
 TEST(VdbHostile, GridsThatContradictTheirStatisticsAreDamaged) {
     const std::string path = GoodFile("vdb_hostile_stats", "good.vdb");
     std::string bytes = ReadBytes(path);
-    Patch(&bytes, std::string("file_voxel_count\x05\0\0\0int64\x08\0\0\0", 29), int64_t(511));
+    Patch(&bytes, std::string("file_voxel_count\x05\0\0\0int64\x08\0\0\0", 29),
+          int64_t(511));
     WriteBytes(path, bytes);
     EXPECT_EQ(DescribeError(path).message(),
               "damaged: grid 'density' has 512 active voxels where the file says 511");
-    const InputError e = LoadError(Params(path));
+    const InputError e = VdbLoadError(VdbParams(path));
     EXPECT_EQ(e.field(), "/media/0/grid");
     EXPECT_NE(e.message().find("is damaged: grid 'density' has 512"), std::string::npos)
         << e.message();
@@ -126,13 +108,13 @@ TEST(VdbHostile, FileWithoutGridsSaysSo) {
     const std::string path = test::TempDir("vdb_hostile_empty") + "/none.vdb";
     WriteVdbFromFunctions(path, {1, 1, 1}, Transform(), {});
     EXPECT_EQ(DescribeError(path).message(), "the file has no grids");
-    EXPECT_NE(LoadError(Params(path)).message().find("the file has no grids"),
+    EXPECT_NE(VdbLoadError(VdbParams(path)).message().find("the file has no grids"),
               std::string::npos);
 }
 
 TEST(VdbHostile, SpecialFilesAreRefused) {
     EXPECT_EQ(DescribeError("/dev/zero").message(), "not a regular file");
-    EXPECT_EQ(LoadError(Params("/dev/zero")).message(),
+    EXPECT_EQ(VdbLoadError(VdbParams("/dev/zero")).message(),
               "cannot read VDB file '/dev/zero': not a regular file");
 }
 
@@ -140,8 +122,9 @@ TEST(VdbHostile, SpecialFilesAreRefused) {
 TEST(VdbHostile, FarApartVoxelsLoadInBoundedMemory) {
     const std::string path = test::TempDir("vdb_hostile_far") + "/far.vdb";
     const int h = 1 << 30;
-    WriteVdbVoxels(path, "density", {{{-h, -h, -h}, 1.0f}, {{h - 1, h - 1, h - 1}, 1.0f}});
-    const auto m = VdbMedium::Load(Params(path));
+    WriteVdbVoxels(path, "density",
+                   {{{-h, -h, -h}, 1.0f}, {{h - 1, h - 1, h - 1}, 1.0f}});
+    const auto m = VdbMedium::Load(VdbParams(path));
     EXPECT_LE(m->MacroCellCount(), size_t(1) << 24);
     EXPECT_GE(m->Bounds().hi.x, float(h - 1));
     EXPECT_LE(m->Bounds().lo.x, -float(h));
@@ -151,9 +134,10 @@ TEST(VdbHostile, FarApartVoxelsLoadInBoundedMemory) {
 TEST(VdbHostile, NanBackgroundIsNamedAsTheBackground) {
     const std::string path = test::TempDir("vdb_hostile_nan_bg") + "/nan.vdb";
     WriteVdbVoxels(path, "density", {{{0, 0, 0}, 1.0f}}, std::nanf(""));
-    EXPECT_EQ(LoadError(Params(path)).message(),
-              "grid 'density' has background value nan; a density must be finite, and the "
-              "background 0");
+    EXPECT_EQ(
+        VdbLoadError(VdbParams(path)).message(),
+        "grid 'density' has background value nan; a density must be finite, and the "
+        "background 0");
 }
 
 // An emission grid's NaNs were called a density problem.
@@ -163,9 +147,9 @@ TEST(VdbHostile, EmissionProblemsAreCalledEmission) {
         path, {8, 8, 8}, Transform(),
         {{"density", [](int, int, int) { return 1.0f; }},
          {"temperature", [](int i, int, int) { return i == 3 ? std::nanf("") : 1.0f; }}});
-    VdbMediumParams p = Params(path);
+    VdbMediumParams p = VdbParams(path);
     p.emissionGrid = "temperature";
-    const InputError e = LoadError(p);
+    const InputError e = VdbLoadError(p);
     EXPECT_EQ(e.field(), "/media/0/emission_grid");
     EXPECT_EQ(e.message(),
               "emission grid 'temperature' has 64 NaN or infinite voxel values; an "

@@ -12,8 +12,8 @@
 
 #include "mlt/core/error.h"
 #include "mlt/core/rng.h"
-#include "mlt/media/isotropic_phase.h"
 #include "mlt/media/vdb_generate.h"
+#include "support/media.h"
 #include "support/paths.h"
 #include "support/stat_rule.h"
 
@@ -42,14 +42,7 @@ std::string WriteGrid(const TestGrid& g, const std::string& dirName,
     return path;
 }
 
-VdbMediumParams Params(const std::string& file) {
-    VdbMediumParams p;
-    p.file = file;
-    p.phase = std::make_shared<IsotropicPhase>();
-    p.sceneFile = "scene.json";
-    p.jsonPath = "/media/0";
-    return p;
-}
+using test::VdbParams;
 
 /// Own trilinear interpolation of the voxel values at the world point p, given
 /// worldFromIndex (double precision, voxel centres at integer index coordinates).
@@ -91,7 +84,7 @@ float TwoBlobs(int i, int j, int k) {
 
 void ExpectTrilinearMatches(const TestGrid& g, const Transform& sceneTransform,
                             const std::string& dirName) {
-    VdbMediumParams p = Params(WriteGrid(g, dirName));
+    VdbMediumParams p = VdbParams(WriteGrid(g, dirName));
     p.sceneTransform = sceneTransform;
     p.densityScale = 2;
     p.sigmaAMul = RGB(0.1f, 0.2f, 0.3f);
@@ -123,7 +116,7 @@ TEST(VdbMedium, TrilinearMatchesReferenceForNonUnitVoxels) {
             return float(0.6 + 0.5 * std::sin(0.7 * i) * std::cos(0.3 * j) + 0.1 * k);
         }};
     ExpectTrilinearMatches(g, Transform(), "vdb_trilinear_scaled");
-    const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_voxel_size")));
+    const auto m = VdbMedium::Load(VdbParams(WriteGrid(g, "vdb_voxel_size")));
     EXPECT_NEAR(m->VoxelSize(), std::cbrt(0.2 * 0.3 * 0.25), 1e-6);
 }
 
@@ -144,7 +137,7 @@ TEST(VdbMedium, BoundsAreTheSupportOneVoxelWide) {
     TestGrid g{{10, 8, 6},
                Transform::Translate(Vec3(1, 0, 0)) * Transform::Scale(Vec3(0.5f)),
                [](int, int, int) { return 1.0f; }};
-    VdbMediumParams p = Params(WriteGrid(g, "vdb_bounds"));
+    VdbMediumParams p = VdbParams(WriteGrid(g, "vdb_bounds"));
     const auto m = VdbMedium::Load(p);
     // Voxel centres 0..9 (index) -> support (-1, 10) -> world 1 + 0.5 * [-1, 10].
     EXPECT_NEAR(m->Bounds().lo.x, 0.5f, 1e-5);
@@ -217,7 +210,7 @@ TEST(VdbMedium, SpansCoverTheMediumAndMajorantsBoundIt) {
                Transform::Translate(Vec3(-1, 0.5f, 0)) * Transform::RotateAxis(0, 25) *
                    Transform::Scale(Vec3(0.04f)),
                TwoBlobs};
-    VdbMediumParams p = Params(WriteGrid(g, "vdb_spans"));
+    VdbMediumParams p = VdbParams(WriteGrid(g, "vdb_spans"));
     p.sceneTransform = Transform::RotateAxis(1, -40) * Transform::Scale(Vec3(1.3f));
     p.densityScale = 3;
     p.sigmaAMul = RGB(0.2f, 0.1f, 0.5f);
@@ -229,7 +222,7 @@ TEST(VdbMedium, SpansCoverTheMediumAndMajorantsBoundIt) {
 
 TEST(VdbMedium, EmptyRegionGivesNoSpan) {
     TestGrid g{{52, 50, 48}, Transform::Scale(Vec3(0.1f)), TwoBlobs};
-    const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_empty_region")));
+    const auto m = VdbMedium::Load(VdbParams(WriteGrid(g, "vdb_empty_region")));
     std::vector<MediumSpan> spans;
     // Through the middle of the bounding box, far from both blobs (index (10, 40, z)).
     m->AppendSpans(Ray(Vec3(1.0f, 4.0f, -5), Vec3(0, 0, 1)), 0, 20, &spans);
@@ -248,7 +241,7 @@ TEST(VdbMedium, EmptyRegionGivesNoSpan) {
 
 TEST(VdbMedium, MajorantGridIsLeafAligned) {
     TestGrid g{{52, 50, 48}, Transform::Scale(Vec3(0.1f)), TwoBlobs};
-    const auto m = VdbMedium::Load(Params(WriteGrid(g, "vdb_macro")));
+    const auto m = VdbMedium::Load(VdbParams(WriteGrid(g, "vdb_macro")));
     EXPECT_EQ(m->MacroCellVoxels(), 8);
     // Non-zero voxels span index [3, 49] x [5, 47] x [2, 45]: 7 to 8 cells per axis.
     EXPECT_LE(m->MacroCellCount(), 8u * 8u * 8u);
@@ -260,7 +253,7 @@ TEST(VdbMedium, EmissionGridGivesLeAndSpansWhereDensityIsZero) {
     WriteVdbFromFunctions(path, dims, Transform::Scale(Vec3(0.1f)),
                           {{"density", [](int i, int, int) { return i < 20 ? 1.0f : 0; }},
                            {"heat", [](int i, int, int) { return i >= 10 ? 2.0f : 0; }}});
-    VdbMediumParams p = Params(path);
+    VdbMediumParams p = VdbParams(path);
     p.emissionGrid = "heat";
     p.emissionScale = 3;
     p.emissionColor = RGB(1, 0.5f, 0.25f);
@@ -275,7 +268,7 @@ TEST(VdbMedium, EmissionGridGivesLeAndSpansWhereDensityIsZero) {
     ASSERT_FALSE(spans.empty());
     EXPECT_LE(spans.front().t0, 1.0f);
     EXPECT_GE(spans.back().t1, 4.9f);  // the emission reaches index 40
-    EXPECT_FALSE(VdbMedium::Load(Params(path))->Emits());
+    EXPECT_FALSE(VdbMedium::Load(VdbParams(path))->Emits());
     // A zero scale emits nothing, so nothing is paid for emission. (A grid of zeros
     // is refused when it loads.)
     p.emissionScale = 0;
@@ -284,18 +277,10 @@ TEST(VdbMedium, EmissionGridGivesLeAndSpansWhereDensityIsZero) {
 
 //////////////////////////////////////// Errors
 
-InputError LoadError(const VdbMediumParams& p) {
-    try {
-        VdbMedium::Load(p);
-    } catch (const InputError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no InputError for " << p.file;
-    return InputError("", "", "");
-}
+using test::VdbLoadError;
 
 TEST(VdbMediumErrors, MissingFile) {
-    const InputError e = LoadError(Params("/nonexistent/cloud.vdb"));
+    const InputError e = VdbLoadError(VdbParams("/nonexistent/cloud.vdb"));
     EXPECT_EQ(e.file(), "scene.json");
     EXPECT_EQ(e.field(), "/media/0/file");
     EXPECT_NE(e.message().find("/nonexistent/cloud.vdb"), std::string::npos) << e.what();
@@ -304,13 +289,14 @@ TEST(VdbMediumErrors, MissingFile) {
 TEST(VdbMediumErrors, NotAVdbFile) {
     const std::string path = test::TempDir("vdb_junk") + "/junk.vdb";
     std::ofstream(path) << "not a vdb file";
-    const InputError e = LoadError(Params(path));
+    const InputError e = VdbLoadError(VdbParams(path));
     EXPECT_EQ(e.field(), "/media/0/file");
 }
 
 TEST(VdbMediumErrors, MissingGridListsTheGrids) {
     TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 1.0f; }};
-    const InputError e = LoadError(Params(WriteGrid(g, "vdb_missing_grid", "smoke")));
+    const InputError e =
+        VdbLoadError(VdbParams(WriteGrid(g, "vdb_missing_grid", "smoke")));
     EXPECT_EQ(e.field(), "/media/0/grid");
     EXPECT_NE(e.message().find("'density'"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("'smoke' (float, fog volume)"), std::string::npos)
@@ -325,7 +311,7 @@ TEST(VdbMediumErrors, LevelSetIsRefusedWithAHint) {
             return float(0.1 * std::hypot(i - 8, j - 8, k - 8) - 0.5);
         },
         /*asLevelSet=*/true);
-    const InputError e = LoadError(Params(path));
+    const InputError e = VdbLoadError(VdbParams(path));
     EXPECT_EQ(e.field(), "/media/0/grid");
     EXPECT_NE(e.message().find("is a level set (signed distance), not a density"),
               std::string::npos)
@@ -338,7 +324,7 @@ TEST(VdbMediumErrors, NanVoxelsAreCounted) {
     TestGrid g{{8, 8, 8}, Transform(), [](int i, int j, int k) {
                    return i == 2 && k < 3 && j == 1 ? std::nanf("") : 1.0f;
                }};
-    const InputError e = LoadError(Params(WriteGrid(g, "vdb_nan")));
+    const InputError e = VdbLoadError(VdbParams(WriteGrid(g, "vdb_nan")));
     EXPECT_EQ(e.field(), "/media/0/grid");
     EXPECT_NE(e.message().find("3 NaN or infinite voxel values"), std::string::npos)
         << e.what();
@@ -347,7 +333,7 @@ TEST(VdbMediumErrors, NanVoxelsAreCounted) {
 TEST(VdbMediumErrors, NegativeVoxelsAreCounted) {
     TestGrid g{
         {8, 8, 8}, Transform(), [](int i, int, int) { return i < 2 ? -0.5f : 1.0f; }};
-    const InputError e = LoadError(Params(WriteGrid(g, "vdb_negative")));
+    const InputError e = VdbLoadError(VdbParams(WriteGrid(g, "vdb_negative")));
     EXPECT_EQ(e.field(), "/media/0/grid");
     EXPECT_NE(e.message().find("128 negative voxel values"), std::string::npos)
         << e.what();
@@ -355,16 +341,16 @@ TEST(VdbMediumErrors, NegativeVoxelsAreCounted) {
 
 TEST(VdbMediumErrors, EmptyGrid) {
     TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 0.0f; }};
-    const InputError e = LoadError(Params(WriteGrid(g, "vdb_empty")));
+    const InputError e = VdbLoadError(VdbParams(WriteGrid(g, "vdb_empty")));
     EXPECT_EQ(e.field(), "/media/0/grid");
     EXPECT_NE(e.message().find("empty"), std::string::npos) << e.what();
 }
 
 TEST(VdbMediumErrors, MissingEmissionGrid) {
     TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 1.0f; }};
-    VdbMediumParams p = Params(WriteGrid(g, "vdb_no_emission"));
+    VdbMediumParams p = VdbParams(WriteGrid(g, "vdb_no_emission"));
     p.emissionGrid = "temperature";
-    EXPECT_EQ(LoadError(p).field(), "/media/0/emission_grid");
+    EXPECT_EQ(VdbLoadError(p).field(), "/media/0/emission_grid");
 }
 
 //////////////////////////////////////// Level set conversion
@@ -379,7 +365,7 @@ TEST(VdbMedium, LevelSetToFogFillsTheInterior) {
             return float(0.02 * std::hypot(i - 50, j - 50, k - 50) - 0.8);
         },
         /*asLevelSet=*/true);
-    VdbMediumParams p = Params(path);
+    VdbMediumParams p = VdbParams(path);
     p.levelSetToFog = true;
     const auto m = VdbMedium::Load(p);
     EXPECT_NEAR(m->At(Vec3(0.0f)).SigmaT().r, 1.0f, 1e-6);
@@ -406,7 +392,7 @@ TEST(VdbMedium, ManyMediaAndThreadsAgree) {
         for (int round = 0; round < 3; ++round) {
             std::vector<std::unique_ptr<VdbMedium>> media;
             for (int n = 0; n < 6; ++n)
-                media.push_back(VdbMedium::Load(Params(n % 2 ? pathB : pathA)));
+                media.push_back(VdbMedium::Load(VdbParams(n % 2 ? pathB : pathA)));
             Rng rng(seed, round);
             for (int n = 0; n < 2000; ++n) {
                 const int which = int(rng.UniformInt(6));
@@ -429,7 +415,7 @@ TEST(VdbMedium, ManyMediaAndThreadsAgree) {
 TEST(VdbMedium, ToStringNamesFileAndGrid) {
     TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 0.5f; }};
     const std::string path = WriteGrid(g, "vdb_tostring");
-    const std::string s = VdbMedium::Load(Params(path))->ToString();
+    const std::string s = VdbMedium::Load(VdbParams(path))->ToString();
     EXPECT_NE(s.find(path), std::string::npos) << s;
     EXPECT_NE(s.find("grid=density"), std::string::npos) << s;
     EXPECT_NE(s.find("active_voxels=512"), std::string::npos) << s;

@@ -23,7 +23,8 @@ std::string FormatBytes(uint64_t bytes) {
     return text;
 }
 
-std::string InputFileProblem(const std::string& path, uint64_t maxBytes, uint64_t* bytes) {
+std::string InputFileProblem(const std::string& path, uint64_t maxBytes,
+                             uint64_t* bytes) {
     struct stat st;
     if (::stat(path.c_str(), &st) != 0)
         return errno == ENOENT ? "no such file" : std::strerror(errno);
@@ -32,7 +33,8 @@ std::string InputFileProblem(const std::string& path, uint64_t maxBytes, uint64_
     const uint64_t size = uint64_t(st.st_size);
     if (bytes) *bytes = size;
     if (size > maxBytes)
-        return FormatBytes(size) + " is larger than the limit of " + FormatBytes(maxBytes);
+        return FormatBytes(size) + " is larger than the limit of " +
+               FormatBytes(maxBytes);
     return "";
 }
 

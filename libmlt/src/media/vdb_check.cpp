@@ -25,7 +25,8 @@ constexpr uint32_t kFirstVersion = 222;  // OpenVDB 3.0 and later (node mask com
 /// Bounds-checked little reads; the first failure is kept as the problem.
 class Reader {
 public:
-    Reader(const std::string& path, uint64_t size) : in_(path, std::ios::binary), size_(size) {}
+    Reader(const std::string& path, uint64_t size)
+        : in_(path, std::ios::binary), size_(size) {}
 
     bool Ok() const { return problem_.empty(); }
     const std::string& Problem() const { return problem_; }

@@ -221,7 +221,8 @@ openvdb::io::File OpenVdbFile(const std::string& path, const ErrorSite& site) {
     const std::string problem = vdb::LayoutProblem(path, /*needGrids=*/false);
     if (problem == "no such file")
         site.Fail("cannot open VDB file " + Quoted(path) + ": no such file");
-    if (!problem.empty()) site.Fail("cannot read VDB file " + Quoted(path) + ": " + problem);
+    if (!problem.empty())
+        site.Fail("cannot read VDB file " + Quoted(path) + ": " + problem);
     openvdb::io::File file(path);
     try {
         file.open(/*delayLoad=*/false);
@@ -330,8 +331,8 @@ public:
         for (int a = 0; a < 3; ++a) {
             c0[a] = int(std::max<int64_t>(
                 CeilDiv(int64_t(voxels.min()[a]) - s - 1, s) - lo_[a], 0));
-            c1[a] = int(std::min<int64_t>(FloorDiv(int64_t(voxels.max()[a]) + 1, s) - lo_[a],
-                                          dims_[a] - 1));
+            c1[a] = int(std::min<int64_t>(
+                FloorDiv(int64_t(voxels.max()[a]) + 1, s) - lo_[a], dims_[a] - 1));
         }
         for (int z = c0[2]; z <= c1[2]; ++z)
             for (int y = c0[1]; y <= c1[1]; ++y)
@@ -496,8 +497,8 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     FloatGrid::Ptr density =
         ReadFloatGrid(file, params.grid, params.levelSetToFog, gridSite);
     m->densityScan = ScanTree(density->tree());
-    CheckValues(m->densityScan, density->tree(), "grid " + Quoted(params.grid), "a density",
-                gridSite);
+    CheckValues(m->densityScan, density->tree(), "grid " + Quoted(params.grid),
+                "a density", gridSite);
     CoordBBox support = m->densityScan.support;
     FloatGrid::Ptr emission;
     if (!params.emissionGrid.empty()) {

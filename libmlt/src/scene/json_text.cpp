@@ -17,7 +17,7 @@ namespace {
 /// quadratic in the size of an object; keys here are known to be new (a key given twice
 /// is an error), so a member is appended in constant time.
 class TrackingBuilder {
-  public:
+public:
     TrackingBuilder(Json* result, const std::string& text, const std::string& file)
         : result_(result), text_(text), file_(file) {}
 
@@ -154,8 +154,9 @@ constexpr size_t kMaxDepth = 256;
 [[noreturn]] void FailAt(const std::string& text, size_t offset, const std::string& file,
                          const std::string& message) {
     TextPos at = LineColumn(text, offset);
-    throw InputError(file, "", message + " at line " + std::to_string(at.line) +
-                                   ", column " + std::to_string(at.column));
+    throw InputError(file, "",
+                     message + " at line " + std::to_string(at.line) + ", column " +
+                         std::to_string(at.column));
 }
 
 /// One pass before parsing: refuses NUL bytes (nlohmann stops at the first one, so

@@ -81,7 +81,8 @@ private:
             char* end = nullptr;
             errno = 0;
             long long i = std::strtoll(v.c_str(), &end, 10);
-            if (end == v.c_str() || *end != '\0') Fail("'" + t + "' is not a vertex index");
+            if (end == v.c_str() || *end != '\0')
+                Fail("'" + t + "' is not a vertex index");
             const size_t count = out_->vertexLine.size();
             if (errno == ERANGE || i == 0)
                 Fail("vertex index " + v + " is out of range (indices start at 1)");
@@ -102,8 +103,8 @@ public:
         const size_t count = out_->vertexLine.size();
         if (maxIndex_ <= count) return;
         line_ = maxIndexLine_;
-        Fail("vertex index " + std::to_string(maxIndex_) + " is out of range; the file has " +
-             std::to_string(count) + " vertices");
+        Fail("vertex index " + std::to_string(maxIndex_) +
+             " is out of range; the file has " + std::to_string(count) + " vertices");
     }
 
 private:
@@ -143,7 +144,8 @@ void AppendTriangles(const tinyobj::shape_t& shape, size_t vertexCount,
 }
 
 /// Fails unless the world position `p` of vertex `i` is within kMaxWorldCoordinate.
-void CheckExtent(const Vec3& p, size_t i, const ObjLines& lines, const std::string& path) {
+void CheckExtent(const Vec3& p, size_t i, const ObjLines& lines,
+                 const std::string& path) {
     for (int a = 0; a < 3; ++a) {
         if (std::abs(p[a]) <= kMaxWorldCoordinate) continue;  // false for NaN too
         std::ostringstream os;
@@ -169,10 +171,10 @@ TriangleMesh LoadObj(const std::string& path, const Transform& toWorld) {
 
     const std::vector<tinyobj::real_t>& v = reader.GetAttrib().vertices;
     if (v.size() != 3 * lines.vertexLine.size())  // the two readers disagree
-        throw InputError(path, "", "cannot parse the vertices (" +
-                                       std::to_string(lines.vertexLine.size()) +
-                                       " 'v' lines, " + std::to_string(v.size() / 3) +
-                                       " vertices read)");
+        throw InputError(path, "",
+                         "cannot parse the vertices (" +
+                             std::to_string(lines.vertexLine.size()) + " 'v' lines, " +
+                             std::to_string(v.size() / 3) + " vertices read)");
     TriangleMesh mesh;
     mesh.positions.reserve(v.size() / 3);
     for (size_t i = 0; i + 2 < v.size(); i += 3) {

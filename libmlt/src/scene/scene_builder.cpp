@@ -70,8 +70,9 @@ void CheckExtent(const AABB& b, const ShapeDesc& s) {
         if (lo <= kMaxWorldCoordinate && hi <= kMaxWorldCoordinate) continue;  // not NaN
         const float x = lo <= kMaxWorldCoordinate ? hi : lo;
         std::ostringstream os;
-        os << "the shape reaches " << "xyz"[a] << " = " << x
-           << " in world space; coordinates must be within +-" << kMaxWorldCoordinate;
+        os << "the shape reaches "
+           << "xyz"[a] << " = " << x << " in world space; coordinates must be within +-"
+           << kMaxWorldCoordinate;
         throw InputError(s.loc.file, s.loc.path, os.str());
     }
 }
@@ -101,8 +102,8 @@ Shape SceneBuilder::MakeShape(const ShapeDesc& s) const {
             TransformMesh(MakeQuad(s.center, n, u, s.size.x, s.size.y), s.transform), s);
     }
     if (s.type == "box")
-        return CheckedMesh(TransformMesh(MakeBox(s.min, s.max, s.flipNormals), s.transform),
-                           s);
+        return CheckedMesh(
+            TransformMesh(MakeBox(s.min, s.max, s.flipNormals), s.transform), s);
     if (s.type == "sphere") {
         const Transform& t = s.transform;
         Vec3 ax = t.ApplyVector({1, 0, 0}), ay = t.ApplyVector({0, 1, 0}),

@@ -31,14 +31,16 @@ std::string ReadFile(const std::string& path) {
     char buffer[65536];
     size_t n;
     // Never much past the limit, should the file grow while it is read.
-    while (text.size() <= kMaxSceneFileBytes && (n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
+    while (text.size() <= kMaxSceneFileBytes &&
+           (n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
         text.append(buffer, n);
     bool failed = std::ferror(f) != 0;
     int error = errno;
     std::fclose(f);
     if (failed) fail(std::strerror(error));
     if (text.size() > kMaxSceneFileBytes)
-        fail("it grew past the limit of " + FormatBytes(kMaxSceneFileBytes) + " while read");
+        fail("it grew past the limit of " + FormatBytes(kMaxSceneFileBytes) +
+             " while read");
     return text;
 }
 
@@ -68,7 +70,8 @@ std::vector<std::string> PointerTokens(const SceneOverride& o) {
             const char c = o.pointer[i];
             if (c != '~') {
                 t += c;
-            } else if (i + 1 < end && (o.pointer[i + 1] == '0' || o.pointer[i + 1] == '1')) {
+            } else if (i + 1 < end &&
+                       (o.pointer[i + 1] == '0' || o.pointer[i + 1] == '1')) {
                 t += o.pointer[++i] == '0' ? '~' : '/';
             } else {
                 FailOverride(o, "'~' must be followed by 0 or 1");
@@ -110,8 +113,8 @@ void ApplyOverride(json::Json& document, const SceneOverride& o) {
         // (nesting, a number past a double's range, a key twice) is an error.
         if (e.message().rfind("JSON syntax error", 0) != 0)
             FailOverride(o, "the value " + std::string(e.field().empty() ? "" : "at ") +
-                                e.field() + (e.field().empty() ? "" : " ") + "is refused: " +
-                                e.message());
+                                e.field() + (e.field().empty() ? "" : " ") +
+                                "is refused: " + e.message());
         value = o.value;
     }
     json::Json* node = &document;
@@ -126,7 +129,8 @@ void ApplyOverride(json::Json& document, const SceneOverride& o) {
             if (i == node->size()) node->push_back(nullptr);
             node = &(*node)[i];
         } else if (node->is_object()) {
-            if (!last && !node->contains(t)) FailOverride(o, where + " has no '" + t + "'");
+            if (!last && !node->contains(t))
+                FailOverride(o, where + " has no '" + t + "'");
             node = &(*node)[t];
         } else {
             FailOverride(o, where + " is not an object or an array");

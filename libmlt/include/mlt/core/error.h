@@ -46,14 +46,14 @@ constexpr const char* SourceFileName(const char* path) {
 
 }  // namespace mlt
 
-#define MLT_CHECK(cond)                                                            \
-    do {                                                                           \
-        if (!(cond)) {                                                             \
-            std::ostringstream mlt_check_os;                                       \
-            mlt_check_os << "check failed: " #cond " ("                            \
+#define MLT_CHECK(cond)                                                                \
+    do {                                                                               \
+        if (!(cond)) {                                                                 \
+            std::ostringstream mlt_check_os;                                           \
+            mlt_check_os << "check failed: " #cond " ("                                \
                          << ::mlt::SourceFileName(__FILE__) << ":" << __LINE__ << ")"; \
-            throw std::logic_error(mlt_check_os.str());                            \
-        }                                                                          \
+            throw std::logic_error(mlt_check_os.str());                                \
+        }                                                                              \
     } while (0)
 
 #ifdef NDEBUG

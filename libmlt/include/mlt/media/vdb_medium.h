@@ -48,9 +48,10 @@ struct VdbMediumParams {
 ///
 /// Majorants: a dense array of macro cells of 8^3 voxels aligned to the VDB leaf nodes
 /// (coarser, 16^3, 32^3..., only when a grid's bounding box would need more than 2^24
-/// cells; never more, whatever the grid's extent), covering the support; a cell holds the largest voxel value that trilinear
-/// interpolation can reach anywhere in the cell dilated by one voxel. Memory: 4 bytes
-/// per cell (plus 1 with an emission grid), e.g. 26 KB for a 111 x 222 x 112 grid.
+/// cells; never more, whatever the grid's extent), covering the support; a cell holds the
+/// largest voxel value that trilinear interpolation can reach anywhere in the cell
+/// dilated by one voxel. Memory: 4 bytes per cell (plus 1 with an emission grid), e.g. 26
+/// KB for a 111 x 222 x 112 grid.
 class VdbMedium : public Medium {
 public:
     /// Reads and validates the grid(s) and builds the majorant grid.
