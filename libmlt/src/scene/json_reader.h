@@ -18,6 +18,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "mlt/core/math.h"
 #include "mlt/core/spectrum.h"
 #include "mlt/core/vec.h"
 #include "mlt/scene/scene_desc.h"
@@ -57,6 +58,7 @@ struct Range {
     bool loOpen = false, hiOpen = false;
 
     static Range Any() { return {}; }
+    static Range Coordinate() { return Closed(-kMaxWorldCoordinate, kMaxWorldCoordinate); }
     static Range AtLeast(double lo) { return {lo, HUGE_VAL, false, false}; }
     static Range Above(double lo) { return {lo, HUGE_VAL, true, false}; }
     static Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
@@ -101,8 +103,9 @@ class Value {
     /// closest option and the list of options.
     std::string Choice(const std::vector<std::string>& options,
                        const std::string& what) const;
-    /// An array of 3 finite numbers, or (with `allowScalar`) one number for all three.
-    Vec3 Vector3(bool allowScalar = false, const Range& range = Range::Any()) const;
+    /// An array of 3 finite numbers, or (with `allowScalar`) one number for all three;
+    /// by default each within +-kMaxWorldCoordinate (positions, directions, scales).
+    Vec3 Vector3(bool allowScalar = false, const Range& range = Range::Coordinate()) const;
     /// An array of 2 numbers or one number for both, each inside `range`.
     Vec2 Vector2(const Range& range) const;
     /// A colour: an array of 3 numbers or one number (grey), each inside `range`.

@@ -14,6 +14,12 @@ constexpr float kInvPi = 0.31830988618379067154f;
 constexpr float kInv2Pi = 0.15915494309189533577f;
 constexpr float kInv4Pi = 0.07957747154594766788f;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
+/// The largest coordinate magnitude anything in a scene may have, in any space: every
+/// vector of the scene file and every shape in world space. Areas (up to 1e30), squared
+/// distances and light powers then stay finite in float, and rays inside Embree's
+/// limit (1.8e18); 1e30 coordinates once made the light distribution's weights
+/// infinite and Embree abort on invalid rays.
+constexpr double kMaxWorldCoordinate = 1e15;
 /// The largest float below 1: the top of every [0, 1) sample.
 constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 

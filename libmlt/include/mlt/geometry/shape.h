@@ -12,14 +12,10 @@
 
 #include "mlt/core/aabb.h"
 #include "mlt/core/distribution.h"
+#include "mlt/core/math.h"
 #include "mlt/core/vec.h"
 
 namespace mlt {
-
-/// The largest world coordinate magnitude a shape may reach. Areas (up to 1e30),
-/// squared distances and light powers then stay finite in float; 1e30 coordinates once
-/// made the light distribution's weights infinite and Embree's rays invalid.
-constexpr float kMaxWorldCoordinate = 1e15f;
 
 struct TriangleMesh {
     std::vector<Vec3> positions;   ///< world space
