@@ -156,5 +156,17 @@ TEST(VdbHostile, EmissionProblemsAreCalledEmission) {
               "emission must be finite");
 }
 
+// Class 8: a voxel size in the file's transform can carry a grid past the world limit.
+TEST(VdbHostile, GridBeyondTheWorldLimitIsRefused) {
+    const std::string path = test::TempDir("vdb_hostile_huge_voxels") + "/huge.vdb";
+    WriteVdbFromFunction(path, "density", {4, 4, 4}, Transform::Scale(Vec3(1e30f)),
+                         [](int, int, int) { return 1.0f; });
+    const InputError e = VdbLoadError(VdbParams(path));
+    EXPECT_EQ(e.field(), "/media/0/grid");
+    EXPECT_NE(e.message().find("in world space; coordinates must be within +-1e+15"),
+              std::string::npos)
+        << e.message();
+}
+
 }  // namespace
 }  // namespace mlt

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "mlt/core/error.h"
+#include "mlt/core/math.h"
 #include "vdb_check.h"
 
 namespace mlt {
@@ -483,6 +484,20 @@ void SetGeometry(VdbMedium::Impl* m, const CoordBBox& support) {
     }
 }
 
+/// Fails unless the medium's world box is within kMaxWorldCoordinate (a voxel size or
+/// an offset in the file's transform can carry it far past the scene's limit).
+void CheckWorldExtent(const AABB& b, const ErrorSite& site) {
+    for (int a = 0; a < 3; ++a) {
+        const float x = std::max(std::abs(b.lo[a]), std::abs(b.hi[a]));
+        if (std::abs(b.lo[a]) <= kMaxWorldCoordinate && std::abs(b.hi[a]) <= kMaxWorldCoordinate)
+            continue;
+        std::ostringstream os;
+        os << "the grid reaches " << "xyz"[a] << " = " << x
+           << " in world space; coordinates must be within +-" << kMaxWorldCoordinate;
+        site.Fail(os.str());
+    }
+}
+
 }  // namespace
 
 //////////////////////////////////////// VdbMedium
@@ -510,6 +525,7 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
 
     m->density.emplace(density);
     SetGeometry(m.get(), support);
+    CheckWorldExtent(m->worldBounds, gridSite);
     // A zero emission scale or colour emits nothing: integrators then skip the work
     // emission needs (mlt's emission pass, for one). (A grid of zeros is refused.)
     m->emits = emission && !m->LePerEmission.IsBlack();
