@@ -119,9 +119,10 @@ TEST(ObjLoaderHostile, GarbageVerticesAreRefusedWithTheirLine) {
               "line 2: a vertex needs 3 coordinates, got 2 values");
     EXPECT_EQ(LoadMessage("v 0 0 0\nv 1 0 0\nv 0 1 0 1 1\n" + face),
               "line 3: a vertex needs 3 coordinates, got 5 values");
-    // Accepted forms: x y z w, vertex colours, CRLF line ends, faces before vertices.
+    // Accepted forms: x y z w, vertex colours, CRLF line ends, faces before vertices,
+    // comments after a vertex.
     std::string path = WriteFile(test::TempDir("obj_loader_hostile"), "ok.obj",
-                                 "f 1 2 3\r\nv 0 0 0 1\r\nv 1 0 0 1 0 0\r\nv 0 1 0\r\n");
+                                 "f 1 2 3\r\nv 0 0 0 1\r\nv 1 0 0 1 0 0\r\nv 0 1 0 # c\r\n");
     EXPECT_EQ(LoadObj(path, Transform()).TriangleCount(), 1u);
 }
 

@@ -47,7 +47,7 @@ public:
 
     void Check(const std::string& line, size_t number) {
         line_ = number;
-        std::istringstream in(line);
+        std::istringstream in(line.substr(0, line.find('#')));  // without a comment
         std::string keyword;
         if (!(in >> keyword)) return;
         std::vector<std::string> tokens;
