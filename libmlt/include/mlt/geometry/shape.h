@@ -12,6 +12,7 @@
 
 #include "mlt/core/aabb.h"
 #include "mlt/core/distribution.h"
+#include "mlt/core/math.h"
 #include "mlt/core/vec.h"
 
 namespace mlt {
