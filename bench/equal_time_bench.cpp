@@ -26,7 +26,8 @@ struct Run {
 Run Render(const std::string& scene, const std::string& integrator, double seconds,
            uint64_t seed, const std::string& marcher = "") {
     std::vector<mlt::SceneOverride> o = {{"/film/width", "128"}, {"/film/height", "96"}};
-    mlt::SceneDesc d = mlt::ParseSceneFile(std::string(MLT_SOURCE_DIR) + "/scenes/" + scene, o);
+    mlt::SceneDesc d =
+        mlt::ParseSceneFile(std::string(MLT_SOURCE_DIR) + "/scenes/" + scene, o);
     d.render.integrator = integrator;
     d.render.spp = 1 << 30;
     d.render.seed = seed;
@@ -55,12 +56,14 @@ int main(int argc, char** argv) {
     double seconds = argc > 1 ? std::atof(argv[1]) : 6;
     double refSeconds = argc > 2 ? std::atof(argv[2]) : 60;
     std::vector<std::string> integrators = Split(argc > 3 ? argv[3] : "pt,bdpt");
-    const char* scenes[] = {"cornell.json", "cloud-box.json", "fog-room.json",
+    const char* scenes[] = {"cornell.json",  "cloud-box.json",    "fog-room.json",
                             "spot-fog.json", "glass-in-fog.json", "volume-caustic.json"};
-    std::printf("equal time %.0f s per render, reference %.0f s (bdpt, delta tracking), "
-                "128x96, all threads\n", seconds, refSeconds);
-    std::printf("%-20s %-6s %10s %12s %12s %10s\n", "scene", "method", "spp", "RMSE", "relMSE",
-                "mean diff");
+    std::printf(
+        "equal time %.0f s per render, reference %.0f s (bdpt, delta tracking), "
+        "128x96, all threads\n",
+        seconds, refSeconds);
+    std::printf("%-20s %-6s %10s %12s %12s %10s\n", "scene", "method", "spp", "RMSE",
+                "relMSE", "mean diff");
     for (const char* scene : scenes) {
         Run a = Render(scene, "bdpt", refSeconds / 2, 1001, "delta");
         Run b = Render(scene, "bdpt", refSeconds / 2, 2002, "delta");
@@ -72,11 +75,11 @@ int main(int argc, char** argv) {
         for (const std::string& in : integrators) {
             Run r = Render(scene, in, seconds, 7);
             mlt::ImageDiff d = mlt::CompareImages(r.image, ref);
-            std::printf("%-20s %-6s %10.1f %12.5f %12.5f %+10.5f\n", scene, in.c_str(), r.spp,
-                        d.rmse, d.relMse, d.meanDiff);
+            std::printf("%-20s %-6s %10.1f %12.5f %12.5f %+10.5f\n", scene, in.c_str(),
+                        r.spp, d.rmse, d.relMse, d.meanDiff);
         }
-        std::printf("%-20s %-6s %10.1f %12.5f   (reference noise, RMSE of its mean)\n", scene,
-                    "ref", a.spp + b.spp, std::sqrt(refNoise));
+        std::printf("%-20s %-6s %10.1f %12.5f   (reference noise, RMSE of its mean)\n",
+                    scene, "ref", a.spp + b.spp, std::sqrt(refNoise));
         std::fflush(stdout);
     }
     return 0;

@@ -80,7 +80,7 @@ struct TempDir {
 
 /// Forwards everything to `inner`.
 class ForwardingMedium : public mlt::Medium {
-  public:
+public:
     explicit ForwardingMedium(mlt::MediumPtr inner) : inner_(std::move(inner)) {}
     mlt::AABB Bounds() const override { return inner_->Bounds(); }
     mlt::MediumCoefficients At(const mlt::Vec3& p) const override {
@@ -98,14 +98,14 @@ class ForwardingMedium : public mlt::Medium {
         return "Forwarding{" + inner_->ToString() + "}";
     }
 
-  protected:
+protected:
     mlt::MediumPtr inner_;
 };
 
 /// Dense marching: one span over the whole clip of the ray by Bounds(), with the
 /// global majorant, so that the marcher visits every step of the box.
 class DenseMedium : public ForwardingMedium {
-  public:
+public:
     DenseMedium(mlt::MediumPtr inner, float majorant)
         : ForwardingMedium(std::move(inner)), majorant_(majorant) {}
     void AppendSpans(const mlt::Ray& ray, float tMin, float tMax,
@@ -122,13 +122,13 @@ class DenseMedium : public ForwardingMedium {
         if (t1 > t0) spans->push_back({t0, t1, majorant_, false});
     }
 
-  private:
+private:
     float majorant_;
 };
 
 /// Counts At() calls (single-threaded use only).
 class CountingMedium : public ForwardingMedium {
-  public:
+public:
     using ForwardingMedium::ForwardingMedium;
     mlt::MediumCoefficients At(const mlt::Vec3& p) const override {
         ++calls;

@@ -20,11 +20,11 @@
 #include <sys/resource.h>
 
 #include <chrono>
-#include <fstream>
-#include <sstream>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -67,7 +67,8 @@ Run Render(const std::string& name, const std::string& integrator,
 }
 
 std::vector<mlt::SceneOverride> Size(int width, int height) {
-    return {{"/film/width", std::to_string(width)}, {"/film/height", std::to_string(height)}};
+    return {{"/film/width", std::to_string(width)},
+            {"/film/height", std::to_string(height)}};
 }
 
 /// Film height for `width` keeping the scene's aspect ratio.
@@ -114,9 +115,10 @@ mlt::Image Reference(const std::string& name, const std::vector<mlt::SceneOverri
 
 void EqualTime(const std::vector<std::string>& scenes, double seconds, double refSeconds,
                int width) {
-    std::printf("\n== Equal time (%.0f s each, 2 threads), error against a %.0f s bdpt "
-                "reference with delta tracking, %d pixels wide ==\n",
-                seconds, refSeconds, width);
+    std::printf(
+        "\n== Equal time (%.0f s each, 2 threads), error against a %.0f s bdpt "
+        "reference with delta tracking, %d pixels wide ==\n",
+        seconds, refSeconds, width);
     std::printf("%-15s %-5s %11s %11s %12s %10s\n", "scene", "int.", "rmse", "rel.mse",
                 "samples/px", "bad");
     for (const std::string& name : scenes) {
@@ -133,20 +135,23 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
             oi.push_back({"/render/chains", "64"});
             // Two bootstrap samples per pixel: a small part of the time (in the dense
             // cloud a bootstrap sample costs as much as a bdpt sample).
-            oi.push_back({"/render/bootstrap_samples", std::to_string(2 * width * height)});
+            oi.push_back(
+                {"/render/bootstrap_samples", std::to_string(2 * width * height)});
             Run r = Render(name, in, oi, seconds, 0);
             mlt::ImageDiff d = mlt::CompareImages(r.image, reference);
-            std::printf("%-15s %-5s %11.5f %11.5f %12.1f %10llu\n", name.c_str(), in, d.rmse,
-                        d.relMse, r.stats.sppDone, (unsigned long long)r.stats.badSamples);
+            std::printf("%-15s %-5s %11.5f %11.5f %12.1f %10llu\n", name.c_str(), in,
+                        d.rmse, d.relMse, r.stats.sppDone,
+                        (unsigned long long)r.stats.badSamples);
             if (std::string(in) == "mlt")
-                std::printf("%-15s       acceptance: bidirectional %s, sensor %s, light %s, "
-                            "propagation %s; b %s, %s mutations/s\n",
-                            "", Meta(r.image, "acceptance/bidirectional").c_str(),
-                            Meta(r.image, "acceptance/sensor").c_str(),
-                            Meta(r.image, "acceptance/light").c_str(),
-                            Meta(r.image, "acceptance/propagation").c_str(),
-                            Meta(r.image, "b").c_str(),
-                            Meta(r.image, "mutations_per_second").c_str());
+                std::printf(
+                    "%-15s       acceptance: bidirectional %s, sensor %s, light %s, "
+                    "propagation %s; b %s, %s mutations/s\n",
+                    "", Meta(r.image, "acceptance/bidirectional").c_str(),
+                    Meta(r.image, "acceptance/sensor").c_str(),
+                    Meta(r.image, "acceptance/light").c_str(),
+                    Meta(r.image, "acceptance/propagation").c_str(),
+                    Meta(r.image, "b").c_str(),
+                    Meta(r.image, "mutations_per_second").c_str());
         }
         std::fflush(stdout);
     }
@@ -169,7 +174,8 @@ void ThreadScaling(int width) {
 }
 
 void ManyLights(int width) {
-    std::printf("\n== One room vs 10 x 10 rooms (paper fig. 8), mlt, equal mutations ==\n");
+    std::printf(
+        "\n== One room vs 10 x 10 rooms (paper fig. 8), mlt, equal mutations ==\n");
     double seconds[2];
     const char* names[2] = {"fog-room", "rooms-10x10"};
     for (int i = 0; i < 2; ++i) {
@@ -178,7 +184,8 @@ void ManyLights(int width) {
         Run r = Render(names[i], "mlt", o, 0, 0);
         seconds[i] = r.seconds;
         std::printf("%-12s %.2f s (%s mutations/s), b %s\n", names[i], r.seconds,
-                    Meta(r.image, "mutations_per_second").c_str(), Meta(r.image, "b").c_str());
+                    Meta(r.image, "mutations_per_second").c_str(),
+                    Meta(r.image, "b").c_str());
     }
     std::printf("time ratio rooms-10x10 / fog-room: %.2f (paper: 1.13)\n",
                 seconds[1] / seconds[0]);
@@ -215,15 +222,18 @@ void MemoryAt(int width, int height, double mutations) {
     mlt::ThreadPool pool(0);
     malloc_trim(0);  // earlier renders' freed heap would hide this one's growth
     const double sceneMb = StatusMb("VmRSS:");
-    if (!ResetPeak()) std::printf("(cannot reset the peak: figures include the earlier peak)\n");
+    if (!ResetPeak())
+        std::printf("(cannot reset the peak: figures include the earlier peak)\n");
     mlt::RenderResult r = in->Render(*scene, pool, mlt::RenderControl{});
     const double peakMb = StatusMb("VmHWM:");
-    // The integrator's film (56 B/px), the direct-light image and the result (12 B/px each).
+    // The integrator's film (56 B/px), the direct-light image and the result (12 B/px
+    // each).
     const double filmsMb = 80.0 * width * height / (1 << 20);
-    std::printf("%4d x %-4d %5.0f mut/px: scene %.0f MB, peak %.0f MB, films %.1f MB, "
-                "beyond scene and films %.1f MB (target < 64); %s chains, %s pool samples\n",
-                width, height, mutations, sceneMb, peakMb, filmsMb, peakMb - sceneMb - filmsMb,
-                Meta(r.image, "chains").c_str(), Meta(r.image, "pool_samples").c_str());
+    std::printf(
+        "%4d x %-4d %5.0f mut/px: scene %.0f MB, peak %.0f MB, films %.1f MB, "
+        "beyond scene and films %.1f MB (target < 64); %s chains, %s pool samples\n",
+        width, height, mutations, sceneMb, peakMb, filmsMb, peakMb - sceneMb - filmsMb,
+        Meta(r.image, "chains").c_str(), Meta(r.image, "pool_samples").c_str());
 }
 
 void Memory() {

@@ -33,7 +33,9 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+double Seconds(Clock::time_point a) {
+    return std::chrono::duration<double>(Clock::now() - a).count();
+}
 
 std::vector<mlt::Ray> RandomRays(const mlt::AABB& b, int n) {
     mlt::Rng rng(1);
@@ -58,7 +60,10 @@ RTCScene BuildRawEmbree(RTCDevice device, const mlt::Scene& scene, bool spheres)
             float* v = (float*)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
                                                        RTC_FORMAT_FLOAT4, 16, 1);
             const mlt::Sphere& sp = s.GetSphere();
-            v[0] = sp.center.x; v[1] = sp.center.y; v[2] = sp.center.z; v[3] = sp.radius;
+            v[0] = sp.center.x;
+            v[1] = sp.center.y;
+            v[2] = sp.center.z;
+            v[3] = sp.radius;
         } else {
             const mlt::TriangleMesh& m = s.Mesh();
             g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -66,7 +71,8 @@ RTCScene BuildRawEmbree(RTCDevice device, const mlt::Scene& scene, bool spheres)
                                                        RTC_FORMAT_FLOAT3, 12,
                                                        m.positions.size() + 1);
             for (size_t i = 0; i < m.positions.size(); ++i) {
-                v[3 * i] = m.positions[i].x; v[3 * i + 1] = m.positions[i].y;
+                v[3 * i] = m.positions[i].x;
+                v[3 * i + 1] = m.positions[i].y;
                 v[3 * i + 2] = m.positions[i].z;
             }
             unsigned* idx = (unsigned*)rtcSetNewGeometryBuffer(
@@ -89,10 +95,18 @@ RTCScene BuildRawEmbree(RTCDevice device, const mlt::Scene& scene, bool spheres)
     auto t0 = Clock::now();
     for (const mlt::Ray& r : rays) {
         RTCRayHit rh;
-        rh.ray.org_x = r.o.x; rh.ray.org_y = r.o.y; rh.ray.org_z = r.o.z;
-        rh.ray.dir_x = r.d.x; rh.ray.dir_y = r.d.y; rh.ray.dir_z = r.d.z;
-        rh.ray.tnear = 0; rh.ray.tfar = r.tMax; rh.ray.time = 0;
-        rh.ray.mask = unsigned(-1); rh.ray.id = 0; rh.ray.flags = 0;
+        rh.ray.org_x = r.o.x;
+        rh.ray.org_y = r.o.y;
+        rh.ray.org_z = r.o.z;
+        rh.ray.dir_x = r.d.x;
+        rh.ray.dir_y = r.d.y;
+        rh.ray.dir_z = r.d.z;
+        rh.ray.tnear = 0;
+        rh.ray.tfar = r.tMax;
+        rh.ray.time = 0;
+        rh.ray.mask = unsigned(-1);
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(rs, &ctx, &rh);
@@ -111,10 +125,18 @@ RTCScene BuildRawEmbree(RTCDevice device, const mlt::Scene& scene, bool spheres)
     auto t0 = Clock::now();
     for (const mlt::Ray& r : rays) {
         RTCRay ray;
-        ray.org_x = r.o.x; ray.org_y = r.o.y; ray.org_z = r.o.z;
-        ray.dir_x = r.d.x; ray.dir_y = r.d.y; ray.dir_z = r.d.z;
-        ray.tnear = 0; ray.tfar = r.tMax; ray.time = 0;
-        ray.mask = unsigned(-1); ray.id = 0; ray.flags = 0;
+        ray.org_x = r.o.x;
+        ray.org_y = r.o.y;
+        ray.org_z = r.o.z;
+        ray.dir_x = r.d.x;
+        ray.dir_y = r.d.y;
+        ray.dir_z = r.d.z;
+        ray.tnear = 0;
+        ray.tfar = r.tMax;
+        ray.time = 0;
+        ray.mask = unsigned(-1);
+        ray.id = 0;
+        ray.flags = 0;
         rtcOccluded1(rs, &ctx, &ray);
         hits += ray.tfar == -mlt::kInfinity;
     }
@@ -166,11 +188,16 @@ Options ParseOptions(int argc, char** argv) {
     Options o;
     for (int i = 1; i < argc; ++i) {
         auto next = [&] { return i + 1 < argc ? std::atoi(argv[++i]) : 0; };
-        if (!std::strcmp(argv[i], "--rays")) o.rays = std::max(1, next());
-        else if (!std::strcmp(argv[i], "--spp")) o.spp = std::max(1, next());
-        else if (!std::strcmp(argv[i], "--repeat")) o.repeat = std::max(1, next());
-        else if (!std::strcmp(argv[i], "--no-scaling")) o.scaling = false;
-        else o.path = argv[i];
+        if (!std::strcmp(argv[i], "--rays"))
+            o.rays = std::max(1, next());
+        else if (!std::strcmp(argv[i], "--spp"))
+            o.spp = std::max(1, next());
+        else if (!std::strcmp(argv[i], "--repeat"))
+            o.repeat = std::max(1, next());
+        else if (!std::strcmp(argv[i], "--no-scaling"))
+            o.scaling = false;
+        else
+            o.path = argv[i];
     }
     return o;
 }
@@ -198,7 +225,8 @@ int main(int argc, char** argv) {
     Rates best;
     for (int k = 0; k < opt.repeat; ++k) {  // interleaved: raw and ours see the same load
         best.raw = std::max(best.raw, RawEmbreeRate(raw, rays));
-        best.rawTriangles = std::max(best.rawTriangles, RawEmbreeRate(rawTriangles, rays));
+        best.rawTriangles =
+            std::max(best.rawTriangles, RawEmbreeRate(rawTriangles, rays));
         best.caster = std::max(best.caster, CasterRate(*scene, rays));
         best.rawOccluded = std::max(best.rawOccluded, RawEmbreeOccludedRate(raw, rays));
         best.casterOccluded =
@@ -216,12 +244,12 @@ int main(int argc, char** argv) {
     std::printf("scene: %s (160x160, %d spp; best of %d)\n", opt.path.c_str(), opt.spp,
                 opt.repeat);
     std::printf("%-44s %10.2f M rays/s\n",
-                "raw Embree rtcIntersect1, random rays, 1 thread",
-                best.raw * 1e-6);
+                "raw Embree rtcIntersect1, random rays, 1 thread", best.raw * 1e-6);
     std::printf("%-44s %10.2f M rays/s  (reference: the spheres' share)\n",
                 "raw Embree rtcIntersect1, triangles only", best.rawTriangles * 1e-6);
-    std::printf("%-44s %10.2f M rays/s  (%.0f%% of raw)\n", "RayCaster::Intersect + shading data",
-                best.caster * 1e-6, 100 * best.caster / best.raw);
+    std::printf("%-44s %10.2f M rays/s  (%.0f%% of raw)\n",
+                "RayCaster::Intersect + shading data", best.caster * 1e-6,
+                100 * best.caster / best.raw);
     std::printf("%-44s %10.2f M rays/s\n", "raw Embree rtcOccluded1, same rays",
                 best.rawOccluded * 1e-6);
     std::printf("%-44s %10.2f M rays/s  (%.0f%% of raw rtcOccluded1)\n",
@@ -231,8 +259,8 @@ int main(int argc, char** argv) {
                 "pt ray casts incl. shading, 1 thread", best.pt1.raysPerSec * 1e-6,
                 100 * best.pt1.raysPerSec / best.raw);
     std::printf("%-44s %10.3f M samples/s  (%llu rays per render)\n",
-                "pt samples, 1 thread",
-                best.pt1.samplesPerSec * 1e-6, (unsigned long long)best.pt1.rays);
+                "pt samples, 1 thread", best.pt1.samplesPerSec * 1e-6,
+                (unsigned long long)best.pt1.rays);
     if (!opt.scaling) return 0;
     std::printf("%-44s %10.3f M samples/s\n", "pt samples, 2 threads",
                 best.pt2.samplesPerSec * 1e-6);

@@ -15,7 +15,9 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::unique_ptr<mlt::VdbMedium> Load(const std::string& file) {
     mlt::VdbMediumParams p;
@@ -43,16 +45,17 @@ void Lookups(const mlt::VdbMedium& m, const char* what) {
     for (int i = 0; i < steps; ++i)
         sum += m.At(c - dz * 0.5f + dz * (float(i % perLine) / perLine)).sigma_s.r;
     double coherent = steps / Since(t0);
-    std::printf("%-28s %8.2f M random look-ups/s  %8.2f M coherent look-ups/s  (checksum %g)\n",
-                what, random * 1e-6, coherent * 1e-6, sum);
+    std::printf(
+        "%-28s %8.2f M random look-ups/s  %8.2f M coherent look-ups/s  (checksum %g)\n",
+        what, random * 1e-6, coherent * 1e-6, sum);
 }
 
 void EmptyDda(const std::string& dir) {
     std::string path = dir + "/empty.vdb";
-    mlt::WriteVdbFromFunction(path, "density", {256, 256, 256}, mlt::Transform(),
-                              [](int i, int j, int k) {
-                                  return i + j + k == 0 || i + j + k == 3 * 255 ? 1.0f : 0.0f;
-                              });
+    mlt::WriteVdbFromFunction(
+        path, "density", {256, 256, 256}, mlt::Transform(), [](int i, int j, int k) {
+            return i + j + k == 0 || i + j + k == 3 * 255 ? 1.0f : 0.0f;
+        });
     auto m = Load(path);
     std::vector<mlt::MediumSpan> spans;
     auto nsPerRay = [&](float zEnd) {
@@ -60,14 +63,17 @@ void EmptyDda(const std::string& dir) {
         auto t0 = Clock::now();
         for (int i = 0; i < rays; ++i) {
             spans.clear();
-            m->AppendSpans(mlt::Ray(mlt::Vec3(128, 100 + 0.001f * (i % 7), -10), mlt::Vec3(0, 0, 1)),
-                           0, zEnd + 10, &spans);
+            m->AppendSpans(
+                mlt::Ray(mlt::Vec3(128, 100 + 0.001f * (i % 7), -10), mlt::Vec3(0, 0, 1)),
+                0, zEnd + 10, &spans);
         }
         return 1e9 * Since(t0) / rays;
     };
     double a = nsPerRay(40), b = nsPerRay(300);
-    std::printf("empty ray through the DDA: %.0f ns for 6 macro cells, %.0f ns for 33: "
-                "%.1f ns per empty cell\n", a, b, (b - a) / 27);
+    std::printf(
+        "empty ray through the DDA: %.0f ns for 6 macro cells, %.0f ns for 33: "
+        "%.1f ns per empty cell\n",
+        a, b, (b - a) / 27);
 }
 
 }  // namespace
@@ -76,11 +82,11 @@ int main() {
     std::string dir = (std::filesystem::temp_directory_path() / "mlt-vdb-bench").string();
     std::filesystem::create_directories(dir);
     std::string path = dir + "/wave.vdb";
-    mlt::WriteVdbFromFunction(path, "density", {128, 128, 128},
-                              mlt::Transform::Scale(mlt::Vec3(1.0f / 128)), [](int i, int j, int k) {
-                                  return float(1 + std::sin(0.1 * i) * std::cos(0.13 * j) *
-                                                       std::sin(0.07 * k));
-                              });
+    mlt::WriteVdbFromFunction(
+        path, "density", {128, 128, 128}, mlt::Transform::Scale(mlt::Vec3(1.0f / 128)),
+        [](int i, int j, int k) {
+            return float(1 + std::sin(0.1 * i) * std::cos(0.13 * j) * std::sin(0.07 * k));
+        });
     Lookups(*Load(path), "dense 128^3 grid");
     Lookups(*Load(std::string(MLT_SOURCE_DIR) + "/vdb_assets/smoke.vdb"),
             "vdb_assets/smoke.vdb (sparse, half floats)");

@@ -3,22 +3,20 @@
 // 130 interrupted by Ctrl-C, 143 by SIGTERM (the image of the work done is still
 // written unless the signal came while loading, or twice: interrupt.h).
 #include <CLI/CLI.hpp>
-
 #include <array>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <sstream>
 
+#include "interrupt.h"
 #include "mlt/core/error.h"
 #include "mlt/integrators/integrators.h"
 #include "mlt/integrators/memory_estimate.h"
 #include "mlt/io/exr.h"
 #include "mlt/io/png.h"
 #include "mlt/scene/scene_parser.h"
-#include "interrupt.h"
 #include "outputs.h"
 #include "progress.h"
 
@@ -36,7 +34,8 @@ struct SceneFlag {
 constexpr SceneFlag kSceneFlags[] = {
     {"--integrator", "/render/integrator", "pt, bdpt or mlt (render.integrator)", true},
     {"--spp", "/render/spp", "Samples per pixel (render.spp)", false},
-    {"--max-depth", "/render/max_depth", "Maximum scattering events (render.max_depth)", false},
+    {"--max-depth", "/render/max_depth", "Maximum scattering events (render.max_depth)",
+     false},
     {"--time-limit", "/render/time_limit",
      "Stop after this many seconds and write what is done (render.time_limit)", false},
     {"--threads", "/render/threads", "Worker threads, 0 = all (render.threads)", false},
@@ -46,7 +45,8 @@ constexpr SceneFlag kSceneFlags[] = {
     {"--exposure", "/film/exposure", "PNG exposure in stops (film.exposure)", false},
     {"--marcher", "/render/marcher/method",
      "equidistant, stratified, random_offset or delta (render.marcher.method)", true},
-    {"--step", "/render/marcher/step", "Marching step in voxels (render.marcher.step)", false},
+    {"--step", "/render/marcher/step", "Marching step in voxels (render.marcher.step)",
+     false},
     {"--mutations-per-pixel", "/render/mutations_per_pixel",
      "mlt: mutations per pixel over all chains (render.mutations_per_pixel)", false},
     {"--bootstrap-samples", "/render/bootstrap_samples",
@@ -55,7 +55,8 @@ constexpr SceneFlag kSceneFlags[] = {
     {"--chains", "/render/chains",
      "mlt: independent Markov chains, 0 = automatic (render.chains)", false},
     {"--mutation-weights", "/render/mutation_weights",
-     "mlt: comma-separated weights of the mutations, in the order of render.mutation_weights "
+     "mlt: comma-separated weights of the mutations, in the order of "
+     "render.mutation_weights "
      "in docs/scene-format.md (bidirectional,sensor,light,propagation)",
      false},
     {"--dmin", "/render/dmin", "mlt: smallest perturbation, pixels (render.dmin)", false},
@@ -76,14 +77,16 @@ struct Options {
 };
 
 void AddOptions(CLI::App& app, Options& o) {
-    app.add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
+    app.add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")
+        ->required();
     app.add_option("-o,--output", o.exr, "Output EXR (default: <scene name>.exr)");
     app.add_option("--png", o.png, "Also write an sRGB PNG preview here");
     for (size_t i = 0; i < kSceneFlagCount; ++i)
         app.add_option(kSceneFlags[i].name, o.flags[i], kSceneFlags[i].help);
-    app.add_option("--set", o.sets,
-                   "POINTER=VALUE: replace a value of the scene file before parsing, e.g. "
-                   "--set /media/0/file=/data/smoke.vdb (VALUE is JSON, or else a string)");
+    app.add_option(
+        "--set", o.sets,
+        "POINTER=VALUE: replace a value of the scene file before parsing, e.g. "
+        "--set /media/0/file=/data/smoke.vdb (VALUE is JSON, or else a string)");
     app.add_flag("-q,--quiet", o.quiet, "No progress output");
 }
 
@@ -105,7 +108,8 @@ std::string MutationWeightsJson(const std::string& text) {
         std::snprintf(number, sizeof number, "%.17g", v);
         json << (i ? ", " : "") << '"' << mlt::kMutationKinds[i].name << "\": " << number;
     }
-    if (i != mlt::kMutationKinds.size() || ss.good() || text.empty() || text.back() == ',')
+    if (i != mlt::kMutationKinds.size() || ss.good() || text.empty() ||
+        text.back() == ',')
         throw mlt::InputError("", "--mutation-weights",
                               "expected " + std::to_string(mlt::kMutationKinds.size()) +
                                   " comma-separated numbers, got '" + text + "'");
@@ -174,7 +178,8 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
         m["mlt/mutations_per_pixel"] = std::to_string(r.mutationsPerPixel);
         std::ostringstream w;
         for (const mlt::MutationKind& k : mlt::kMutationKinds)
-            w << (k.type == mlt::MutationType(0) ? "" : ",") << r.mutationWeights[size_t(k.type)];
+            w << (k.type == mlt::MutationType(0) ? "" : ",")
+              << r.mutationWeights[size_t(k.type)];
         m["mlt/mutation_weights"] = w.str();
         m["mlt/dmin"] = std::to_string(r.dmin);
     }
@@ -186,11 +191,12 @@ void PrintMltStats(const mlt::Image& img) {
         auto it = img.metadata.find("mlt/" + key);
         return it == img.metadata.end() ? std::string("?") : it->second;
     };
-    std::fprintf(stderr, "mlt: b = %s from %s bootstrap samples, %s chains, %s mutations "
+    std::fprintf(stderr,
+                 "mlt: b = %s from %s bootstrap samples, %s chains, %s mutations "
                  "(%s per second), %s rejected NaN/Inf contributions\n",
-                 get("b").c_str(), get("bootstrap_samples").c_str(), get("chains").c_str(),
-                 get("mutations").c_str(), get("mutations_per_second").c_str(),
-                 get("rejected_nan_inf").c_str());
+                 get("b").c_str(), get("bootstrap_samples").c_str(),
+                 get("chains").c_str(), get("mutations").c_str(),
+                 get("mutations_per_second").c_str(), get("rejected_nan_inf").c_str());
     std::fprintf(stderr, "mlt: acceptance");
     for (const mlt::MutationKind& k : mlt::kMutationKinds)
         std::fprintf(stderr, " %s %s (of %s)", k.name,
@@ -209,9 +215,8 @@ int Run(const Options& o) {
     }
     auto integrator =
         mlt::MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
-    std::string exrPath = o.exr.empty()
-                              ? std::filesystem::path(o.scene).stem().string() + ".exr"
-                              : o.exr;
+    std::string exrPath =
+        o.exr.empty() ? std::filesystem::path(o.scene).stem().string() + ".exr" : o.exr;
     std::vector<mlt::app::OutputFile> outputs = {{exrPath, "--output"}};
     if (!o.png.empty()) outputs.push_back({o.png, "--png"});
     mlt::app::CheckOutputs(outputs, desc);
@@ -237,8 +242,8 @@ int Run(const Options& o) {
                      "%s: %.1f spp in %.2f s (%.2f M rays/s), %llu bad samples%s -> %s\n",
                      desc.render.integrator.c_str(), st.sppDone, st.seconds,
                      st.rays / std::max(1e-9, st.seconds) * 1e-6,
-                     (unsigned long long)st.badSamples, st.interrupted ? ", interrupted" : "",
-                     exrPath.c_str());
+                     (unsigned long long)st.badSamples,
+                     st.interrupted ? ", interrupted" : "", exrPath.c_str());
     if (!o.quiet && desc.render.integrator == "mlt") PrintMltStats(result.image);
     return mlt::app::InterruptExitCode();
 }
@@ -247,7 +252,8 @@ int Run(const Options& o) {
 
 int main(int argc, char** argv) {
     mlt::app::InstallInterruptHandlers();
-    CLI::App app{"mlt-render: physically based rendering of scenes with participating media"};
+    CLI::App app{
+        "mlt-render: physically based rendering of scenes with participating media"};
     Options o;
     AddOptions(app, o);
     try {

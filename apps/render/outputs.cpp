@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 bool SameFile(const std::string& a, const std::string& b) {
     std::error_code ec;
     if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec) && !ec;
-    return fs::weakly_canonical(fs::absolute(a), ec) == fs::weakly_canonical(fs::absolute(b), ec);
+    return fs::weakly_canonical(fs::absolute(a), ec) ==
+           fs::weakly_canonical(fs::absolute(b), ec);
 }
 
 std::vector<std::string> Inputs(const SceneDesc& scene) {
@@ -37,7 +38,8 @@ void CheckOne(const OutputFile& out) {
         fail("'" + out.path + "' exists and is not a regular file");
     fs::path folder = fs::path(out.path).parent_path();
     if (folder.empty()) folder = ".";
-    if (!fs::is_directory(folder, ec)) fail("folder '" + folder.string() + "' does not exist");
+    if (!fs::is_directory(folder, ec))
+        fail("folder '" + folder.string() + "' does not exist");
     if (::access(folder.c_str(), W_OK) != 0)
         fail("folder '" + folder.string() + "' is not writable");
 }
@@ -51,11 +53,13 @@ void CheckOutputs(const std::vector<OutputFile>& outputs, const SceneDesc& scene
         CheckOne(out);
         for (const std::string& in : inputs)
             if (SameFile(out.path, in))
-                throw InputError("", out.flag,
-                                 "'" + out.path + "' is an input of the render (" + in + ")");
+                throw InputError(
+                    "", out.flag,
+                    "'" + out.path + "' is an input of the render (" + in + ")");
         for (size_t j = 0; j < i; ++j)
             if (SameFile(out.path, outputs[j].path))
-                throw InputError("", out.flag, "'" + out.path + "' is also " + outputs[j].flag);
+                throw InputError("", out.flag,
+                                 "'" + out.path + "' is also " + outputs[j].flag);
     }
 }
 

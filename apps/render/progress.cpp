@@ -23,7 +23,9 @@ std::string FormatSeconds(double s) {
 }  // namespace
 
 Progress::Progress(bool quiet)
-    : quiet_(quiet), tty_(isatty(STDERR_FILENO)), start_(std::chrono::steady_clock::now()),
+    : quiet_(quiet),
+      tty_(isatty(STDERR_FILENO)),
+      start_(std::chrono::steady_clock::now()),
       lastDraw_(start_) {}
 
 void Progress::Update(double fraction) {
@@ -54,8 +56,9 @@ void Progress::Draw(double fraction, double elapsed) {
     std::string bar(size_t(filled), '#');
     bar.append(size_t(width - filled), '.');
     double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : NAN;
-    std::fprintf(stderr, "\r[%s] %5.1f%%  elapsed %s  eta %s ", bar.c_str(), fraction * 100,
-                 FormatSeconds(elapsed).c_str(), FormatSeconds(eta).c_str());
+    std::fprintf(stderr, "\r[%s] %5.1f%%  elapsed %s  eta %s ", bar.c_str(),
+                 fraction * 100, FormatSeconds(elapsed).c_str(),
+                 FormatSeconds(eta).c_str());
     std::fflush(stderr);
     drawn_ = true;
 }

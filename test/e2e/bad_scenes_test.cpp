@@ -40,8 +40,9 @@ TEST(BadScenes, EachFailsWithOneLineAndNoOutput) {
     for (const Case& c : cases) {
         std::string scene = test::SourcePath("test/data/bad/" + c.file);
         std::string exr = dir + "/out.exr", png = dir + "/out.png";
-        test::CommandResult r = test::RunCommand(std::string(MLT_RENDER_EXE) + " " + scene +
-                                                 " -q -o " + exr + " --png " + png);
+        test::CommandResult r =
+            test::RunCommand(std::string(MLT_RENDER_EXE) + " " + scene + " -q -o " + exr +
+                             " --png " + png);
         EXPECT_EQ(r.exitCode, 1) << c.file << ": " << r.output;
         // One line, "mlt-render: <file>: <field>: <message>".
         std::string out = r.output;
@@ -50,12 +51,14 @@ TEST(BadScenes, EachFailsWithOneLineAndNoOutput) {
         EXPECT_EQ(out.rfind("mlt-render: ", 0), 0u) << out;
         EXPECT_NE(out.find(c.named), std::string::npos) << c.file << ": " << out;
         if (!c.field.empty()) {
-            EXPECT_NE(out.find(": " + c.field + ": "), std::string::npos) << c.file << ": " << out;
+            EXPECT_NE(out.find(": " + c.field + ": "), std::string::npos)
+                << c.file << ": " << out;
         }
         EXPECT_NE(out.find(c.message), std::string::npos) << c.file << ": " << out;
         EXPECT_FALSE(std::filesystem::exists(exr)) << c.file;
         EXPECT_FALSE(std::filesystem::exists(png)) << c.file;
-        EXPECT_TRUE(std::filesystem::is_empty(dir)) << c.file << ": a temporary file was left";
+        EXPECT_TRUE(std::filesystem::is_empty(dir))
+            << c.file << ": a temporary file was left";
     }
 }
 

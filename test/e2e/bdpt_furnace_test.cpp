@@ -61,16 +61,19 @@ TEST(BdptFurnace, SphereBlackWalls) { CheckSphereFurnace(0.0f, 2.0f, 1, 0.01); }
 void CheckMediumFurnace(test::Family& family, const std::string& medium,
                         const std::string& method, int size, int spp, double tolerance) {
     test::SampleMean m = OverRuns([&](int run) {
-        return test::BoxFurnaceScene("bdpt", size, spp, medium, method, 3000 + uint64_t(run));
+        return test::BoxFurnaceScene("bdpt", size, spp, medium, method,
+                                     3000 + uint64_t(run));
     });
-    test::ExpectClosedForm(family, m, 0.75, tolerance, medium.substr(0, 40) + " " + method);
+    test::ExpectClosedForm(family, m, 0.75, tolerance,
+                           medium.substr(0, 40) + " " + method);
 }
 
 // 32 runs of 12 x 12 pixels at 4 spp (24 x 24 at 8 before, which resolves 1.0% only).
 TEST(BdptFurnace, ThinHomogeneousMedium) {
     test::Family family(1);
     CheckMediumFurnace(
-        family, R"({ "type": "homogeneous", "sigma_s": 0.1, "phase": { "type": "hg", "g": 0.6 } })",
+        family,
+        R"({ "type": "homogeneous", "sigma_s": 0.1, "phase": { "type": "hg", "g": 0.6 } })",
         "random_offset", 12, 4, 0.01);
 }
 
@@ -83,7 +86,8 @@ TEST(BdptFurnace, ThinHomogeneousMedium) {
 TEST(BdptFurnace, DenserHomogeneousMediumAlbedoOne) {
     test::Family family(1);
     CheckMediumFurnace(
-        family, R"({ "type": "homogeneous", "sigma_s": 2, "phase": { "type": "hg", "g": -0.3 } })",
+        family,
+        R"({ "type": "homogeneous", "sigma_s": 2, "phase": { "type": "hg", "g": -0.3 } })",
         "random_offset", 32, 8, 0.025);
 }
 
@@ -113,7 +117,8 @@ TEST(BdptFurnace, VdbGridWithEveryStrategy) {
 
 /// kRuns slab renders at 16 x 16 pixels and spp samples; the slack of 0.2% is the
 /// spread of the camera paths' lengths through the slab about kSlabPath.
-void CheckSlab(test::SlabSetup s, double expected, double tolerance, const std::string& what) {
+void CheckSlab(test::SlabSetup s, double expected, double tolerance,
+               const std::string& what) {
     s.integrator = "bdpt";
     test::SampleMean m = OverRuns([&](int run) {
         test::SlabSetup r = s;
@@ -141,7 +146,8 @@ TEST(BdptFurnace, EmittingSlab) {
     s.spp = 128;
     s.sigmaA = 0.7;
     s.Le = 3;
-    CheckSlab(s, 3 * (1 - std::exp(-0.7 * test::kSlabPath)) / 0.7, 0.0125, "emitting slab");
+    CheckSlab(s, 3 * (1 - std::exp(-0.7 * test::kSlabPath)) / 0.7, 0.0125,
+              "emitting slab");
 }
 
 }  // namespace

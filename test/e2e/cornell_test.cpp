@@ -54,15 +54,19 @@ TEST(Cornell, SameSeedSameImageWithOneAndTwoThreads) {
 
 TEST(Cornell, AppWritesBitIdenticalExrWithOneAndTwoThreads) {
     std::string dir = test::TempDir("cornell-threads");
-    std::string base = std::string(MLT_RENDER_EXE) + " " + test::SourcePath("scenes/cornell.json") +
+    std::string base = std::string(MLT_RENDER_EXE) + " " +
+                       test::SourcePath("scenes/cornell.json") +
                        " --width 40 --height 32 --spp 2 -q";
     ASSERT_EQ(test::RunCommand(base + " --threads 1 -o " + dir + "/a.exr").exitCode, 0);
     ASSERT_EQ(test::RunCommand(base + " --threads 2 -o " + dir + "/b.exr --png " + dir +
-                               "/b.png").exitCode, 0);
+                               "/b.png")
+                  .exitCode,
+              0);
     Image a = ReadExr(dir + "/a.exr"), b = ReadExr(dir + "/b.exr");
     ASSERT_EQ(a.width, 40);
     ASSERT_EQ(a.height, 32);
-    EXPECT_EQ(0, std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(RGB)));
+    EXPECT_EQ(
+        0, std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(RGB)));
     EXPECT_EQ(a.metadata["mlt/integrator"], "pt");
     EXPECT_EQ(a.metadata["mlt/seed"], "1");
     EXPECT_EQ(a.metadata["mlt/threads"], "1");

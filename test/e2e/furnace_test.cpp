@@ -15,11 +15,13 @@ void CheckFurnace(float albedo, float emission, int spp) {
     const std::string render = R"("integrator": "pt", "spp": )" + std::to_string(spp) +
                                R"(, "max_depth": 200, "seed": )" +
                                std::to_string(test::Seed(7));
-    RenderResult r = test::RenderSceneJson(test::SphereFurnaceScene(albedo, emission, 32, render));
+    RenderResult r =
+        test::RenderSceneJson(test::SphereFurnaceScene(albedo, emission, 32, render));
     double expected = emission / (1 - albedo);
     EXPECT_EQ(r.stats.badSamples, 0u);
     test::Family family(4);
-    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.01, "luminance");
+    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.01,
+                           "luminance");
     // The estimator is per pixel, so every channel must agree too (grey scene).
     for (int c = 0; c < 3; ++c)
         test::ExpectClosedForm(family, test::PixelSample(r.image, c), expected, 0.01,

@@ -19,8 +19,8 @@
 namespace mlt {
 namespace {
 
-void CheckFurnace(test::Family& family, const std::string& medium, const std::string& method,
-                  int size, int spp, double tolerance = 0.01) {
+void CheckFurnace(test::Family& family, const std::string& medium,
+                  const std::string& method, int size, int spp, double tolerance = 0.01) {
     std::string json = test::BoxFurnaceScene("pt", size, spp, medium, method);
     RenderResult r = test::RenderSceneJson(json);
     EXPECT_EQ(r.stats.badSamples, 0u);
@@ -31,17 +31,19 @@ void CheckFurnace(test::Family& family, const std::string& medium, const std::st
 // 16 spp (8 before, which resolved 0.85% only).
 TEST(MediumFurnace, ThinHomogeneous) {
     test::Family family(1);
-    CheckFurnace(family,
-                 R"({ "type": "homogeneous", "sigma_s": 0.1, "phase": { "type": "hg", "g": 0.6 } })",
-                 "random_offset", 24, 16);
+    CheckFurnace(
+        family,
+        R"({ "type": "homogeneous", "sigma_s": 0.1, "phase": { "type": "hg", "g": 0.6 } })",
+        "random_offset", 24, 16);
 }
 
 TEST(MediumFurnace, DenseHomogeneousAlbedoOne) {
     // Optical thickness 30 from the centre to a wall: hundreds of scattering events.
     test::Family family(1);
-    CheckFurnace(family,
-                 R"({ "type": "homogeneous", "sigma_s": 30, "phase": { "type": "hg", "g": -0.3 } })",
-                 "random_offset", 24, 2);
+    CheckFurnace(
+        family,
+        R"({ "type": "homogeneous", "sigma_s": 30, "phase": { "type": "hg", "g": -0.3 } })",
+        "random_offset", 24, 2);
 }
 
 TEST(MediumFurnace, DenseStronglyForwardSchlickMix) {
@@ -73,8 +75,8 @@ TEST(AbsorbingSlab, EmitterSeenThroughItIsAttenuated) {
     RenderResult r = test::RenderSceneJson(test::SlabScene(s));
     double expected = 2 * std::exp(-1.2 * test::kSlabPath);
     test::Family family(1);
-    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.015, "absorbing slab",
-                           0.002 * expected);
+    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.015,
+                           "absorbing slab", 0.002 * expected);
 }
 
 TEST(EmittingSlab, ShowsItsIntegratedEmission) {
@@ -85,8 +87,8 @@ TEST(EmittingSlab, ShowsItsIntegratedEmission) {
     RenderResult r = test::RenderSceneJson(test::SlabScene(s));
     double expected = 3 * (1 - std::exp(-0.7 * test::kSlabPath)) / 0.7;
     test::Family family(1);
-    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.01, "emitting slab",
-                           0.002 * expected);
+    test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.01,
+                           "emitting slab", 0.002 * expected);
 }
 
 // The same slab with mlt, whose medium emission is rendered outside the chains by

@@ -60,9 +60,12 @@ void CheckUniform(const std::function<std::string(int run)>& scene, double expec
                                what + " block " + std::to_string(i));
 }
 
-void CheckSphere(float albedo, float emission, double imageTolerance, double blockTolerance) {
+void CheckSphere(float albedo, float emission, double imageTolerance,
+                 double blockTolerance) {
     CheckUniform(
-        [&](int run) { return test::SphereFurnaceScene(albedo, emission, 32, Render(run)); },
+        [&](int run) {
+            return test::SphereFurnaceScene(albedo, emission, 32, Render(run));
+        },
         emission / (1 - albedo), "albedo " + std::to_string(albedo), imageTolerance,
         blockTolerance);
 }
@@ -75,26 +78,28 @@ std::string BoxFurnace(const std::string& medium, const std::string& render) {
     return std::string(R"({
       "camera": { "eye": [0.1, 0.2, -0.1], "look_at": [1, 0.3, 0.5], "up": [0, 1, 0], "fov": 70 },
       "film": { "width": 32, "height": 32 },
-      "render": { )") + render + R"( },
+      "render": { )") +
+           render + R"( },
       "materials": { "black": { "type": "lambert", "albedo": 0 } },
       "shapes": [ { "type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "flip_normals": true,
                     "material": "black", "emission": 0.75 } ],
-      "media": [ )" + medium + R"( ]
+      "media": [ )" +
+           medium + R"( ]
     })";
 }
 
 TEST(MltFurnace, ThinHomogeneousMedium) {
     const std::string medium =
         R"({ "type": "homogeneous", "sigma_s": 0.5, "phase": { "type": "hg", "g": 0.6 } })";
-    CheckUniform([&](int run) { return BoxFurnace(medium, Render(run)); }, 0.75, "homogeneous",
-                 0.02, 0.11);
+    CheckUniform([&](int run) { return BoxFurnace(medium, Render(run)); }, 0.75,
+                 "homogeneous", 0.02, 0.11);
 }
 
 TEST(MltFurnace, VdbGrid) {
     const std::string medium = test::NoiseVdbMedium(test::TempDir("mlt-vdb-furnace"), 3);
     // Paths of tens of scattering events: 512 mutations per pixel in all.
-    CheckUniform([&](int run) { return BoxFurnace(medium, Render(run, 512)); }, 0.75, "vdb",
-                 0.04, 0.27);
+    CheckUniform([&](int run) { return BoxFurnace(medium, Render(run, 512)); }, 0.75,
+                 "vdb", 0.04, 0.27);
 }
 
 }  // namespace

@@ -19,8 +19,10 @@ std::string Scene(const std::string& render) {
 }
 
 TEST(MltRender, OneAndTwoThreadsGiveTheSameImage) {
-    const std::string json = Scene(R"(, "mutations_per_pixel": 16, "seed": 5, "chains": 24)");
-    RenderResult one = test::RenderSceneJson(json, 1), two = test::RenderSceneJson(json, 2);
+    const std::string json =
+        Scene(R"(, "mutations_per_pixel": 16, "seed": 5, "chains": 24)");
+    RenderResult one = test::RenderSceneJson(json, 1),
+                 two = test::RenderSceneJson(json, 2);
     ASSERT_EQ(one.image.pixels.size(), two.image.pixels.size());
     size_t differing = 0;
     for (size_t i = 0; i < one.image.pixels.size(); ++i)
@@ -31,8 +33,10 @@ TEST(MltRender, OneAndTwoThreadsGiveTheSameImage) {
 }
 
 TEST(MltRender, DifferentSeedsGiveDifferentImages) {
-    RenderResult a = test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 4, "seed": 1)"));
-    RenderResult b = test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 4, "seed": 2)"));
+    RenderResult a =
+        test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 4, "seed": 1)"));
+    RenderResult b =
+        test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 4, "seed": 2)"));
     EXPECT_NE(a.image.metadata.at("mlt/b"), b.image.metadata.at("mlt/b"));
 }
 
@@ -54,7 +58,8 @@ TEST(MltRender, TimeLimitStopsTheChainsAndKeepsTheScale) {
     desc.render.maxDepth = 0;  // no path for the chains: the directly seen emitters only
     desc.render.timeLimit = 0;
     ThreadPool pool2(0);
-    RenderResult direct = integrator->Render(*mlt::Scene::Build(desc), pool2, RenderControl{});
+    RenderResult direct =
+        integrator->Render(*mlt::Scene::Build(desc), pool2, RenderControl{});
     double b = std::atof(r.image.metadata.at("mlt/b").c_str());
     EXPECT_GT(b, 0);
     double mean = test::MeanOverPixels(r.image).mean;
@@ -63,7 +68,8 @@ TEST(MltRender, TimeLimitStopsTheChainsAndKeepsTheScale) {
 }
 
 TEST(MltRender, StatisticsAreInTheMetadata) {
-    RenderResult r = test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 8, "seed": 4)"));
+    RenderResult r =
+        test::RenderSceneJson(Scene(R"(, "mutations_per_pixel": 8, "seed": 4)"));
     for (const char* key :
          {"mlt/b", "mlt/chains", "mlt/mutations", "mlt/mutations_per_second",
           "mlt/rejected_nan_inf", "mlt/acceptance/bidirectional", "mlt/acceptance/sensor",

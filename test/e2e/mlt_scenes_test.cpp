@@ -20,7 +20,8 @@ TEST_P(MltShippedScene, RendersWithoutNanOrInf) {
     test::CommandResult r = test::RunCommand(
         std::string(MLT_RENDER_EXE) + " " + test::SourcePath("scenes/" + name + ".json") +
         " --integrator mlt --width 40 --height 30 --mutations-per-pixel 16"
-        " --bootstrap-samples 2400 -q -o " + dir + "/out.exr");
+        " --bootstrap-samples 2400 -q -o " +
+        dir + "/out.exr");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     Image img = ReadExr(dir + "/out.exr");
     ImageStats s = ComputeStats(img);

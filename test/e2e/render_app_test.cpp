@@ -1,6 +1,5 @@
 // mlt-render as a user meets it: time limits, Ctrl-C, bad command-line values.
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,9 +20,9 @@ std::string Cornell() { return test::SourcePath("scenes/cornell.json"); }
 
 TEST(RenderApp, TimeLimitStopsAndWritesAValidImage) {
     std::string dir = test::TempDir("time-limit");
-    auto r = test::RunCommand(Render() + Cornell() +
-                              " --width 64 --height 64 --spp 100000 --time-limit 1 -q -o " +
-                              dir + "/t.exr");
+    auto r = test::RunCommand(
+        Render() + Cornell() +
+        " --width 64 --height 64 --spp 100000 --time-limit 1 -q -o " + dir + "/t.exr");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     Image img = ReadExr(dir + "/t.exr");
     ImageStats s = ComputeStats(img);
@@ -39,8 +38,9 @@ TEST(RenderApp, InterruptWritesTheWorkDone) {
     pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
-        execl(MLT_RENDER_EXE, MLT_RENDER_EXE, Cornell().c_str(), "--width", "64", "--height",
-              "64", "--spp", "100000", "-q", "-o", out.c_str(), (char*)nullptr);
+        execl(MLT_RENDER_EXE, MLT_RENDER_EXE, Cornell().c_str(), "--width", "64",
+              "--height", "64", "--spp", "100000", "-q", "-o", out.c_str(),
+              (char*)nullptr);
         _exit(127);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -71,26 +71,24 @@ TEST(RenderApp, FlagErrorsAreOneLineNamingTheFlag) {
         const char* flags;
         const char* named;
     };
-    for (const Case& c : {Case{"--seed -1", "--seed"},
-                          Case{"--seed 18446744073709551616", "--seed"},
-                          Case{"--spp 1e30", "--spp"}, Case{"--spp abc", "--spp"},
-                          Case{"--width 100000", "--width"}, Case{"--threads -2", "--threads"},
-                          Case{"--marcher wobbly", "--marcher"},
-                          Case{"--integrator xyz", "--integrator"},
-                          Case{"--exposure nan", "--exposure"},
-                          Case{"--no-such-flag 3", "--no-such-flag"},
-                          Case{"--threads 100000", "--threads"},
-                          Case{"--integrator mlt --dmax 1e30", "--dmax"},
-                          Case{"--integrator mlt --dmin 5000", "--dmin"},
-                          Case{"--integrator mlt --mutations-per-pixel 1e30",
-                               "--mutations-per-pixel"},
-                          Case{"--integrator mlt --bootstrap-samples 2147483647",
-                               "--bootstrap-samples"},
-                          Case{"--max-memory 10", "--max-memory"},
-                          Case{"--spp", "--spp"}}) {
-        auto r = test::RunCommand(Render() + Cornell() + " -q -o " + dir + "/x.exr " + c.flags);
+    for (const Case& c :
+         {Case{"--seed -1", "--seed"}, Case{"--seed 18446744073709551616", "--seed"},
+          Case{"--spp 1e30", "--spp"}, Case{"--spp abc", "--spp"},
+          Case{"--width 100000", "--width"}, Case{"--threads -2", "--threads"},
+          Case{"--marcher wobbly", "--marcher"}, Case{"--integrator xyz", "--integrator"},
+          Case{"--exposure nan", "--exposure"},
+          Case{"--no-such-flag 3", "--no-such-flag"},
+          Case{"--threads 100000", "--threads"},
+          Case{"--integrator mlt --dmax 1e30", "--dmax"},
+          Case{"--integrator mlt --dmin 5000", "--dmin"},
+          Case{"--integrator mlt --mutations-per-pixel 1e30", "--mutations-per-pixel"},
+          Case{"--integrator mlt --bootstrap-samples 2147483647", "--bootstrap-samples"},
+          Case{"--max-memory 10", "--max-memory"}, Case{"--spp", "--spp"}}) {
+        auto r = test::RunCommand(Render() + Cornell() + " -q -o " + dir + "/x.exr " +
+                                  c.flags);
         EXPECT_EQ(r.exitCode, 1) << c.flags << ": " << r.output;
-        EXPECT_NE(r.output.find(c.named), std::string::npos) << c.flags << ": " << r.output;
+        EXPECT_NE(r.output.find(c.named), std::string::npos)
+            << c.flags << ": " << r.output;
         std::string out = r.output;
         while (!out.empty() && out.back() == '\n') out.pop_back();
         EXPECT_EQ(out.find('\n'), std::string::npos) << c.flags << ": " << r.output;
@@ -103,8 +101,8 @@ TEST(RenderApp, FlagErrorsAreOneLineNamingTheFlag) {
 // allocated (before: 32768^2 tried to allocate 94 GB).
 TEST(RenderApp, TooLargeForTheMachineIsRefusedUpFront) {
     std::string dir = test::TempDir("too-large");
-    auto r = test::RunCommand(Render() + Cornell() + " -q --width 32768 --height 32768 -o " +
-                              dir + "/x.exr");
+    auto r = test::RunCommand(Render() + Cornell() +
+                              " -q --width 32768 --height 32768 -o " + dir + "/x.exr");
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(r.output.find("the render needs about"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("/film"), std::string::npos) << r.output;
@@ -126,8 +124,9 @@ TEST(RenderApp, FlagsCreateMissingBlocks) {
                    f);
         std::fclose(f);
     }
-    auto r = test::RunCommand(Render() + scene + " -q --marcher delta --step 2 --width 8 " +
-                              "--height 8 --spp 1 --seed 3 -o " + dir + "/x.exr");
+    auto r =
+        test::RunCommand(Render() + scene + " -q --marcher delta --step 2 --width 8 " +
+                         "--height 8 --spp 1 --seed 3 -o " + dir + "/x.exr");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     mlt::Image img = mlt::ReadExr(dir + "/x.exr");
     EXPECT_EQ(img.width, 8);

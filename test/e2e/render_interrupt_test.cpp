@@ -5,7 +5,6 @@
 // speed. Nothing is lost or left: the image of the work done, or the file that was there
 // before, and never a temporary file.
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -60,7 +59,8 @@ int ExitCode(pid_t pid) {
 bool HasOpen(pid_t pid, const std::string& file) {
     std::error_code ec;
     const fs::path target = fs::canonical(file, ec);
-    for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    for (const auto& e :
+         fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
         std::error_code ec2;
         if (fs::read_symlink(e.path(), ec2) == target) return true;
     }
@@ -86,11 +86,13 @@ std::string WriteBigObj(const std::string& dir, int n) {
     std::string path = dir + "/grid.obj";
     std::ofstream out(path);
     for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) out << "v " << i / double(n) << " 0 " << j / double(n) << "\n";
+        for (int i = 0; i <= n; ++i)
+            out << "v " << i / double(n) << " 0 " << j / double(n) << "\n";
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
             int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 1, d = c + 1;
-            out << "f " << a << " " << b << " " << d << "\nf " << a << " " << d << " " << c << "\n";
+            out << "f " << a << " " << b << " " << d << "\nf " << a << " " << d << " "
+                << c << "\n";
         }
     return path;
 }
@@ -99,7 +101,8 @@ std::string WriteObjScene(const std::string& dir, const std::string& obj) {
     std::string path = dir + "/scene.json";
     std::ofstream(path) << R"({"camera": {"eye": [0.5, 1, 2], "look_at": [0.5, 0, 0.5]},
       "materials": {"m": {"type": "lambert", "albedo": 0.5}},
-      "shapes": [{"type": "obj", "file": ")" << obj << R"(", "material": "m", "emission": 1}]})";
+      "shapes": [{"type": "obj", "file": ")"
+                        << obj << R"(", "material": "m", "emission": 1}]})";
     return path;
 }
 
@@ -125,15 +128,17 @@ TEST(RenderInterrupt, WhileLoadingExitsAtOnceWritingNothing) {
 
 /// A render whose EXR (2048 x 2048 floats, 48 MB) takes a while to write.
 std::vector<std::string> BigImage(const std::string& out) {
-    return Args(test::SourcePath("scenes/cornell.json"), out,
-                {"--width", "2048", "--height", "2048", "--spp", "1", "--max-depth", "1"});
+    return Args(
+        test::SourcePath("scenes/cornell.json"), out,
+        {"--width", "2048", "--height", "2048", "--spp", "1", "--max-depth", "1"});
 }
 
 TEST(RenderInterrupt, WhileWritingFinishesTheImage) {
     std::string dir = test::TempDir("sig-write");
     std::string out = dir + "/out.exr";
     pid_t pid = Spawn(BigImage(out), dir + "/log");
-    ASSERT_TRUE(WaitFor(pid, [&] { return TempFiles(dir) > 0; })) << ReadAll(dir + "/log");
+    ASSERT_TRUE(WaitFor(pid, [&] { return TempFiles(dir) > 0; }))
+        << ReadAll(dir + "/log");
     kill(pid, SIGINT);
     EXPECT_EQ(ExitCode(pid), 130);
     Image img = ReadExr(out);  // complete and readable
@@ -146,7 +151,8 @@ TEST(RenderInterrupt, TwiceWhileWritingKeepsTheOldFileAndLeavesNoTemp) {
     std::string out = dir + "/out.exr";
     std::ofstream(out) << "the user's previous image";
     pid_t pid = Spawn(BigImage(out), dir + "/log");
-    ASSERT_TRUE(WaitFor(pid, [&] { return TempFiles(dir) > 0; })) << ReadAll(dir + "/log");
+    ASSERT_TRUE(WaitFor(pid, [&] { return TempFiles(dir) > 0; }))
+        << ReadAll(dir + "/log");
     kill(pid, SIGINT);
     kill(pid, SIGINT);
     EXPECT_EQ(ExitCode(pid), 130);
@@ -161,9 +167,12 @@ TEST(RenderInterrupt, TwiceWhileWritingKeepsTheOldFileAndLeavesNoTemp) {
 
 /// A long render without -q: its first progress line says the render loop has begun.
 pid_t SpawnLongRender(const std::string& dir, const std::string& out) {
-    std::vector<std::string> args = {MLT_RENDER_EXE, test::SourcePath("scenes/cornell.json"),
-                                     "-o", out, "--width", "64", "--height", "64",
-                                     "--spp", "100000"};
+    std::vector<std::string> args = {
+        MLT_RENDER_EXE, test::SourcePath("scenes/cornell.json"),
+        "-o",           out,
+        "--width",      "64",
+        "--height",     "64",
+        "--spp",        "100000"};
     pid_t pid = Spawn(args, dir + "/log");
     EXPECT_TRUE(WaitFor(pid, [&] {
         return ReadAll(dir + "/log").find("progress:") != std::string::npos;

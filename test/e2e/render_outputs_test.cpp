@@ -2,7 +2,6 @@
 // render, never the other output; on a read-only or a full file system the render fails
 // with one line and leaves what was there (no partial file, no temporary file).
 #include <gtest/gtest.h>
-
 #include <sys/mount.h>
 #include <sys/stat.h>
 
@@ -25,7 +24,8 @@ std::string Bytes(const std::string& path) {
     return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-void ExpectRefused(const std::string& args, const std::string& flag, const std::string& why) {
+void ExpectRefused(const std::string& args, const std::string& flag,
+                   const std::string& why) {
     auto r = test::RunCommand(Render() + args + Small());
     EXPECT_EQ(r.exitCode, 1) << args << ": " << r.output;
     EXPECT_NE(r.output.find(flag + ": "), std::string::npos) << args << ": " << r.output;
@@ -36,8 +36,9 @@ TEST(RenderOutputs, DeviceIsRefusedAndKept) {
     ExpectRefused(test::SourcePath("scenes/cornell.json") + " -o /dev/null", "--output",
                   "not a regular file");
     EXPECT_TRUE(fs::is_character_file("/dev/null"));
-    ExpectRefused(test::SourcePath("scenes/cornell.json") + " -o /tmp/x.exr --png /dev/zero",
-                  "--png", "not a regular file");
+    ExpectRefused(
+        test::SourcePath("scenes/cornell.json") + " -o /tmp/x.exr --png /dev/zero",
+        "--png", "not a regular file");
 }
 
 TEST(RenderOutputs, InputsAreNeverOverwritten) {
@@ -48,13 +49,13 @@ TEST(RenderOutputs, InputsAreNeverOverwritten) {
     const std::string set = " --set /media/0/file=" + dir + "/cloud.vdb";
     const std::string sceneBytes = Bytes(scene), vdbBytes = Bytes(dir + "/cloud.vdb");
     ExpectRefused(scene + set + " -o " + scene, "--output", "is an input of the render");
-    ExpectRefused(scene + set + " -o " + dir + "/../" + fs::path(dir).filename().string() +
-                      "/cloud.vdb",
+    ExpectRefused(scene + set + " -o " + dir + "/../" +
+                      fs::path(dir).filename().string() + "/cloud.vdb",
                   "--output", "is an input of the render");
     ExpectRefused(scene + set + " -o " + dir + "/a.exr --png " + scene, "--png",
                   "is an input of the render");
-    ExpectRefused(scene + set + " -o " + dir + "/a.exr --png " + dir + "/./a.exr", "--png",
-                  "is also --output");
+    ExpectRefused(scene + set + " -o " + dir + "/a.exr --png " + dir + "/./a.exr",
+                  "--png", "is also --output");
     EXPECT_EQ(Bytes(scene), sceneBytes);
     EXPECT_EQ(Bytes(dir + "/cloud.vdb"), vdbBytes);
     EXPECT_FALSE(fs::exists(dir + "/a.exr"));
@@ -77,7 +78,8 @@ TEST(RenderOutputs, ReadOnlyFileSystemFailsBeforeRendering) {
     TmpFs fs_("outputs-ro", "size=1m");
     if (!fs_.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
     std::ofstream(fs_.dir + "/old.exr") << "kept";
-    ASSERT_EQ(mount("tmpfs", fs_.dir.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, "size=1m"), 0);
+    ASSERT_EQ(mount("tmpfs", fs_.dir.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, "size=1m"),
+              0);
     ExpectRefused(test::SourcePath("scenes/cornell.json") + " -o " + fs_.dir + "/old.exr",
                   "--output", "is not writable");
     EXPECT_EQ(Bytes(fs_.dir + "/old.exr"), "kept");
@@ -89,7 +91,8 @@ TEST(RenderOutputs, FullFileSystemLeavesTheOldFileAndNoTemp) {
     std::ofstream(fs_.dir + "/old.exr") << "kept";
     // 256 x 256 float RGB does not fit in 64 kB.
     auto r = test::RunCommand(Render() + test::SourcePath("scenes/cornell.json") +
-                              " -q --width 256 --height 256 --spp 1 -o " + fs_.dir + "/old.exr");
+                              " -q --width 256 --height 256 --spp 1 -o " + fs_.dir +
+                              "/old.exr");
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(r.output.find("old.exr"), std::string::npos) << r.output;
     std::string out = r.output;
@@ -97,7 +100,8 @@ TEST(RenderOutputs, FullFileSystemLeavesTheOldFileAndNoTemp) {
     EXPECT_EQ(out.find('\n'), std::string::npos) << r.output;
     EXPECT_EQ(Bytes(fs_.dir + "/old.exr"), "kept");
     int files = 0;
-    for (const auto& e : fs::directory_iterator(fs_.dir)) files += bool(e.is_regular_file());
+    for (const auto& e : fs::directory_iterator(fs_.dir))
+        files += bool(e.is_regular_file());
     EXPECT_EQ(files, 1);
 }
 

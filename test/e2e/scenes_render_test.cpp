@@ -16,7 +16,9 @@ struct SceneCase {
     std::string name, integrator;
 };
 
-void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.integrator << " " << c.name; }
+void PrintTo(const SceneCase& c, std::ostream* os) {
+    *os << c.integrator << " " << c.name;
+}
 
 class ShippedScene : public testing::TestWithParam<SceneCase> {};
 
@@ -28,8 +30,8 @@ TEST_P(ShippedScene, RendersFinite) {
                              : " --spp 2";
     test::CommandResult r = test::RunCommand(
         std::string(MLT_RENDER_EXE) + " " + test::SourcePath("scenes/" + name + ".json") +
-        " --integrator " + integrator + " --width 48 --height 40" + budget + " -q -o " + dir +
-        "/out.exr");
+        " --integrator " + integrator + " --width 48 --height 40" + budget + " -q -o " +
+        dir + "/out.exr");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     Image img = ReadExr(dir + "/out.exr");
     ImageStats s = ComputeStats(img);
@@ -51,7 +53,8 @@ std::vector<SceneCase> SceneCases() {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, testing::ValuesIn(SceneCases()),
                          [](const testing::TestParamInfo<SceneCase>& info) {
-                             std::string n = info.param.integrator + "_" + info.param.name;
+                             std::string n =
+                                 info.param.integrator + "_" + info.param.name;
                              for (char& c : n)
                                  if (!isalnum(static_cast<unsigned char>(c))) c = '_';
                              return n;

@@ -4,9 +4,9 @@
 // - the density of every strategy (s, t) of every path that BDPT samples (within 1e-3
 //   relative: float densities of up to 2 x 7 factors, |cos| / d^2 near grazing angles
 //   amplifying their ulps; the worst seen over six seed sets was 2.1e-4, so the 1e-4
-//   bound held only for the committed seed); the brute force multiplies, vertex by vertex, the light pmf, the
-//   emission, camera, BSDF and phase densities, |cos| / d^2 and the closed-form
-//   propagation densities avg(sigma_t T) and avg(T);
+//   bound held only for the committed seed); the brute force multiplies, vertex by
+//   vertex, the light pmf, the emission, camera, BSDF and phase densities, |cos| / d^2
+//   and the closed-form propagation densities avg(sigma_t T) and avg(T);
 // - BDPT's MIS weight equals the power heuristic of the brute-force densities, and
 //   its O(1) evaluation (subpath partial sums) equals the plain loop of path/mis.h;
 // - the MIS weights BDPT computes for one path, split in turn at each of its
@@ -78,7 +78,7 @@ const std::vector<MediumBox> kMedia = {
 
 /// The densities of a light-to-camera path from first principles.
 class BruteForce {
-  public:
+public:
     BruteForce(const Scene& scene, std::vector<MediumBox> media)
         : scene_(scene), media_(std::move(media)) {}
 
@@ -129,7 +129,7 @@ class BruteForce {
         return !Singular(x, s) && (s == 0 || !Singular(x, s - 1));
     }
 
-  private:
+private:
     static Vec3 Dir(const Vertex& a, const Vertex& b) {
         if (b.infinite) return -b.wInf;
         if (a.infinite) return a.wInf;
@@ -264,8 +264,9 @@ void CheckPath(const Scene& scene, const BruteForce& bf, const std::vector<Verte
         double scale = std::max(std::abs(bdpt[sp]), brute[sp]);
         double err = scale > 0 ? std::abs(bdpt[sp] - brute[sp]) / scale : 0;
         st->maxPdfError = std::max(st->maxPdfError, err);
-        EXPECT_LE(err, kDensityTolerance) << "strategy " << sp << " of (s=" << s << ", t=" << n - s
-                             << "): bdpt " << bdpt[sp] << " brute " << brute[sp];
+        EXPECT_LE(err, kDensityTolerance)
+            << "strategy " << sp << " of (s=" << s << ", t=" << n - s << "): bdpt "
+            << bdpt[sp] << " brute " << brute[sp];
     }
     if (st->maxPdfError > kDensityTolerance && !st->printed) {
         st->printed = true;
@@ -294,7 +295,8 @@ void CheckPath(const Scene& scene, const BruteForce& bf, const std::vector<Verte
     double shortest = HUGE_VAL;
     for (int i = 0; i + 1 < n; ++i)
         if (!x[size_t(i)].infinite && !x[size_t(i + 1)].infinite)
-            shortest = std::min(shortest, double(Distance(x[size_t(i)].p, x[size_t(i + 1)].p)));
+            shortest =
+                std::min(shortest, double(Distance(x[size_t(i)].p, x[size_t(i + 1)].p)));
     if (s <= 5 && n - s <= 5 && brute[s] > 0 && shortest > 0.01) {
         RGB f = MeasurementContribution(
             scene, x, [&](const Vertex& a, const Vertex& b) { return bf.Tr(a, b); });

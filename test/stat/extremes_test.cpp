@@ -25,8 +25,8 @@ namespace {
 
 struct Extreme {
     std::string name;
-    double scale = 1;       ///< the scene's size; coefficients scale by 1 / scale
-    double sigma = 1;       ///< sigma_t times the scale (optical depth per scene size)
+    double scale = 1;  ///< the scene's size; coefficients scale by 1 / scale
+    double sigma = 1;  ///< sigma_t times the scale (optical depth per scene size)
     double albedo = 0.8;
     std::string phase = R"({"type": "hg", "g": 0.3})";
     std::string light = "area";  ///< area, point, spot, sun, environment, all
@@ -54,7 +54,8 @@ std::string Lights(const Extreme& e) {
                        R"(, "direction": [0.2, -1, 0], "intensity": )" + Num(I) + "}";
     std::string sun = R"({"type": "sun", "direction": [-0.3, -1, -0.2], "irradiance": )" +
                       Num(e.radiance) + R"(, "angular_radius": 2})";
-    std::string env = R"({"type": "environment", "radiance": )" + Num(e.radiance / 8) + "}";
+    std::string env =
+        R"({"type": "environment", "radiance": )" + Num(e.radiance / 8) + "}";
     if (e.light == "point") return point;
     if (e.light == "spot") return spot;
     if (e.light == "sun") return sun;
@@ -67,8 +68,9 @@ std::string Medium(const Extreme& e) {
     const double s = e.scale, sigmaT = e.sigma / s;
     if (e.vdb)
         return R"({"type": "vdb", "file": ")" + test::SourcePath("vdb_assets/box.vdb") +
-               R"(", "density_scale": )" + Num(sigmaT) + R"(, "albedo": )" + Num(e.albedo) +
-               R"(, "phase": )" + e.phase + R"(, "transform": {"scale": )" + Num(4 * s) + "}}";
+               R"(", "density_scale": )" + Num(sigmaT) + R"(, "albedo": )" +
+               Num(e.albedo) + R"(, "phase": )" + e.phase +
+               R"(, "transform": {"scale": )" + Num(4 * s) + "}}";
     return R"({"type": "homogeneous", "sigma_s": )" + Num(sigmaT * e.albedo) +
            R"(, "sigma_a": )" + Num(sigmaT * (1 - e.albedo)) + R"(, "emission": )" +
            Num(e.emission / s) + R"(, "phase": )" + e.phase + "}";
@@ -79,29 +81,37 @@ std::string Medium(const Extreme& e) {
 std::string SceneJson(const Extreme& e, const std::string& integrator) {
     const double s = e.scale;
     auto quad = [&](double cx, double cy, double cz, const char* n, const char* extra) {
-        return R"({"type": "quad", "center": )" + Vec(cx, cy, cz, 1) + R"(, "normal": )" + n +
-               R"(, "size": [2, 2], "material": "wall")" + extra + R"(, "transform": {"scale": )" +
-               Num(s) + "}}";
+        return R"({"type": "quad", "center": )" + Vec(cx, cy, cz, 1) + R"(, "normal": )" +
+               n + R"(, "size": [2, 2], "material": "wall")" + extra +
+               R"(, "transform": {"scale": )" + Num(s) + "}}";
     };
-    std::string area = e.light == "area" || e.light == "all"
-                           ? ", " + std::string(R"({"type": "quad", "center": [0, 0.9, 0], )"
-                                                R"("normal": [0, -1, 0], "size": [0.5, 0.5], )"
-                                                R"("material": "wall", "emission": )") +
-                                 Num(e.radiance) + R"(, "transform": {"scale": )" + Num(s) + "}}"
-                           : "";
+    std::string area =
+        e.light == "area" || e.light == "all"
+            ? ", " +
+                  std::string(R"({"type": "quad", "center": [0, 0.9, 0], )"
+                              R"("normal": [0, -1, 0], "size": [0.5, 0.5], )"
+                              R"("material": "wall", "emission": )") +
+                  Num(e.radiance) + R"(, "transform": {"scale": )" + Num(s) + "}}"
+            : "";
     std::string lights = Lights(e);
-    return R"({"camera": {"eye": )" + Vec(0, 0.2, 0.9, s) + R"(, "look_at": )" + Vec(0, 0, 0, s) +
+    return R"({"camera": {"eye": )" + Vec(0, 0.2, 0.9, s) + R"(, "look_at": )" +
+           Vec(0, 0, 0, s) +
            R"(, "fov": 60},
       "film": {"width": 12, "height": 12},
-      "render": {"integrator": ")" + integrator + R"(", "seed": )" +
-           std::to_string(test::Seed(5)) + R"(, "spp": 4, "max_depth": 24,
+      "render": {"integrator": ")" +
+           integrator + R"(", "seed": )" + std::to_string(test::Seed(5)) +
+           R"(, "spp": 4, "max_depth": 24,
                  "mutations_per_pixel": 16, "bootstrap_samples": 576, "chains": 4},
       "materials": {"wall": {"type": "lambert", "albedo": 0.5}},
-      "shapes": [)" + quad(0, -1, 0, "[0, 1, 0]", "") + ", " + quad(0, 0, -1, "[0, 0, 1]", "") +
-           ", " + quad(-1, 0, 0, "[1, 0, 0]", "") + ", " + quad(1, 0, 0, "[-1, 0, 0]", "") + area +
+      "shapes": [)" +
+           quad(0, -1, 0, "[0, 1, 0]", "") + ", " + quad(0, 0, -1, "[0, 0, 1]", "") +
+           ", " + quad(-1, 0, 0, "[1, 0, 0]", "") + ", " +
+           quad(1, 0, 0, "[-1, 0, 0]", "") + area +
            R"(],
-      "lights": [)" + lights + R"(],
-      "media": [)" + Medium(e) + "]}";
+      "lights": [)" +
+           lights + R"(],
+      "media": [)" +
+           Medium(e) + "]}";
 }
 
 class Extremes : public testing::TestWithParam<Extreme> {};
@@ -182,10 +192,11 @@ std::vector<Extreme> Cases() {
             }));
     for (const char* light : {"point", "spot", "sun", "environment"})
         for (bool vdb : {false, true})
-            c.push_back(With(std::string(vdb ? "vdb_" : "") + light + "_inside", [&](Extreme& e) {
-                e.light = light;
-                e.vdb = vdb;
-            }));
+            c.push_back(
+                With(std::string(vdb ? "vdb_" : "") + light + "_inside", [&](Extreme& e) {
+                    e.light = light;
+                    e.vdb = vdb;
+                }));
     c.push_back(With("emission_1e30", [](Extreme& e) { e.emission = 1e30; }));
     c.push_back(With("radiance_1e30", [](Extreme& e) { e.radiance = 1e30; }));
     c.push_back(With("radiance_1e30_all", [](Extreme& e) {

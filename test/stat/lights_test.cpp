@@ -5,13 +5,14 @@
 // case rate 2e-6 (t at n - 1 dof, n >= 1e5: critical ~4.75 where the old bound was 4
 // SE, widened for skewness by support/skew_mean.h); the pdf checks and closed
 // forms are deterministic.
+#include "mlt/lights/lights.h"
+
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
-#include "mlt/lights/lights.h"
 #include "support/skew_mean.h"
 #include "support/stat_rule.h"
 

@@ -42,7 +42,8 @@ TEST(Transmittance, HomogeneousIsExactForEveryStrategy) {
         Rng rng(1);
         RGB T = set.Transmittance(Ray(Vec3(0), Vec3(0, 0, 1)), 1.7f, rng);
         for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(T[c], std::exp(-(sigma_a[c] + sigma_s[c]) * 1.7), 1e-6) << ToString(m);
+            EXPECT_NEAR(T[c], std::exp(-(sigma_a[c] + sigma_s[c]) * 1.7), 1e-6)
+                << ToString(m);
         // A box: only the part of the ray inside counts.
         MediaSet boxed = test::HomogeneousSet(sigma_a, sigma_s, test::March(m),
                                               AABB(Vec3(-1, -1, 0.5f), Vec3(1, 1, 1.0f)));
@@ -52,7 +53,8 @@ TEST(Transmittance, HomogeneousIsExactForEveryStrategy) {
 }
 
 TEST(Transmittance, ConstantVdbBoxIsExactForMarching) {
-    MediumPtr cube = test::VdbCube(kN, [](int, int, int) { return 1.0f; }, 3.0f);
+    MediumPtr cube = test::VdbCube(
+        kN, [](int, int, int) { return 1.0f; }, 3.0f);
     for (MarchMethod m : kMarching) {
         MediaSet set = test::SetOf(cube, test::March(m, 0.7f));
         Rng rng(2);
@@ -76,8 +78,9 @@ TEST(Transmittance, LinearVdbGradientMatchesTheClosedForm) {
 // from the spread of the per-run squared errors (delta method, the two ends taken as
 // independent, which overstates it), must put the 0.3 margin beyond the critical value.
 TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
-    // A quadratic density: trilinear interpolation makes it piecewise linear between voxel
-    // centres, so no step is exact; the reference integrates that interpolant finely.
+    // A quadratic density: trilinear interpolation makes it piecewise linear between
+    // voxel centres, so no step is exact; the reference integrates that interpolant
+    // finely.
     auto quad = [](int, int j, int) { return float((j + 1) * (j + 1)) / (kN * kN); };
     const float scale = 6;
     MediumPtr medium = test::VdbCube(kN, quad, scale);
@@ -108,7 +111,8 @@ TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
             logSe.push_back(msq.mean > 0 ? msq.stdErr / msq.mean / (2 * std::log(2.0))
                                          : 0);
         }
-        std::printf("%-13s RMS error of T by step (voxels) 4, 2, 1, 0.5, 0.25:", ToString(m).c_str());
+        std::printf("%-13s RMS error of T by step (voxels) 4, 2, 1, 0.5, 0.25:",
+                    ToString(m).c_str());
         for (double e : errors) std::printf(" %.2e", e);
         std::printf("   orders:");
         for (size_t i = 1; i < errors.size(); ++i)
@@ -117,8 +121,9 @@ TEST(Transmittance, MarchingConvergesAsTheStepShrinks) {
         // Expected orders: the midpoint rule 2; fresh offsets per segment average their
         // O(step^2) errors over O(1/step) segments, 1.5; one offset per ray makes them
         // add up coherently, 1 (random offset trades per-ray error for no aliasing).
-        double expected = m == MarchMethod::Equidistant ? 2.0
-                          : m == MarchMethod::Stratified ? 1.5 : 1.0;
+        double expected = m == MarchMethod::Equidistant  ? 2.0
+                          : m == MarchMethod::Stratified ? 1.5
+                                                         : 1.0;
         double order = std::log2(errors.front() / errors.back()) / (errors.size() - 1);
         double orderSe = std::hypot(logSe.front(), logSe.back()) / (errors.size() - 1);
         ASSERT_LE(family.Critical(199) * orderSe, 0.3)
@@ -230,9 +235,9 @@ TEST(MediaSet, OverlappingMediaAddAndMixTheirPhaseFunctions) {
     auto a = std::make_shared<HomogeneousMedium>(RGB(0.1f), RGB(1), RGB(0),
                                                  std::make_shared<IsotropicPhase>(),
                                                  std::nullopt, Transform());
-    auto b = std::make_shared<HomogeneousMedium>(
-        RGB(0), RGB(3), RGB(0), std::make_shared<HenyeyGreenstein>(0.8f),
-        AABB(Vec3(0), Vec3(1)), Transform());
+    auto b = std::make_shared<HomogeneousMedium>(RGB(0), RGB(3), RGB(0),
+                                                 std::make_shared<HenyeyGreenstein>(0.8f),
+                                                 AABB(Vec3(0), Vec3(1)), Transform());
     MediaSet set({a, b}, test::March(MarchMethod::RandomOffset));
     MediumPoint inside = set.At(Vec3(0.5f));
     EXPECT_EQ(inside.count, 2);

@@ -29,9 +29,9 @@ using test::RunSamples;
 /// A scene file from scenes/ (or JSON text), made small: size and render settings.
 struct SmallScene {
     std::string name;
-    std::string json;        ///< JSON text, or empty to read `file`
-    std::string file;        ///< under the source tree
-    std::string directory;   ///< for relative assets of `json`
+    std::string json;       ///< JSON text, or empty to read `file`
+    std::string file;       ///< under the source tree
+    std::string directory;  ///< for relative assets of `json`
     int width = 48, height = 32, maxDepth = 6;
     std::vector<SceneOverride> extra;  ///< changes that make the small version
 };
@@ -47,8 +47,9 @@ RenderResult Render(const SmallScene& sc, const std::string& integrator, uint64_
     };
     o.insert(o.end(), sc.extra.begin(), sc.extra.end());
     o.insert(o.end(), extra.begin(), extra.end());
-    SceneDesc desc = sc.json.empty() ? ParseSceneFile(test::SourcePath(sc.file), o)
-                                     : ParseSceneString(sc.json, sc.name, sc.directory, o);
+    SceneDesc desc = sc.json.empty()
+                         ? ParseSceneFile(test::SourcePath(sc.file), o)
+                         : ParseSceneString(sc.json, sc.name, sc.directory, o);
     return test::RenderDescription(desc, 0);
 }
 
@@ -58,10 +59,15 @@ struct MltConfig {
     std::string weights;  ///< JSON object of mutation_weights
 };
 
-const MltConfig kAll{"all", R"({"bidirectional": 1, "sensor": 1, "light": 1, "propagation": 1})"};
-const MltConfig kSensor{"sensor", R"({"bidirectional": 0.3, "sensor": 1, "light": 0, "propagation": 0})"};
-const MltConfig kLight{"light", R"({"bidirectional": 0.3, "sensor": 0, "light": 1, "propagation": 0})"};
-const MltConfig kPropagation{"propagation", R"({"bidirectional": 0.3, "sensor": 0, "light": 0, "propagation": 1})"};
+const MltConfig kAll{
+    "all", R"({"bidirectional": 1, "sensor": 1, "light": 1, "propagation": 1})"};
+const MltConfig kSensor{
+    "sensor", R"({"bidirectional": 0.3, "sensor": 1, "light": 0, "propagation": 0})"};
+const MltConfig kLight{
+    "light", R"({"bidirectional": 0.3, "sensor": 0, "light": 1, "propagation": 0})"};
+const MltConfig kPropagation{
+    "propagation",
+    R"({"bidirectional": 0.3, "sensor": 0, "light": 0, "propagation": 1})"};
 
 /// How much work each side gets.
 struct Budget {
@@ -74,8 +80,8 @@ struct Budget {
 
 void CheckAgreement(const SmallScene& sc, const std::vector<MltConfig>& configs,
                     const Budget& bu = {}) {
-    Family family(int(configs.size()) * test::AgreementComparisons(sc.width, sc.height, false) +
-                  1);
+    Family family(
+        int(configs.size()) * test::AgreementComparisons(sc.width, sc.height, false) + 1);
     RunSamples ref;
     for (int r = 0; r < bu.runs; ++r)
         ref.Add(Render(sc, "bdpt", test::Seed(1000 + r),
@@ -87,12 +93,13 @@ void CheckAgreement(const SmallScene& sc, const std::vector<MltConfig>& configs,
         RunSamples st;
         uint64_t bad = 0;
         for (int r = 0; r < bu.runs; ++r) {
-            RenderResult rr = Render(
-                sc, "mlt", test::Seed(1 + r),
-                {{"/render/mutations_per_pixel", std::to_string(bu.mltMpp)},
-                 {"/render/bootstrap_samples", std::to_string(bu.bootstrapRounds * pixels)},
-                 {"/render/chains", std::to_string(bu.chains)},
-                 {"/render/mutation_weights", c.weights}});
+            RenderResult rr =
+                Render(sc, "mlt", test::Seed(1 + r),
+                       {{"/render/mutations_per_pixel", std::to_string(bu.mltMpp)},
+                        {"/render/bootstrap_samples",
+                         std::to_string(bu.bootstrapRounds * pixels)},
+                        {"/render/chains", std::to_string(bu.chains)},
+                        {"/render/mutation_weights", c.weights}});
             bad += rr.stats.badSamples;
             st.Add(rr.image);
         }
@@ -103,7 +110,8 @@ void CheckAgreement(const SmallScene& sc, const std::vector<MltConfig>& configs,
     }
 }
 
-SmallScene FromFile(const std::string& name, const std::vector<SceneOverride>& extra = {}) {
+SmallScene FromFile(const std::string& name,
+                    const std::vector<SceneOverride>& extra = {}) {
     SmallScene sc;
     sc.name = name;
     sc.file = "scenes/" + name + ".json";
@@ -113,7 +121,8 @@ SmallScene FromFile(const std::string& name, const std::vector<SceneOverride>& e
 }
 
 TEST(MltAgreement, FogBox) {
-    SmallScene sc{"fog-box", test::Sized(test::FogBoxScene(), 32, 32, ""), "", ".", 32, 32, 6, {}};
+    SmallScene sc{
+        "fog-box", test::Sized(test::FogBoxScene(), 32, 32, ""), "", ".", 32, 32, 6, {}};
     CheckAgreement(sc, {kAll, kSensor, kLight, kPropagation});
 }
 
@@ -133,14 +142,16 @@ TEST(MltAgreement, FogRoom) {
 // light inside a medium gives every estimator infinite variance (1/d^2 at medium
 // vertices next to it).
 TEST(MltAgreement, VolumeCaustic) {
-    CheckAgreement(FromFile("volume-caustic",
-                            {{"/media/0/bounds", R"({"min": [-2, 0, -2], "max": [2, 2.5, 2]})"},
-                             {"/lights/1/position", "[-1.7, 2.8, 1.6]"}}),
-                   {kAll, kSensor, kLight, kPropagation});
+    CheckAgreement(
+        FromFile("volume-caustic",
+                 {{"/media/0/bounds", R"({"min": [-2, 0, -2], "max": [2, 2.5, 2]})"},
+                  {"/lights/1/position", "[-1.7, 2.8, 1.6]"}}),
+        {kAll, kSensor, kLight, kPropagation});
 }
 
-// The sun's disk widened from 0.6 to 4 degrees: seen through the glass and the mirror, the
-// small disk makes the image mean heavy-tailed for every estimator at this sample count.
+// The sun's disk widened from 0.6 to 4 degrees: seen through the glass and the mirror,
+// the small disk makes the image mean heavy-tailed for every estimator at this sample
+// count.
 TEST(MltAgreement, GlassInFog) {
     CheckAgreement(FromFile("glass-in-fog", {{"/lights/0/angular_radius", "4"}}),
                    {kAll, kSensor, kLight, kPropagation});

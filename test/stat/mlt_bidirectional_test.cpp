@@ -50,15 +50,18 @@ std::optional<MltPath> WithVertexAt(const MltContext& ctx, const MltPath& x, int
 }
 
 /// Chi-square of the regrown vertex i of proposals from x, on the floor or the wall.
-void CheckRegrowthHistogram(const test::MltFixture& fx, const MltPath& x, int i, bool floor) {
+void CheckRegrowthHistogram(const test::MltFixture& fx, const MltPath& x, int i,
+                            bool floor) {
     BidirectionalMutation mutation;
     uint64_t rays = 0;
     test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
         Sampler s{*fx.ctx, rng, rays};
         std::optional<Proposal> p = ProposeAndEvaluate(mutation, s, x);
-        if (!p || p->y.Vertices() != x.Vertices() || SamePath(x, p->y)) return std::nullopt;
+        if (!p || p->y.Vertices() != x.Vertices() || SamePath(x, p->y))
+            return std::nullopt;
         for (int j = 0; j < x.Vertices(); ++j)
-            if ((j == i) == SameVertex(x.v[size_t(j)], p->y.v[size_t(j)])) return std::nullopt;
+            if ((j == i) == SameVertex(x.v[size_t(j)], p->y.v[size_t(j)]))
+                return std::nullopt;
         const Vertex& v = p->y.v[size_t(i)];
         bool onPlane = floor ? (v.ng.y > 0.5f && v.p.y < 1e-4f) : (v.ng.z > 0.5f);
         if (!onPlane) return std::nullopt;
@@ -138,7 +141,8 @@ void CheckDetailedBalance(const test::MltFixture& fx) {
 }
 
 TEST(MltBidirectional, DetailedBalanceFogBox) {
-    CheckDetailedBalance(test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, "")));
+    CheckDetailedBalance(
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, "")));
 }
 
 TEST(MltBidirectional, DetailedBalanceVdbBox) {
@@ -184,9 +188,11 @@ TEST(MltBidirectional, ProposalsHaveTheStatedDensityForASkyVertex) {
     test::DirectionSampler sample = [&](Rng& rng) -> std::optional<Vec3> {
         Sampler s{*fx.ctx, rng, rays};
         std::optional<Proposal> p = ProposeAndEvaluate(mutation, s, x);
-        if (!p || p->y.Vertices() != 3 || !SameVertex(p->y.v[1], x.v[1])) return std::nullopt;
+        if (!p || p->y.Vertices() != 3 || !SameVertex(p->y.v[1], x.v[1]))
+            return std::nullopt;
         const Vertex& y0 = p->y.v[0];
-        if (!y0.infinite || y0.lightIndex != sky || SameVertex(y0, x.v[0])) return std::nullopt;
+        if (!y0.infinite || y0.lightIndex != sky || SameVertex(y0, x.v[0]))
+            return std::nullopt;
         return -y0.wInf;
     };
     test::DirectionPdf pdf = [&](const Vec3& w) {
@@ -212,7 +218,8 @@ TEST(MltBidirectional, ProposalsHaveTheStatedDensityForASkyVertex) {
 // Sun and sky: escaped eye sides that pick an infinite light, light starts on the
 // emission disk.
 TEST(MltBidirectional, DetailedBalanceSky) {
-    CheckDetailedBalance(test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 32, 24, 6));
+    CheckDetailedBalance(
+        test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 32, 24, 6));
 }
 
 }  // namespace

@@ -49,7 +49,8 @@ void CheckReplayedStrategies(const test::MltFixture& fx) {
     double worstWeight = 0, worstRatio = 0;
     for (uint64_t i = 0; i < 3000; ++i) {
         for (const StrategyResult& r : BootstrapSample(ctx, 5, i, &rays)) {
-            std::optional<MltPath> x = ReplayStrategy(ctx, 5, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> x =
+                ReplayStrategy(ctx, 5, i, r.s, r.t, r.infiniteLight, &rays);
             ASSERT_TRUE(x) << "sample " << i << " s=" << r.s << " t=" << r.t;
             PathDensities d = FullPathDensities(*fx.scene, *x);
             double w = MisWeight(d, r.s);
@@ -66,12 +67,14 @@ void CheckReplayedStrategies(const test::MltFixture& fx) {
         }
     }
     EXPECT_GT(checked, 2000);
-    std::printf("%d strategies: worst MIS weight rel. error %.2g; %d f/p checks: worst %.2g\n",
-                checked, worstWeight, ratioChecked, worstRatio);
+    std::printf(
+        "%d strategies: worst MIS weight rel. error %.2g; %d f/p checks: worst %.2g\n",
+        checked, worstWeight, ratioChecked, worstRatio);
 }
 
 TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesFog) {
-    CheckReplayedStrategies(test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, "")));
+    CheckReplayedStrategies(
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, "")));
 }
 
 TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesVdb) {
@@ -82,16 +85,20 @@ TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesVdb) {
 
 // Sun (with a disk) and sky, a VDB cloud, glass and a mirror: paths to infinity.
 TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesSky) {
-    CheckReplayedStrategies(test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 32, 24, 6));
+    CheckReplayedStrategies(
+        test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 32, 24, 6));
 }
 
 TEST(MltBootstrap, ReplayReproducesThePathValue) {
-    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
+    test::MltFixture fx =
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
     uint64_t rays = 0;
     for (uint64_t i = 0; i < 200; ++i) {
         for (const StrategyResult& r : BootstrapSample(*fx.ctx, 9, i, &rays)) {
-            std::optional<MltPath> a = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
-            std::optional<MltPath> b = ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> a =
+                ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> b =
+                ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
             ASSERT_TRUE(a && b);
             EXPECT_EQ(a->luminance, b->luminance);
             EXPECT_EQ(a->color, b->color);
@@ -103,8 +110,10 @@ TEST(MltBootstrap, ReplayReproducesThePathValue) {
 
 TEST(MltCellMedia, TransmittanceIsSymmetricAndExactWhenHomogeneous) {
     std::string dir = test::TempDir("mlt-cells");
-    test::MltFixture vdb = test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
-    test::MltFixture fog = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 8, 8, ""));
+    test::MltFixture vdb =
+        test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
+    test::MltFixture fog =
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 8, 8, ""));
     Rng rng(test::Seed(3));
     double worst = 0;
     for (int i = 0; i < 2000; ++i) {
@@ -123,7 +132,8 @@ TEST(MltCellMedia, TransmittanceIsSymmetricAndExactWhenHomogeneous) {
 
 TEST(MltCellMedia, FreeFlightsHaveTheStatedDensity) {
     std::string dir = test::TempDir("mlt-cells-flight");
-    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
+    test::MltFixture fx =
+        test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
     // A ray through the blob's centre; distances histogrammed against avg(sigma_t T),
     // with the probability of passing tMax as its own bin.
     Ray ray(Vec3(-0.6f, 1.0f, -0.3f), Normalize(Vec3(1, 0.15f, 0.1f)));
@@ -132,7 +142,8 @@ TEST(MltCellMedia, FreeFlightsHaveTheStatedDensity) {
     std::vector<double> observed(bins + 1, 0), expected(bins + 1, 0);
     Rng rng(test::Seed(17));
     for (int i = 0; i < n; ++i) {
-        CellFlight ff = fx.media->SampleFreeFlight(ray, tMax, rng.Uniform(), rng.Uniform());
+        CellFlight ff =
+            fx.media->SampleFreeFlight(ray, tMax, rng.Uniform(), rng.Uniform());
         observed[ff.scattered ? std::min(bins - 1, int(ff.t / tMax * bins)) : bins] += 1;
     }
     // Expected: integrate the stated density over each bin (fine midpoint rule).
@@ -142,11 +153,13 @@ TEST(MltCellMedia, FreeFlightsHaveTheStatedDensity) {
             float t = (b + (j + 0.5f) / sub) * tMax / bins;
             Vec3 p = ray(t);
             RGB T = fx.media->Transmittance(ray.o, p);
-            expected[b] += double((fx.media->At(p).sigma_t * T).Average()) * tMax / bins / sub * n;
+            expected[b] +=
+                double((fx.media->At(p).sigma_t * T).Average()) * tMax / bins / sub * n;
         }
     }
     expected[bins] = double(fx.media->Transmittance(ray.o, ray(tMax)).Average()) * n;
-    test::Chi2Result chi = test::Chi2FromCounts(observed, expected, test::kCaseFalseAlarm);
+    test::Chi2Result chi =
+        test::Chi2FromCounts(observed, expected, test::kCaseFalseAlarm);
     EXPECT_TRUE(chi.Passed()) << chi.details;
 }
 
@@ -179,14 +192,16 @@ TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {
     for (int run = 0; run < 24; ++run) {
         std::string render = R"(, "integrator": "bdpt", "spp": 8, "seed": )" +
                              std::to_string(test::Seed(100 + uint64_t(run)));
-        means.push_back(test::MeanOverPixels(
-            test::RenderSceneJson(test::Sized(scene, 32, 24, render)).image).mean);
+        means.push_back(
+            test::MeanOverPixels(
+                test::RenderSceneJson(test::Sized(scene, 32, 24, render)).image)
+                .mean);
     }
     test::SampleMean m = test::MeanOf(means);
     test::Family family(1);
     test::TStat t = test::Welch(mltMean, m);
-    std::printf("b = %.5f +- %.5f, direct %.5f, bdpt mean %.5f +- %.5f\n", b, bErr, mlt - b,
-                m.mean, m.stdErr);
+    std::printf("b = %.5f +- %.5f, direct %.5f, bdpt mean %.5f +- %.5f\n", b, bErr,
+                mlt - b, m.mean, m.stdErr);
     EXPECT_TRUE(family.Check(t)) << family.Describe(t);
     const double se = std::hypot(mltMean.stdErr, m.stdErr);
     EXPECT_LT(family.Critical(t.dof) * se, 0.02 * m.mean);  // the check has teeth
@@ -197,7 +212,8 @@ std::vector<double> BatchVariances(const std::vector<double>& x, int batches) {
     std::vector<double> v;
     const size_t size = x.size() / size_t(batches);
     for (int k = 0; k < batches; ++k) {
-        std::vector<double> batch(x.begin() + long(k * size), x.begin() + long((k + 1) * size));
+        std::vector<double> batch(x.begin() + long(k * size),
+                                  x.begin() + long((k + 1) * size));
         test::SampleMean m = test::MeanOf(batch);
         v.push_back(m.stdErr * m.stdErr * double(m.n));
     }
@@ -245,10 +261,12 @@ TEST(MltBootstrap, PerSampleVarianceMatchesBdpt) {
     test::Family family(1);
     const test::TStat t = test::Welch(b, d);
     const double err = std::hypot(b.stdErr, d.stdErr);
-    std::printf("per-sample variance: bootstrap %.5f +- %.5f, bdpt %.5f +- %.5f: ratio %.3f\n",
-                b.mean, b.stdErr, d.mean, d.stdErr, b.mean / d.mean);
+    std::printf(
+        "per-sample variance: bootstrap %.5f +- %.5f, bdpt %.5f +- %.5f: ratio %.3f\n",
+        b.mean, b.stdErr, d.mean, d.stdErr, b.mean / d.mean);
     EXPECT_TRUE(family.Check(t)) << family.Describe(t);
-    EXPECT_LT(family.Critical(t.dof) * err, 0.25 * d.mean);  // resolves a difference of 25%
+    EXPECT_LT(family.Critical(t.dof) * err,
+              0.25 * d.mean);  // resolves a difference of 25%
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ namespace {
 MutationWeights AllAvailable() { return {1, 1, 1, 1}; }
 
 TEST(MltChain, ReplayFromASavedStateReproducesThePathValues) {
-    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
+    test::MltFixture fx =
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
     MutationSet mutations(AllAvailable());
     std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 5, test::Seed(2));
     ASSERT_FALSE(starts.empty());
@@ -47,7 +48,8 @@ TEST(MltChain, ReplayFromASavedStateReproducesThePathValues) {
 }
 
 TEST(MltChain, SplatsSumToTheNumberOfSteps) {
-    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
+    test::MltFixture fx =
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
     MutationSet mutations(AllAvailable());
     std::vector<MltPath> starts = test::BootstrapPaths(*fx.ctx, 3, test::Seed(8));
     ASSERT_FALSE(starts.empty());
@@ -82,7 +84,8 @@ TEST(MltChain, MutationsAreChosenByWeight) {
 // On a path whose eye-side vertex is on a surface the propagation perturbation does not
 // apply: the others share its weight. On one with a medium vertex there it does.
 TEST(MltChain, MutationsAreChosenAmongThoseThatApply) {
-    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
+    test::MltFixture fx =
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, ""));
     MutationSet set({2, 1, 1, 4});
     std::vector<MltPath> paths = test::BootstrapPaths(*fx.ctx, 64, test::Seed(64));
     const MltPath* surface = nullptr;
@@ -110,15 +113,17 @@ TEST(MltChain, MutationsAreChosenAmongThoseThatApply) {
                 continue;
             }
             const double z = (counts[t] / double(n) - p) / std::sqrt(p * (1 - p) / n);
-            EXPECT_TRUE(family.CheckNormal(z)) << "type " << t << what << ": "
-                                               << family.Describe({z, HUGE_VAL});
+            EXPECT_TRUE(family.CheckNormal(z))
+                << "type " << t << what << ": " << family.Describe({z, HUGE_VAL});
         }
         EXPECT_NEAR(total, 1, 1e-12);
     }
     EXPECT_EQ(set.Probability(MutationType::Propagation, *surface), 0);
-    const double others = 2 + (SensorPerturbation::ReconnectionVertex(*medium) >= 0 ? 1 : 0) +
+    const double others = 2 +
+                          (SensorPerturbation::ReconnectionVertex(*medium) >= 0 ? 1 : 0) +
                           (LightPerturbation::PerturbedVertex(*medium) >= 0 ? 1 : 0);
-    EXPECT_NEAR(set.Probability(MutationType::Propagation, *medium), 4 / (others + 4), 1e-12);
+    EXPECT_NEAR(set.Probability(MutationType::Propagation, *medium), 4 / (others + 4),
+                1e-12);
 }
 
 }  // namespace

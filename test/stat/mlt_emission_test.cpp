@@ -103,7 +103,6 @@ RenderResult Render(const std::string& file, const RenderSetup& s, int threads =
     return test::RenderSceneJson(SceneJson(file, s), threads);
 }
 
-
 TEST(MltEmission, ChainsAndBootstrapIgnoreMediumEmission) {
     const std::string file = WriteFire(test::TempDir("mlt-emission-split"));
     RenderSetup s;

@@ -51,7 +51,7 @@ double ImageMean(const MeanCase& c, const std::string& integrator, uint64_t seed
 
 /// Mean and standard error over `runs` independent renders (seeds first, first + 1, ...).
 test::SampleMean Runs(const MeanCase& c, const std::string& integrator, uint64_t first,
-                     const std::vector<SceneOverride>& work) {
+                      const std::vector<SceneOverride>& work) {
     std::vector<double> means;
     for (int r = 0; r < c.runs; ++r)
         means.push_back(ImageMean(c, integrator, test::Seed(first + uint64_t(r)), work));
@@ -77,7 +77,8 @@ void CheckMean(const MeanCase& c) {
     const test::TStat t = test::Welch(mlt, bdpt);
     std::printf(
         "%-14s mlt %.5f +- %.3f%%, bdpt %.5f +- %.3f%% (%d runs, %d bootstrap samples "
-        "and %d bdpt spp each): diff %+.3f%% = t %+.2f (%.3f%%; critical %.2f, a 1%% bias "
+        "and %d bdpt spp each): diff %+.3f%% = t %+.2f (%.3f%%; critical %.2f, a 1%% "
+        "bias "
         "would be at %.1f); %.1f s\n",
         c.name.c_str(), mlt.mean, 100 * mlt.stdErr / mlt.mean, bdpt.mean,
         100 * bdpt.stdErr / bdpt.mean, c.runs, c.bootstrapRounds * pixels, c.bdptSpp,

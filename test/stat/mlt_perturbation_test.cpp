@@ -47,7 +47,6 @@ MltPath ThreeVertexPath(const MltContext& ctx, bool medium) {
     return {};
 }
 
-
 void Check(const test::PointSampler& sample, const test::PointPdf& pdf, Vec2 lo, Vec2 hi,
            int res = 12) {
     test::RectChi2Options o;
@@ -63,7 +62,8 @@ void Check(const test::PointSampler& sample, const test::PointPdf& pdf, Vec2 lo,
 }
 
 /// The moved vertex 1 on the floor: (x, z) in a window around x_1 of half-size h.
-void CheckOnFloor(const test::MltFixture& fx, const Mutation& m, const MltPath& x, float h) {
+void CheckOnFloor(const test::MltFixture& fx, const Mutation& m, const MltPath& x,
+                  float h) {
     uint64_t rays = 0;
     const Vec3 c = x.v[1].p;
     Vec2 lo(c.x - h, c.z - h), hi(c.x + h, c.z + h);
@@ -72,8 +72,8 @@ void CheckOnFloor(const test::MltFixture& fx, const Mutation& m, const MltPath& 
         std::optional<Proposal> p = ProposeAndEvaluate(m, s, x);
         if (!p) return std::nullopt;
         Vec3 q = p->y.v[1].p;
-        if (p->y.v[1].type != VertexType::Surface || q.x < lo.x || q.x >= hi.x || q.z < lo.y ||
-            q.z >= hi.y)
+        if (p->y.v[1].type != VertexType::Surface || q.x < lo.x || q.x >= hi.x ||
+            q.z < lo.y || q.z >= hi.y)
             return std::nullopt;
         return Vec2(q.x, q.z);
     };
@@ -142,7 +142,8 @@ TEST(MltLightPerturbation, ProposalsHaveTheStatedDensityOnAFloor) {
     MltPath x = ThreeVertexPath(*fx.ctx, false);
     const Vec3 light = x.v[0].p;
     float cosine = std::abs(Normalize(x.v[1].p - light).y);
-    CheckOnFloor(fx, LightPerturbation(), x, 14 * Footprint(fx, x.v[1].p, light) / cosine);
+    CheckOnFloor(fx, LightPerturbation(), x,
+                 14 * Footprint(fx, x.v[1].p, light) / cosine);
 }
 
 TEST(MltLightPerturbation, ProposalsHaveTheStatedDensityInFog) {
@@ -169,10 +170,12 @@ TEST(MltPropagationPerturbation, DistancesHaveTheStatedDensity) {
     };
     test::PointPdf pdf = [&](double ry, double) {
         Vec3 p = from + u * float(ry);
-        MltPath y = test::WithVertex(*fx.ctx, x, 1, MediumVertex(p, fx.ctx->media.At(p), RGB(1)));
+        MltPath y =
+            test::WithVertex(*fx.ctx, x, 1, MediumVertex(p, fx.ctx->media.At(p), RGB(1)));
         EvaluatePath(fx.ctx->scene, &y);
         if (!(y.luminance > 0)) return 0.0;
-        return m.Transition(*fx.ctx, x, y) * ry * ry;  // T is relative to volume: dV = r^2 dr dw
+        return m.Transition(*fx.ctx, x, y) * ry *
+               ry;  // T is relative to volume: dV = r^2 dr dw
     };
     test::RectChi2Options o;
     o.lo = Vec2(float(lo), 0);
@@ -187,13 +190,14 @@ TEST(MltPropagationPerturbation, DistancesHaveTheStatedDensity) {
     std::printf("%s\n", res.summary.c_str());
 }
 
-// ---- Through a planar mirror ------------------------------------------------------------
-// The retrace's Jacobian through a singular vertex (a lens/caustic perturbation through
-// glass or a mirror): for a mirror point S between the
-// perturbed end and the floor point D, T is stated with respect to the measure of the
-// singular paths, (d2^2 / cos_D) dA_S (the delta at S integrated out, path/vertex.h), and
-// both S and D follow one direction w from the eye (or light) at distance d1 and
-// d1 + d2 (the unfolded path), so the density of D per floor area is
+// ---- Through a planar mirror
+// ------------------------------------------------------------ The retrace's Jacobian
+// through a singular vertex (a lens/caustic perturbation through glass or a mirror): for
+// a mirror point S between the perturbed end and the floor point D, T is stated with
+// respect to the measure of the singular paths, (d2^2 / cos_D) dA_S (the delta at S
+// integrated out, path/vertex.h), and both S and D follow one direction w from the eye
+// (or light) at distance d1 and d1 + d2 (the unfolded path), so the density of D per
+// floor area is
 //   T * d1^2 d2^2 / (cos_S (d1 + d2)^2).
 
 const char* kMirror = R"({
@@ -214,7 +218,8 @@ const char* kMirror = R"({
 /// A path with a floor vertex and a mirror vertex (indices `floor`, `mirror`).
 MltPath MirrorPath(const MltContext& ctx, int floor, int mirror) {
     for (const MltPath& x : test::BootstrapPaths(ctx, 3000, test::Seed(9)))
-        if (x.Vertices() == 4 && x.v[size_t(floor)].ng.y > 0.5f && x.v[size_t(mirror)].delta) {
+        if (x.Vertices() == 4 && x.v[size_t(floor)].ng.y > 0.5f &&
+            x.v[size_t(mirror)].delta) {
             Vec2 p = x.pRaster;
             if (p.x > 16 && p.x < 48 && p.y > 12 && p.y < 36) return x;
         }
@@ -225,7 +230,8 @@ MltPath MirrorPath(const MltContext& ctx, int floor, int mirror) {
 /// x with its floor vertex moved to D = (u, 0, v) and the mirror vertex where the path
 /// from `end` (index of the eye or light) to D reflects; empty when off the mirror.
 std::optional<MltPath> ViaMirror(const MltContext& ctx, const MltPath& x, int floor,
-                                 int mirror, int end, double u, double v, double* density) {
+                                 int mirror, int end, double u, double v,
+                                 double* density) {
     const Vec3 e = x.v[size_t(end)].p, D(float(u), 0, float(v));
     const Vec3 image(D.x, D.y, -2 - D.z);  // D reflected in the mirror's plane z = -1
     float t = (-1 - e.z) / (image.z - e.z);
@@ -237,8 +243,9 @@ std::optional<MltPath> ViaMirror(const MltContext& ctx, const MltPath& x, int fl
     // The mirror's lobe value for the new directions (radiance sense).
     Vertex& mv = y.v[size_t(mirror)];
     const Vertex& toEye = y.v[size_t(mirror + 1)];  // its neighbour on the eye's side
-    std::optional<BsdfSample> bs = mv.bsdf->Sample(
-        mv.frame.ToLocal(DirectionTo(mv, toEye)), 0, Vec2(0.5f, 0.5f), TransportMode::Radiance);
+    std::optional<BsdfSample> bs =
+        mv.bsdf->Sample(mv.frame.ToLocal(DirectionTo(mv, toEye)), 0, Vec2(0.5f, 0.5f),
+                        TransportMode::Radiance);
     if (!bs) return std::nullopt;
     mv.fDelta = bs->f;
     mv.deltaPdf = bs->pdf;
@@ -256,8 +263,8 @@ void CheckViaMirror(const Mutation& m, int floor, int mirror, int end) {
     const Vec3 c = x.v[size_t(floor)].p;
     const double d = Distance(x.v[size_t(end)].p, x.v[size_t(mirror)].p) +
                      Distance(x.v[size_t(mirror)].p, c);
-    const float h = float(14 * fx.ctx->PixelAngle() * d / std::abs(
-        Normalize(c - x.v[size_t(mirror)].p).y));
+    const float h = float(14 * fx.ctx->PixelAngle() * d /
+                          std::abs(Normalize(c - x.v[size_t(mirror)].p).y));
     Vec2 lo(c.x - h, c.z - h), hi(c.x + h, c.z + h);
     uint64_t rays = 0;
     test::PointSampler sample = [&](Rng& rng) -> std::optional<Vec2> {
@@ -270,7 +277,8 @@ void CheckViaMirror(const Mutation& m, int floor, int mirror, int end) {
     };
     test::PointPdf pdf = [&](double u, double v) {
         double toArea = 0;
-        std::optional<MltPath> y = ViaMirror(*fx.ctx, x, floor, mirror, end, u, v, &toArea);
+        std::optional<MltPath> y =
+            ViaMirror(*fx.ctx, x, floor, mirror, end, u, v, &toArea);
         return y ? m.Transition(*fx.ctx, x, *y) * toArea : 0.0;
     };
     Check(sample, pdf, lo, hi);
@@ -297,7 +305,8 @@ void CheckDetailedBalance(const test::MltFixture& fx, const Mutation& m, int min
         for (int k = 0; k < 20; ++k) {
             std::optional<Proposal> p = ProposeAndEvaluate(m, s, x);
             if (!p) continue;
-            double txy = m.Transition(*fx.ctx, x, p->y), tyx = m.Transition(*fx.ctx, p->y, x);
+            double txy = m.Transition(*fx.ctx, x, p->y),
+                   tyx = m.Transition(*fx.ctx, p->y, x);
             EXPECT_EQ(txy, p->transitionForward);
             EXPECT_EQ(tyx, p->transitionReverse);
             ASSERT_GT(txy, 0);
@@ -317,7 +326,8 @@ void CheckDetailedBalance(const test::MltFixture& fx, const Mutation& m, int min
 }
 
 TEST(MltPerturbations, DetailedBalanceFogBox) {
-    test::MltFixture fx = test::MakeMltFixture(test::Sized(test::FogBoxScene(), 48, 32, ""));
+    test::MltFixture fx =
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 48, 32, ""));
     CheckDetailedBalance(fx, SensorPerturbation(), 2000);
     CheckDetailedBalance(fx, LightPerturbation(), 1000);
     CheckDetailedBalance(fx, PropagationPerturbation(), 500);
@@ -333,7 +343,8 @@ TEST(MltPerturbations, DetailedBalanceVdbBox) {
 }
 
 TEST(MltPerturbations, DetailedBalanceSky) {
-    test::MltFixture fx = test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 48, 32, 6);
+    test::MltFixture fx =
+        test::MakeMltFixtureFromFile("scenes/glass-in-fog.json", 48, 32, 6);
     CheckDetailedBalance(fx, SensorPerturbation(), 2000);
     CheckDetailedBalance(fx, LightPerturbation(), 500);
     CheckDetailedBalance(fx, PropagationPerturbation(), 200);

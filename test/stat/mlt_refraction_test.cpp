@@ -73,13 +73,14 @@ Vec3 Dir(const Vec3& a, const Vec3& b) { return Normalize(b - a); }
 
 /// Whether x is light - refraction - refraction - floor - eye.
 bool TwoRefractions(const MltPath& x) {
-    if (x.Vertices() != 5 || !x.v[0].light || x.v[0].infinite ||
-        x.v[3].delta || x.v[3].type != VertexType::Surface)
+    if (x.Vertices() != 5 || !x.v[0].light || x.v[0].infinite || x.v[3].delta ||
+        x.v[3].type != VertexType::Surface)
         return false;
     for (int i : {1, 2}) {
         const Vertex& v = x.v[size_t(i)];
         if (!v.delta || Dot(v.ng, x.v[size_t(i - 1)].p - v.p) *
-                                Dot(v.ng, x.v[size_t(i + 1)].p - v.p) >= 0)
+                                Dot(v.ng, x.v[size_t(i + 1)].p - v.p) >=
+                            0)
             return false;
     }
     return true;
@@ -185,7 +186,8 @@ Balance Check(const test::MltFixture& fx, const Mutation& m,
             if (fresh && !SharesOnlyTheEye(x, p->y)) continue;
             double code = p->y.luminance * m.Transition(*fx.ctx, p->y, x) /
                           (x.luminance * m.Transition(*fx.ctx, x, p->y));
-            double indep = fresh ? RatioFresh(scene, x, p->y) : RatioLight(scene, x, p->y);
+            double indep =
+                fresh ? RatioFresh(scene, x, p->y) : RatioLight(scene, x, p->y);
             b.worst = std::max(b.worst, std::abs(code / indep - 1));
             ++b.pairs;
         }
@@ -201,9 +203,10 @@ TEST(MltRefraction, DetailedBalanceWithAnIndependentF) {
         Balance light = Check(fx, LightPerturbation(), paths, false, seed + 7);
         Balance bidir = Check(fx, BidirectionalMutation(), paths, true, seed + 8);
         const char* end = fromLight ? "light end" : "eye end";
-        std::printf("%s: light perturbation %d pairs, worst |ratio / independent - 1| %.2g; "
-                    "bidirectional (fresh paths) %d pairs, worst %.2g\n",
-                    end, light.pairs, light.worst, bidir.pairs, bidir.worst);
+        std::printf(
+            "%s: light perturbation %d pairs, worst |ratio / independent - 1| %.2g; "
+            "bidirectional (fresh paths) %d pairs, worst %.2g\n",
+            end, light.pairs, light.worst, bidir.pairs, bidir.worst);
         // Float rounding of directions from positions (Fresnel, cosines) only; a wrong
         // measure at a refraction (J = 1.2 to 3 here) or a stray J is far beyond.
         EXPECT_GT(light.pairs, 500) << end;
@@ -222,10 +225,13 @@ double BrightShare(const Image& img) {
     return test::LuminanceShare(img, [&](int x, int) { return x >= img.width / 2; });
 }
 
-double RenderShare(const std::string& integrator, uint64_t seed, const std::string& keys) {
-    std::string render = ", \"integrator\": \"" + integrator + "\", \"seed\": " +
-                         std::to_string(seed) + ", \"threads\": 0" + keys;
-    SceneDesc desc = ParseSceneString(test::Sized(kPool, kSize, kSize, render), "pool", ".");
+double RenderShare(const std::string& integrator, uint64_t seed,
+                   const std::string& keys) {
+    std::string render = ", \"integrator\": \"" + integrator +
+                         "\", \"seed\": " + std::to_string(seed) + ", \"threads\": 0" +
+                         keys;
+    SceneDesc desc =
+        ParseSceneString(test::Sized(kPool, kSize, kSize, render), "pool", ".");
     RenderResult r = test::RenderDescription(desc, 0);
     EXPECT_EQ(r.stats.badSamples, 0u) << integrator;
     return BrightShare(r.image);
@@ -248,10 +254,11 @@ TEST(MltRefraction, AgreesWithBdptOnTheBrightShare) {
     // One comparison at the case's false-alarm rate (kCaseFalseAlarm, 2e-6).
     test::Family family(1);
     const double halfWidth = family.Critical(t.dof) * std::hypot(m.stdErr, b.stdErr);
-    std::printf("bright share: mlt %.5f +- %.5f, bdpt %.5f +- %.5f, diff %+.2f%%, %s; "
-                "resolution %.2f%%\n",
-                m.mean, m.stdErr, b.mean, b.stdErr, 100 * (m.mean / b.mean - 1),
-                family.Describe(t).c_str(), 100 * halfWidth / b.mean);
+    std::printf(
+        "bright share: mlt %.5f +- %.5f, bdpt %.5f +- %.5f, diff %+.2f%%, %s; "
+        "resolution %.2f%%\n",
+        m.mean, m.stdErr, b.mean, b.stdErr, 100 * (m.mean / b.mean - 1),
+        family.Describe(t).c_str(), 100 * halfWidth / b.mean);
     EXPECT_TRUE(family.Check(t)) << family.Describe(t);
     // The budget resolves 1%: the half-width is about 0.8% of the share (0.98% at 56 and
     // 36 runs), so a 1% bias stands beyond the critical value. The bound is 1.2%: the

@@ -33,14 +33,14 @@ const char* Name(RoomKind k) {
 
 struct Config {
     RoomKind kind;
-    float size;   ///< edge of the box, diameter of the sphere
-    Vec3 offset;  ///< centre of the room
+    float size;                  ///< edge of the box, diameter of the sphere
+    Vec3 offset;                 ///< centre of the room
     bool embreeSpheres = false;  ///< spheres through Embree, not the direct path
 };
 
 std::ostream& operator<<(std::ostream& os, const Config& c) {
-    return os << Name(c.kind) << (c.embreeSpheres ? " (Embree)" : "") << " size=" << c.size
-              << " centre=" << c.offset;
+    return os << Name(c.kind) << (c.embreeSpheres ? " (Embree)" : "")
+              << " size=" << c.size << " centre=" << c.offset;
 }
 
 struct Plane {  // in double: the reference against which Embree is judged
@@ -74,7 +74,8 @@ struct Room {
         }
         RayCasterOptions options;
         if (c.embreeSpheres) options.maxDirectSpheres = 0;
-        caster = std::make_unique<RayCaster>(std::vector<const Shape*>{shape.get()}, options);
+        caster =
+            std::make_unique<RayCaster>(std::vector<const Shape*>{shape.get()}, options);
     }
 
     static Plane PlaneOf(const TriangleMesh& m, uint32_t tri) {

@@ -25,7 +25,8 @@ std::vector<double> BlockMeans(const Image& img) {
     return sum;
 }
 
-double LuminanceShare(const Image& img, const std::function<bool(int x, int y)>& inRegion) {
+double LuminanceShare(const Image& img,
+                      const std::function<bool(int x, int y)>& inRegion) {
     double part = 0, total = 0;
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
@@ -68,26 +69,28 @@ TStat ExpectAgreement(const RunSamples& test, const RunSamples& ref, Family& fam
     if (image) {
         SampleMean a = test.Image(), b = ref.Image();
         TStat t = Welch(a, b);
-        std::printf("%-28s image mean %.5f +- %.5f vs %.5f +- %.5f (%d, %d runs): %+.2f%%, "
-                    "t %+.2f (critical %.2f)\n",
-                    label.c_str(), a.mean, a.stdErr, b.mean, b.stdErr, a.n, b.n,
-                    100 * (a.mean / b.mean - 1), t.t, family.Critical(t.dof));
-        EXPECT_TRUE(family.Check(t)) << label << " image mean " << a.mean << " vs " << b.mean
-                                     << ": " << family.Describe(t);
+        std::printf(
+            "%-28s image mean %.5f +- %.5f vs %.5f +- %.5f (%d, %d runs): %+.2f%%, "
+            "t %+.2f (critical %.2f)\n",
+            label.c_str(), a.mean, a.stdErr, b.mean, b.stdErr, a.n, b.n,
+            100 * (a.mean / b.mean - 1), t.t, family.Critical(t.dof));
+        EXPECT_TRUE(family.Check(t)) << label << " image mean " << a.mean << " vs "
+                                     << b.mean << ": " << family.Describe(t);
     }
     TStat worst;
     int worstBlock = -1;
     for (size_t i = 0; i < test.blocks.size(); ++i) {
         TStat t = Welch(test.Block(i), ref.Block(i));
-        if (worstBlock < 0 || std::abs(t.t) > std::abs(worst.t)) worst = t, worstBlock = int(i);
-        EXPECT_TRUE(family.Check(t)) << label << " block " << i << ": " << test.Block(i).mean
-                                     << " vs " << ref.Block(i).mean << ": "
-                                     << family.Describe(t);
+        if (worstBlock < 0 || std::abs(t.t) > std::abs(worst.t))
+            worst = t, worstBlock = int(i);
+        EXPECT_TRUE(family.Check(t))
+            << label << " block " << i << ": " << test.Block(i).mean << " vs "
+            << ref.Block(i).mean << ": " << family.Describe(t);
     }
     TStat c = Welch(MeanOf(test.centre), MeanOf(ref.centre));
-    EXPECT_TRUE(family.Check(c)) << label << " centre share " << MeanOf(test.centre).mean
-                                 << " vs " << MeanOf(ref.centre).mean << ": "
-                                 << family.Describe(c);
+    EXPECT_TRUE(family.Check(c))
+        << label << " centre share " << MeanOf(test.centre).mean << " vs "
+        << MeanOf(ref.centre).mean << ": " << family.Describe(c);
     std::printf("%-28s centre share %.4f vs %.4f, t %+.2f\n", label.c_str(),
                 MeanOf(test.centre).mean, MeanOf(ref.centre).mean, c.t);
     std::printf("%-28s worst of %zu blocks: %d at t %+.2f (%.1f dof, critical %.2f)\n",

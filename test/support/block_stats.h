@@ -21,7 +21,8 @@ std::vector<double> BlockMeans(const Image& img);
 int BlockCount(int width, int height);
 
 /// The share of the image's luminance in the pixels (x, y) where `inRegion` holds.
-double LuminanceShare(const Image& img, const std::function<bool(int x, int y)>& inRegion);
+double LuminanceShare(const Image& img,
+                      const std::function<bool(int x, int y)>& inRegion);
 /// Mean luminance of the centre of the image (the middle half in x and in y) over the
 /// image mean: blocks see the level of each part of the image, this its radial profile,
 /// which stays the same in 2 x 2 blocks when an error is symmetric about the view axis
@@ -43,8 +44,8 @@ int AgreementComparisons(int width, int height, bool image = true);
 RunSamples Samples(const std::vector<Image>& images);
 
 /// Compares `test` against `ref` in `family`: the image mean (when `image`), every
-/// block and the centre share, each an EXPECT naming `label`; prints the image difference and the worst
-/// block. Returns the worst block's statistic.
+/// block and the centre share, each an EXPECT naming `label`; prints the image difference
+/// and the worst block. Returns the worst block's statistic.
 TStat ExpectAgreement(const RunSamples& test, const RunSamples& ref, Family& family,
                       const std::string& label, bool image = true);
 

@@ -65,7 +65,7 @@ struct SphereChi2Options {
     int thetaRes = 10;  ///< bins of theta in [0, pi], angle from frame.n
     int phiRes = 20;    ///< bins of phi in [0, 2 pi), about frame.n from frame.s
     int sampleCount = 200000;
-    Frame frame;          ///< cells are laid out about frame.n (default: +z)
+    Frame frame;                     ///< cells are laid out about frame.n (default: +z)
     double alpha = kCaseFalseAlarm;  ///< the ctest case's false-alarm rate
     int numTests = 1;   ///< chi-square tests within this one ctest case (Sidak size)
     uint64_t seed = 1;  ///< pass test::Seed(base)

@@ -8,7 +8,6 @@
 
 #include "mlt/core/transform.h"
 #include "mlt/media/vdb_generate.h"
-
 #include "support/mlt_scenes.h"
 
 namespace mlt::test {
@@ -29,7 +28,8 @@ std::string SlabScene(const SlabSetup& s) {
     json = Fill(json, "SPP", std::to_string(s.spp));
     json = Fill(json, "EXTRA", s.renderExtra);
     json = Fill(json, "SEED", std::to_string(Seed(s.seed)));
-    json = Fill(json, "EMISSION", s.behind > 0 ? ", \"emission\": " + std::to_string(s.behind) : "");
+    json = Fill(json, "EMISSION",
+                s.behind > 0 ? ", \"emission\": " + std::to_string(s.behind) : "");
     json = Fill(json, "SIGMA", std::to_string(s.sigmaA));
     return Fill(json, "LE", std::to_string(s.Le));
 }
@@ -60,17 +60,22 @@ std::string SphereFurnaceScene(float albedo, float emission, int size,
     std::ostringstream s;
     s << R"({
       "camera": { "eye": [0.1, -0.2, 0.3], "look_at": [1, 0.5, 0], "up": [0, 1, 0], "fov": 60 },
-      "film": { "width": )" << size << R"(, "height": )" << size << R"( },
-      "render": { )" << render << R"( },
-      "materials": { "wall": { "type": "lambert", "albedo": )" << albedo << R"( } },
+      "film": { "width": )"
+      << size << R"(, "height": )" << size << R"( },
+      "render": { )"
+      << render << R"( },
+      "materials": { "wall": { "type": "lambert", "albedo": )"
+      << albedo << R"( } },
       "shapes": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "flip_normals": true,
-                    "material": "wall", "emission": )" << emission << R"( } ]
+                    "material": "wall", "emission": )"
+      << emission << R"( } ]
     })";
     return s.str();
 }
 
 std::string NoiseVdbMedium(const std::string& dir, double densityScale) {
-    Transform toWorld = Transform::Translate(Vec3(-0.9f)) * Transform::Scale(Vec3(1.8f / 16));
+    Transform toWorld =
+        Transform::Translate(Vec3(-0.9f)) * Transform::Scale(Vec3(1.8f / 16));
     WriteVdbFromFunction(dir + "/noise.vdb", "density", {17, 17, 17}, toWorld,
                          [](int i, int j, int k) {
                              return float(((i * 7 + j * 13 + k * 5) % 11) + 1) / 11.0f;
@@ -103,9 +108,9 @@ void ExpectClosedForm(Family& family, const SampleMean& m, double expected,
     const double resolution = family.Critical(s.dof) * m.stdErr + slack;
     EXPECT_LE(resolution, tolerance * std::abs(expected))
         << what << ": the budget does not resolve " << tolerance << " relative";
-    std::printf("[closed form] %s: %.5f +- %.5f (n %d), expected %.5f, resolves %.2g rel.\n",
-                what.c_str(), m.mean, m.stdErr, m.n, expected,
-                resolution / std::abs(expected));
+    std::printf(
+        "[closed form] %s: %.5f +- %.5f (n %d), expected %.5f, resolves %.2g rel.\n",
+        what.c_str(), m.mean, m.stdErr, m.n, expected, resolution / std::abs(expected));
 }
 
 }  // namespace mlt::test

@@ -15,20 +15,21 @@ MarchSettings March(MarchMethod method, float stepVoxels) {
     return m;
 }
 
-MediaSet HomogeneousSet(const RGB& sigma_a, const RGB& sigma_s, const MarchSettings& march,
-                        std::optional<AABB> box) {
+MediaSet HomogeneousSet(const RGB& sigma_a, const RGB& sigma_s,
+                        const MarchSettings& march, std::optional<AABB> box) {
     auto medium = std::make_shared<HomogeneousMedium>(
         sigma_a, sigma_s, RGB(0), std::make_shared<IsotropicPhase>(), box, Transform());
     return MediaSet({medium}, march);
 }
 
-MediumPtr VdbCube(int n, const std::function<float(int, int, int)>& value, float densityScale,
-                  float albedo) {
+MediumPtr VdbCube(int n, const std::function<float(int, int, int)>& value,
+                  float densityScale, float albedo) {
     static std::atomic<int> counter{0};
     std::string dir = TempDir("vdb-cube-" + std::to_string(counter++));
     std::string path = dir + "/cube.vdb";
     // Voxel (i, j, k) has its centre at index (i, j, k); world = (index + 0.5) / n.
-    Transform indexToWorld = Transform::Scale(Vec3(1.0f / n)) * Transform::Translate(Vec3(0.5f));
+    Transform indexToWorld =
+        Transform::Scale(Vec3(1.0f / n)) * Transform::Translate(Vec3(0.5f));
     WriteVdbFromFunction(path, "density", {n, n, n}, indexToWorld, value);
     VdbMediumParams p;
     p.file = path;

@@ -14,13 +14,14 @@ namespace mlt::test {
 MarchSettings March(MarchMethod method, float stepVoxels = 0.5f);
 
 /// One homogeneous medium (isotropic), unbounded or in `box`.
-MediaSet HomogeneousSet(const RGB& sigma_a, const RGB& sigma_s, const MarchSettings& march,
+MediaSet HomogeneousSet(const RGB& sigma_a, const RGB& sigma_s,
+                        const MarchSettings& march,
                         std::optional<AABB> box = std::nullopt);
 
 /// An N^3 VDB grid over the world cube [0, 1]^3 (voxel size 1/N, voxel centres at
 /// (i + 0.5) / N), density value(i, j, k), loaded as a VdbMedium with albedo `albedo`.
-MediumPtr VdbCube(int n, const std::function<float(int, int, int)>& value, float densityScale,
-                  float albedo = 1.0f);
+MediumPtr VdbCube(int n, const std::function<float(int, int, int)>& value,
+                  float densityScale, float albedo = 1.0f);
 
 MediaSet SetOf(MediumPtr medium, const MarchSettings& march);
 

@@ -13,7 +13,8 @@ namespace mlt::test {
 
 std::string Fill(std::string text, const std::string& key, const std::string& value) {
     const std::string k = "{" + key + "}";
-    for (size_t at = text.find(k); at != std::string::npos; at = text.find(k, at + value.size()))
+    for (size_t at = text.find(k); at != std::string::npos;
+         at = text.find(k, at + value.size()))
         text.replace(at, k.size(), value);
     return text;
 }
@@ -55,7 +56,8 @@ std::string Specular(std::string scene, bool specular) {
 }  // namespace
 
 std::string FogBoxScene(bool specular) {
-    return Fill(Specular(kBox, specular), "MEDIUM", R"({ "type": "homogeneous", "sigma_a": [0.02, 0.03, 0.04],
+    return Fill(Specular(kBox, specular), "MEDIUM",
+                R"({ "type": "homogeneous", "sigma_a": [0.02, 0.03, 0.04],
         "sigma_s": [0.35, 0.3, 0.25], "phase": { "type": "hg", "g": 0.3 },
         "bounds": { "min": [-1, 0, -1], "max": [1, 2, 1.2] } })");
 }
@@ -71,14 +73,17 @@ std::string VdbBoxScene(const std::string& dir, bool specular) {
         float noise = float((i * 7 + j * 13 + k * 5) % 5) / 10.0f;
         return r2 < 0.8f ? (1 - r2 / 0.8f) * (0.8f + noise) : 0.0f;
     });
-    return Fill(Specular(kBox, specular), "MEDIUM", R"({ "type": "vdb", "file": ")" + file +
-                                    R"(", "density_scale": 5, "albedo": 0.9,
+    return Fill(Specular(kBox, specular), "MEDIUM",
+                R"({ "type": "vdb", "file": ")" + file +
+                    R"(", "density_scale": 5, "albedo": 0.9,
         "phase": { "type": "hg", "g": 0.5 } })");
 }
 
-std::string Sized(const std::string& scene, int width, int height, const std::string& render) {
-    return Fill(Fill(Fill(scene, "W", std::to_string(width)), "H", std::to_string(height)),
-                "RENDER", render);
+std::string Sized(const std::string& scene, int width, int height,
+                  const std::string& render) {
+    return Fill(
+        Fill(Fill(scene, "W", std::to_string(width)), "H", std::to_string(height)),
+        "RENDER", render);
 }
 
 namespace {
@@ -90,7 +95,8 @@ MltFixture FixtureFor(const SceneDesc& desc) {
     MltSettings s;
     s.maxVertices = desc.render.maxDepth + 2;
     s.dmin = desc.render.dmin;
-    s.dmax = desc.render.dmax > 0 ? desc.render.dmax : 0.05f * (desc.film.width + desc.film.height);
+    s.dmax = desc.render.dmax > 0 ? desc.render.dmax
+                                  : 0.05f * (desc.film.width + desc.film.height);
     f.ctx = std::make_unique<MltContext>(MltContext{*f.scene, *f.media, s});
     return f;
 }
@@ -103,10 +109,10 @@ MltFixture MakeMltFixture(const std::string& json, const std::string& directory)
 
 MltFixture MakeMltFixtureFromFile(const std::string& file, int width, int height,
                                   int maxDepth) {
-    return FixtureFor(ParseSceneFile(SourcePath(file), {{"/film/width", std::to_string(width)},
-                                                       {"/film/height", std::to_string(height)},
-                                                       {"/render/max_depth",
-                                                        std::to_string(maxDepth)}}));
+    return FixtureFor(ParseSceneFile(SourcePath(file),
+                                     {{"/film/width", std::to_string(width)},
+                                      {"/film/height", std::to_string(height)},
+                                      {"/render/max_depth", std::to_string(maxDepth)}}));
 }
 
 std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t seed) {
@@ -114,7 +120,8 @@ std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t s
     uint64_t rays = 0;
     for (uint64_t i = 0; int(paths.size()) < count && i < 100000; ++i) {
         for (const StrategyResult& r : BootstrapSample(ctx, seed, i, &rays)) {
-            std::optional<MltPath> x = ReplayStrategy(ctx, seed, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> x =
+                ReplayStrategy(ctx, seed, i, r.s, r.t, r.infiniteLight, &rays);
             if (x && int(paths.size()) < count) paths.push_back(std::move(*x));
         }
     }
@@ -126,11 +133,13 @@ MltPath WithVertex(const MltContext& ctx, const MltPath& x, int i, const Vertex&
     y.v[size_t(i)] = v;
     for (int e : {i - 1, i})
         if (e >= 0 && e + 1 < y.Vertices())
-            y.T[size_t(e)] = ctx.media.Transmittance(y.v[size_t(e)].p, y.v[size_t(e + 1)].p);
+            y.T[size_t(e)] =
+                ctx.media.Transmittance(y.v[size_t(e)].p, y.v[size_t(e + 1)].p);
     return y;
 }
 
-std::optional<Vertex> SurfaceHit(const MltContext& ctx, const Vec3& origin, const Vec3& d) {
+std::optional<Vertex> SurfaceHit(const MltContext& ctx, const Vec3& origin,
+                                 const Vec3& d) {
     std::optional<SurfaceInteraction> si = ctx.scene.Intersect(Ray(origin, Normalize(d)));
     if (!si) return std::nullopt;
     Vertex v = SurfaceVertex(*si, RGB(1));
@@ -140,7 +149,8 @@ std::optional<Vertex> SurfaceHit(const MltContext& ctx, const Vec3& origin, cons
 
 RenderResult RenderDescription(const SceneDesc& desc, int threads) {
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
-    auto integrator = MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
+    auto integrator =
+        MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
     ThreadPool pool(threads);
     return integrator->Render(*scene, pool, RenderControl{});
 }
@@ -154,7 +164,8 @@ PixelMean MeanOfRuns(const std::vector<double>& values) {
     const double n = double(values.size());
     PixelMean m;
     m.mean = sum / n;
-    m.stdErr = n > 1 ? std::sqrt(std::max(0.0, (sum2 / n - m.mean * m.mean) / (n - 1))) : 0;
+    m.stdErr =
+        n > 1 ? std::sqrt(std::max(0.0, (sum2 / n - m.mean * m.mean) / (n - 1))) : 0;
     return m;
 }
 

@@ -16,14 +16,16 @@ std::string Fill(std::string text, const std::string& key, const std::string& va
 
 /// A 2 x 2 x 2 box (open front) of Lambert walls, a Ward floor, a glass sphere and a
 /// mirror panel (Lambert instead when `specular` is false), lit by a ceiling area light
-/// and a point light (outside the fog, so that estimators have finite variance), full of a chromatic homogeneous fog. Placeholders: {W} {H}
-/// (film), {RENDER} (extra render keys, a fragment starting with a comma).
+/// and a point light (outside the fog, so that estimators have finite variance), full of
+/// a chromatic homogeneous fog. Placeholders: {W} {H} (film), {RENDER} (extra render
+/// keys, a fragment starting with a comma).
 std::string FogBoxScene(bool specular = true);
 /// The same box with a procedural VDB blob instead of the fog (written to `dir`).
 std::string VdbBoxScene(const std::string& dir, bool specular = true);
 /// A scene description with its placeholders filled: `width` x `height` pixels and
 /// the render keys `render` (a JSON fragment starting with a comma, or empty).
-std::string Sized(const std::string& scene, int width, int height, const std::string& render);
+std::string Sized(const std::string& scene, int width, int height,
+                  const std::string& render);
 
 /// A scene, its cell media and the MLT context, built from JSON.
 struct MltFixture {
@@ -45,7 +47,8 @@ std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t s
 /// (visibility is not checked).
 MltPath WithVertex(const MltContext& ctx, const MltPath& x, int i, const Vertex& v);
 /// The surface vertex hit by the ray from `origin` along `d`; empty when none.
-std::optional<Vertex> SurfaceHit(const MltContext& ctx, const Vec3& origin, const Vec3& d);
+std::optional<Vertex> SurfaceHit(const MltContext& ctx, const Vec3& origin,
+                                 const Vec3& d);
 
 /// Builds and renders a parsed scene with the integrator its render block names.
 RenderResult RenderDescription(const SceneDesc& desc, int threads = 0);

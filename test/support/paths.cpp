@@ -7,7 +7,9 @@
 
 namespace mlt::test {
 
-std::string SourcePath(const std::string& rel) { return std::string(MLT_SOURCE_DIR) + "/" + rel; }
+std::string SourcePath(const std::string& rel) {
+    return std::string(MLT_SOURCE_DIR) + "/" + rel;
+}
 
 std::string SharedPath(const std::string& rel) {
     return std::string(MLT_SHARED_DIR) + "/" + rel;

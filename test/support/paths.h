@@ -7,7 +7,8 @@
 namespace mlt::test {
 
 std::string SourcePath(const std::string& rel);
-/// `../shared/<rel>` of the source tree (real-data assets that the project does not ship).
+/// `../shared/<rel>` of the source tree (real-data assets that the project does not
+/// ship).
 std::string SharedPath(const std::string& rel);
 bool SharedAvailable(const std::string& rel);
 /// An empty folder under the system temp directory, unique to `name` and this process.

@@ -14,7 +14,8 @@ RenderResult RenderSceneJson(const std::string& json, int threads,
     SceneDesc desc = ParseSceneString(json, "test.json", directory);
     desc.render.threads = threads;
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
-    auto integrator = MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
+    auto integrator =
+        MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
     ThreadPool pool(threads);
     RenderControl control;
     return integrator->Render(*scene, pool, control);

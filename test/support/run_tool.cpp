@@ -16,7 +16,8 @@ std::string Quote(const std::string& s) {
     return q + "'";
 }
 
-ToolResult RunTool(const std::string& exe, const std::string& dir, const std::string& args) {
+ToolResult RunTool(const std::string& exe, const std::string& dir,
+                   const std::string& args) {
     const std::string errPath = dir + "/stderr.txt";
     const std::string cmd = Quote(exe) + " " + args + " 2>" + Quote(errPath);
     ToolResult r;

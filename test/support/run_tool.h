@@ -15,7 +15,8 @@ struct ToolResult {
 
 /// Runs `exe` with `args` (already quoted) through the shell; stderr goes through a
 /// file in `dir`, which is removed afterwards.
-ToolResult RunTool(const std::string& exe, const std::string& dir, const std::string& args);
+ToolResult RunTool(const std::string& exe, const std::string& dir,
+                   const std::string& args);
 
 /// The value of the first "key: value" line of `text`, or "<missing>".
 std::string ReportValue(const std::string& text, const std::string& key);

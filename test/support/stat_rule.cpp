@@ -1,12 +1,12 @@
 #include "support/stat_rule.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "mlt/core/rng.h"
 
@@ -22,8 +22,9 @@ double BetaContinuedFraction(double a, double b, double x) {
     double h = d;
     for (int m = 1; m < 10000; ++m) {
         for (int odd = 0; odd < 2; ++odd) {
-            double num = odd == 0 ? m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m))
-                                  : -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1));
+            double num =
+                odd == 0 ? m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m))
+                         : -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1));
             d = 1 + num * d;
             d = 1 / (std::abs(d) < kTiny ? kTiny : d);
             c = 1 + num / c;
@@ -39,8 +40,8 @@ double BetaContinuedFraction(double a, double b, double x) {
 double RegularizedBeta(double a, double b, double x) {
     if (x <= 0) return 0;
     if (x >= 1) return 1;
-    double lnFront = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
-                     b * std::log1p(-x);
+    double lnFront = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+                     a * std::log(x) + b * std::log1p(-x);
     double front = std::exp(lnFront);
     if (x < (a + 1) / (a + b + 2)) return front * BetaContinuedFraction(a, b, x) / a;
     return 1 - front * BetaContinuedFraction(b, a, 1 - x) / b;
@@ -95,7 +96,8 @@ TStat Welch(const SampleMean& a, const SampleMean& b) {
     double va = a.stdErr * a.stdErr, vb = b.stdErr * b.stdErr, se = std::sqrt(va + vb);
     double d = a.mean - b.mean;
     s.t = se > 0 ? d / se : (d == 0 ? 0 : HUGE_VAL);
-    double denom = (a.n > 1 ? va * va / (a.n - 1) : 0) + (b.n > 1 ? vb * vb / (b.n - 1) : 0);
+    double denom =
+        (a.n > 1 ? va * va / (a.n - 1) : 0) + (b.n > 1 ? vb * vb / (b.n - 1) : 0);
     s.dof = denom > 0 ? (va + vb) * (va + vb) / denom : std::max(1, a.n + b.n - 2);
     return s;
 }
@@ -112,7 +114,8 @@ Family::Family(int comparisons, double alpha)
     : alpha_(alpha), level_(SidakLevel(alpha, std::max(1, comparisons))) {}
 
 double Family::Critical(double dof) const {
-    return std::isinf(dof) ? NormalTwoSidedCritical(level_) : StudentTwoSidedCritical(level_, dof);
+    return std::isinf(dof) ? NormalTwoSidedCritical(level_)
+                           : StudentTwoSidedCritical(level_, dof);
 }
 
 bool Family::Check(const TStat& s) {
@@ -134,10 +137,12 @@ std::string Family::Describe(const TStat& s) const {
 void RecordPValue(double p) {
     static const char* path = std::getenv("MLT_STAT_PVALUES");
     if (!path) return;
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const ::testing::TestInfo* info =
+        ::testing::UnitTest::GetInstance()->current_test_info();
     char line[512];
-    int n = std::snprintf(line, sizeof line, "%s.%s %.6g\n", info ? info->test_suite_name() : "?",
-                          info ? info->name() : "?", p);
+    int n =
+        std::snprintf(line, sizeof line, "%s.%s %.6g\n",
+                      info ? info->test_suite_name() : "?", info ? info->name() : "?", p);
     // One short append per line: lines from parallel test processes do not interleave.
     if (FILE* f = std::fopen(path, "a")) {
         std::fwrite(line, 1, size_t(std::min<int>(n, int(sizeof line) - 1)), f);

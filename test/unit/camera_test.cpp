@@ -1,8 +1,9 @@
+#include "mlt/scene/camera.h"
+
 #include <gtest/gtest.h>
 
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
-#include "mlt/scene/camera.h"
 #include "mlt/scene/film.h"
 
 namespace mlt {

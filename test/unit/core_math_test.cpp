@@ -25,7 +25,8 @@ TEST(Vec3, DotCrossNormalize) {
 TEST(Frame, IsOrthonormalForManyNormals) {
     Rng rng(7);
     for (int i = 0; i < 10000; ++i) {
-        Vec3 n = Normalize(Vec3(rng.Uniform() - 0.5f, rng.Uniform() - 0.5f, rng.Uniform() - 0.5f));
+        Vec3 n = Normalize(
+            Vec3(rng.Uniform() - 0.5f, rng.Uniform() - 0.5f, rng.Uniform() - 0.5f));
         if (i == 0) n = Vec3(0, 0, -1);  // the branch point of the basis
         if (i == 1) n = Vec3(0, 0, 1);
         Frame f = Frame::FromZ(n);

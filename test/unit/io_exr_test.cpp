@@ -50,7 +50,7 @@ Image ExtremeImage() {
 /// written by hand so that the test needs no OpenEXR: `channels` sorted by name,
 /// data window [x0, x0 + w) x [y0, y0 + h), value(channel, x, y) a half bit pattern.
 class TinyExrWriter {
-  public:
+public:
     std::string bytes;
 
     void Int(int32_t v) { Raw(&v, 4); }

@@ -121,8 +121,9 @@ TEST(ObjLoaderHostile, GarbageVerticesAreRefusedWithTheirLine) {
               "line 3: a vertex needs 3 coordinates, got 5 values");
     // Accepted forms: x y z w, vertex colours, CRLF line ends, faces before vertices,
     // comments after a vertex.
-    std::string path = WriteFile(test::TempDir("obj_loader_hostile"), "ok.obj",
-                                 "f 1 2 3\r\nv 0 0 0 1\r\nv 1 0 0 1 0 0\r\nv 0 1 0 # c\r\n");
+    std::string path =
+        WriteFile(test::TempDir("obj_loader_hostile"), "ok.obj",
+                  "f 1 2 3\r\nv 0 0 0 1\r\nv 1 0 0 1 0 0\r\nv 0 1 0 # c\r\n");
     EXPECT_EQ(LoadObj(path, Transform()).TriangleCount(), 1u);
 }
 

@@ -170,11 +170,13 @@ TEST(SceneHostile, VectorsBeyondTheWorldLimitAreRefused) {
         R"({"lights": [{"type": "point", "position": [0, -1e30, 0], "intensity": 1}]})");
     EXPECT_EQ(light.field(), "/lights/0/position/1");
     EXPECT_EQ(light.message(), "must be in [-1e+15, 1e+15], got -1e+30");
-    EXPECT_EQ(ParseError(R"({"camera": {"eye": [1e30, 1, 4]}})").field(), "/camera/eye/0");
-    EXPECT_EQ(ParseError(R"({"materials": {"m": {"type": "lambert"}}, "shapes": [)"
-                         R"({"type": "box", "material": "m", "transform": {"scale": 1e16}}]})")
-                  .field(),
-              "/shapes/0/transform/scale");
+    EXPECT_EQ(ParseError(R"({"camera": {"eye": [1e30, 1, 4]}})").field(),
+              "/camera/eye/0");
+    EXPECT_EQ(
+        ParseError(R"({"materials": {"m": {"type": "lambert"}}, "shapes": [)"
+                   R"({"type": "box", "material": "m", "transform": {"scale": 1e16}}]})")
+            .field(),
+        "/shapes/0/transform/scale");
     EXPECT_NO_THROW(ParseSceneString(R"({"camera": {"eye": [1e15, 1, 4]}})", "scene.json",
                                      "/scenes"));
 }

@@ -1,9 +1,10 @@
 // SplatBuffer: the list and the dense form add the same sums to a film, and splats off
 // the image are dropped, as Film::AddSplat drops them.
+#include "mlt/integrators/mlt/splat_buffer.h"
+
 #include <gtest/gtest.h>
 
 #include "mlt/core/rng.h"
-#include "mlt/integrators/mlt/splat_buffer.h"
 
 namespace mlt {
 namespace {

@@ -34,7 +34,8 @@ Fault ActiveFault() {
 
 std::string FaultNames() {
     std::string names;
-    for (const Named& n : kFaults) names += (names.empty() ? "" : " ") + std::string(n.name);
+    for (const Named& n : kFaults)
+        names += (names.empty() ? "" : " ") + std::string(n.name);
     return names;
 }
 

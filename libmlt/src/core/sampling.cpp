@@ -42,9 +42,7 @@ Vec3 SampleUniformCone(Vec2 u, float cosThetaMax) {
     return SphericalDirection(sinTheta, cosTheta, 2 * kPi * u.y);
 }
 
-float UniformConePdf(float cosThetaMax) {
-    return 1.0f / (2 * kPi * (1 - cosThetaMax));
-}
+float UniformConePdf(float cosThetaMax) { return 1.0f / (2 * kPi * (1 - cosThetaMax)); }
 
 Vec2 SampleUniformTriangle(Vec2 u) {
     float b0, b1;

@@ -64,9 +64,12 @@ Transform Transform::Scale(const Vec3& s) {
 Transform Transform::RotateAxis(int axis, double degrees) {
     double r = degrees * M_PI / 180.0, c = std::cos(r), s = std::sin(r);
     switch (axis) {
-        case 0: return Transform({1, 0, 0, 0, 0, c, -s, 0, 0, s, c, 0, 0, 0, 0, 1});
-        case 1: return Transform({c, 0, s, 0, 0, 1, 0, 0, -s, 0, c, 0, 0, 0, 0, 1});
-        default: return Transform({c, -s, 0, 0, s, c, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+        case 0:
+            return Transform({1, 0, 0, 0, 0, c, -s, 0, 0, s, c, 0, 0, 0, 0, 1});
+        case 1:
+            return Transform({c, 0, s, 0, 0, 1, 0, 0, -s, 0, c, 0, 0, 0, 0, 1});
+        default:
+            return Transform({c, -s, 0, 0, s, c, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
     }
 }
 

@@ -13,11 +13,11 @@ namespace mlt {
 namespace {
 
 constexpr uint64_t kMB = 1 << 20;
-constexpr uint64_t kBase = 64 * kMB;         // libraries, scene, stacks
-constexpr uint64_t kFilmBytes = 56;          // Film: 2 x 3 doubles + a count
-constexpr uint64_t kImageBytes = 12;         // float RGB
-constexpr uint64_t kPoolBytes = 12;          // one bootstrap pool entry
-constexpr uint64_t kRoundSplatBytes = 65536; // 4096 splats of one round, 16 bytes each
+constexpr uint64_t kBase = 64 * kMB;          // libraries, scene, stacks
+constexpr uint64_t kFilmBytes = 56;           // Film: 2 x 3 doubles + a count
+constexpr uint64_t kImageBytes = 12;          // float RGB
+constexpr uint64_t kPoolBytes = 12;           // one bootstrap pool entry
+constexpr uint64_t kRoundSplatBytes = 65536;  // 4096 splats of one round, 16 bytes each
 
 std::string Megabytes(uint64_t bytes) {
     char s[32];
@@ -39,15 +39,18 @@ MemoryEstimate EstimateRenderMemory(const SceneDesc& desc) {
         if (bytes > largest) largest = bytes, e.largestField = field;
     };
     const std::string film = desc.film.loc.path, render = r.loc.path;
-    add("film " + std::to_string(desc.film.width) + "x" + std::to_string(desc.film.height),
+    add("film " + std::to_string(desc.film.width) + "x" +
+            std::to_string(desc.film.height),
         pixels * (kFilmBytes + 3 * kImageBytes), film);
     if (r.integrator == "mlt") {
         add("direct and emission images", pixels * (kFilmBytes + kImageBytes), film);
         add("bootstrap pool", uint64_t(r.bootstrapSamples) * kPoolBytes,
             render + "/bootstrap_samples");
-        const uint64_t threads = r.threads > 0 ? uint64_t(r.threads)
-                                               : std::max<long>(1, sysconf(_SC_NPROCESSORS_ONLN));
-        add("chain splats", 8 * threads * std::min<uint64_t>(kRoundSplatBytes, 24 * pixels),
+        const uint64_t threads = r.threads > 0
+                                     ? uint64_t(r.threads)
+                                     : std::max<long>(1, sysconf(_SC_NPROCESSORS_ONLN));
+        add("chain splats",
+            8 * threads * std::min<uint64_t>(kRoundSplatBytes, 24 * pixels),
             render + "/threads");
     }
     add("base", kBase, film);
@@ -72,11 +75,13 @@ void CheckRenderMemory(const SceneDesc& desc) {
     const uint64_t limit =
         limited ? uint64_t(desc.render.maxMemoryMB * double(kMB)) : AvailableMemory();
     if (e.bytes <= limit) return;
-    const std::string where = limited ? desc.render.loc.path + "/max_memory" : e.largestField;
+    const std::string where =
+        limited ? desc.render.loc.path + "/max_memory" : e.largestField;
     throw InputError(desc.file, where,
                      "the render needs about " + Megabytes(e.bytes) + " (" + e.breakdown +
                          "), more than " + (limited ? "max_memory, " : "the ") +
-                         Megabytes(limit) + (limited ? "" : " this machine has available"));
+                         Megabytes(limit) +
+                         (limited ? "" : " this machine has available"));
 }
 
 }  // namespace mlt

@@ -10,8 +10,8 @@ namespace {
 /// How the previous vertex chose the current direction, for MIS on emitters hit.
 struct PrevVertex {
     Vec3 p;
-    float pdf = 0;        // solid-angle density of the BSDF or phase sample
-    bool singular = true; // camera ray or a delta lobe: no light sampling competed
+    float pdf = 0;         // solid-angle density of the BSDF or phase sample
+    bool singular = true;  // camera ray or a delta lobe: no light sampling competed
 };
 
 /// A scattering vertex for next-event estimation: on a surface (si) or in a medium (mp).
@@ -35,13 +35,14 @@ struct ScatterVertex {
 };
 
 /// Emission reached by a sampled direction, MIS-weighted against light sampling.
-RGB WeightedEmission(const Scene& scene, const RGB& Le, int lightIndex, const PrevVertex& prev,
-                     const Vec3& wi, const Vec3& pLight, const Vec3& nLight) {
+RGB WeightedEmission(const Scene& scene, const RGB& Le, int lightIndex,
+                     const PrevVertex& prev, const Vec3& wi, const Vec3& pLight,
+                     const Vec3& nLight) {
     if (Le.IsBlack()) return RGB(0);
     if (prev.singular) return Le;
     const Light& light = *scene.Lights()[lightIndex];
-    float pdfLight = scene.GetLightSampler().Pmf(lightIndex) *
-                     light.PdfLi(prev.p, wi, pLight, nLight);
+    float pdfLight =
+        scene.GetLightSampler().Pmf(lightIndex) * light.PdfLi(prev.p, wi, pLight, nLight);
     return Le * PowerHeuristic(1, prev.pdf, 1, pdfLight);
 }
 
@@ -55,8 +56,8 @@ RGB EscapedRadiance(const Scene& scene, const Ray& ray, const PrevVertex& prev) 
 }
 
 /// Visibility times transmittance from the vertex to the light sample.
-RGB ShadowTransmittance(const Scene& scene, const ScatterVertex& v, const LightLiSample& ls,
-                        Rng& rng, SampleCounters& counters) {
+RGB ShadowTransmittance(const Scene& scene, const ScatterVertex& v,
+                        const LightLiSample& ls, Rng& rng, SampleCounters& counters) {
     ++counters.rays;
     bool infinite = std::isinf(ls.distance);
     bool visible = infinite ? !scene.Occluded(SpawnRay(v.p, v.ng, ls.wi))
@@ -82,7 +83,8 @@ RGB SampleDirect(const Scene& scene, const ScatterVertex& v, Rng& rng,
     RGB Tr = ShadowTransmittance(scene, v, *ls, rng, counters);
     if (Tr.IsBlack()) return RGB(0);
     float pdfLight = choice.pmf * ls->pdf;
-    float w = light.IsDelta() ? 1.0f : PowerHeuristic(1, pdfLight, 1, v.Pdf(scene, ls->wi));
+    float w =
+        light.IsDelta() ? 1.0f : PowerHeuristic(1, pdfLight, 1, v.Pdf(scene, ls->wi));
     return f * Tr * ls->L * (w / pdfLight);
 }
 
@@ -123,7 +125,8 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
                 ScatterVertex v{p, Vec3(0), wo, nullptr, &ff.point};
                 L += beta * SampleDirect(scene, v, rng, counters);
                 float uc = rng.Uniform();
-                std::optional<MediumScatter> ms = media.SampleScatter(ff.point, wo, uc, rng.Uniform2());
+                std::optional<MediumScatter> ms =
+                    media.SampleScatter(ff.point, wo, uc, rng.Uniform2());
                 if (!ms) break;
                 beta *= ms->f / ms->pdf;
                 prev = PrevVertex{p, ms->pdf, false};
@@ -137,8 +140,8 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
             break;
         }
         if (si->light)
-            L += beta * WeightedEmission(scene, si->light->L(si->ng, wo), si->lightIndex, prev,
-                                         ray.d, si->p, si->ng);
+            L += beta * WeightedEmission(scene, si->light->L(si->ng, wo), si->lightIndex,
+                                         prev, ray.d, si->p, si->ng);
         if (depth >= maxDepth) break;
 
         Vec3 woLocal = si->frame.ToLocal(wo);
@@ -162,12 +165,12 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
 RenderResult PathTracer::Render(const Scene& scene, ThreadPool& pool,
                                 const RenderControl& control) {
     const Camera& camera = scene.GetCamera();
-    return RenderPixels(scene, pool, control,
-                        [&](int x, int y, Rng& rng, SampleCounters& counters) {
-                            Vec2 jitter = rng.Uniform2();
-                            Ray ray = camera.GenerateRay(Vec2(x + jitter.x, y + jitter.y));
-                            return Li(scene, ray, rng, counters);
-                        });
+    return RenderPixels(
+        scene, pool, control, [&](int x, int y, Rng& rng, SampleCounters& counters) {
+            Vec2 jitter = rng.Uniform2();
+            Ray ray = camera.GenerateRay(Vec2(x + jitter.x, y + jitter.y));
+            return Li(scene, ray, rng, counters);
+        });
 }
 
 }  // namespace mlt

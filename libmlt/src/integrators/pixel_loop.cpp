@@ -18,7 +18,8 @@ std::vector<Tile> MakeTiles(int width, int height) {
     std::vector<Tile> tiles;
     for (int y = 0; y < height; y += kTileSize)
         for (int x = 0; x < width; x += kTileSize)
-            tiles.push_back({x, y, std::min(x + kTileSize, width), std::min(y + kTileSize, height)});
+            tiles.push_back(
+                {x, y, std::min(x + kTileSize, width), std::min(y + kTileSize, height)});
     return tiles;
 }
 
@@ -36,8 +37,9 @@ std::vector<std::pair<int, int>> MakePasses(int spp) {
     return passes;
 }
 
-RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderControl& control,
-                          const PixelSampleFn& fn, const PixelLoopOptions& options) {
+RenderResult RenderPixels(const Scene& scene, ThreadPool& pool,
+                          const RenderControl& control, const PixelSampleFn& fn,
+                          const PixelLoopOptions& options) {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     const RenderDesc& rd = scene.Render();
@@ -110,7 +112,8 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderCont
             });
             // Splats in tile order, whatever thread made them.
             for (int64_t ti = b0; ti < b1; ++ti) {
-                for (const Splat& sp : tileCounters[ti].splats) film.AddSplat(sp.p, sp.value);
+                for (const Splat& sp : tileCounters[ti].splats)
+                    film.AddSplat(sp.p, sp.value);
                 std::vector<Splat>().swap(tileCounters[ti].splats);
             }
         }

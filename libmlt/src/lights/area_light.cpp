@@ -12,7 +12,8 @@ RGB AreaLight::L(const Vec3& n, const Vec3& w) const {
     return (twoSided_ || Dot(n, w) > 0) ? Le_ : RGB(0);
 }
 
-std::optional<LightLiSample> AreaLight::SampleLi(const Vec3& ref, Vec2 u, float uc) const {
+std::optional<LightLiSample> AreaLight::SampleLi(const Vec3& ref, Vec2 u,
+                                                 float uc) const {
     AreaSample s = shape_->SampleArea(u, uc);
     Vec3 d = s.p - ref;
     float dist2 = LengthSquared(d);
@@ -62,7 +63,9 @@ LightLePdf AreaLight::PdfLe(const Ray& ray, const Vec3& n) const {
     return pdf;
 }
 
-RGB AreaLight::Power() const { return Le_ * (kPi * shape_->Area() * (twoSided_ ? 2 : 1)); }
+RGB AreaLight::Power() const {
+    return Le_ * (kPi * shape_->Area() * (twoSided_ ? 2 : 1));
+}
 
 std::string AreaLight::ToString() const {
     std::ostringstream os;

@@ -39,7 +39,8 @@ std::optional<LightLeSample> SpotLight::SampleLe(Vec2, Vec2 uDir, float) const {
 }
 
 LightLePdf SpotLight::PdfLe(const Ray& ray, const Vec3&) const {
-    return LightLePdf{1.0f, Dot(ray.d, axis_) >= cosCone_ ? UniformConePdf(cosCone_) : 0.0f};
+    return LightLePdf{1.0f,
+                      Dot(ray.d, axis_) >= cosCone_ ? UniformConePdf(cosCone_) : 0.0f};
 }
 
 RGB SpotLight::Power() const {

@@ -51,18 +51,20 @@ std::optional<LightLeSample> SunLight::SampleLe(Vec2 uPos, Vec2 uDir, float) con
     Vec3 d = -toSun_;
     float pdfDir = 1;
     if (!IsDelta()) {
-        d = -Normalize(Frame::FromZ(toSun_).ToWorld(SampleUniformCone(uDir, cosThetaMax_)));
+        d = -Normalize(
+            Frame::FromZ(toSun_).ToWorld(SampleUniformCone(uDir, cosThetaMax_)));
         pdfDir = UniformConePdf(cosThetaMax_);
     }
-    return LightLeSample{Ray(disk_.Origin(d, uPos), d), IsDelta() ? E_ : L_, d, disk_.Pdf(),
-                         pdfDir};
+    return LightLeSample{Ray(disk_.Origin(d, uPos), d), IsDelta() ? E_ : L_, d,
+                         disk_.Pdf(), pdfDir};
 }
 
 LightLePdf SunLight::PdfLe(const Ray& ray, const Vec3&) const {
     LightLePdf pdf;
-    pdf.pdfDir = IsDelta() ? 1.0f
-                           : (Dot(-ray.d, toSun_) >= cosThetaMax_ ? UniformConePdf(cosThetaMax_)
-                                                                  : 0.0f);
+    pdf.pdfDir =
+        IsDelta()
+            ? 1.0f
+            : (Dot(-ray.d, toSun_) >= cosThetaMax_ ? UniformConePdf(cosThetaMax_) : 0.0f);
     pdf.pdfPos = disk_.Reaches(ray.o, ray.d) ? disk_.Pdf() : 0.0f;
     return pdf;
 }
@@ -78,7 +80,8 @@ RGB SunLight::Power() const {
 
 std::string SunLight::ToString() const {
     std::ostringstream os;
-    os << "SunLight{toSun=" << toSun_ << " E=" << E_ << " cosThetaMax=" << cosThetaMax_ << "}";
+    os << "SunLight{toSun=" << toSun_ << " E=" << E_ << " cosThetaMax=" << cosThetaMax_
+       << "}";
     return os.str();
 }
 

@@ -15,7 +15,6 @@ using phase::AngleCosines;
 using phase::CosinesOf;
 using phase::IncidentDirection;
 
-
 }  // namespace
 
 HenyeyGreenstein::HenyeyGreenstein(float g) : g_(g) {

@@ -4,10 +4,12 @@
 
 namespace mlt {
 
-HomogeneousMedium::HomogeneousMedium(const RGB& sigma_a, const RGB& sigma_s, const RGB& Le,
-                                     PhasePtr phase, std::optional<AABB> box,
-                                     const Transform& toWorld)
-    : c_{sigma_a, sigma_s, Le}, phase_(std::move(phase)), box_(box),
+HomogeneousMedium::HomogeneousMedium(const RGB& sigma_a, const RGB& sigma_s,
+                                     const RGB& Le, PhasePtr phase,
+                                     std::optional<AABB> box, const Transform& toWorld)
+    : c_{sigma_a, sigma_s, Le},
+      phase_(std::move(phase)),
+      box_(box),
       objectFromWorld_(toWorld.Inverse()) {
     if (!box_) {
         worldBounds_ = AABB(Vec3(-kInfinity), Vec3(kInfinity));
@@ -29,8 +31,10 @@ void HomogeneousMedium::AppendSpans(const Ray& ray, float tMin, float tMax,
                                     std::vector<MediumSpan>* spans) const {
     float t0 = tMin, t1 = tMax;
     if (box_) {
-        // The ray in object space keeps its parameter t (the direction is not renormalised).
-        Ray local(objectFromWorld_.ApplyPoint(ray.o), objectFromWorld_.ApplyVector(ray.d), tMax);
+        // The ray in object space keeps its parameter t (the direction is not
+        // renormalised).
+        Ray local(objectFromWorld_.ApplyPoint(ray.o), objectFromWorld_.ApplyVector(ray.d),
+                  tMax);
         float a, b;
         if (!box_->Intersect(local, &a, &b)) return;
         t0 = std::max(t0, a);

@@ -6,7 +6,9 @@
 namespace mlt {
 namespace {
 
-RGB ExpNeg(const RGB& tau) { return {std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b)}; }
+RGB ExpNeg(const RGB& tau) {
+    return {std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b)};
+}
 
 constexpr float kOpaqueDepth = 104;  // e^-104 is below the smallest float
 
@@ -26,8 +28,8 @@ float Exponential(Rng& rng) { return -std::log1p(-rng.Uniform()); }
 // spans are one exact segment. The lattice starts where the ray enters the media.
 template <typename SigmaT, typename Visit>
 static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& spans,
-                           float step, MarchMethod method, Rng& rng, const SigmaT& sigmaAt,
-                           Visit&& visit) {
+                           float step, MarchMethod method, Rng& rng,
+                           const SigmaT& sigmaAt, Visit&& visit) {
     const float tEntry = spans.front().t0;
     const float offset = method == MarchMethod::RandomOffset ? rng.Uniform() : 0.5f;
     for (size_t k = 0; k < spans.size(); ++k) {
@@ -40,8 +42,8 @@ static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& sp
         // Marching needs no majorants: touching spans of the same media are one run, so
         // that span ends (one per macro cell) do not split segments.
         float t1 = s.t1;
-        while (k + 1 < spans.size() && !spans[k + 1].constant && spans[k + 1].mask == s.mask &&
-               spans[k + 1].t0 <= t1)
+        while (k + 1 < spans.size() && !spans[k + 1].constant &&
+               spans[k + 1].mask == s.mask && spans[k + 1].t0 <= t1)
             t1 = spans[++k].t1;
         for (double i = std::floor((s.t0 - tEntry) / step);; i += 1) {
             float a = std::max(s.t0, float(tEntry + i * step));
@@ -151,7 +153,8 @@ RGB MediaSet::RatioTrackTransmittance(const Ray& ray, const std::vector<Span>& s
             t += Exponential(rng) / s.majorant;
             if (t >= s.t1) break;
             RGB sigmaT = SigmaT(ray(t), s.mask);
-            for (int k = 0; k < 3; ++k) T[k] *= std::max(0.0f, 1 - sigmaT[k] / s.majorant);
+            for (int k = 0; k < 3; ++k)
+                T[k] *= std::max(0.0f, 1 - sigmaT[k] / s.majorant);
             if (T.MaxComponent() < 0.1f) {
                 if (rng.Uniform() < 0.5f) return RGB(0);
                 T *= 2.0f;

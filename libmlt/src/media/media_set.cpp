@@ -13,25 +13,32 @@ std::vector<MediaSet::Span>& ScratchSpans() {
     return spans;
 }
 
-
-
 }  // namespace
 
 bool ParseMarchMethod(const std::string& name, MarchMethod* m) {
-    if (name == "equidistant") *m = MarchMethod::Equidistant;
-    else if (name == "stratified") *m = MarchMethod::Stratified;
-    else if (name == "random_offset") *m = MarchMethod::RandomOffset;
-    else if (name == "delta") *m = MarchMethod::Delta;
-    else return false;
+    if (name == "equidistant")
+        *m = MarchMethod::Equidistant;
+    else if (name == "stratified")
+        *m = MarchMethod::Stratified;
+    else if (name == "random_offset")
+        *m = MarchMethod::RandomOffset;
+    else if (name == "delta")
+        *m = MarchMethod::Delta;
+    else
+        return false;
     return true;
 }
 
 std::string ToString(MarchMethod m) {
     switch (m) {
-        case MarchMethod::Equidistant: return "equidistant";
-        case MarchMethod::Stratified: return "stratified";
-        case MarchMethod::RandomOffset: return "random_offset";
-        default: return "delta";
+        case MarchMethod::Equidistant:
+            return "equidistant";
+        case MarchMethod::Stratified:
+            return "stratified";
+        case MarchMethod::RandomOffset:
+            return "random_offset";
+        default:
+            return "delta";
     }
 }
 
@@ -82,7 +89,8 @@ void MediaSet::CollectSpans(const Ray& ray, float tMax, std::vector<Span>* out) 
     if (media_.size() == 1) {
         raw.clear();
         media_[0]->AppendSpans(ray, 0, tMax, &raw);
-        for (const MediumSpan& s : raw) out->push_back({s.t0, s.t1, s.majorant, s.constant, 1u});
+        for (const MediumSpan& s : raw)
+            out->push_back({s.t0, s.t1, s.majorant, s.constant, 1u});
         return;
     }
     struct Edge {
@@ -112,8 +120,13 @@ void MediaSet::CollectSpans(const Ray& ray, float tMax, std::vector<Span>* out) 
     uint32_t mask = 0;
     for (size_t e = 0; e + 1 <= edges.size(); ++e) {
         const Edge& ed = edges[e];
-        if (ed.start) { active[ed.medium] = ed.spanIndex; mask |= 1u << ed.medium; }
-        else { active[ed.medium] = -1; mask &= ~(1u << ed.medium); }
+        if (ed.start) {
+            active[ed.medium] = ed.spanIndex;
+            mask |= 1u << ed.medium;
+        } else {
+            active[ed.medium] = -1;
+            mask &= ~(1u << ed.medium);
+        }
         if (e + 1 == edges.size() || mask == 0) continue;
         float t0 = ed.t, t1 = edges[e + 1].t;
         if (t1 <= t0) continue;
@@ -145,8 +158,9 @@ float MediaSet::ScatterPdf(const MediumPoint& mp, const Vec3& wo, const Vec3& wi
     return total > 0 ? pdf / total : 0;
 }
 
-std::optional<MediumScatter> MediaSet::SampleScatter(const MediumPoint& mp, const Vec3& wo,
-                                                     float uc, Vec2 u) const {
+std::optional<MediumScatter> MediaSet::SampleScatter(const MediumPoint& mp,
+                                                     const Vec3& wo, float uc,
+                                                     Vec2 u) const {
     if (mp.count == 0) return std::nullopt;
     int chosen = 0;
     if (mp.count > 1) {
@@ -181,7 +195,8 @@ FreeFlight MediaSet::SampleFreeFlight(const Ray& ray, float tMax, Rng& rng) cons
         ff.t = tMax;
         return ff;
     }
-    if (settings_.method == MarchMethod::Delta) return TrackFreeFlight(ray, spans, tMax, rng);
+    if (settings_.method == MarchMethod::Delta)
+        return TrackFreeFlight(ray, spans, tMax, rng);
     return MarchFreeFlight(ray, spans, tMax, rng);
 }
 
@@ -189,7 +204,8 @@ RGB MediaSet::Transmittance(const Ray& ray, float tMax, Rng& rng) const {
     std::vector<Span>& spans = ScratchSpans();
     CollectSpans(ray, tMax, &spans);
     if (spans.empty()) return RGB(1);
-    if (settings_.method == MarchMethod::Delta) return RatioTrackTransmittance(ray, spans, rng);
+    if (settings_.method == MarchMethod::Delta)
+        return RatioTrackTransmittance(ray, spans, rng);
     return MarchTransmittance(ray, spans, rng);
 }
 

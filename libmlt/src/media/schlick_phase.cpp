@@ -19,7 +19,6 @@ using phase::IncidentDirection;
 /// Below this |k| the mean cosine is summed as a series: the closed form cancels.
 constexpr double kSeriesBelow = 0.05;
 
-
 /// E[mu] = 2 pi int_{-1}^{1} mu p_k(mu) dmu. With s = 1 - k mu it is (1 - k^2) / (2 k^2)
 /// times int_{1-k}^{1+k} (1/s^2 - 1/s) ds, whence 1/k - (1 - k^2) atanh(k) / k^2; near
 /// k = 0 that cancels, and its series sum_m 2 k^(2m+1) / ((2m+1) (2m+3)) = 2k/3 +

@@ -490,11 +490,13 @@ void SetGeometry(VdbMedium::Impl* m, const CoordBBox& support) {
 void CheckWorldExtent(const AABB& b, const ErrorSite& site) {
     for (int a = 0; a < 3; ++a) {
         const float x = std::max(std::abs(b.lo[a]), std::abs(b.hi[a]));
-        if (std::abs(b.lo[a]) <= kMaxWorldCoordinate && std::abs(b.hi[a]) <= kMaxWorldCoordinate)
+        if (std::abs(b.lo[a]) <= kMaxWorldCoordinate &&
+            std::abs(b.hi[a]) <= kMaxWorldCoordinate)
             continue;
         std::ostringstream os;
-        os << "the grid reaches " << "xyz"[a] << " = " << x
-           << " in world space; coordinates must be within +-" << kMaxWorldCoordinate;
+        os << "the grid reaches "
+           << "xyz"[a] << " = " << x << " in world space; coordinates must be within +-"
+           << kMaxWorldCoordinate;
         site.Fail(os.str());
     }
 }

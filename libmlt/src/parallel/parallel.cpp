@@ -1,14 +1,13 @@
 #include "mlt/parallel/parallel.h"
 
-#include <xmmintrin.h>
 #include <pmmintrin.h>
-
-#include <thread>
-
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <xmmintrin.h>
+
+#include <thread>
 
 namespace mlt {
 
@@ -23,12 +22,14 @@ void EnableFlushToZero() {
 }
 
 struct ThreadPool::Impl {
-    explicit Impl(int n) : control(tbb::global_control::max_allowed_parallelism, size_t(n)), arena(n) {}
+    explicit Impl(int n)
+        : control(tbb::global_control::max_allowed_parallelism, size_t(n)), arena(n) {}
     tbb::global_control control;
     tbb::task_arena arena;
 };
 
-ThreadPool::ThreadPool(int threads) : threads_(threads > 0 ? threads : HardwareThreads()) {
+ThreadPool::ThreadPool(int threads)
+    : threads_(threads > 0 ? threads : HardwareThreads()) {
     impl_ = std::make_unique<Impl>(threads_);
 }
 

@@ -158,8 +158,8 @@ void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* 
             Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
             mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
             fwd = SingularLobeDensity(mid, toBack, toNew, mode);
-            back->pdfRev = ConvertDensity(SingularLobeDensity(mid, toNew, toBack, adjoint),
-                                          mid, *back, mid.T);
+            back->pdfRev = ConvertDensity(
+                SingularLobeDensity(mid, toNew, toBack, adjoint), mid, *back, mid.T);
         }
         v.pdfFwd = ConvertDensity(fwd, mid, v, v.T);
         return;
@@ -168,7 +168,6 @@ void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* 
     if (back && back->type != VertexType::Camera)
         back->pdfRev = PdfTo(scene, mid, &v, *back, mid.T, adjoint);
 }
-
 
 int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
                   std::vector<Vertex>* path) {

@@ -46,8 +46,8 @@ float Camera::We(const Vec3& w) const {
 }
 
 std::ostream& operator<<(std::ostream& os, const Camera& c) {
-    return os << "Camera{eye=" << c.eye_ << " frame=" << c.frame_ << " " << c.width_ << "x"
-              << c.height_ << "}";
+    return os << "Camera{eye=" << c.eye_ << " frame=" << c.frame_ << " " << c.width_
+              << "x" << c.height_ << "}";
 }
 
 }  // namespace mlt

@@ -5,7 +5,8 @@
 namespace mlt {
 
 Film::Film(int width, int height)
-    : width_(width), height_(height),
+    : width_(width),
+      height_(height),
       sum_(size_t(width) * size_t(height)),
       splat_(size_t(width) * size_t(height)),
       count_(size_t(width) * size_t(height), 0) {}

@@ -100,8 +100,10 @@ int Value::Int(const Range& range) const {
     double x = json_->get<double>();
     if (!std::isfinite(x) || std::floor(x) != x) FailExpected("an integer");
     if (!range.Contains(x)) Fail(range.Describe() + ", got " + FormatNumber(x));
-    if (x > double(INT_MAX)) Fail("must be at most " + std::to_string(INT_MAX) + ", got " + FormatNumber(x));
-    if (x < double(INT_MIN)) Fail("must be at least " + std::to_string(INT_MIN) + ", got " + FormatNumber(x));
+    if (x > double(INT_MAX))
+        Fail("must be at most " + std::to_string(INT_MAX) + ", got " + FormatNumber(x));
+    if (x < double(INT_MIN))
+        Fail("must be at least " + std::to_string(INT_MIN) + ", got " + FormatNumber(x));
     return static_cast<int>(x);
 }
 

@@ -58,7 +58,9 @@ struct Range {
     bool loOpen = false, hiOpen = false;
 
     static Range Any() { return {}; }
-    static Range Coordinate() { return Closed(-kMaxWorldCoordinate, kMaxWorldCoordinate); }
+    static Range Coordinate() {
+        return Closed(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+    }
     static Range AtLeast(double lo) { return {lo, HUGE_VAL, false, false}; }
     static Range Above(double lo) { return {lo, HUGE_VAL, true, false}; }
     static Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
@@ -72,7 +74,7 @@ struct Range {
 /// One value of the document with its JSON pointer. Cheap to copy; refers to the
 /// document, which must outlive it.
 class Value {
-  public:
+public:
     Value(const Json& json, std::string path, std::string file);
 
     const std::string& Path() const { return path_; }
@@ -105,7 +107,8 @@ class Value {
                        const std::string& what) const;
     /// An array of 3 finite numbers, or (with `allowScalar`) one number for all three;
     /// by default each within +-kMaxWorldCoordinate (positions, directions, scales).
-    Vec3 Vector3(bool allowScalar = false, const Range& range = Range::Coordinate()) const;
+    Vec3 Vector3(bool allowScalar = false,
+                 const Range& range = Range::Coordinate()) const;
     /// An array of 2 numbers or one number for both, each inside `range`.
     Vec2 Vector2(const Range& range) const;
     /// A colour: an array of 3 numbers or one number (grey), each inside `range`.
@@ -115,7 +118,7 @@ class Value {
     /// The elements of an array.
     std::vector<Value> Elements() const;
 
-  private:
+private:
     /// "a string (\"abc\")", "an array of 2 values", ... for "got ..." messages.
     std::string Describe() const;
     Value Element(size_t index) const;
@@ -126,7 +129,7 @@ class Value {
 
 /// An object whose keys are checked: every key present must have been asked for.
 class Object {
-  public:
+public:
     /// Fails unless `value` is an object.
     explicit Object(const Value& value);
 
@@ -151,7 +154,7 @@ class Object {
     Vec3 Vector3(const std::string& key, const Vec3& fallback);
     RGB Colour(const std::string& key, const RGB& fallback, const Range& range);
 
-  private:
+private:
     [[noreturn]] void FailUnknownKey(const std::string& key,
                                      const std::vector<std::string>& candidates) const;
 

@@ -15,8 +15,10 @@ namespace mlt::json {
 CameraDesc ParseCamera(const Value& value);
 FilmDesc ParseFilm(const Value& value);
 RenderDesc ParseRender(const Value& value);
-/// The render block's bounds that depend on the film (perturbation sizes, mutation count).
-void CheckRenderAgainstFilm(const RenderDesc& render, const FilmDesc& film, Object& block);
+/// The render block's bounds that depend on the film (perturbation sizes, mutation
+/// count).
+void CheckRenderAgainstFilm(const RenderDesc& render, const FilmDesc& film,
+                            Object& block);
 /// Emitted radiance, intensity and irradiance: at most 1e30, so that an estimator's
 /// weights (1 / pdf, up to ~1e8) times an emitter stay inside the float range (1e38 made
 /// infinite samples).

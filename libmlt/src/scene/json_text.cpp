@@ -63,7 +63,7 @@ public:
                              StripPrefix(ex.what()));
     }
 
-  private:
+private:
     struct Frame {
         Json* node = nullptr;    // the array or object being filled
         Json* member = nullptr;  // object: the value of the member being read

@@ -17,7 +17,8 @@ std::optional<SurfaceInteraction> Scene::Intersect(const Ray& ray) const {
     return si;
 }
 
-bool Scene::Unoccluded(const Vec3& p0, const Vec3& n0, const Vec3& p1, const Vec3& n1) const {
+bool Scene::Unoccluded(const Vec3& p0, const Vec3& n0, const Vec3& p1,
+                       const Vec3& n1) const {
     return !caster_->Occluded(SpawnRayTo(p0, n0, p1, n1));
 }
 

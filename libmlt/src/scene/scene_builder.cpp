@@ -30,10 +30,12 @@ private:
 
 BsdfPtr SceneBuilder::MakeMaterial(const MaterialDesc& m) const {
     if (m.type == "lambert") return std::make_shared<Lambert>(m.albedo);
-    if (m.type == "ward") return std::make_shared<Ward>(m.diffuse, m.specular, m.roughness);
+    if (m.type == "ward")
+        return std::make_shared<Ward>(m.diffuse, m.specular, m.roughness);
     if (m.type == "mirror") return std::make_shared<Mirror>(m.reflectance);
     if (m.type == "dielectric") return std::make_shared<Dielectric>(m.ior, m.reflectance);
-    throw InputError(m.loc.file, m.loc.path + "/type", "unknown material type '" + m.type + "'");
+    throw InputError(m.loc.file, m.loc.path + "/type",
+                     "unknown material type '" + m.type + "'");
 }
 
 namespace {
@@ -109,7 +111,8 @@ Shape SceneBuilder::MakeShape(const ShapeDesc& s) const {
         Vec3 ax = t.ApplyVector({1, 0, 0}), ay = t.ApplyVector({0, 1, 0}),
              az = t.ApplyVector({0, 0, 1});
         float sx = Length(ax), sy = Length(ay), sz = Length(az);
-        float smax = std::max(sx, std::max(sy, sz)), smin = std::min(sx, std::min(sy, sz));
+        float smax = std::max(sx, std::max(sy, sz)),
+              smin = std::min(sx, std::min(sy, sz));
         if (smax - smin > 1e-5f * smax || std::abs(Dot(ax, ay)) > 1e-5f * sx * sy)
             throw InputError(s.loc.file, s.loc.path + "/transform",
                              "a sphere's transform must scale uniformly (use an obj mesh "
@@ -118,18 +121,20 @@ Shape SceneBuilder::MakeShape(const ShapeDesc& s) const {
         CheckExtent(AABB(sp.center - Vec3(sp.radius), sp.center + Vec3(sp.radius)), s);
         return Shape(sp);
     }
-    throw InputError(s.loc.file, s.loc.path + "/type", "unknown shape type '" + s.type + "'");
+    throw InputError(s.loc.file, s.loc.path + "/type",
+                     "unknown shape type '" + s.type + "'");
 }
 
 std::unique_ptr<Light> SceneBuilder::MakeLight(const LightDesc& l) const {
     if (l.type == "point") return std::make_unique<PointLight>(l.position, l.intensity);
     if (l.type == "spot")
-        return std::make_unique<SpotLight>(l.position, l.direction, l.intensity, l.coneAngle,
-                                           l.falloffAngle);
+        return std::make_unique<SpotLight>(l.position, l.direction, l.intensity,
+                                           l.coneAngle, l.falloffAngle);
     if (l.type == "sun")
         return std::make_unique<SunLight>(l.direction, l.irradiance, l.angularRadius);
     if (l.type == "environment") return std::make_unique<EnvironmentLight>(l.radiance);
-    throw InputError(l.loc.file, l.loc.path + "/type", "unknown light type '" + l.type + "'");
+    throw InputError(l.loc.file, l.loc.path + "/type",
+                     "unknown light type '" + l.type + "'");
 }
 
 PhasePtr SceneBuilder::MakePhase(const PhaseDesc& p) const {
@@ -141,7 +146,8 @@ PhasePtr SceneBuilder::MakePhase(const PhaseDesc& p) const {
         for (const PhaseDesc::Lobe& l : p.lobes) lobes.push_back({l.k, l.weight});
         return std::make_shared<SchlickMix>(lobes);
     }
-    throw InputError(p.loc.file, p.loc.path + "/type", "unknown phase function '" + p.type + "'");
+    throw InputError(p.loc.file, p.loc.path + "/type",
+                     "unknown phase function '" + p.type + "'");
 }
 
 MediumPtr SceneBuilder::MakeMedium(const MediumDesc& m) const {
@@ -149,8 +155,8 @@ MediumPtr SceneBuilder::MakeMedium(const MediumDesc& m) const {
     if (m.type == "homogeneous") {
         std::optional<AABB> box;
         if (m.bounds) box = AABB(m.bounds->first, m.bounds->second);
-        return std::make_shared<HomogeneousMedium>(m.sigma_a, m.sigma_s, m.emission, phase,
-                                                   box, m.transform);
+        return std::make_shared<HomogeneousMedium>(m.sigma_a, m.sigma_s, m.emission,
+                                                   phase, box, m.transform);
     }
     VdbMediumParams v;
     v.file = m.file;
@@ -189,7 +195,8 @@ MediaSet SceneBuilder::MakeMedia() const {
     MarchSettings ms;
     const MarcherDesc& md = desc_.render.marcher;
     if (!ParseMarchMethod(md.method, &ms.method))
-        throw InputError(md.loc.file, md.loc.path + "/method", "unknown marcher '" + md.method + "'");
+        throw InputError(md.loc.file, md.loc.path + "/method",
+                         "unknown marcher '" + md.method + "'");
     ms.stepVoxels = md.step;
     ms.stepGrowth = md.stepGrowth;
     ms.eye = desc_.camera.eye;

@@ -59,20 +59,23 @@ const SceneOverride* FlagBehind(const std::vector<SceneOverride>& overrides,
 
 InputError NamingFlag(const InputError& e, const std::string& fileLabel,
                       const std::vector<SceneOverride>& overrides) {
-    const SceneOverride* flag = e.file() == fileLabel ? FlagBehind(overrides, e.field()) : nullptr;
+    const SceneOverride* flag =
+        e.file() == fileLabel ? FlagBehind(overrides, e.field()) : nullptr;
     return flag ? InputError("", flag->flag, e.message()) : e;
 }
 
-SceneDesc ParseSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides) {
+SceneDesc ParseSceneFile(const std::string& path,
+                         const std::vector<SceneOverride>& overrides) {
     std::string text = ReadFile(path);
-    return ParseSceneString(text, path, std::filesystem::path(path).parent_path().string(),
-                            overrides);
+    return ParseSceneString(
+        text, path, std::filesystem::path(path).parent_path().string(), overrides);
 }
 
 namespace {
 
 [[noreturn]] void FailOverride(const SceneOverride& o, const std::string& why) {
-    throw InputError("", o.flag.empty() ? "--set" : o.flag, "'" + o.pointer + "': " + why);
+    throw InputError("", o.flag.empty() ? "--set" : o.flag,
+                     "'" + o.pointer + "': " + why);
 }
 
 /// The JSON pointer's reference tokens, unescaped (RFC 6901).

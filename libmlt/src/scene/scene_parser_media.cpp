@@ -71,7 +71,8 @@ std::optional<std::pair<Vec3, Vec3>> ParseBounds(Object& o) {
     Value lo = bo.Require("min"), hi = bo.Require("max");
     Vec3 a = lo.Vector3(), c = hi.Vector3();
     bo.RejectUnknownKeys();
-    if (!(a.x < c.x && a.y < c.y && a.z < c.z)) hi.Fail("must be above 'min' on every axis");
+    if (!(a.x < c.x && a.y < c.y && a.z < c.z))
+        hi.Fail("must be above 'min' on every axis");
     return std::make_pair(a, c);
 }
 
@@ -91,7 +92,8 @@ void ParseVdb(Object& o, const Value& self, const std::string& directory, Medium
     m->densityScale = float(o.Number("density_scale", 1, kNonNegative));
     std::optional<Value> albedo = o.Find("albedo"), sa = o.Find("sigma_a"),
                          ss = o.Find("sigma_s");
-    if (albedo && (sa || ss)) self.Fail("give either 'albedo' or 'sigma_a'/'sigma_s', not both");
+    if (albedo && (sa || ss))
+        self.Fail("give either 'albedo' or 'sigma_a'/'sigma_s', not both");
     if (sa || ss) {
         m->sigma_a = sa ? sa->Colour(kNonNegative) : RGB(0);
         m->sigma_s = ss ? ss->Colour(kNonNegative) : RGB(0);
@@ -120,9 +122,12 @@ std::vector<MediumDesc> ParseMedia(const Value& value, const std::string& direct
         else
             ParseVdb(o, element, directory, &m);
         m.bounds = ParseBounds(o);
-        if (std::optional<Value> p = o.Find("phase")) m.phase = ParsePhase(*p);
-        else m.phase.loc = {element.File(), element.ChildPath("phase")};
-        if (std::optional<Value> t = o.Find("transform")) m.transform = ParseTransform(*t);
+        if (std::optional<Value> p = o.Find("phase"))
+            m.phase = ParsePhase(*p);
+        else
+            m.phase.loc = {element.File(), element.ChildPath("phase")};
+        if (std::optional<Value> t = o.Find("transform"))
+            m.transform = ParseTransform(*t);
         o.RejectUnknownKeys();
         media.push_back(m);
     }

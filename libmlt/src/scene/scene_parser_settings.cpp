@@ -34,9 +34,11 @@ MutationWeights ParseMutationWeights(const Value& value) {
     // The perturbations keep a path's length and its light end: without the
     // bidirectional mutation a chain cannot reach every path (not ergodic, biased).
     if (!(w[size_t(MutationType::Bidirectional)] > 0))
-        o.Find(ToString(MutationType::Bidirectional))->Fail(
-            "must be > 0: the perturbations alone keep a path's length and light end, so "
-            "the chains would not reach every path");
+        o.Find(ToString(MutationType::Bidirectional))
+            ->Fail(
+                "must be > 0: the perturbations alone keep a path's length and light "
+                "end, so "
+                "the chains would not reach every path");
     return w;
 }
 

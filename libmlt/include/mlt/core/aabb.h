@@ -14,8 +14,14 @@ struct AABB {
     AABB() = default;
     AABB(const Vec3& a, const Vec3& b) : lo(Min(a, b)), hi(Max(a, b)) {}
     bool IsEmpty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
-    void Expand(const Vec3& p) { lo = Min(lo, p); hi = Max(hi, p); }
-    void Expand(const AABB& b) { lo = Min(lo, b.lo); hi = Max(hi, b.hi); }
+    void Expand(const Vec3& p) {
+        lo = Min(lo, p);
+        hi = Max(hi, p);
+    }
+    void Expand(const AABB& b) {
+        lo = Min(lo, b.lo);
+        hi = Max(hi, b.hi);
+    }
     Vec3 Center() const { return (lo + hi) * 0.5f; }
     Vec3 Extent() const { return hi - lo; }
     bool Contains(const Vec3& p) const {

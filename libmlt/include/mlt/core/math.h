@@ -24,9 +24,13 @@ constexpr double kMaxWorldCoordinate = 1e15;
 constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 
 template <typename T>
-constexpr T Clamp(T v, T lo, T hi) { return v < lo ? lo : (v > hi ? hi : v); }
+constexpr T Clamp(T v, T lo, T hi) {
+    return v < lo ? lo : (v > hi ? hi : v);
+}
 template <typename T>
-constexpr T Sqr(T v) { return v * v; }
+constexpr T Sqr(T v) {
+    return v * v;
+}
 inline float SafeSqrt(float v) { return std::sqrt(std::max(0.0f, v)); }
 inline float SafeAcos(float v) { return std::acos(Clamp(v, -1.0f, 1.0f)); }
 inline float Radians(float deg) { return deg * (kPi / 180.0f); }

@@ -12,7 +12,8 @@ struct Ray {
     Vec3 o, d;
     float tMax = kInfinity;
     Ray() = default;
-    Ray(const Vec3& o_, const Vec3& d_, float tMax_ = kInfinity) : o(o_), d(d_), tMax(tMax_) {}
+    Ray(const Vec3& o_, const Vec3& d_, float tMax_ = kInfinity)
+        : o(o_), d(d_), tMax(tMax_) {}
     Vec3 operator()(float t) const { return o + d * t; }
 };
 

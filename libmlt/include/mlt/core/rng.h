@@ -52,14 +52,20 @@ public:
     }
     /// Uniform float in [0, 1).
     float Uniform() { return std::min(kOneMinusEpsilon, float(NextU32()) * 0x1p-32f); }
-    Vec2 Uniform2() { float a = Uniform(); return {a, Uniform()}; }
+    Vec2 Uniform2() {
+        float a = Uniform();
+        return {a, Uniform()};
+    }
     /// Uniform integer in [0, n), n > 0 (Lemire's nearly divisionless method).
     uint32_t UniformInt(uint32_t n) {
         uint64_t m = uint64_t(NextU32()) * n;
         uint32_t l = uint32_t(m);
         if (l < n) {
             uint32_t t = (0u - n) % n;
-            while (l < t) { m = uint64_t(NextU32()) * n; l = uint32_t(m); }
+            while (l < t) {
+                m = uint64_t(NextU32()) * n;
+                l = uint32_t(m);
+            }
         }
         return uint32_t(m >> 32);
     }

@@ -20,7 +20,9 @@ inline float UniformHemispherePdf() { return kInv2Pi; }
 
 /// Cosine-weighted direction on the z >= 0 hemisphere (Malley's method).
 Vec3 SampleCosineHemisphere(Vec2 u);
-inline float CosineHemispherePdf(float cosTheta) { return cosTheta > 0 ? cosTheta * kInvPi : 0; }
+inline float CosineHemispherePdf(float cosTheta) {
+    return cosTheta > 0 ? cosTheta * kInvPi : 0;
+}
 
 /// Uniform direction in the cone of half-angle acos(cosThetaMax) around +z.
 Vec3 SampleUniformCone(Vec2 u, float cosThetaMax);

@@ -20,13 +20,32 @@ struct RGB {
     constexpr RGB operator/(const RGB& o) const { return {r / o.r, g / o.g, b / o.b}; }
     constexpr RGB operator*(float s) const { return {r * s, g * s, b * s}; }
     constexpr RGB operator/(float s) const { return *this * (1.0f / s); }
-    RGB& operator+=(const RGB& o) { r += o.r; g += o.g; b += o.b; return *this; }
-    RGB& operator*=(const RGB& o) { r *= o.r; g *= o.g; b *= o.b; return *this; }
-    RGB& operator*=(float s) { r *= s; g *= s; b *= s; return *this; }
-    constexpr bool operator==(const RGB& o) const { return r == o.r && g == o.g && b == o.b; }
+    RGB& operator+=(const RGB& o) {
+        r += o.r;
+        g += o.g;
+        b += o.b;
+        return *this;
+    }
+    RGB& operator*=(const RGB& o) {
+        r *= o.r;
+        g *= o.g;
+        b *= o.b;
+        return *this;
+    }
+    RGB& operator*=(float s) {
+        r *= s;
+        g *= s;
+        b *= s;
+        return *this;
+    }
+    constexpr bool operator==(const RGB& o) const {
+        return r == o.r && g == o.g && b == o.b;
+    }
 
     constexpr bool IsBlack() const { return r == 0 && g == 0 && b == 0; }
-    bool IsFinite() const { return std::isfinite(r) && std::isfinite(g) && std::isfinite(b); }
+    bool IsFinite() const {
+        return std::isfinite(r) && std::isfinite(g) && std::isfinite(b);
+    }
     bool HasNegative() const { return r < 0 || g < 0 || b < 0; }
     float MaxComponent() const { return std::fmax(r, std::fmax(g, b)); }
     float Average() const { return (r + g + b) / 3.0f; }

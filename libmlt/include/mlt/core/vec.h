@@ -32,15 +32,34 @@ struct Vec3 {
     constexpr Vec3 operator*(const Vec3& b) const { return {x * b.x, y * b.y, z * b.z}; }
     constexpr Vec3 operator*(float s) const { return {x * s, y * s, z * s}; }
     constexpr Vec3 operator/(float s) const { return *this * (1.0f / s); }
-    Vec3& operator+=(const Vec3& b) { x += b.x; y += b.y; z += b.z; return *this; }
-    Vec3& operator-=(const Vec3& b) { x -= b.x; y -= b.y; z -= b.z; return *this; }
-    Vec3& operator*=(float s) { x *= s; y *= s; z *= s; return *this; }
-    constexpr bool operator==(const Vec3& b) const { return x == b.x && y == b.y && z == b.z; }
+    Vec3& operator+=(const Vec3& b) {
+        x += b.x;
+        y += b.y;
+        z += b.z;
+        return *this;
+    }
+    Vec3& operator-=(const Vec3& b) {
+        x -= b.x;
+        y -= b.y;
+        z -= b.z;
+        return *this;
+    }
+    Vec3& operator*=(float s) {
+        x *= s;
+        y *= s;
+        z *= s;
+        return *this;
+    }
+    constexpr bool operator==(const Vec3& b) const {
+        return x == b.x && y == b.y && z == b.z;
+    }
     constexpr bool operator!=(const Vec3& b) const { return !(*this == b); }
 };
 
 constexpr Vec3 operator*(float s, const Vec3& v) { return v * s; }
-constexpr float Dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr float Dot(const Vec3& a, const Vec3& b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 inline float AbsDot(const Vec3& a, const Vec3& b) { return std::abs(Dot(a, b)); }
 constexpr Vec3 Cross(const Vec3& a, const Vec3& b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
@@ -49,7 +68,9 @@ inline float LengthSquared(const Vec3& v) { return Dot(v, v); }
 inline float Length(const Vec3& v) { return std::sqrt(Dot(v, v)); }
 inline Vec3 Normalize(const Vec3& v) { return v / Length(v); }
 inline float Distance(const Vec3& a, const Vec3& b) { return Length(a - b); }
-inline float DistanceSquared(const Vec3& a, const Vec3& b) { return LengthSquared(a - b); }
+inline float DistanceSquared(const Vec3& a, const Vec3& b) {
+    return LengthSquared(a - b);
+}
 inline Vec3 Min(const Vec3& a, const Vec3& b) {
     return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
 }

@@ -22,9 +22,9 @@
 namespace mlt {
 
 struct SurfaceHit {
-    Vec3 p;            ///< world position, refined from the primitive (not o + t d)
-    Vec3 ng;           ///< unit geometric normal, as the shape defines it (not flipped)
-    float t = 0;       ///< ray parameter of the hit
+    Vec3 p;       ///< world position, refined from the primitive (not o + t d)
+    Vec3 ng;      ///< unit geometric normal, as the shape defines it (not flipped)
+    float t = 0;  ///< ray parameter of the hit
     uint32_t shapeId = 0;
     uint32_t primId = 0;  ///< triangle index in the shape's mesh; 0 for a sphere
 };

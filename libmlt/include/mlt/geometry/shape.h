@@ -18,8 +18,9 @@
 namespace mlt {
 
 struct TriangleMesh {
-    std::vector<Vec3> positions;   ///< world space
-    std::vector<uint32_t> indices; ///< 3 per triangle, counter-clockwise = front (normal)
+    std::vector<Vec3> positions;  ///< world space
+    std::vector<uint32_t>
+        indices;  ///< 3 per triangle, counter-clockwise = front (normal)
     size_t TriangleCount() const { return indices.size() / 3; }
 };
 
@@ -32,8 +33,8 @@ struct Sphere {
 /// A point on a shape, sampled by area.
 struct AreaSample {
     Vec3 p;
-    Vec3 n;          ///< unit geometric normal (outward as the shape defines it)
-    float pdfArea;   ///< density with respect to area, 1 / total area
+    Vec3 n;         ///< unit geometric normal (outward as the shape defines it)
+    float pdfArea;  ///< density with respect to area, 1 / total area
 };
 
 inline std::ostream& operator<<(std::ostream& os, const AreaSample& a) {

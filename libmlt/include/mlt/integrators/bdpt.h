@@ -22,7 +22,7 @@
 namespace mlt {
 
 class Bdpt : public Integrator {
-  public:
+public:
     RenderResult Render(const Scene& scene, ThreadPool& pool,
                         const RenderControl& control) override;
 

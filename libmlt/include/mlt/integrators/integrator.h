@@ -27,12 +27,12 @@ struct RenderControl {
 
 /// What a render did, for the log and the EXR metadata.
 struct RenderStats {
-    uint64_t samples = 0;          ///< camera samples (pt, bdpt) or mutations (mlt)
-    uint64_t rays = 0;             ///< ray casts, closest-hit and occlusion
-    uint64_t badSamples = 0;       ///< NaN, Inf or negative contributions, dropped
+    uint64_t samples = 0;     ///< camera samples (pt, bdpt) or mutations (mlt)
+    uint64_t rays = 0;        ///< ray casts, closest-hit and occlusion
+    uint64_t badSamples = 0;  ///< NaN, Inf or negative contributions, dropped
     double seconds = 0;
-    bool interrupted = false;      ///< stopped by the time limit or cancellation
-    double sppDone = 0;            ///< mean samples per pixel actually taken
+    bool interrupted = false;  ///< stopped by the time limit or cancellation
+    double sppDone = 0;        ///< mean samples per pixel actually taken
 };
 
 struct RenderResult {
@@ -50,7 +50,8 @@ public:
 };
 
 /// The integrator named `name` ("pt"); throws InputError naming `field` otherwise.
-std::unique_ptr<Integrator> MakeIntegrator(const std::string& name, const std::string& file,
+std::unique_ptr<Integrator> MakeIntegrator(const std::string& name,
+                                           const std::string& file,
                                            const std::string& field);
 
 }  // namespace mlt

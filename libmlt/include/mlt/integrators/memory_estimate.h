@@ -18,7 +18,7 @@ namespace mlt {
 
 struct MemoryEstimate {
     uint64_t bytes = 0;
-    std::string breakdown;  ///< e.g. "film 1024x768: 84 MB, bootstrap pool: 1 MB"
+    std::string breakdown;     ///< e.g. "film 1024x768: 84 MB, bootstrap pool: 1 MB"
     std::string largestField;  ///< JSON pointer of the setting behind the largest part
 };
 MemoryEstimate EstimateRenderMemory(const SceneDesc& desc);

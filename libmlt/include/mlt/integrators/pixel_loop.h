@@ -29,7 +29,8 @@ struct SampleCounters {
     uint64_t bad = 0;
     /// Splats of this task's samples, in sample order. RenderPixels adds them to the film
     /// in tile order (so the image does not depend on the thread count) and scales them
-    /// by (pixel count / samples taken): the splats of one sample estimate the whole image.
+    /// by (pixel count / samples taken): the splats of one sample estimate the whole
+    /// image.
     std::vector<Splat> splats;
 };
 
@@ -42,12 +43,14 @@ struct PixelLoopOptions {
 
 /// One camera sample: returns the radiance for the raster point it chooses itself
 /// (from `rng`) inside pixel (x, y).
-using PixelSampleFn = std::function<RGB(int x, int y, Rng& rng, SampleCounters& counters)>;
+using PixelSampleFn =
+    std::function<RGB(int x, int y, Rng& rng, SampleCounters& counters)>;
 
 /// Runs `spp` samples per pixel of `fn` into a film and returns the resolved image
 /// with stats. Non-finite or negative results are counted as bad and replaced by 0.
-RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const RenderControl& control,
-                          const PixelSampleFn& fn, const PixelLoopOptions& options = {});
+RenderResult RenderPixels(const Scene& scene, ThreadPool& pool,
+                          const RenderControl& control, const PixelSampleFn& fn,
+                          const PixelLoopOptions& options = {});
 
 /// Sample ranges [first, end) of the passes over the image: 1, 1, 2, 4, ... up to 16
 /// samples per pass, so that an early stop still covers the whole image evenly.

@@ -13,7 +13,8 @@ public:
     /// `shape` must outlive the light (the Scene owns both).
     AreaLight(const Shape* shape, const RGB& emission, bool twoSided)
         : shape_(shape), Le_(emission), twoSided_(twoSided) {}
-    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u, float uc) const override;
+    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u,
+                                          float uc) const override;
     float PdfLi(const Vec3& ref, const Vec3& wi, const Vec3& pLight,
                 const Vec3& nLight) const override;
     std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir, float uc) const override;

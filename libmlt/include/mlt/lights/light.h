@@ -30,14 +30,14 @@ struct LightLiSample {
 
 /// An emitted ray sampled from the light itself (the light subpaths of BDPT).
 struct LightLeSample {
-    Ray ray;        ///< unit direction of travel; origin on the light, not offset (on the
-                    ///< emission disk for infinite lights, see lights/emission_disk.h)
-    RGB L;          ///< radiance (area, environment, sun disk), intensity (point, spot) or
-                    ///< irradiance (delta sun) carried along the ray
-    Vec3 n;         ///< normal at the origin: the surface's (area), ray.d (infinite
-                    ///< lights' disk); zero for point and spot lights
-    float pdfPos;   ///< area density of the origin; 1 for a point light's delta position
-    float pdfDir;   ///< solid-angle density of ray.d; 1 for the delta sun's direction
+    Ray ray;       ///< unit direction of travel; origin on the light, not offset (on the
+                   ///< emission disk for infinite lights, see lights/emission_disk.h)
+    RGB L;         ///< radiance (area, environment, sun disk), intensity (point, spot) or
+                   ///< irradiance (delta sun) carried along the ray
+    Vec3 n;        ///< normal at the origin: the surface's (area), ray.d (infinite
+                   ///< lights' disk); zero for point and spot lights
+    float pdfPos;  ///< area density of the origin; 1 for a point light's delta position
+    float pdfDir;  ///< solid-angle density of ray.d; 1 for the delta sun's direction
 };
 
 /// Densities of Light::SampleLe producing a given ray.
@@ -53,7 +53,8 @@ public:
     virtual void Preprocess(const AABB& sceneBounds) { (void)sceneBounds; }
     /// Samples a direction towards the light from `ref`, with `u` for the point or
     /// direction and `uc` for a discrete choice (a triangle). Empty when nothing arrives.
-    virtual std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u, float uc) const = 0;
+    virtual std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u,
+                                                  float uc) const = 0;
     /// Solid-angle density of SampleLi from `ref` producing direction `wi` and
     /// reaching the light at `pLight` with normal `nLight` (area lights) — or just
     /// `wi` for infinite lights. Zero for delta lights.
@@ -62,7 +63,8 @@ public:
     /// Samples an emitted ray: `uPos` for the origin, `uDir` for the direction, `uc` for
     /// a discrete choice (a triangle, the side of a two-sided light). Empty when nothing
     /// is emitted. The estimate L |cos| / (pdfPos pdfDir) of the ray has mean Power().
-    virtual std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir, float uc) const = 0;
+    virtual std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir,
+                                                  float uc) const = 0;
     /// Densities of SampleLe producing `ray` (unit direction of travel), `n` being the
     /// light's normal at ray.o (area lights). For infinite lights ray.o is any point of
     /// the ray, and pdfPos is zero when no ray from the emission disk passes through it.
@@ -76,10 +78,17 @@ public:
     virtual RGB Emission(const Vec3& n, const Vec3& w) const = 0;
     /// Radiance leaving an emitting surface point with normal `n` in direction `w`
     /// (area lights only; zero otherwise).
-    virtual RGB L(const Vec3& n, const Vec3& w) const { (void)n; (void)w; return RGB(0); }
+    virtual RGB L(const Vec3& n, const Vec3& w) const {
+        (void)n;
+        (void)w;
+        return RGB(0);
+    }
     /// Radiance arriving along a ray with direction `dir` that escapes the scene
     /// (infinite lights only; zero otherwise).
-    virtual RGB Le(const Vec3& dir) const { (void)dir; return RGB(0); }
+    virtual RGB Le(const Vec3& dir) const {
+        (void)dir;
+        return RGB(0);
+    }
     /// Total emitted power (W), for light selection in proportion to power.
     virtual RGB Power() const = 0;
     /// A delta light cannot be hit by a ray: point, spot, and a sun of zero radius.

@@ -7,9 +7,13 @@ namespace mlt {
 
 class PointLight : public Light {
 public:
-    PointLight(const Vec3& position, const RGB& intensity) : p_(position), I_(intensity) {}
-    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u, float uc) const override;
-    float PdfLi(const Vec3&, const Vec3&, const Vec3&, const Vec3&) const override { return 0; }
+    PointLight(const Vec3& position, const RGB& intensity)
+        : p_(position), I_(intensity) {}
+    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u,
+                                          float uc) const override;
+    float PdfLi(const Vec3&, const Vec3&, const Vec3&, const Vec3&) const override {
+        return 0;
+    }
     std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir, float uc) const override;
     LightLePdf PdfLe(const Ray& ray, const Vec3& n) const override;
     RGB Emission(const Vec3& n, const Vec3& w) const override {

@@ -10,8 +10,11 @@ class SpotLight : public Light {
 public:
     SpotLight(const Vec3& position, const Vec3& direction, const RGB& intensity,
               float coneAngleDeg, float falloffAngleDeg);
-    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u, float uc) const override;
-    float PdfLi(const Vec3&, const Vec3&, const Vec3&, const Vec3&) const override { return 0; }
+    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u,
+                                          float uc) const override;
+    float PdfLi(const Vec3&, const Vec3&, const Vec3&, const Vec3&) const override {
+        return 0;
+    }
     std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir, float uc) const override;
     LightLePdf PdfLe(const Ray& ray, const Vec3& n) const override;
     RGB Emission(const Vec3& n, const Vec3& w) const override {

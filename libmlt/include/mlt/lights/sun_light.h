@@ -12,7 +12,8 @@ class SunLight : public Light {
 public:
     SunLight(const Vec3& direction, const RGB& irradiance, float angularRadiusDeg);
     void Preprocess(const AABB& sceneBounds) override;
-    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u, float uc) const override;
+    std::optional<LightLiSample> SampleLi(const Vec3& ref, Vec2 u,
+                                          float uc) const override;
     float PdfLi(const Vec3& ref, const Vec3& wi, const Vec3&, const Vec3&) const override;
     std::optional<LightLeSample> SampleLe(Vec2 uPos, Vec2 uDir, float uc) const override;
     LightLePdf PdfLe(const Ray& ray, const Vec3& n) const override;

@@ -22,9 +22,9 @@ namespace mlt {
 enum class TransportMode { Radiance, Importance };
 
 struct BsdfSample {
-    RGB f;               ///< BSDF value; for a singular lobe its weight / |cos wi|
-    Vec3 wi;             ///< sampled direction, local frame, unit length
-    float pdf = 0;       ///< solid-angle density; for a singular lobe the lobe's probability
+    RGB f;          ///< BSDF value; for a singular lobe its weight / |cos wi|
+    Vec3 wi;        ///< sampled direction, local frame, unit length
+    float pdf = 0;  ///< solid-angle density; for a singular lobe the lobe's probability
     bool singular = false;
     bool transmission = false;
 };

@@ -12,8 +12,8 @@ namespace mlt {
 class HomogeneousMedium : public Medium {
 public:
     /// `box` in object space (placed by `toWorld`); none = the whole scene.
-    HomogeneousMedium(const RGB& sigma_a, const RGB& sigma_s, const RGB& Le, PhasePtr phase,
-                      std::optional<AABB> box, const Transform& toWorld);
+    HomogeneousMedium(const RGB& sigma_a, const RGB& sigma_s, const RGB& Le,
+                      PhasePtr phase, std::optional<AABB> box, const Transform& toWorld);
 
     AABB Bounds() const override { return worldBounds_; }
     MediumCoefficients At(const Vec3& p) const override;

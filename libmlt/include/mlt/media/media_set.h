@@ -60,11 +60,11 @@ struct FreeFlight {
     /// Throughput factor: T(t) / pdf(t) when scattered (the vertex then multiplies by
     /// sigma_s f_p), T(tMax) / P(pass) otherwise. For a grey medium 1/sigma_t and 1.
     RGB weight{1};
-    RGB T{1};                ///< transmittance to t (marching strategies)
+    RGB T{1};  ///< transmittance to t (marching strategies)
     /// Density of t (scattered) or the probability of passing tMax, for marching
     /// strategies; 0 when unknown (delta tracking).
     float pdf = 1;
-    MediumPoint point;       ///< coefficients at the interaction
+    MediumPoint point;  ///< coefficients at the interaction
 };
 
 /// A direction sampled at a medium vertex, with the vertex's scattering factor.
@@ -120,8 +120,10 @@ private:
                                Rng& rng) const;
     FreeFlight TrackFreeFlight(const Ray& ray, const std::vector<Span>& spans, float tMax,
                                Rng& rng) const;
-    RGB MarchTransmittance(const Ray& ray, const std::vector<Span>& spans, Rng& rng) const;
-    RGB RatioTrackTransmittance(const Ray& ray, const std::vector<Span>& spans, Rng& rng) const;
+    RGB MarchTransmittance(const Ray& ray, const std::vector<Span>& spans,
+                           Rng& rng) const;
+    RGB RatioTrackTransmittance(const Ray& ray, const std::vector<Span>& spans,
+                                Rng& rng) const;
 
     std::vector<MediumPtr> media_;
     MarchSettings settings_;

@@ -21,7 +21,7 @@ namespace mlt {
 /// in the same direction along an edge, stands in for it, so MIS weights stay a
 /// function of the path alone (and still sum to one). Thread-safe.
 class PdfTransmittance {
-  public:
+public:
     explicit PdfTransmittance(const Scene& scene);
     /// For the edge a-b whose estimate, by the scene's marcher, is `estimate`.
     RGB Edge(const Vec3& a, const Vec3& b, const RGB& estimate) const;
@@ -29,7 +29,7 @@ class PdfTransmittance {
     RGB ToInfinity(const Vec3& a, const Vec3& w, const RGB& estimate) const;
     bool Deterministic() const { return bool(march_); }
 
-  private:
+private:
     const Scene& scene_;
     std::optional<MediaSet> march_;  // set under delta tracking
 };

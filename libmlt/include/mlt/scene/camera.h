@@ -14,8 +14,8 @@ class Camera {
 public:
     /// Preconditions (checked by the parser): eye != lookAt, up not parallel to the
     /// view direction, 0 < fov < 180, width and height > 0.
-    Camera(const Vec3& eye, const Vec3& lookAt, const Vec3& up, float fovDegrees, int width,
-           int height);
+    Camera(const Vec3& eye, const Vec3& lookAt, const Vec3& up, float fovDegrees,
+           int width, int height);
 
     /// Primary ray through the raster point `pRaster`; unit direction.
     Ray GenerateRay(Vec2 pRaster) const;

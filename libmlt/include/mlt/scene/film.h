@@ -42,7 +42,11 @@ private:
     size_t Index(int x, int y) const { return size_t(y) * size_t(width_) + size_t(x); }
     struct Sum {
         double r = 0, g = 0, b = 0;
-        void Add(const RGB& c) { r += c.r; g += c.g; b += c.b; }
+        void Add(const RGB& c) {
+            r += c.r;
+            g += c.g;
+            b += c.b;
+        }
     };
     int width_, height_;
     std::vector<Sum> sum_, splat_;

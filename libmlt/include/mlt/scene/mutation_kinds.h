@@ -30,7 +30,8 @@ constexpr int kMutationTypes = int(kMutationKinds.size());
 using MutationWeights = std::array<double, kMutationTypes>;
 constexpr MutationWeights DefaultMutationWeights() {
     MutationWeights w{};
-    for (int i = 0; i < kMutationTypes; ++i) w[size_t(i)] = kMutationKinds[size_t(i)].defaultWeight;
+    for (int i = 0; i < kMutationTypes; ++i)
+        w[size_t(i)] = kMutationKinds[size_t(i)].defaultWeight;
     return w;
 }
 

@@ -21,10 +21,10 @@ namespace mlt {
 
 /// A surface point found by a ray, with what shading it needs.
 struct SurfaceInteraction {
-    Vec3 p;              ///< world position
-    Vec3 ng;             ///< unit geometric normal, as the shape defines it
-    Frame frame;         ///< shading frame, z = ng
-    float t = 0;         ///< ray parameter
+    Vec3 p;       ///< world position
+    Vec3 ng;      ///< unit geometric normal, as the shape defines it
+    Frame frame;  ///< shading frame, z = ng
+    float t = 0;  ///< ray parameter
     const Bsdf* bsdf = nullptr;
     const Light* light = nullptr;  ///< the area light of an emissive shape, or null
     int lightIndex = -1;
@@ -60,9 +60,9 @@ private:
     Scene() = default;
     SceneDesc desc_;
     std::unique_ptr<Camera> camera_;
-    std::vector<Shape> shapes_;             // fixed before the ray caster is built
+    std::vector<Shape> shapes_;  // fixed before the ray caster is built
     std::vector<BsdfPtr> shapeBsdfs_;
-    std::vector<int> shapeLights_;          // light index per shape, -1 if none
+    std::vector<int> shapeLights_;  // light index per shape, -1 if none
     std::vector<std::unique_ptr<Light>> lights_;
     std::vector<int> infiniteLights_;
     LightSampler lightSampler_;

@@ -38,11 +38,12 @@ struct FilmDesc {
 
 struct MarcherDesc {
     SourceLoc loc;
-    std::string method = "random_offset";  ///< equidistant | stratified | random_offset | delta
-    float step = 0.5f;                     ///< base step, in voxels
-    float stepGrowth = 0;  ///< step grows by this fraction per unit of distance to the camera
+    std::string method =
+        "random_offset";  ///< equidistant | stratified | random_offset | delta
+    float step = 0.5f;    ///< base step, in voxels
+    float stepGrowth =
+        0;  ///< step grows by this fraction per unit of distance to the camera
 };
-
 
 /// The `render` block; command-line flags override it (see RenderOptions).
 struct RenderDesc {
@@ -54,57 +55,61 @@ struct RenderDesc {
     int maxDepth = 64;
     double timeLimit = 0;  ///< seconds; 0 = none
     int threads = 0;       ///< 0 = all hardware threads
-    double maxMemoryMB = 0;  ///< refuse renders estimated to need more; 0 = what is available
-    int bootstrapSamples = 100000;  ///< mlt: BDPT paths drawn to estimate b and seed chains
-    int chains = 0;  ///< mlt: independent Markov chains; 0 = chosen from the mutation count
-    MutationWeights mutationWeights = DefaultMutationWeights();  ///< mlt (mutation_kinds.h)
-    float dmin = 0.1f;  ///< mlt: smallest perturbation, pixels
-    float dmax = 0;     ///< mlt: largest perturbation, pixels; 0 = 5% of width + height
+    double maxMemoryMB =
+        0;  ///< refuse renders estimated to need more; 0 = what is available
+    int bootstrapSamples =
+        100000;  ///< mlt: BDPT paths drawn to estimate b and seed chains
+    int chains =
+        0;  ///< mlt: independent Markov chains; 0 = chosen from the mutation count
+    MutationWeights mutationWeights =
+        DefaultMutationWeights();  ///< mlt (mutation_kinds.h)
+    float dmin = 0.1f;             ///< mlt: smallest perturbation, pixels
+    float dmax = 0;  ///< mlt: largest perturbation, pixels; 0 = 5% of width + height
     MarcherDesc marcher;
 };
 
 struct MaterialDesc {
     SourceLoc loc;
     std::string name;
-    std::string type;  ///< lambert | ward | mirror | dielectric
-    RGB albedo{0.8f};          ///< lambert
-    RGB diffuse{0.5f};         ///< ward
-    RGB specular{0.2f};        ///< ward
-    float roughness = 0.1f;    ///< ward alpha, > 0
-    RGB reflectance{1.0f};     ///< mirror; dielectric tint of reflection and transmission
-    float ior = 1.5f;          ///< dielectric, > 0
+    std::string type;        ///< lambert | ward | mirror | dielectric
+    RGB albedo{0.8f};        ///< lambert
+    RGB diffuse{0.5f};       ///< ward
+    RGB specular{0.2f};      ///< ward
+    float roughness = 0.1f;  ///< ward alpha, > 0
+    RGB reflectance{1.0f};   ///< mirror; dielectric tint of reflection and transmission
+    float ior = 1.5f;        ///< dielectric, > 0
 };
 
 struct ShapeDesc {
     SourceLoc loc;
-    std::string type;      ///< obj | quad | box | sphere
-    std::string file;      ///< obj: path resolved against the scene file's folder
-    SourceLoc fileLoc;     ///< obj: where `file` was given, for the mesh loader's errors
-    Vec3 center{0};        ///< quad, sphere
-    Vec3 normal{0, 1, 0};  ///< quad: unit length
-    std::optional<Vec3> u; ///< quad: explicit first in-plane axis, as given
+    std::string type;       ///< obj | quad | box | sphere
+    std::string file;       ///< obj: path resolved against the scene file's folder
+    SourceLoc fileLoc;      ///< obj: where `file` was given, for the mesh loader's errors
+    Vec3 center{0};         ///< quad, sphere
+    Vec3 normal{0, 1, 0};   ///< quad: unit length
+    std::optional<Vec3> u;  ///< quad: explicit first in-plane axis, as given
     Vec3 axisU{1, 0, 0}, axisV{0, 0, 1};  ///< quad: resolved unit in-plane axes
-    Vec2 size{1, 1};       ///< quad: full extent along axisU, axisV
-    Vec3 min{-1}, max{1};  ///< box
-    float radius = 1;      ///< sphere
-    bool flipNormals = false;  ///< box, sphere: normals point inwards
-    std::string material;  ///< name in `materials`
+    Vec2 size{1, 1};                      ///< quad: full extent along axisU, axisV
+    Vec3 min{-1}, max{1};                 ///< box
+    float radius = 1;                     ///< sphere
+    bool flipNormals = false;             ///< box, sphere: normals point inwards
+    std::string material;                 ///< name in `materials`
     SourceLoc materialLoc;
-    RGB emission{0};       ///< radiance; black = not a light
+    RGB emission{0};  ///< radiance; black = not a light
     bool twoSided = false;
-    Transform transform;   ///< object to world; identity when absent
+    Transform transform;  ///< object to world; identity when absent
 };
 
 struct LightDesc {
     SourceLoc loc;
-    std::string type;      ///< point | spot | sun | environment
+    std::string type;  ///< point | spot | sun | environment
     Vec3 position{0};
     Vec3 direction{0, -1, 0};  ///< spot, sun: unit length, the way the light travels
-    RGB intensity{1};      ///< point, spot: radiant intensity (W/sr)
+    RGB intensity{1};          ///< point, spot: radiant intensity (W/sr)
     float coneAngle = 30, falloffAngle = 25;  ///< spot, degrees (half-angles)
-    RGB irradiance{1};     ///< sun, on a plane perpendicular to `direction`
+    RGB irradiance{1};        ///< sun, on a plane perpendicular to `direction`
     float angularRadius = 0;  ///< sun, degrees; 0 = a delta direction
-    RGB radiance{1};       ///< environment
+    RGB radiance{1};          ///< environment
 };
 
 /// A phase function: isotropic | hg (g) | schlick (k) | schlick_mix (lobes).
@@ -126,7 +131,8 @@ struct MediumDesc {
     /// homogeneous: the coefficients (per scene unit). vdb: multipliers of
     /// density_scale * density, derived from `albedo` when that is given.
     RGB sigma_a{0}, sigma_s{0};
-    RGB emission{0};  ///< homogeneous: Le per unit length; vdb: colour of the emission grid
+    RGB emission{
+        0};  ///< homogeneous: Le per unit length; vdb: colour of the emission grid
     std::optional<std::pair<Vec3, Vec3>> bounds;  ///< homogeneous: object-space box;
                                                   ///< vdb: world-space clip box
     Transform transform;
@@ -142,8 +148,8 @@ struct MediumDesc {
 };
 
 struct SceneDesc {
-    std::string file;      ///< the scene file as given
-    std::string directory; ///< its folder, for relative paths
+    std::string file;       ///< the scene file as given
+    std::string directory;  ///< its folder, for relative paths
     CameraDesc camera;
     FilmDesc film;
     RenderDesc render;

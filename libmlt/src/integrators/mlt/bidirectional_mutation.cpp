@@ -107,20 +107,22 @@ bool GrowLightSide(const Sampler& s, const MltPath& x, const Plan& p, MltPath* y
 
 /// The eye side: x_m .. x_k (in `kept`) and the new vertices grown from x_m, in walk
 /// order, with the edge into each.
-bool GrowEyeSide(const Sampler& s, const MltPath& x, const Plan& p, std::vector<Vertex>* kept,
-                 std::vector<Vertex>* grown, std::vector<RGB>* grownT) {
+bool GrowEyeSide(const Sampler& s, const MltPath& x, const Plan& p,
+                 std::vector<Vertex>* kept, std::vector<Vertex>* grown,
+                 std::vector<RGB>* grownT) {
     kept->assign(x.v.begin() + p.m, x.v.end());
     if (p.Tn() == 0) return true;
     const Vertex* next = kept->size() >= 2 ? &(*kept)[1] : nullptr;
     // With s = 0 the eye side ends on the light vertex, which may be at infinity.
-    return ExtendWalk(s, &(*kept)[0], next, p.Tn(), TransportMode::Radiance, grown, grownT,
-                      p.S() == 0);
+    return ExtendWalk(s, &(*kept)[0], next, p.Tn(), TransportMode::Radiance, grown,
+                      grownT, p.S() == 0);
 }
 
 /// Joins the light side in y to the eye side with a shadow ray (or, for s = 0, makes
 /// the eye side's last vertex the light vertex) and appends the eye side.
-bool Join(const Sampler& s, const MltPath& x, const Plan& p, const std::vector<Vertex>& kept,
-          const std::vector<Vertex>& grown, const std::vector<RGB>& grownT, MltPath* y) {
+bool Join(const Sampler& s, const MltPath& x, const Plan& p,
+          const std::vector<Vertex>& kept, const std::vector<Vertex>& grown,
+          const std::vector<RGB>& grownT, MltPath* y) {
     const Vertex& eyeEnd = grown.empty() ? kept[0] : grown.back();
     if (y->v.empty()) {
         if (!eyeEnd.light || eyeEnd.IsDeltaLight()) return false;
@@ -152,7 +154,8 @@ double BidirectionalMutation::DeletionProbability(int kd, int n) {
     return DeletionWeight(kd) / total;
 }
 
-double BidirectionalMutation::AdditionProbability(int ka, int kd, int n, int maxVertices) {
+double BidirectionalMutation::AdditionProbability(int ka, int kd, int n,
+                                                  int maxVertices) {
     if (!ValidAddition(ka, kd, n, maxVertices)) return 0;
     double total = 0;
     for (int j = 1; j <= kd + kMaxLengthChange; ++j)
@@ -168,7 +171,8 @@ int BidirectionalMutation::DeletionPlaces(int kd, int k) {
 std::optional<MltPath> BidirectionalMutation::Propose(const Sampler& s,
                                                       const MltPath& x) const {
     std::optional<Plan> plan = ChoosePlan(s, x.Vertices());
-    if (!plan || !Regrowable(x, plan->l, plan->m, plan->ls, plan->Tn())) return std::nullopt;
+    if (!plan || !Regrowable(x, plan->l, plan->m, plan->ls, plan->Tn()))
+        return std::nullopt;
     MltPath y;
     std::vector<Vertex> kept, grown;
     std::vector<RGB> grownT;
@@ -182,8 +186,8 @@ namespace {
 
 /// The density of the vertices y_l+1 .. y_m'-1 that a deletion (l, m) of x and an
 /// addition of ka = m' - l edges regrow, summed over the light/eye splits.
-double RegrowthDensity(const Scene& scene, const MltPath& y, const PathDensities& dy, int l,
-                       int ka) {
+double RegrowthDensity(const Scene& scene, const MltPath& y, const PathDensities& dy,
+                       int l, int ka) {
     double sum = 0;
     const int splits = l == 0 ? 1 : ka;
     for (int ls = 0; ls < splits; ++ls) {
@@ -225,7 +229,8 @@ double BidirectionalMutation::Transition(const MltContext& ctx, const MltPath& x
     if (n < 2 || ny < 2 || SamePath(x, y)) return 0;
     // The maximal common prefix and suffix (the eye is always kept).
     int prefix = 0;
-    while (prefix < std::min(n, ny) - 1 && SameVertex(x.v[size_t(prefix)], y.v[size_t(prefix)]))
+    while (prefix < std::min(n, ny) - 1 &&
+           SameVertex(x.v[size_t(prefix)], y.v[size_t(prefix)]))
         ++prefix;
     int suffix = 0;
     while (prefix + suffix < std::min(n, ny) &&

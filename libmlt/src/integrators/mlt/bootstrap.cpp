@@ -20,12 +20,13 @@ constexpr uint64_t kDirectTag = 0x6d6c742d64697263ULL;     // "mlt-dirc"
 
 /// Walks from the last vertex of `path` along `w` until `maxVertices`, absorption or
 /// escape, with Russian roulette, filling beta, T and the densities of each vertex.
-void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode, size_t maxVertices,
-                std::vector<Vertex>* path) {
+void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode,
+                size_t maxVertices, std::vector<Vertex>* path) {
     RGB throughput(1);
     for (int bounces = 0; path->size() < maxVertices; ++bounces) {
         // Camera subpaths that leave the scene end on the infinite lights.
-        std::optional<Hop> hop = Propagate(s, path->back(), w, mode == TransportMode::Radiance);
+        std::optional<Hop> hop =
+            Propagate(s, path->back(), w, mode == TransportMode::Radiance);
         if (!hop) return;
         // The roulette's throughput takes the propagation factor too (T / pdf, about
         // 1 / sigma_t at a medium vertex), as bdpt's does. Without it a medium vertex
@@ -70,8 +71,8 @@ void CameraWalk(const Sampler& s, uint64_t sample, std::vector<Vertex>* camera) 
     camera->push_back(CameraVertex(scene.GetCamera()));
     Vec3 w = scene.GetCamera().GenerateRay(StratifiedRaster(s, sample)).d;
     if (!(scene.GetCamera().DirectionPdf(w) > 0)) return;
-    RandomWalk(s, w, RGB(1), TransportMode::Radiance,
-               size_t(s.ctx.settings.maxVertices), camera);
+    RandomWalk(s, w, RGB(1), TransportMode::Radiance, size_t(s.ctx.settings.maxVertices),
+               camera);
 }
 
 void LightWalk(const Sampler& s, std::vector<Vertex>* light) {
@@ -102,7 +103,8 @@ std::optional<Joined> Join(const Sampler& sm, const std::vector<Vertex>& light, 
     const Scene& scene = sm.ctx.scene;
     Joined j;
     if (s == 0) {
-        if (!pt.light || (pt.type != VertexType::Surface && !pt.infinite)) return std::nullopt;
+        if (!pt.light || (pt.type != VertexType::Surface && !pt.infinite))
+            return std::nullopt;
         j.L = pt.beta * EmissionFactor(pt, camera[size_t(t - 2)]);
         return j;
     }
@@ -148,15 +150,16 @@ std::optional<Vertex> NeeVertex(const Sampler& sm, uint64_t seed, uint64_t sampl
 std::optional<Vertex> LightEnd(const Sampler& sm, uint64_t seed, uint64_t sample,
                                const std::vector<Vertex>& light, int s, int t,
                                const Vertex& pt) {
-    if (s == 1 && t >= 2 && !pt.infinite && !pt.delta) return NeeVertex(sm, seed, sample, t, pt);
+    if (s == 1 && t >= 2 && !pt.infinite && !pt.delta)
+        return NeeVertex(sm, seed, sample, t, pt);
     if (s >= 1 && s <= int(light.size())) return light[size_t(s - 1)];
     return std::nullopt;
 }
 
 /// camera[t-1] for strategy (s, t), with infinite light `infinite` assigned when it is
 /// an escaped vertex (s = 0); empty when that light does not apply.
-std::optional<Vertex> EndVertex(const Scene& scene, const std::vector<Vertex>& camera, int t,
-                                int infinite) {
+std::optional<Vertex> EndVertex(const Scene& scene, const std::vector<Vertex>& camera,
+                                int t, int infinite) {
     Vertex pt = camera[size_t(t - 1)];
     if (!pt.infinite) return infinite < 0 ? std::optional<Vertex>(pt) : std::nullopt;
     if (infinite < 0) return pt;
@@ -191,8 +194,8 @@ void TraceSample(const Sampler& s, uint64_t sample, std::vector<Vertex>* light,
 std::optional<StrategyResult> EvaluateStrategy(const Sampler& sm, uint64_t seed,
                                                uint64_t sample,
                                                const std::vector<Vertex>& light, int s,
-                                               std::vector<Vertex>& camera, int t, int inf,
-                                               MltPath* path);
+                                               std::vector<Vertex>& camera, int t,
+                                               int inf, MltPath* path);
 
 }  // namespace
 
@@ -245,8 +248,8 @@ namespace {
 std::optional<StrategyResult> EvaluateStrategy(const Sampler& sm, uint64_t seed,
                                                uint64_t sample,
                                                const std::vector<Vertex>& light, int s,
-                                               std::vector<Vertex>& camera, int t, int inf,
-                                               MltPath* path) {
+                                               std::vector<Vertex>& camera, int t,
+                                               int inf, MltPath* path) {
     const Scene& scene = sm.ctx.scene;
     std::optional<Vertex> pt = EndVertex(scene, camera, t, inf);
     if (!pt) return std::nullopt;
@@ -257,10 +260,12 @@ std::optional<StrategyResult> EvaluateStrategy(const Sampler& sm, uint64_t seed,
     }
     std::optional<Joined> j = Join(sm, light, s, qs ? &*qs : nullptr, camera, t, *pt);
     if (!j || j->L.IsBlack()) return std::nullopt;
-    double w = StrategyWeight(scene, light, s, qs ? &*qs : nullptr, camera, t, *pt, j->Tc);
+    double w =
+        StrategyWeight(scene, light, s, qs ? &*qs : nullptr, camera, t, *pt, j->Tc);
     if (!(w > 0)) return std::nullopt;
     if (path) {
-        std::vector<Vertex> prefix(light.begin(), light.begin() + std::min<int>(s, int(light.size())));
+        std::vector<Vertex> prefix(light.begin(),
+                                   light.begin() + std::min<int>(s, int(light.size())));
         if (s >= 1) prefix.resize(size_t(s)), prefix[size_t(s - 1)] = *qs;
         Vertex saved = camera[size_t(t - 1)];
         camera[size_t(t - 1)] = *pt;
@@ -282,8 +287,8 @@ std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
     if (t > int(camera.size()) || t < 1) return std::nullopt;
     if (!ChainStrategy(ctx, light, s, camera, t)) return std::nullopt;
     MltPath x;
-    if (!EvaluateStrategy(sm, seed, sample, light, s, camera, t, s == 0 ? infiniteLight : -1,
-                          &x))
+    if (!EvaluateStrategy(sm, seed, sample, light, s, camera, t,
+                          s == 0 ? infiniteLight : -1, &x))
         return std::nullopt;
     EvaluatePath(ctx.scene, &x);
     if (!(x.luminance > 0)) return std::nullopt;
@@ -352,8 +357,8 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
     return bs;
 }
 
-std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs, uint64_t seed,
-                                 double u1, double u2, uint64_t* rays) {
+std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs,
+                                 uint64_t seed, double u1, double u2, uint64_t* rays) {
     if (bs.pool.empty()) return std::nullopt;
     const double target = u1 * bs.cdf.back();
     const size_t i = std::min(
@@ -372,7 +377,8 @@ std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs, uin
         if (u2 * total < acc) break;
     }
     if (!chosen) return std::nullopt;
-    return ReplayStrategy(ctx, seed, sample, chosen->s, chosen->t, chosen->infiniteLight, rays);
+    return ReplayStrategy(ctx, seed, sample, chosen->s, chosen->t, chosen->infiniteLight,
+                          rays);
 }
 
 Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& pool,
@@ -389,7 +395,8 @@ Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& po
             RGB sum(0);
             for (int i = 0; i < strata * strata; ++i) {
                 Vec2 u = rng.Uniform2();
-                u = Vec2((float(i % strata) + u.x) / strata, (float(i / strata) + u.y) / strata);
+                u = Vec2((float(i % strata) + u.x) / strata,
+                         (float(i / strata) + u.y) / strata);
                 Ray ray = camera.GenerateRay(Vec2(float(x) + u.x, float(y) + u.y));
                 ++rowRays[size_t(y)];
                 std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
@@ -397,11 +404,13 @@ Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& po
                     RGB Le(0);
                     for (int i : ctx.scene.InfiniteLights())
                         Le += ctx.scene.Lights()[size_t(i)]->Le(ray.d);
-                    if (!Le.IsBlack()) sum += Le * ctx.media.TransmittanceToInfinity(ray.o, ray.d);
+                    if (!Le.IsBlack())
+                        sum += Le * ctx.media.TransmittanceToInfinity(ray.o, ray.d);
                     continue;
                 }
                 if (!si->light) continue;
-                sum += si->light->L(si->ng, -ray.d) * ctx.media.Transmittance(ray.o, si->p);
+                sum +=
+                    si->light->L(si->ng, -ray.d) * ctx.media.Transmittance(ray.o, si->p);
             }
             img.at(x, int(y)) = sum / float(strata * strata);
         }

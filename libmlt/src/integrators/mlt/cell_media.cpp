@@ -10,7 +10,9 @@ namespace {
 
 constexpr float kOpaqueDepth = 104;  // e^-104 is below the smallest float
 
-RGB ExpNeg(const RGB& tau) { return {std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b)}; }
+RGB ExpNeg(const RGB& tau) {
+    return {std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b)};
+}
 
 /// sigma * length per channel, zero where sigma is zero (also for an infinite length).
 RGB Depth(const RGB& sigma, float length) {
@@ -51,7 +53,8 @@ bool ForEachCell(const Ray& ray, float a, float b, double h, Visit&& visit) {
                                        : (tNext[1] < tNext[2] ? 1 : 2);
         double tExit = std::min(tNext[axis], double(b));
         if (tExit > t) {
-            Vec3 centre(float((double(cell[0]) + 0.5) * h), float((double(cell[1]) + 0.5) * h),
+            Vec3 centre(float((double(cell[0]) + 0.5) * h),
+                        float((double(cell[1]) + 0.5) * h),
                         float((double(cell[2]) + 0.5) * h));
             if (!visit(float(t), float(tExit), centre)) return false;
             t = tExit;
@@ -101,10 +104,11 @@ bool CellMedia::VisitMediumPieces(size_t m, const Ray& ray, float tMax,
             if (!sigma.IsBlack() && !visit({s.t0, s.t1, sigma, mid})) return false;
             continue;
         }
-        bool more = ForEachCell(ray, s.t0, s.t1, h_, [&](float t0, float t1, const Vec3& c) {
-            RGB sigma = medium.At(c).SigmaT();
-            return sigma.IsBlack() || visit({t0, t1, sigma, c});
-        });
+        bool more =
+            ForEachCell(ray, s.t0, s.t1, h_, [&](float t0, float t1, const Vec3& c) {
+                RGB sigma = medium.At(c).SigmaT();
+                return sigma.IsBlack() || visit({t0, t1, sigma, c});
+            });
         if (!more) return false;
     }
     return true;
@@ -152,7 +156,8 @@ void CellMedia::Pieces(const Ray& ray, float tMax, std::vector<Piece>* out) cons
             while (next[m] < list.size() && list[next[m]].t1 <= piece.t0) ++next[m];
             if (next[m] < list.size() && list[next[m]].t0 <= piece.t0) {
                 piece.sigma_t += list[next[m]].sigma_t;
-                if (!media_[m]->IsHomogeneous()) piece.cellCentre = list[next[m]].cellCentre;
+                if (!media_[m]->IsHomogeneous())
+                    piece.cellCentre = list[next[m]].cellCentre;
             }
         }
         if (!piece.sigma_t.IsBlack()) out->push_back(piece);
@@ -207,7 +212,8 @@ CellFlight CellMedia::SampleFreeFlight(const Ray& ray, float tMax, float uChanne
             for (size_t i = 0; i < media_.size(); ++i) {
                 const Medium& m = *media_[i];
                 if (media_.size() > 1 && !m.Bounds().Contains(x)) continue;
-                AddCoefficients(int(i), m.At(m.IsHomogeneous() ? x : p.cellCentre), &ff.mp);
+                AddCoefficients(int(i), m.At(m.IsHomogeneous() ? x : p.cellCentre),
+                                &ff.mp);
             }
             ff.pdf = double((ff.mp.sigma_t * ff.T).Average());
             return false;

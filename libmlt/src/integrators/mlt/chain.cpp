@@ -13,7 +13,8 @@ MutationSet::MutationSet(const MutationWeights& weights) {
     MLT_CHECK(total > 0);
     for (int i = 0; i < kMutationTypes; ++i) {
         probability_[size_t(i)] = std::max(0.0, weights[size_t(i)]) / total;
-        if (probability_[size_t(i)] > 0) mutations_[size_t(i)] = MakeMutation(MutationType(i));
+        if (probability_[size_t(i)] > 0)
+            mutations_[size_t(i)] = MakeMutation(MutationType(i));
     }
 }
 

@@ -27,8 +27,8 @@ void AngleRange(const MltContext& ctx, double* lo, double* hi) {
 /// w rotated by theta about a random azimuth phi.
 Vec3 Rotate(const Vec3& w, double theta, double phi) {
     Frame f = Frame::FromZ(w);
-    Vec3 local(float(std::sin(theta) * std::cos(phi)), float(std::sin(theta) * std::sin(phi)),
-               float(std::cos(theta)));
+    Vec3 local(float(std::sin(theta) * std::cos(phi)),
+               float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)));
     return Normalize(f.ToWorld(local));
 }
 
@@ -39,7 +39,8 @@ double Angle(const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-std::optional<MltPath> LightPerturbation::Propose(const Sampler& s, const MltPath& x) const {
+std::optional<MltPath> LightPerturbation::Propose(const Sampler& s,
+                                                  const MltPath& x) const {
     const int j = PerturbedVertex(x);
     if (j < 0) return std::nullopt;
     const int k = x.Vertices() - 1;
@@ -74,7 +75,8 @@ double LightPerturbation::Transition(const MltContext& ctx, const MltPath& x,
         if (!SameVertex(x.v[size_t(i)], y.v[size_t(i)])) return 0;
     if (!SameVertex(x.Eye(), y.Eye())) return 0;
     const Vertex& xj = x.v[size_t(j)];
-    double theta = Angle(DirectionTo(xj, x.v[size_t(j + 1)]), DirectionTo(xj, y.v[size_t(j + 1)]));
+    double theta =
+        Angle(DirectionTo(xj, x.v[size_t(j + 1)]), DirectionTo(xj, y.v[size_t(j + 1)]));
     double lo, hi;
     AngleRange(ctx, &lo, &hi);
     double p = PerturbationSizePdf(theta, lo, hi) / (2 * M_PI * std::sin(theta));

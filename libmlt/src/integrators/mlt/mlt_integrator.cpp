@@ -1,12 +1,12 @@
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <exception>
 #include <map>
 #include <mutex>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
 
 #include "mlt/core/error.h"
 #include "mlt/integrators/mlt.h"
@@ -119,7 +119,8 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
 /// splats, 128 KB), so that a slow segment seldom stalls the others.
 void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
     std::vector<ChainSlot> slots(size_t(job.chains));
-    const int64_t rounds = int64_t((Share(job, 0) + kRoundMutations - 1) / kRoundMutations);
+    const int64_t rounds =
+        int64_t((Share(job, 0) + kRoundMutations - 1) / kRoundMutations);
     const int64_t tasks = rounds * job.chains;
     const int64_t window = std::min<int64_t>(8 * pool.Threads(), job.chains);
     std::mutex mutex;
@@ -165,8 +166,8 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
     if (error) std::rethrow_exception(error);
 }
 
-void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double chainSeconds,
-                 int directSpp, Image* img) {
+void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
+                 double chainSeconds, int directSpp, Image* img) {
     auto& m = img->metadata;
     auto num = [](double v) {
         char buf[64];
@@ -178,7 +179,8 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double c
     m["mlt/pool_samples"] = std::to_string(bs.pool.size());
     m["mlt/chains"] = std::to_string(chains);
     m["mlt/mutations"] = std::to_string(st.mutations);
-    m["mlt/mutations_per_second"] = num(double(st.mutations) / std::max(1e-9, chainSeconds));
+    m["mlt/mutations_per_second"] =
+        num(double(st.mutations) / std::max(1e-9, chainSeconds));
     m["mlt/rejected_nan_inf"] = std::to_string(st.bad + bs.bad);
     m["mlt/direct_spp"] = std::to_string(directSpp);
     for (int t = 0; t < kMutationTypes; ++t) {
@@ -192,7 +194,8 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st, double c
 
 }  // namespace
 
-RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderControl& control) {
+RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
+                         const RenderControl& control) {
     const auto start = Clock::now();
     const RenderDesc& rd = scene.Render();
     const Camera& camera = scene.GetCamera();
@@ -222,11 +225,12 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool, const RenderContr
     const int directSpp = std::clamp(int(rd.mutationsPerPixel / 8), 16, 256);
     Image direct = RenderDirect(ctx, rd.seed, directSpp, pool, &rays);
     // Paths from emitting media, outside the chains (medium_emission.h); under a time
-    // limit at most a quarter of it (after one sample per pixel), the rest for the chains.
+    // limit at most a quarter of it (after one sample per pixel), the rest for the
+    // chains.
     MediumEmission emission =
         RenderMediumEmission(scene, rd.seed, MediumEmissionSpp(scene), pool, [&] {
-            return stop() ||
-                   (control.timeLimit > 0 && Clock::now() > start + (deadline - start) / 4);
+            return stop() || (control.timeLimit > 0 &&
+                              Clock::now() > start + (deadline - start) / 4);
         });
 
     // Under a time limit the bootstrap may use up to a third of it (a short limit would

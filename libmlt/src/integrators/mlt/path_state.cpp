@@ -1,10 +1,9 @@
 #include "mlt/integrators/mlt/path_state.h"
 
-#include "mlt/core/fault.h"
-
 #include <cmath>
 
 #include "mlt/core/error.h"
+#include "mlt/core/fault.h"
 #include "mlt/geometry/ray_caster.h"
 #include "mlt/path/measurement.h"
 
@@ -13,13 +12,14 @@ namespace mlt {
 float MltContext::PixelAngle() const {
     const Camera& c = scene.GetCamera();
     // The image spans 2 tan(fov / 2) on the plane at distance 1, over Height() pixels.
-    float tanHalfY = std::sqrt(c.ImagePlaneArea() * float(c.Height()) / float(c.Width())) / 2;
+    float tanHalfY =
+        std::sqrt(c.ImagePlaneArea() * float(c.Height()) / float(c.Width())) / 2;
     return 2 * tanHalfY / float(c.Height());
 }
 
 std::ostream& operator<<(std::ostream& os, const MltPath& x) {
-    os << "MltPath{" << x.Vertices() << " vertices, f/lum=" << x.color << " lum=" << x.luminance
-       << " raster=" << x.pRaster << "\n";
+    os << "MltPath{" << x.Vertices() << " vertices, f/lum=" << x.color
+       << " lum=" << x.luminance << " raster=" << x.pRaster << "\n";
     for (size_t i = 0; i < x.v.size(); ++i) {
         os << "  [" << i << "] " << x.v[i];
         if (i < x.T.size()) os << " T->next=" << x.T[i];
@@ -31,7 +31,6 @@ std::ostream& operator<<(std::ostream& os, const MltPath& x) {
 namespace {
 thread_local uint64_t tNonFinite = 0;
 }  // namespace
-
 
 uint64_t NonFiniteContributions() { return tNonFinite; }
 
@@ -70,7 +69,8 @@ void EvaluatePath(const Scene& scene, MltPath* x, uint64_t* bad) {
     x->pRaster = *raster;
     // A zero-length edge (a vertex repeated) is no path: f = 0, not a NaN.
     for (size_t i = 0; i + 1 < x->v.size(); ++i)
-        if (!x->v[i].infinite && !x->v[i + 1].infinite && x->v[i].p == x->v[i + 1].p) return;
+        if (!x->v[i].infinite && !x->v[i + 1].infinite && x->v[i].p == x->v[i + 1].p)
+            return;
     double f[3];
     ContributionInDouble(scene, *x, f);
     const double lum = 0.2126 * f[0] + 0.7152 * f[1] + 0.0722 * f[2];
@@ -111,9 +111,9 @@ PathDensities FullPathDensities(const Scene& scene, const MltPath& x) {
     d.pL[0] = LightOriginDensity(scene, v[0]);
     if (n >= 2) d.pL[1] = LightDensityOfNext(scene, v[0], v[1], x.T[0]);
     for (int i = 2; i < n - 1; ++i)
-        d.pL[size_t(i)] = WalkDensity(scene, v[size_t(i - 1)], v[size_t(i - 2)],
-                                      v[size_t(i)], x.T[size_t(i - 1)],
-                                      TransportMode::Importance);
+        d.pL[size_t(i)] =
+            WalkDensity(scene, v[size_t(i - 1)], v[size_t(i - 2)], v[size_t(i)],
+                        x.T[size_t(i - 1)], TransportMode::Importance);
     d.pL[size_t(n - 1)] = 0;  // the pinhole cannot be hit
     // Eye side: the pinhole, a camera ray for a uniform raster point, then scattering.
     d.pE[size_t(n - 1)] = 1;
@@ -121,14 +121,16 @@ PathDensities FullPathDensities(const Scene& scene, const MltPath& x) {
         d.pE[size_t(n - 2)] = PdfTo(scene, v[size_t(n - 1)], nullptr, v[size_t(n - 2)],
                                     x.T[size_t(n - 2)], TransportMode::Radiance);
     for (int i = n - 3; i >= 0; --i)
-        d.pE[size_t(i)] = WalkDensity(scene, v[size_t(i + 1)], v[size_t(i + 2)], v[size_t(i)],
-                                      x.T[size_t(i)], TransportMode::Radiance);
+        d.pE[size_t(i)] =
+            WalkDensity(scene, v[size_t(i + 1)], v[size_t(i + 2)], v[size_t(i)],
+                        x.T[size_t(i)], TransportMode::Radiance);
     return d;
 }
 
 bool SameVertex(const Vertex& a, const Vertex& b) {
     if (a.infinite || b.infinite)
-        return a.infinite == b.infinite && a.wInf == b.wInf && a.lightIndex == b.lightIndex;
+        return a.infinite == b.infinite && a.wInf == b.wInf &&
+               a.lightIndex == b.lightIndex;
     return a.p == b.p && a.IsOnSurface() == b.IsOnSurface() &&
            (a.type == VertexType::Camera) == (b.type == VertexType::Camera);
 }

@@ -61,7 +61,8 @@ std::optional<Vertex> RetraceVertex(const Sampler& s, const Vertex& from, const 
 }  // namespace
 
 std::optional<Retraced> Retrace(const Sampler& s, const Vertex& origin, Vec3 w,
-                                const std::vector<RetraceStep>& steps, TransportMode mode) {
+                                const std::vector<RetraceStep>& steps,
+                                TransportMode mode) {
     Retraced out;
     out.v.reserve(steps.size());
     for (size_t i = 0; i < steps.size(); ++i) {
@@ -114,7 +115,8 @@ std::vector<RetraceStep> RetraceSteps(const MltPath& x, int first, int last, int
         st.pattern = &v;
         const Vertex& prev = x.v[size_t(i - step)];
         if (v.delta)
-            st.reflect = Reflects(v, DirectionTo(v, prev), DirectionTo(v, x.v[size_t(i + step)]));
+            st.reflect =
+                Reflects(v, DirectionTo(v, prev), DirectionTo(v, x.v[size_t(i + step)]));
         if (v.type == VertexType::Medium) st.distance = Distance(prev.p, v.p);
         steps.push_back(st);
         if (i == last) break;

@@ -13,11 +13,12 @@ bool PropagationPerturbation::Applies(const MltPath& x) {
 }
 
 double PropagationPerturbation::Scale(const MltContext& ctx, const MltPath& x) {
-    return double(ctx.PixelAngle()) * Distance(x.v[size_t(x.Vertices() - 2)].p, x.Eye().p);
+    return double(ctx.PixelAngle()) *
+           Distance(x.v[size_t(x.Vertices() - 2)].p, x.Eye().p);
 }
 
 std::optional<MltPath> PropagationPerturbation::Propose(const Sampler& s,
-                                                         const MltPath& x) const {
+                                                        const MltPath& x) const {
     if (!Applies(x)) return std::nullopt;
     const int k = x.Vertices() - 1;
     const Vertex& from = x.v[size_t(k - 2)];
@@ -25,8 +26,8 @@ std::optional<MltPath> PropagationPerturbation::Propose(const Sampler& s,
     const Vertex& eye = x.Eye();
     const Vec3 u = Normalize(old.p - from.p);
     const double r = Distance(old.p, from.p), scale = Scale(s.ctx, x);
-    double D = SamplePerturbationSize(scale * s.ctx.settings.dmin, scale * s.ctx.settings.dmax,
-                                      s.rng.Uniform());
+    double D = SamplePerturbationSize(scale * s.ctx.settings.dmin,
+                                      scale * s.ctx.settings.dmax, s.rng.Uniform());
     const double rNew = s.rng.Uniform() < 0.5f ? r - D : r + D;
     if (!(rNew > 0)) return std::nullopt;
     const Vec3 p = from.p + u * float(rNew);
@@ -62,8 +63,9 @@ double PropagationPerturbation::Transition(const MltContext& ctx, const MltPath&
     const float slack = 1e-5f * (MaxComponent(Abs(from)) + float(ry)) + 1e-30f;
     if (!(Dot(dx, dy) > 0) || Length(dx * float(ry / rx) - dy) > slack) return 0;
     const double scale = Scale(ctx, x);
-    const double q = 0.5 * PerturbationSizePdf(std::abs(ry - rx), scale * ctx.settings.dmin,
-                                               scale * ctx.settings.dmax);
+    const double q =
+        0.5 * PerturbationSizePdf(std::abs(ry - rx), scale * ctx.settings.dmin,
+                                  scale * ctx.settings.dmax);
     return q / (ry * ry);
 }
 

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "mlt/core/fault.h"
-
 #include "mlt/integrators/mlt/perturbation.h"
 
 namespace mlt {
@@ -23,7 +22,8 @@ int SensorPerturbation::ReconnectionVertex(const MltPath& x) {
 namespace {
 
 /// y from x and the retraced section x_k-1 .. x_j (in trace order, from the eye).
-std::optional<MltPath> Assemble(const Sampler& s, const MltPath& x, int j, const Retraced& r) {
+std::optional<MltPath> Assemble(const Sampler& s, const MltPath& x, int j,
+                                const Retraced& r) {
     const int k = x.Vertices() - 1;
     MltPath y;
     y.v.assign(x.v.begin(), x.v.begin() + j);
@@ -45,7 +45,8 @@ std::optional<MltPath> Assemble(const Sampler& s, const MltPath& x, int j, const
 
 }  // namespace
 
-std::optional<MltPath> SensorPerturbation::Propose(const Sampler& s, const MltPath& x) const {
+std::optional<MltPath> SensorPerturbation::Propose(const Sampler& s,
+                                                   const MltPath& x) const {
     const int j = ReconnectionVertex(x);
     if (j < 0) return std::nullopt;
     const int k = x.Vertices() - 1;
@@ -53,7 +54,8 @@ std::optional<MltPath> SensorPerturbation::Propose(const Sampler& s, const MltPa
     const Camera& camera = s.ctx.scene.GetCamera();
     double D = SamplePerturbationSize(st.dmin, st.dmax, s.rng.Uniform());
     double phi = 2 * M_PI * double(s.rng.Uniform());
-    Vec2 raster(float(x.pRaster.x + D * std::cos(phi)), float(x.pRaster.y + D * std::sin(phi)));
+    Vec2 raster(float(x.pRaster.x + D * std::cos(phi)),
+                float(x.pRaster.y + D * std::sin(phi)));
     if (!(raster.x >= 0 && raster.x < camera.Width() && raster.y >= 0 &&
           raster.y < camera.Height()))
         return std::nullopt;
@@ -71,12 +73,15 @@ double SensorPerturbation::Transition(const MltContext& ctx, const MltPath& x,
     for (int i = 0; i < j; ++i)
         if (!SameVertex(x.v[size_t(i)], y.v[size_t(i)])) return 0;
     const Camera& camera = ctx.scene.GetCamera();
-    const double dx = double(y.pRaster.x) - x.pRaster.x, dy = double(y.pRaster.y) - x.pRaster.y;
+    const double dx = double(y.pRaster.x) - x.pRaster.x,
+                 dy = double(y.pRaster.y) - x.pRaster.y;
     const double D = std::sqrt(dx * dx + dy * dy);
-    const double q = PerturbationSizePdf(D, ctx.settings.dmin, ctx.settings.dmax) / (2 * M_PI * D);
+    const double q =
+        PerturbationSizePdf(D, ctx.settings.dmin, ctx.settings.dmax) / (2 * M_PI * D);
     if (!(q > 0)) return 0;
-    double pixelsPerSteradian = double(camera.Width()) * camera.Height() *
-                                camera.DirectionPdf(DirectionTo(y.Eye(), y.v[size_t(k - 1)]));
+    double pixelsPerSteradian =
+        double(camera.Width()) * camera.Height() *
+        camera.DirectionPdf(DirectionTo(y.Eye(), y.v[size_t(k - 1)]));
     if (FaultActive(Fault::SensorJacobian)) pixelsPerSteradian = 1;
     return q * pixelsPerSteradian * GeometricDensity(y.v, k - 1, j, -1);
 }

@@ -16,7 +16,8 @@ void SplatBuffer::Add(Vec2 p, const RGB& v) {
         dense_[3 * i + 2] += double(v.b);
         return;
     }
-    if ((list_.size() + 1) * sizeof(Entry) > 3 * sizeof(double) * size_t(width_) * size_t(height_)) {
+    if ((list_.size() + 1) * sizeof(Entry) >
+        3 * sizeof(double) * size_t(width_) * size_t(height_)) {
         MakeDense();
         Add(p, v);
         return;

@@ -19,7 +19,8 @@ Vertex EscapeVertex(const Scene& scene, const Vec3& from, const Vec3& w) {
 
 }  // namespace
 
-std::optional<Hop> Propagate(const Sampler& s, const Vertex& from, const Vec3& w, bool escape) {
+std::optional<Hop> Propagate(const Sampler& s, const Vertex& from, const Vec3& w,
+                             bool escape) {
     const Scene& scene = s.ctx.scene;
     ++s.rays;
     Ray ray = LengthSquared(from.ng) > 0 ? SpawnRay(from.p, from.ng, w) : Ray(from.p, w);
@@ -28,7 +29,8 @@ std::optional<Hop> Propagate(const Sampler& s, const Vertex& from, const Vec3& w
     // transmittance is the model's T(from, next) (CellMedia::Transmittance).
     float tHit = si ? Distance(from.p, si->p) : kInfinity;
     float uChannel = s.rng.Uniform(), uDistance = s.rng.Uniform();
-    RGB prefix = from.infinite ? s.ctx.media.OpticalDepth(Ray(from.p, -w), kInfinity) : RGB(0);
+    RGB prefix =
+        from.infinite ? s.ctx.media.OpticalDepth(Ray(from.p, -w), kInfinity) : RGB(0);
     CellFlight ff =
         s.ctx.media.SampleFreeFlight(Ray(from.p, w), tHit, uChannel, uDistance, prefix);
     if (!(ff.pdf > 0)) return std::nullopt;
@@ -61,7 +63,8 @@ std::optional<ScatterSample> ScatterAt(const Sampler& s, Vertex* v, const Vec3& 
     Vec2 u = s.rng.Uniform2();
     ScatterSample out;
     if (v->type == VertexType::Medium) {
-        std::optional<MediumScatter> ms = s.ctx.scene.Media().SampleScatter(v->mp, wo, uc, u);
+        std::optional<MediumScatter> ms =
+            s.ctx.scene.Media().SampleScatter(v->mp, wo, uc, u);
         if (!ms) return std::nullopt;
         out.wi = ms->wi;
         out.weight = ms->f / ms->pdf;
@@ -86,7 +89,8 @@ std::optional<LightStart> SampleLightStart(const Sampler& s) {
     if (choice.index < 0 || !(choice.pmf > 0)) return std::nullopt;
     const Light& light = *scene.Lights()[size_t(choice.index)];
     std::optional<LightLeSample> le = light.SampleLe(uPos, uDir, uc);
-    if (!le || !(le->pdfPos > 0) || !(le->pdfDir > 0) || le->L.IsBlack()) return std::nullopt;
+    if (!le || !(le->pdfPos > 0) || !(le->pdfDir > 0) || le->L.IsBlack())
+        return std::nullopt;
     LightStart ls;
     ls.v.type = VertexType::Light;
     ls.v.p = le->ray.o;
@@ -123,15 +127,17 @@ std::optional<Vec3> FirstDirection(const Sampler& s, Vertex* start, const Vertex
         return w;
     }
     if (!prev) return std::nullopt;
-    std::optional<ScatterSample> sc = ScatterAt(s, start, DirectionTo(*start, *prev), mode);
+    std::optional<ScatterSample> sc =
+        ScatterAt(s, start, DirectionTo(*start, *prev), mode);
     if (!sc) return std::nullopt;
     return sc->wi;
 }
 
 }  // namespace
 
-bool WalkAlong(const Sampler& s, const Vertex& from, Vec3 w, int count, TransportMode mode,
-               std::vector<Vertex>* out, std::vector<RGB>* edgeT, bool escapeLast) {
+bool WalkAlong(const Sampler& s, const Vertex& from, Vec3 w, int count,
+               TransportMode mode, std::vector<Vertex>* out, std::vector<RGB>* edgeT,
+               bool escapeLast) {
     const Vertex* at = &from;
     for (int i = 0; i < count; ++i) {
         const bool last = i + 1 == count;

@@ -28,10 +28,10 @@
 namespace mlt {
 
 struct Bootstrap {
-    double b = 0;            ///< estimate of the image power (mean luminance, chains' part)
-    uint64_t samples = 0;    ///< bootstrap samples taken
+    double b = 0;          ///< estimate of the image power (mean luminance, chains' part)
+    uint64_t samples = 0;  ///< bootstrap samples taken
     uint64_t rays = 0;
-    uint64_t bad = 0;        ///< NaN or infinite contributions left out
+    uint64_t bad = 0;            ///< NaN or infinite contributions left out
     std::vector<uint32_t> pool;  ///< the samples with a positive weight, in order
     std::vector<double> cdf;     ///< running sums of their weights
 };
@@ -48,8 +48,8 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
 struct StrategyResult {
     int s, t;
     int infiniteLight;  ///< s = 0 on an escaped camera vertex: which light; else -1
-    RGB L;          ///< f / p (Russian roulette included)
-    double weight;  ///< power-heuristic MIS weight
+    RGB L;              ///< f / p (Russian roulette included)
+    double weight;      ///< power-heuristic MIS weight
 };
 std::vector<StrategyResult> BootstrapSample(const MltContext& ctx, uint64_t seed,
                                             uint64_t sample, uint64_t* rays);
@@ -63,8 +63,8 @@ std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
 /// A chain's first path: a pool sample chosen in proportion to its weight by u1 in
 /// [0, 1), then one of its strategies in proportion to weight by u2. Empty only if the
 /// pool is empty.
-std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs, uint64_t seed,
-                                 double u1, double u2, uint64_t* rays);
+std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs,
+                                 uint64_t seed, double u1, double u2, uint64_t* rays);
 
 /// The weight of one strategy in b and in the pool: MIS weight * luminance(f / p); 0
 /// for a non-finite or non-positive one.

@@ -35,7 +35,7 @@ struct CellFlight {
     RGB T{1};                ///< transmittance from the ray origin to t
     /// Density of t (scattered: avg(sigma_t T)), or the probability avg(T) of passing.
     double pdf = 1;
-    MediumPoint mp;          ///< coefficients of the interaction's cell
+    MediumPoint mp;  ///< coefficients of the interaction's cell
 };
 
 class CellMedia {
@@ -61,8 +61,8 @@ public:
     /// crossed before the ray origin (light from infinity entering at an emission
     /// disk): a collision there is no interaction at all (scattered false, pdf 0),
     /// and T and pdf include it.
-    CellFlight SampleFreeFlight(const Ray& ray, float tMax, float uChannel, float uDistance,
-                                const RGB& prefixDepth = RGB(0)) const;
+    CellFlight SampleFreeFlight(const Ray& ray, float tMax, float uChannel,
+                                float uDistance, const RGB& prefixDepth = RGB(0)) const;
 
     /// A piece of a ray on which the total sigma_t is constant.
     struct Piece {

@@ -44,7 +44,7 @@ struct MutationCounts {
 struct ChainStats {
     std::array<MutationCounts, kMutationTypes> byType{};
     uint64_t mutations = 0;
-    uint64_t bad = 0;   ///< NaN or infinite contributions rejected
+    uint64_t bad = 0;  ///< NaN or infinite contributions rejected
     uint64_t rays = 0;
     void Add(const ChainStats& o);
 };

@@ -24,7 +24,6 @@
 
 namespace mlt {
 
-
 struct Proposal {
     MltPath y;
     double transitionForward = 0;  ///< T(x -> y)

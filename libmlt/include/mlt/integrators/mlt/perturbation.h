@@ -49,7 +49,8 @@ struct Retraced {
 /// reproduced (another kind of surface, a surface before a medium vertex's distance,
 /// a medium vertex outside the media, a lobe that no longer exists).
 std::optional<Retraced> Retrace(const Sampler& s, const Vertex& origin, Vec3 w,
-                                const std::vector<RetraceStep>& steps, TransportMode mode);
+                                const std::vector<RetraceStep>& steps,
+                                TransportMode mode);
 
 /// prod over the vertices v[first], v[first + step], ..., v[last] of |cos| / d^2 at
 /// each, d the distance from its predecessor v[i - step] (step = +1 or -1).

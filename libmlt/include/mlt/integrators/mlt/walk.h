@@ -15,9 +15,9 @@ namespace mlt {
 
 /// The next interaction from `from` along the unit direction `w`.
 struct Hop {
-    Vertex v;       ///< the new vertex (type, position, coefficients, BSDF)
-    RGB T;          ///< transmittance of the edge from `from`
-    double pdf = 0; ///< propagation density (medium) or probability (surface)
+    Vertex v;        ///< the new vertex (type, position, coefficients, BSDF)
+    RGB T;           ///< transmittance of the edge from `from`
+    double pdf = 0;  ///< propagation density (medium) or probability (surface)
 };
 /// Propagation event: traces the ray and samples a free flight before the surface it
 /// hits. A ray that leaves the scene gives, with `escape` and when the scene has
@@ -47,12 +47,12 @@ std::optional<ScatterSample> ScatterAt(const Sampler& s, Vertex* v, const Vec3& 
 /// A light vertex sampled as light subpaths start: a light chosen in proportion to
 /// power, a point and an emitted direction (Light::SampleLe). Draws six numbers.
 struct LightStart {
-    Vertex v;        ///< at infinity for infinite lights (p on the emission disk)
-    Vec3 w;          ///< emitted unit direction
-    RGB Le;          ///< what the light emits along w
-    double pmf;      ///< probability of the light
-    double pdfPos;   ///< light pmf times the area density of the point (disk point)
-    double pdfDir;   ///< solid-angle density of w
+    Vertex v;       ///< at infinity for infinite lights (p on the emission disk)
+    Vec3 w;         ///< emitted unit direction
+    RGB Le;         ///< what the light emits along w
+    double pmf;     ///< probability of the light
+    double pdfPos;  ///< light pmf times the area density of the point (disk point)
+    double pdfDir;  ///< solid-angle density of w
     /// LightOriginDensity of v: pmf * pdfPos, or pmf * pdfDir at infinity.
     double OriginDensity() const;
 };
@@ -65,8 +65,9 @@ Vec2 SampleRaster(const Sampler& s);
 /// events, with a scattering event at each new vertex but the last. Appends as
 /// ExtendWalk does. With `escapeLast`, the last propagation may leave the scene: its
 /// vertex is then at infinity, with an infinite light assigned (AssignInfiniteLight).
-bool WalkAlong(const Sampler& s, const Vertex& from, Vec3 w, int count, TransportMode mode,
-               std::vector<Vertex>* out, std::vector<RGB>* edgeT, bool escapeLast = false);
+bool WalkAlong(const Sampler& s, const Vertex& from, Vec3 w, int count,
+               TransportMode mode, std::vector<Vertex>* out, std::vector<RGB>* edgeT,
+               bool escapeLast = false);
 
 /// Extends a walk from `start` by exactly `count` vertices (no Russian roulette):
 /// `start` is the eye (a camera ray for a uniform raster point), or a surface or
