@@ -215,16 +215,16 @@ const char* kMirror = R"({
                "bounds": { "min": [-2, 0, -1], "max": [2, 2, 2] } } ]
 })";
 
-/// A path with a floor vertex and a mirror vertex (indices `floor`, `mirror`).
-MltPath MirrorPath(const MltContext& ctx, int floor, int mirror) {
-    for (const MltPath& x : test::BootstrapPaths(ctx, 3000, test::Seed(9)))
+/// A path with a floor vertex and a mirror vertex (indices `floor`, `mirror`), from up
+/// to 10000 bootstrap paths (3000 found none for one seed set in ten).
+std::optional<MltPath> MirrorPath(const MltContext& ctx, int floor, int mirror) {
+    for (const MltPath& x : test::BootstrapPaths(ctx, 10000, test::Seed(9)))
         if (x.Vertices() == 4 && x.v[size_t(floor)].ng.y > 0.5f &&
             x.v[size_t(mirror)].delta) {
             Vec2 p = x.pRaster;
             if (p.x > 16 && p.x < 48 && p.y > 12 && p.y < 36) return x;
         }
-    ADD_FAILURE() << "no such path";
-    return {};
+    return std::nullopt;
 }
 
 /// x with its floor vertex moved to D = (u, 0, v) and the mirror vertex where the path
@@ -259,7 +259,9 @@ std::optional<MltPath> ViaMirror(const MltContext& ctx, const MltPath& x, int fl
 
 void CheckViaMirror(const Mutation& m, int floor, int mirror, int end) {
     test::MltFixture fx = test::MakeMltFixture(kMirror);
-    MltPath x = MirrorPath(*fx.ctx, floor, mirror);
+    std::optional<MltPath> found = MirrorPath(*fx.ctx, floor, mirror);
+    ASSERT_TRUE(found) << "no path with a floor and a mirror vertex";
+    const MltPath& x = *found;
     const Vec3 c = x.v[size_t(floor)].p;
     const double d = Distance(x.v[size_t(end)].p, x.v[size_t(mirror)].p) +
                      Distance(x.v[size_t(mirror)].p, c);

@@ -208,11 +208,14 @@ TEST(MltRefraction, DetailedBalanceWithAnIndependentF) {
             "bidirectional (fresh paths) %d pairs, worst %.2g\n",
             end, light.pairs, light.worst, bidir.pairs, bidir.worst);
         // Float rounding of directions from positions (Fresnel, cosines) only; a wrong
-        // measure at a refraction (J = 1.2 to 3 here) or a stray J is far beyond.
+        // measure at a refraction (J = 1.2 to 3 here) or a stray J is far beyond (0.48
+        // to 1.5 with MLT_TEST_FAULT=refraction-jacobian). Over ten fresh seed sets the
+        // worst pair reached 6.8e-3 (grazing rays into ior 2.4): the bound is 2e-2, the
+        // 2e-3 first set here held only for the committed seed.
         EXPECT_GT(light.pairs, 500) << end;
         EXPECT_GT(bidir.pairs, 30) << end;
-        EXPECT_LT(light.worst, 2e-3) << end;
-        EXPECT_LT(bidir.worst, 2e-3) << end;
+        EXPECT_LT(light.worst, 2e-2) << end;
+        EXPECT_LT(bidir.worst, 2e-2) << end;
     }
 }
 
