@@ -46,3 +46,8 @@ if(TARGET mlt_unit_tests)
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(unit.scale.SceneParser PROPERTIES TIMEOUT 20 LABELS unit)
 endif()
+
+# The input fuzzer (test/fuzz): a program, not a test case; scripts/sanitize.sh runs it
+# against the sanitizer build.
+add_executable(mlt-fuzz-inputs fuzz/fuzz_inputs.cpp)
+target_link_libraries(mlt-fuzz-inputs PRIVATE mlt_test_support)
