@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Calibration of the statistical tests (test/support/stat_rule.h).
 #
-#   scripts/stat-sweep.sh [-n RUNS] [-R REGEX] [-j JOBS]   rerun the statistical tests
-#       with RUNS fresh seed sets (MLT_TEST_SEED=1..RUNS) and report, per test, the
-#       failures observed against the stated rate (2e-6 per test).
+#   scripts/stat-sweep.sh [-n RUNS] [--from K] [-R REGEX] [-j JOBS]   rerun the
+#       statistical tests with RUNS fresh seed sets (MLT_TEST_SEED=K..K+RUNS-1, K = 1 by
+#       default) and report, per test, the failures observed against the stated rate
+#       (2e-6 per test); --report adds up every seed set run so far.
 #   scripts/stat-sweep.sh --fault NAME [-R REGEX]           run them once with a
 #       deliberate error switched in (MLT_TEST_FAULT; names in libmlt/core/fault.h) and
 #       list the tests that catch it.
@@ -17,6 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${MLT_BUILD_DIR:-build}
 runs=50
+from=1
 regex=""
 fault=""
 report=0
@@ -24,6 +26,7 @@ jobs=$(nproc)
 while [ $# -gt 0 ]; do
   case "$1" in
     -n) runs=$2; shift 2 ;;
+    --from) from=$2; shift 2 ;;
     -R) regex=$2; shift 2 ;;
     -j) jobs=$2; shift 2 ;;
     --fault) fault=$2; shift 2 ;;
@@ -58,12 +61,12 @@ elif [ -n "$fault" ]; then
   MLT_TEST_FAULT=$fault run_pass "fault-$fault"
   tags=("fault-$fault")
 else
-  rm -f "$out"/seed-*
+  [ "$from" = 1 ] && rm -f "$out"/seed-*
   tags=()
-  for k in $(seq 1 "$runs"); do
+  for k in $(seq "$from" $((from + runs - 1))); do
     MLT_TEST_SEED=$k run_pass "seed-$k"
     tags+=("seed-$k")
-    echo "seed set $k of $runs done" >&2
+    echo "seed set $k done" >&2
   done
 fi
 
