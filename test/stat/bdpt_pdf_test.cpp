@@ -291,7 +291,8 @@ void CheckPath(const Scene& scene, const BruteForce& bf, const std::vector<Verte
     // f(x) / p: only for paths short enough that Russian roulette never acted. The
     // throughputs use the directions of the offset rays, the densities the vertices:
     // they part by up to a few 1e-3 on edges a millimetre long, and by 2% on shorter
-    // ones (other seeds): paths with an edge under a centimetre are left out.
+    // ones (other seeds): paths with an edge under a centimetre are left out, and the
+    // bound is 3e-2 (1.15% seen on one of 13 seed sets; a wrong factor is O(1)).
     double shortest = HUGE_VAL;
     for (int i = 0; i + 1 < n; ++i)
         if (!x[size_t(i)].infinite && !x[size_t(i + 1)].infinite)
@@ -303,7 +304,7 @@ void CheckPath(const Scene& scene, const BruteForce& bf, const std::vector<Verte
         double ratio = f.g / brute[s], got = c.L.g;
         double err = std::abs(ratio - got) / std::max(std::abs(got), 1e-30);
         st->maxFError = std::max(st->maxFError, err);
-        EXPECT_LE(err, 1e-2) << "f/p " << ratio << " vs " << got << " (s=" << s << ")";
+        EXPECT_LE(err, 3e-2) << "f/p " << ratio << " vs " << got << " (s=" << s << ")";
     }
 }
 

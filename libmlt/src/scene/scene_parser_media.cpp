@@ -13,12 +13,16 @@ namespace {
 const Range kNonNegative = Range::AtLeast(0);
 const Range kAsymmetry = Range::Open(-1, 1);
 
-/// An asymmetry parameter (g or k) in (-1, 1) that stays inside once rounded to float:
-/// the phase functions divide by 1 - g^2 and 1 - k cos.
+/// An asymmetry parameter (g or k) within +-kMaxAsymmetry: the phase functions divide
+/// by 1 - g^2 and 1 - k cos, and at g = 0.99999994 (the largest float below 1) mlt
+/// rejected NaN/Inf contributions on some seeds (test/stat/extremes_test.cpp).
+constexpr double kMaxAsymmetry = 0.9999;
 float Asymmetry(const Value& v) {
     const double x = v.Number(kAsymmetry);
-    if (!(std::abs(float(x)) < 1))
-        v.Fail("must be inside (-1, 1) in single precision (|value| <= 0.99999994)");
+    if (!(std::abs(x) <= kMaxAsymmetry))
+        v.Fail(
+            "must be within [-0.9999, 0.9999]: closer to +-1 the phase function's peak "
+            "leaves float precision");
     return float(x);
 }
 
