@@ -48,8 +48,8 @@ void ContributionInDouble(const Scene& scene, const MltPath& x, double f[3]) {
     auto times = [f](const RGB& g) {
         for (int c = 0; c < 3; ++c) f[c] *= double(g[c]);
     };
+    const bool dropT = FaultActive(Fault::MltTransmittance);  // test-only, read once
     for (size_t i = 0; i < k && (f[0] > 0 || f[1] > 0 || f[2] > 0); ++i) {
-        const bool dropT = FaultActive(Fault::MltTransmittance);
         times(EdgeFactor(v[i], v[i + 1], dropT ? RGB(1) : x.T[i]));
         if (i > 0) times(ScatterFactor(scene, v[i], v[i - 1], v[i + 1]));
     }
