@@ -7,14 +7,12 @@
 // - f(x) / p_s(x) of a replayed path (path/measurement.h with the cell model) equals the
 //   strategy's unweighted contribution on paths too short for Russian roulette;
 // - replaying a sample reproduces the same path value;
-// - the cell model's transmittance is symmetric, exact for homogeneous media, and its
-//   free flights have the density it states (histogram);
 // - b plus the directly seen emitters equals the image mean of bdpt (Welch t over 80
 //   rounds of b and 24 bdpt runs), a budget that resolves 2%;
 // - b's per-sample variance equals bdpt's per-sample variance of the image mean (Welch
 //   t over 32 batch variances each: robust to the heavy tail of per-sample values).
-// False-alarm rate: 2e-6 per statistical test (one comparison each; the chi-square of
-// free flights at kCaseFalseAlarm); the other cases are identities, not tests.
+// False-alarm rate: 2e-6 per statistical test (one comparison each); the other cases
+// are identities, not tests. The cell model itself: test/stat/cell_media_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -106,61 +104,6 @@ TEST(MltBootstrap, ReplayReproducesThePathValue) {
             EXPECT_EQ(a->Vertices(), b->Vertices());
         }
     }
-}
-
-TEST(MltCellMedia, TransmittanceIsSymmetricAndExactWhenHomogeneous) {
-    std::string dir = test::TempDir("mlt-cells");
-    test::MltFixture vdb =
-        test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
-    test::MltFixture fog =
-        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 8, 8, ""));
-    Rng rng(test::Seed(3));
-    double worst = 0;
-    for (int i = 0; i < 2000; ++i) {
-        Vec3 a(rng.Uniform() * 2 - 1, rng.Uniform() * 2, rng.Uniform() * 2 - 1);
-        Vec3 b(rng.Uniform() * 2 - 1, rng.Uniform() * 2, rng.Uniform() * 2 - 1);
-        RGB ab = vdb.media->Transmittance(a, b), ba = vdb.media->Transmittance(b, a);
-        for (int c = 0; c < 3; ++c) worst = std::max(worst, RelDiff(ab[c], ba[c]));
-        // The fog fills the box: closed form along the part inside it (all of it here).
-        RGB T = fog.media->Transmittance(a, b);
-        float d = Distance(a, b);
-        RGB sigma_t(0.37f, 0.33f, 0.29f);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(T[c], std::exp(-sigma_t[c] * d), 1e-5f);
-    }
-    EXPECT_LT(worst, 1e-4);
-}
-
-TEST(MltCellMedia, FreeFlightsHaveTheStatedDensity) {
-    std::string dir = test::TempDir("mlt-cells-flight");
-    test::MltFixture fx =
-        test::MakeMltFixture(test::Sized(test::VdbBoxScene(dir), 8, 8, ""), dir);
-    // A ray through the blob's centre; distances histogrammed against avg(sigma_t T),
-    // with the probability of passing tMax as its own bin.
-    Ray ray(Vec3(-0.6f, 1.0f, -0.3f), Normalize(Vec3(1, 0.15f, 0.1f)));
-    const float tMax = 1.6f;
-    const int bins = 40, n = 400000;
-    std::vector<double> observed(bins + 1, 0), expected(bins + 1, 0);
-    Rng rng(test::Seed(17));
-    for (int i = 0; i < n; ++i) {
-        CellFlight ff =
-            fx.media->SampleFreeFlight(ray, tMax, rng.Uniform(), rng.Uniform());
-        observed[ff.scattered ? std::min(bins - 1, int(ff.t / tMax * bins)) : bins] += 1;
-    }
-    // Expected: integrate the stated density over each bin (fine midpoint rule).
-    const int sub = 400;
-    for (int b = 0; b < bins; ++b) {
-        for (int j = 0; j < sub; ++j) {
-            float t = (b + (j + 0.5f) / sub) * tMax / bins;
-            Vec3 p = ray(t);
-            RGB T = fx.media->Transmittance(ray.o, p);
-            expected[b] +=
-                double((fx.media->At(p).sigma_t * T).Average()) * tMax / bins / sub * n;
-        }
-    }
-    expected[bins] = double(fx.media->Transmittance(ray.o, ray(tMax)).Average()) * n;
-    test::Chi2Result chi =
-        test::Chi2FromCounts(observed, expected, test::kCaseFalseAlarm);
-    EXPECT_TRUE(chi.Passed()) << chi.details;
 }
 
 TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {

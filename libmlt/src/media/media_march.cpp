@@ -2,22 +2,14 @@
 #include <cmath>
 
 #include "mlt/media/media_set.h"
+#include "optical_depth.h"
 
 namespace mlt {
 namespace {
 
-RGB ExpNeg(const RGB& tau) {
-    return {std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b)};
-}
-
-constexpr float kOpaqueDepth = 104;  // e^-104 is below the smallest float
-
-/// sigma * length per channel, zero where sigma is zero (also for an infinite length).
-RGB Depth(const RGB& sigma, float length) {
-    RGB d;
-    for (int k = 0; k < 3; ++k) d[k] = sigma[k] > 0 ? sigma[k] * length : 0.0f;
-    return d;
-}
+using optical::Depth;
+using optical::ExpNeg;
+using optical::kOpaqueDepth;
 
 float Exponential(Rng& rng) { return -std::log1p(-rng.Uniform()); }
 

@@ -48,20 +48,25 @@ MediaSet::MediaSet(std::vector<MediumPtr> media, const MarchSettings& settings)
     for (const MediumPtr& m : media_) {
         minVoxel_ = std::min(minVoxel_, m->VoxelSize());
         anyEmits_ = anyEmits_ || m->Emits();
+        if (m->IsHomogeneous()) homogeneous_ |= 1u << (&m - media_.data());
     }
 }
 
-MediumPoint MediaSet::Evaluate(const Vec3& p, uint32_t mask) const {
+void MediumPoint::Add(int i, const MediumCoefficients& c) {
+    sigma_t += c.SigmaT();
+    Le += c.Le;
+    if (!c.sigma_s.IsBlack() && count < kMaxMedia) {
+        medium[count] = i;
+        sigma_s[count++] = c.sigma_s;
+    }
+}
+
+MediumPoint MediaSet::Evaluate(const Vec3& p, const Vec3& gridPoint,
+                               uint32_t mask) const {
     MediumPoint mp;
     for (uint32_t bits = mask; bits; bits &= bits - 1) {
         int i = __builtin_ctz(bits);
-        MediumCoefficients c = media_[i]->At(p);
-        mp.sigma_t += c.SigmaT();
-        mp.Le += c.Le;
-        if (!c.sigma_s.IsBlack() && mp.count < MediumPoint::kMaxMedia) {
-            mp.medium[mp.count] = i;
-            mp.sigma_s[mp.count++] = c.sigma_s;
-        }
+        mp.Add(i, media_[i]->At(PointFor(i, p, gridPoint)));
     }
     return mp;
 }
@@ -74,12 +79,23 @@ RGB MediaSet::SigmaT(const Vec3& p, uint32_t mask) const {
     return sigma_t;
 }
 
-MediumPoint MediaSet::At(const Vec3& p) const {
+RGB MediaSet::SigmaT(const Vec3& p, const Vec3& gridPoint, uint32_t mask) const {
+    RGB sigma_t(0);
+    for (uint32_t bits = mask; bits; bits &= bits - 1) {
+        int i = __builtin_ctz(bits);
+        sigma_t += media_[i]->At(PointFor(i, p, gridPoint)).SigmaT();
+    }
+    return sigma_t;
+}
+
+uint32_t MediaSet::MaskAt(const Vec3& p) const {
     uint32_t mask = 0;
     for (size_t i = 0; i < media_.size(); ++i)
         if (media_[i]->Bounds().Contains(p)) mask |= 1u << i;
-    return Evaluate(p, mask);
+    return mask;
 }
+
+MediumPoint MediaSet::At(const Vec3& p) const { return Evaluate(p, MaskAt(p)); }
 
 // Spans of all media, made disjoint: a sweep over the span end points in which each
 // piece carries the media covering it and the sum of their majorants.

@@ -16,7 +16,7 @@
 ///    emission may use a quarter of it and the bootstrap a third, and the scale uses
 ///    the mutations done. The implementation: integrators/mlt/mlt_integrator.cpp.
 ///
-/// The media are the cell model of integrators/mlt/cell_media.h (exact densities).
+/// The media are the cell model of media/cell_media.h (exact densities).
 /// Lights: area, point, spot, sun and environment; emitting media outside the chains
 /// (integrators/mlt/medium_emission.h). docs/mlt.md has the whole story.
 /// The statistics of the run (b, chains, mutations per second, acceptance per mutation

@@ -51,6 +51,9 @@ struct MediumPoint {
     RGB sigma_s[kMaxMedia];
     RGB sigma_t;  ///< total over the media
     RGB Le;       ///< total emission (radiance per unit length)
+
+    /// Adds medium i's coefficients (media beyond kMaxMedia still count in the totals).
+    void Add(int i, const MediumCoefficients& c);
 };
 
 /// Outcome of sampling the distance to the next interaction in [0, tMax].
@@ -91,6 +94,14 @@ public:
     RGB Transmittance(const Ray& ray, float tMax, Rng& rng) const;
     /// The media and their coefficients at `p` (world).
     MediumPoint At(const Vec3& p) const;
+    /// The media whose bounds hold p (bit i = medium i).
+    uint32_t MaskAt(const Vec3& p) const;
+    /// The coefficients of the media in `mask`, homogeneous media at p and grid media at
+    /// `gridPoint` (At passes p twice; the cell model, media/cell_media.h, a cell
+    /// centre).
+    MediumPoint Evaluate(const Vec3& p, const Vec3& gridPoint, uint32_t mask) const;
+    /// The total sigma_t of Evaluate only.
+    RGB SigmaT(const Vec3& p, const Vec3& gridPoint, uint32_t mask) const;
 
     /// Scattering factor of a medium vertex, sum of sigma_s f_p over the media there
     /// (docs/algorithm.md section 2), for unit world directions wo, wi.
@@ -112,9 +123,15 @@ public:
     void CollectSpans(const Ray& ray, float tMax, std::vector<Span>* out) const;
 
 private:
-    MediumPoint Evaluate(const Vec3& p, uint32_t mask) const;
+    MediumPoint Evaluate(const Vec3& p, uint32_t mask) const {
+        return Evaluate(p, p, mask);
+    }
     /// Total sigma_t only: the marchers' inner loop.
     RGB SigmaT(const Vec3& p, uint32_t mask) const;
+    /// Where medium i is evaluated: p if homogeneous, else gridPoint.
+    const Vec3& PointFor(int i, const Vec3& p, const Vec3& gridPoint) const {
+        return (homogeneous_ >> i) & 1u ? p : gridPoint;
+    }
     float StepLength(const Ray& ray) const;
     FreeFlight MarchFreeFlight(const Ray& ray, const std::vector<Span>& spans, float tMax,
                                Rng& rng) const;
@@ -128,6 +145,7 @@ private:
     std::vector<MediumPtr> media_;
     MarchSettings settings_;
     float minVoxel_ = kInfinity;
+    uint32_t homogeneous_ = 0;  ///< bit i: medium i is homogeneous
     bool anyEmits_ = false;
 };
 

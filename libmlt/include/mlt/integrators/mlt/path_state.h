@@ -1,7 +1,7 @@
 #pragma once
 /// The state of a Metropolis chain: one full path x_0 (on a light) ... x_k (the eye)
 /// in path space (docs/algorithm.md, 2), with the transmittance of each edge in the
-/// cell model of the media (integrators/mlt/cell_media.h), its contribution f(x)
+/// cell model of the media (media/cell_media.h), its contribution f(x)
 /// (RGB, from path/measurement.h), the scalar f the chain targets (luminance) and its
 /// image point; and what every mutation needs around it: the context of a render, and
 /// the densities of sampling each vertex from either side (path/vertex.h).
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "mlt/core/rng.h"
-#include "mlt/integrators/mlt/cell_media.h"
+#include "mlt/media/cell_media.h"
 #include "mlt/path/mis.h"
 #include "mlt/path/vertex.h"
 

@@ -16,9 +16,11 @@
 ///   own cell. Consistent as the step goes to zero (docs/mlt.md discusses the bias).
 ///
 /// Free flights of chromatic media pick one channel uniformly and sample its distance;
-/// the density is the channel average (one-sample MIS), as MediaSet does.
-/// Immutable and thread-safe. Emission is not modelled: the chains never count it
-/// (medium emission is rendered outside them, integrators/mlt/medium_emission.h).
+/// the density is the channel average (one-sample MIS), as MediaSet does. The spans
+/// of the media, their coefficient sums and the optical-depth arithmetic are
+/// MediaSet's own. Immutable and thread-safe. Emission is not modelled: the chains
+/// never count it (medium emission is rendered outside them,
+/// integrators/mlt/medium_emission.h).
 
 #include <functional>
 #include <vector>
@@ -43,13 +45,14 @@ public:
     /// The media of `media`, with cells of `stepVoxels` times the finest voxel.
     CellMedia(const MediaSet& media, float stepVoxels);
 
-    bool Empty() const { return media_.empty(); }
+    bool Empty() const { return set_.Empty(); }
     /// Cell spacing in world units (infinity when every medium is homogeneous).
     float CellSize() const { return h_; }
     /// Coefficients at the world point p: homogeneous media at p, grids at the centre
     /// of p's cell.
     MediumPoint At(const Vec3& p) const;
-    /// Transmittance of the segment a-b (world), the same either way up to rounding.
+    /// Transmittance of the segment a-b (world), the same either way (it is always
+    /// marched from the lexicographically smaller end).
     RGB Transmittance(const Vec3& a, const Vec3& b) const;
     /// Optical depth (per channel) of `ray` (unit direction) from 0 to tMax (infinity
     /// allowed: an unbounded medium then gives an infinite depth).
@@ -73,18 +76,15 @@ public:
     /// The pieces of `ray` (unit direction) in [0, tMax] with non-zero media, in order.
     /// Exposed for tests.
     void Pieces(const Ray& ray, float tMax, std::vector<Piece>* out) const;
-    /// Visits the pieces in order until `visit` returns false (one medium: streamed, so
-    /// that an early stop skips the rest of the ray).
+    /// Visits the pieces in order until `visit` returns false (streamed, so that an
+    /// early stop skips the cells of the rest of the ray). `visit` must not re-enter.
     void ForEachPiece(const Ray& ray, float tMax,
                       const std::function<bool(const Piece&)>& visit) const;
 
 private:
-    bool VisitMediumPieces(size_t m, const Ray& ray, float tMax,
-                           const std::function<bool(const Piece&)>& visit) const;
     Vec3 CellCentre(const Vec3& p) const;
 
-    const MediaSet* set_;
-    std::vector<MediumPtr> media_;
+    const MediaSet& set_;
     float h_;
 };
 
