@@ -325,7 +325,7 @@ void Count(const std::vector<Vertex>& x, int s, Stats* st) {
 Stats CheckScene(const char* json, std::vector<MediumBox> media, int samples) {
     SceneDesc desc = ParseSceneString(json, "bdpt_pdf_test.json", ".");
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
-    PdfTransmittance pdfT(*scene);
+    const MarcherPropagation pdfT(scene->Media());
     BruteForce bf(*scene, std::move(media));
     Stats st;
     std::vector<Vertex> camera, light;

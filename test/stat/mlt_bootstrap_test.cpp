@@ -166,7 +166,7 @@ std::vector<double> BatchVariances(const std::vector<double>& x, int batches) {
 /// One bdpt camera sample's share of the image mean, times the sample count: what goes
 /// to its pixel plus its light-tracing splats (which the film scales by pixels over
 /// samples).
-double BdptSampleValue(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
+double BdptSampleValue(const Scene& scene, const Propagation& pdfT, int x, int y,
                        Rng& rng) {
     SampleCounters counters;
     double v = Bdpt::SamplePixel(scene, pdfT, x, y, rng, counters).Luminance();
@@ -187,7 +187,7 @@ TEST(MltBootstrap, PerSampleVarianceMatchesBdpt) {
     const uint64_t n = 128 * uint64_t(pixels);
     std::vector<double> boot, bdpt;
     uint64_t rays = 0;
-    const PdfTransmittance pdfT(*fx.scene);
+    const MarcherPropagation pdfT(fx.scene->Media());
     for (uint64_t i = 0; i < n; ++i) {
         double w = 0;
         for (const StrategyResult& r : BootstrapSample(*fx.ctx, test::Seed(3), i, &rays))

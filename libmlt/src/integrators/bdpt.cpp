@@ -46,11 +46,11 @@ RGB AllStrategies(const WalkContext& ctx, const std::vector<Vertex>& light,
 
 }  // namespace
 
-RGB Bdpt::SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
+RGB Bdpt::SamplePixel(const Scene& scene, const Propagation& media, int x, int y,
                       Rng& rng, SampleCounters& counters) {
     thread_local std::vector<Vertex> camera, light;
     const int maxDepth = scene.Render().maxDepth;
-    WalkContext ctx{scene, pdfT, rng, counters.rays};
+    WalkContext ctx{scene, media, rng, counters.rays};
     Vec2 jitter = rng.Uniform2();
     CameraSubpath(ctx, Vec2(x + jitter.x, y + jitter.y), maxDepth + 2, &camera);
     LightSubpath(ctx, maxDepth + 1, &light);
@@ -63,13 +63,13 @@ RGB Bdpt::SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, int x, i
 
 RenderResult Bdpt::Render(const Scene& scene, ThreadPool& pool,
                           const RenderControl& control) {
-    PdfTransmittance pdfT(scene);
+    const MarcherPropagation media(scene.Media());
     PixelLoopOptions options;
     options.tilesPerBatch = std::max(16, 4 * pool.Threads());
     return RenderPixels(
         scene, pool, control,
         [&](int x, int y, Rng& rng, SampleCounters& counters) {
-            return SamplePixel(scene, pdfT, x, y, rng, counters);
+            return SamplePixel(scene, media, x, y, rng, counters);
         },
         options);
 }

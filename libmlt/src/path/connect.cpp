@@ -8,26 +8,20 @@ namespace mlt {
 namespace {
 
 /// Visibility and transmittance between two vertices (b may be at infinity); zero when
-/// occluded. The transmittance is the scene marcher's estimate.
+/// occluded. The transmittance is the propagation model's estimate.
 RGB ConnectionTransmittance(const WalkContext& ctx, const Vertex& a, const Vertex& b) {
     ++ctx.rays;
     if (b.infinite) {
-        Vec3 w = -b.wInf;
-        if (ctx.scene.Occluded(SpawnRay(a.p, a.ng, w))) return RGB(0);
-        if (!ctx.scene.HasMedia()) return RGB(1);
-        return ctx.scene.Media().Transmittance(Ray(a.p, w), kInfinity, ctx.rng);
+        if (ctx.scene.Occluded(SpawnRay(a.p, a.ng, -b.wInf))) return RGB(0);
+    } else if (!ctx.scene.Unoccluded(a.p, a.ng, b.p, b.ng)) {
+        return RGB(0);
     }
-    if (!ctx.scene.Unoccluded(a.p, a.ng, b.p, b.ng)) return RGB(0);
-    if (!ctx.scene.HasMedia()) return RGB(1);
-    Vec3 d = b.p - a.p;
-    float dist = Length(d);
-    return ctx.scene.Media().Transmittance(Ray(a.p, d / dist), dist, ctx.rng);
+    return ctx.media.Transmittance(a, b, ctx.rng);
 }
 
 /// The transmittance densities use on the connection edge.
 RGB PdfT(const WalkContext& ctx, const Vertex& a, const Vertex& b, const RGB& estimate) {
-    if (b.infinite) return ctx.pdfT.ToInfinity(a.p, -b.wInf, estimate);
-    return ctx.pdfT.Edge(a.p, b.p, estimate);
+    return ctx.media.DensityT(a, b, estimate);
 }
 
 }  // namespace

@@ -7,35 +7,6 @@
 
 namespace mlt {
 
-// ---- PdfTransmittance -------------------------------------------------------------
-
-PdfTransmittance::PdfTransmittance(const Scene& scene) : scene_(scene) {
-    const MediaSet& media = scene.Media();
-    if (media.Empty() || media.Settings().method != MarchMethod::Delta) return;
-    MarchSettings s = media.Settings();
-    s.method = MarchMethod::Equidistant;
-    march_.emplace(media.Media(), s);
-}
-
-RGB PdfTransmittance::Edge(const Vec3& a, const Vec3& b, const RGB& estimate) const {
-    if (!march_) return estimate;
-    // Always from the lexicographically smaller end, so both subpaths agree.
-    bool swap = a.x > b.x || (a.x == b.x && (a.y > b.y || (a.y == b.y && a.z > b.z)));
-    const Vec3& o = swap ? b : a;
-    Vec3 d = (swap ? a : b) - o;
-    float dist = Length(d);
-    if (dist == 0) return RGB(1);
-    Rng unused;  // equidistant marching draws no random numbers
-    return march_->Transmittance(Ray(o, d / dist), dist, unused);
-}
-
-RGB PdfTransmittance::ToInfinity(const Vec3& a, const Vec3& w,
-                                 const RGB& estimate) const {
-    if (!march_) return estimate;
-    Rng unused;
-    return march_->Transmittance(Ray(a, w), kInfinity, unused);
-}
-
 bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
     if (bounces < 3) return true;
     float q = std::max(0.0f, 1 - throughput->MaxComponent());
@@ -46,98 +17,87 @@ bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
     return true;
 }
 
-namespace {
+Ray SpawnFrom(const Vertex& v, const Vec3& w) {
+    return LengthSquared(v.ng) > 0 ? SpawnRay(v.p, v.ng, w) : Ray(v.p, w);
+}
 
-/// The state of a walk between two vertices.
-struct Walk {
-    Ray ray;
-    RGB beta;
-    RGB throughput{1};
-    RGB tPrefix{1};  // transmittance before ray.o (behind an infinite light's disk)
-    TransportMode mode;
-};
+std::optional<Hop> NextVertex(const WalkContext& ctx, const Vertex& from, const Ray& ray,
+                              bool escape) {
+    ++ctx.rays;
+    std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
+    Flight ff = ctx.media.SampleFreeFlight(from, ray, si ? &*si : nullptr, ctx.rng);
+    const RGB factor = ff.prefix * ff.weight;
+    if (factor.IsBlack() || !factor.IsFinite()) return std::nullopt;
+    Hop hop{Vertex(), ff.weight, ff.prefix, ff.T};
+    if (ff.scattered) {
+        hop.v = MediumVertex(ff.p, ff.point, RGB(1));
+    } else if (si) {
+        hop.v = SurfaceVertex(*si, RGB(1));
+    } else if (escape && !from.infinite && !ctx.scene.InfiniteLights().empty()) {
+        hop.v.type = VertexType::Light;
+        hop.v.infinite = true;
+        hop.v.wInf = -ray.d;
+        hop.v.p = ray.o + ray.d * (2 * Length(ctx.scene.Bounds().Extent()) + 1);
+        hop.v.beta = RGB(1);
+    } else {
+        return std::nullopt;
+    }
+    hop.v.T = ctx.media.DensityT(from, hop.v, ff.T);
+    return hop;
+}
 
-/// Scatters at the last vertex of `path` (a surface or medium vertex): samples the
-/// next direction and updates the walk. Densities wait for the next vertex.
-bool Scatter(const WalkContext& ctx, Walk* walk, std::vector<Vertex>* path) {
-    Vertex& v = path->back();
-    Vec3 wo = -walk->ray.d;
+std::optional<ScatterSample> SampleScatter(const WalkContext& ctx, Vertex* v,
+                                           const Vec3& wo, TransportMode mode) {
     float uc = ctx.rng.Uniform();
     Vec2 u = ctx.rng.Uniform2();
-    RGB weight;
-    if (v.type == VertexType::Medium) {
+    ScatterSample out;
+    if (v->type == VertexType::Medium) {
         std::optional<MediumScatter> ms =
-            ctx.scene.Media().SampleScatter(v.mp, wo, uc, u);
-        if (!ms) return false;
-        weight = ms->f / ms->pdf;
-        walk->ray = Ray(v.p, ms->wi);
-    } else {
-        std::optional<BsdfSample> bs =
-            v.bsdf->Sample(v.frame.ToLocal(wo), uc, u, walk->mode);
-        if (!bs || bs->pdf == 0) return false;
-        weight = bs->f * (std::abs(bs->wi.z) / bs->pdf);
-        if (bs->singular) {
-            v.delta = true;
-            v.fDelta = bs->f;
-            v.deltaPdf = bs->pdf;
-        }
-        walk->ray = SpawnRay(v.p, v.ng, Normalize(v.frame.ToWorld(bs->wi)));
+            ctx.scene.Media().SampleScatter(v->mp, wo, uc, u);
+        if (!ms) return std::nullopt;
+        out.wi = ms->wi;
+        out.weight = ms->f / ms->pdf;
+        return out;
     }
-    walk->beta *= weight;
-    walk->throughput *= weight;
-    return !walk->beta.IsBlack() && walk->beta.IsFinite();
+    if (v->type != VertexType::Surface || !v->bsdf) return std::nullopt;
+    std::optional<BsdfSample> bs = v->bsdf->Sample(v->frame.ToLocal(wo), uc, u, mode);
+    if (!bs || !(bs->pdf > 0)) return std::nullopt;
+    out.wi = Normalize(v->frame.ToWorld(bs->wi));
+    out.weight = bs->f * (std::abs(bs->wi.z) / bs->pdf);
+    v->delta = bs->singular;
+    v->fDelta = bs->singular ? bs->f : RGB(0);
+    v->deltaPdf = bs->singular ? bs->pdf : 0.0f;
+    return out;
 }
 
-/// Densities between the new last vertex of `path` and the two before it, from their
-/// positions (not from the offset ray), so that they are a function of the path alone:
-/// Appends the light vertex at infinity that an escaping camera ray reaches.
-void AddEscapeVertex(const WalkContext& ctx, const Walk& walk, const RGB& T,
-                     std::vector<Vertex>* path) {
-    Vertex v;
-    v.type = VertexType::Light;
-    v.infinite = true;
-    v.wInf = -walk.ray.d;
-    v.p = walk.ray.o + walk.ray.d * (2 * Length(ctx.scene.Bounds().Extent()) + 1);
-    v.beta = walk.beta;
-    v.T = ctx.pdfT.ToInfinity(path->back().p, walk.ray.d, T);
-    path->push_back(v);
-    LinkDensities(ctx.scene, walk.mode, path);
-}
+namespace {
 
-/// Extends `path` by free flights and scattering until it has `maxVertices` vertices,
-/// leaves the scene, or is absorbed (pbrt-v3's RandomWalk, with media).
-void RandomWalk(const WalkContext& ctx, Walk walk, size_t maxVertices,
-                std::vector<Vertex>* path) {
-    const MediaSet& media = ctx.scene.Media();
+/// Extends `path` by free flights and scattering from its last vertex along `ray`, with
+/// throughput `beta`, until it has `maxVertices` vertices, leaves the scene, or is
+/// absorbed (pbrt-v3's RandomWalk, with media and Russian roulette). Camera walks that
+/// leave the scene end on a light vertex at infinity when there are infinite lights.
+void RandomWalk(const WalkContext& ctx, Ray ray, RGB beta, TransportMode mode,
+                size_t maxVertices, std::vector<Vertex>* path) {
+    RGB throughput(1);
     for (int bounces = 0; path->size() < maxVertices; ++bounces) {
-        ++ctx.rays;
-        std::optional<SurfaceInteraction> si = ctx.scene.Intersect(walk.ray);
-        FreeFlight ff;
-        ff.t = si ? si->t : kInfinity;
-        if (ctx.scene.HasMedia()) {
-            ff = media.SampleFreeFlight(walk.ray, si ? si->t : kInfinity, ctx.rng);
-            walk.beta *= ff.weight;
-            walk.throughput *= ff.weight;
-            if (walk.beta.IsBlack() || !walk.beta.IsFinite()) return;
-        }
-        if (!ff.scattered && !si) {
-            if (walk.mode == TransportMode::Radiance &&
-                !ctx.scene.InfiniteLights().empty())
-                AddEscapeVertex(ctx, walk, walk.tPrefix * ff.T, path);
-            return;
-        }
-        Vertex v = ff.scattered ? MediumVertex(walk.ray(ff.t), ff.point, walk.beta)
-                                : SurfaceVertex(*si, walk.beta);
-        const Vertex& prev = path->back();
-        RGB T = walk.tPrefix * ff.T;
-        v.T = prev.infinite ? ctx.pdfT.ToInfinity(v.p, -walk.ray.d, T)
-                            : ctx.pdfT.Edge(prev.p, v.p, T);
-        path->push_back(v);
-        LinkDensities(ctx.scene, walk.mode, path);
-        walk.tPrefix = RGB(1);
-        if (path->size() >= maxVertices) return;
-        if (!Scatter(ctx, &walk, path)) return;
-        if (!SurvivesRoulette(bounces, &walk.throughput, &walk.beta, ctx.rng)) return;
+        std::optional<Hop> hop =
+            NextVertex(ctx, path->back(), ray, mode == TransportMode::Radiance);
+        if (!hop) return;
+        beta *= hop->prefix;
+        beta *= hop->weight;
+        throughput *= hop->weight;
+        if (beta.IsBlack() || !beta.IsFinite()) return;
+        hop->v.beta = beta;
+        path->push_back(hop->v);
+        LinkDensities(ctx.scene, mode, path);
+        if (path->size() >= maxVertices || hop->v.infinite) return;
+        std::optional<ScatterSample> sc = SampleScatter(ctx, &path->back(), -ray.d, mode);
+        if (!sc) return;
+        beta *= sc->weight;
+        throughput *= sc->weight;
+        if (beta.IsBlack() || !beta.IsFinite()) return;
+        ray = SpawnFrom(path->back(), sc->wi);
+        if (!SurvivesRoulette(bounces, &throughput, &beta, ctx.rng)) return;
     }
 }
 
@@ -175,28 +135,24 @@ int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
     if (maxVertices < 1) return 0;
     const Camera& camera = ctx.scene.GetCamera();
     path->push_back(CameraVertex(camera));
-    Walk walk;
-    walk.ray = camera.GenerateRay(pRaster);
-    walk.beta = RGB(1);
-    walk.mode = TransportMode::Radiance;
-    if (camera.DirectionPdf(walk.ray.d) > 0)
-        RandomWalk(ctx, walk, size_t(maxVertices), path);
+    Ray ray = camera.GenerateRay(pRaster);
+    if (camera.DirectionPdf(ray.d) > 0)
+        RandomWalk(ctx, ray, RGB(1), TransportMode::Radiance, size_t(maxVertices), path);
     AccumulateMisSums(true, path);
     return int(path->size());
 }
 
-namespace {
-
-/// The first vertex of a light subpath and the walk that leaves it.
-std::optional<Walk> StartLightSubpath(const WalkContext& ctx, std::vector<Vertex>* path) {
+std::optional<LightStart> SampleLightStart(const WalkContext& ctx) {
     LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(ctx.rng.Uniform());
     Vec2 uPos = ctx.rng.Uniform2(), uDir = ctx.rng.Uniform2();
     float uc = ctx.rng.Uniform();
-    if (choice.index < 0 || choice.pmf == 0) return std::nullopt;
-    const Light& light = *ctx.scene.Lights()[choice.index];
+    if (choice.index < 0 || !(choice.pmf > 0)) return std::nullopt;
+    const Light& light = *ctx.scene.Lights()[size_t(choice.index)];
     std::optional<LightLeSample> le = light.SampleLe(uPos, uDir, uc);
-    if (!le || le->pdfPos == 0 || le->pdfDir == 0 || le->L.IsBlack()) return std::nullopt;
-    Vertex v;
+    if (!le || !(le->pdfPos > 0) || !(le->pdfDir > 0) || le->L.IsBlack())
+        return std::nullopt;
+    LightStart ls;
+    Vertex& v = ls.v;
     v.type = VertexType::Light;
     v.p = le->ray.o;
     v.light = &light;
@@ -204,36 +160,35 @@ std::optional<Walk> StartLightSubpath(const WalkContext& ctx, std::vector<Vertex
     v.infinite = light.IsInfinite();
     v.wInf = le->ray.d;
     if (!v.infinite) v.ng = le->n;
-    v.beta = le->L / (choice.pmf * le->pdfPos);
-    v.pdfFwd = choice.pmf * (v.infinite ? le->pdfDir : le->pdfPos);
-    path->push_back(v);
-
-    Walk walk;
-    walk.mode = TransportMode::Importance;
-    walk.beta = le->L * (CosAt(v, le->ray.d) / (choice.pmf * le->pdfPos * le->pdfDir));
-    walk.ray = v.infinite ? le->ray : SpawnRay(v.p, v.ng, le->ray.d);
-    if (v.infinite && ctx.scene.HasMedia()) {
-        // Whatever lies between infinity and the disk attenuates the light.
-        ++ctx.rays;
-        walk.tPrefix =
-            ctx.scene.Media().Transmittance(Ray(v.p, -le->ray.d), kInfinity, ctx.rng);
-        walk.beta *= walk.tPrefix;
-    }
-    return walk;
+    ls.ray = le->ray;
+    ls.Le = le->L;
+    ls.pmf = choice.pmf;
+    ls.pdfPos = le->pdfPos;
+    ls.pdfDir = le->pdfDir;
+    return ls;
 }
 
-}  // namespace
+double LightStart::OriginDensity() const {
+    return double(pmf) * (v.infinite ? pdfDir : pdfPos);
+}
 
 int LightSubpath(const WalkContext& ctx, int maxVertices, std::vector<Vertex>* path) {
     path->clear();
     if (maxVertices < 1) return 0;
-    std::optional<Walk> walk = StartLightSubpath(ctx, path);
-    if (!walk) return 0;
-    if (walk->beta.IsBlack()) {
+    std::optional<LightStart> ls = SampleLightStart(ctx);
+    if (!ls) return 0;
+    Vertex& v = ls->v;
+    v.beta = ls->Le / (ls->pmf * ls->pdfPos);
+    v.pdfFwd = ls->pmf * (v.infinite ? ls->pdfDir : ls->pdfPos);
+    path->push_back(v);
+    const RGB beta = ls->Le * (CosAt(v, ls->ray.d) / (ls->pmf * ls->pdfPos * ls->pdfDir));
+    if (beta.IsBlack()) {
         AccumulateMisSums(false, path);
         return 1;
     }
-    RandomWalk(ctx, *walk, size_t(maxVertices), path);
+    // From a light at infinity the walk starts on its emission disk.
+    const Ray ray = v.infinite ? ls->ray : SpawnRay(v.p, v.ng, ls->ray.d);
+    RandomWalk(ctx, ray, beta, TransportMode::Importance, size_t(maxVertices), path);
     // From a light at infinity the next vertex is a disk point, then straight on.
     if (path->size() > 1 && (*path)[0].infinite)
         (*path)[1].pdfFwd =

@@ -10,8 +10,9 @@
 /// Each camera sample traces one camera and one light subpath and evaluates every
 /// strategy whose path has at most `max_depth` scattering events. Light-tracing splats
 /// are merged in tile order (integrators/pixel_loop.h), so images are bit-identical
-/// for any thread count. With `--marcher delta` the MIS densities use a deterministic
-/// equidistant march of the same media (path/subpath.h: PdfTransmittance).
+/// for any thread count. The media are the scene's marcher (path/propagation.h:
+/// MarcherPropagation); with `--marcher delta` the MIS densities use the deterministic
+/// cell model of the same media (media/cell_media.h).
 /// Emission of media is collected where camera subpaths scatter, as pt does (no other
 /// strategy samples it).
 
@@ -28,7 +29,7 @@ public:
 
     /// One camera sample in pixel (x, y): returns what goes to that pixel and appends
     /// the light-tracing splats to `counters.splats`.
-    static RGB SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
+    static RGB SamplePixel(const Scene& scene, const Propagation& media, int x, int y,
                            Rng& rng, SampleCounters& counters);
 };
 

@@ -11,8 +11,8 @@
 ///
 /// The unweighted contribution is f(x) / p_{s,t}(x), made of the subpaths' throughputs
 /// and the factors of path/measurement.h at the connection. Transmittance along the
-/// connection edge is estimated by the scene's marcher (MediaSet::Transmittance), the
-/// same that sampled the subpaths.
+/// connection edge is estimated by the propagation model that sampled the subpaths
+/// (path/propagation.h).
 
 #include <optional>
 #include <vector>
@@ -47,7 +47,7 @@ std::optional<Contribution> Connect(const WalkContext& ctx,
 /// last of light[0 .. s-1], or a light vertex sampled for s = 1; null for s = 0) to
 /// pt = x_s (the last of camera[0 .. t-1]): the subpaths' own pdfFwd and pdfRev, then
 /// the four densities the connection changes (pbrt-v3 16.3.4), with `Tc` the
-/// transmittance of the connection edge for densities (PdfTransmittance).
+/// transmittance of the connection edge for densities (Propagation::DensityT).
 void ConnectionDensities(const Scene& scene, const std::vector<Vertex>& light, int s,
                          const Vertex* qs, const std::vector<Vertex>& camera, int t,
                          const Vertex& pt, const RGB& Tc, PathDensities* d);

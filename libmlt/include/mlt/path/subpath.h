@@ -1,46 +1,71 @@
 #pragma once
 /// Random walks that build the camera and light subpaths of bidirectional path tracing
 /// (Veach 1997, ch. 10; pbrt-v3 16.3), through surfaces and media: free flights and
-/// scattering exactly as the path tracer samples them (MediaSet::SampleFreeFlight,
-/// SampleScatter, Bsdf::Sample), every vertex with its forward and reverse densities
-/// (path/vertex.h).
+/// scattering as the propagation model (path/propagation.h: the scene's marcher for
+/// bdpt, the cell model for mlt's bootstrap) and MediaSet::SampleScatter, Bsdf::Sample
+/// sample them, every vertex with its forward and reverse densities (path/vertex.h).
 
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "mlt/core/rng.h"
+#include "mlt/path/propagation.h"
 #include "mlt/path/vertex.h"
 
 namespace mlt {
 
-/// The transmittance that densities use, per edge. With a marching strategy it is the
-/// marcher's own estimate (the one the free flight or the connection produced), so the
-/// densities are exactly what FreeFlight::pdf reports. Delta tracking has no density
-/// of its distances: then a deterministic equidistant march of the same media, always
-/// in the same direction along an edge, stands in for it, so MIS weights stay a
-/// function of the path alone (and still sum to one). Thread-safe.
-class PdfTransmittance {
-public:
-    explicit PdfTransmittance(const Scene& scene);
-    /// For the edge a-b whose estimate, by the scene's marcher, is `estimate`.
-    RGB Edge(const Vec3& a, const Vec3& b, const RGB& estimate) const;
-    /// For the edge from `a` to infinity in the unit direction `w`.
-    RGB ToInfinity(const Vec3& a, const Vec3& w, const RGB& estimate) const;
-    bool Deterministic() const { return bool(march_); }
-
-private:
-    const Scene& scene_;
-    std::optional<MediaSet> march_;  // set under delta tracking
-};
-
 /// What the walks of one sample share. Not thread-safe (the Rng).
 struct WalkContext {
     const Scene& scene;
-    const PdfTransmittance& pdfT;
+    const Propagation& media;  ///< the propagation model (path/propagation.h)
     Rng& rng;
     uint64_t& rays;  ///< ray casts, closest-hit and occlusion
 };
+
+/// The next vertex of a walk that leaves `from` along `ray` (spawned at from, unit
+/// direction): a medium interaction of the propagation model before the surface the
+/// ray hits, that surface, or, with `escape` and infinite lights in the scene, the
+/// light vertex at infinity the ray reaches (no light assigned: strategies pick one).
+/// Its T is the edge's transmittance for densities; beta and densities are unset.
+/// Empty when the ray leaves the scene otherwise or the flight is absorbed. One ray.
+struct Hop {
+    Vertex v;
+    RGB weight;  ///< the flight's throughput factor (Flight::weight)
+    RGB prefix;  ///< Flight::prefix
+    RGB T;       ///< the flight's transmittance estimate
+};
+std::optional<Hop> NextVertex(const WalkContext& ctx, const Vertex& from, const Ray& ray,
+                              bool escape);
+
+/// The ray that leaves vertex v in the unit direction w (offset off surfaces).
+Ray SpawnFrom(const Vertex& v, const Vec3& w);
+
+/// A direction sampled at a vertex.
+struct ScatterSample {
+    Vec3 wi;     ///< unit, world
+    RGB weight;  ///< f |cos| / pdf (surfaces), sigma_s f_p / pdf (media)
+};
+/// Scattering event at `v` (a surface or medium vertex) for the unit direction `wo`
+/// pointing back along the walk (BSDF or phase-function sampling); sets v's
+/// singular-lobe fields (delta, fDelta, deltaPdf). `mode` is Importance on the light
+/// side. Draws three numbers.
+std::optional<ScatterSample> SampleScatter(const WalkContext& ctx, Vertex* v,
+                                           const Vec3& wo, TransportMode mode);
+
+/// A light vertex as light subpaths start: a light chosen in proportion to power, a
+/// point and an emitted direction (Light::SampleLe). Draws six numbers.
+struct LightStart {
+    Vertex v;  ///< at infinity for infinite lights (p on the emission disk); beta unset
+    Ray ray;   ///< the emitted ray (from p; unit direction)
+    RGB Le;    ///< what the light emits along it
+    float pmf = 0;     ///< probability of the light
+    float pdfPos = 0;  ///< area density of the point (disk point), without pmf
+    float pdfDir = 0;  ///< solid-angle density of the direction
+    /// LightOriginDensity of v: pmf * pdfPos, or pmf * pdfDir at infinity.
+    double OriginDensity() const;
+};
+std::optional<LightStart> SampleLightStart(const WalkContext& ctx);
 
 /// Camera subpath through the raster point `pRaster`: the eye, then at most
 /// `maxVertices - 1` vertices; a ray that leaves the scene ends it with a light vertex

@@ -90,11 +90,12 @@ bool GrowLightSide(const Sampler& s, const MltPath& x, const Plan& p, MltPath* y
     std::vector<Vertex> grown;
     std::vector<RGB> grownT;
     if (p.l == -1) {
-        std::optional<LightStart> start = SampleLightStart(s);
+        std::optional<LightStart> start = SampleLightStart(Walker(s));
         if (!start) return false;
+        start->v.beta = RGB(1);
         y->v.push_back(start->v);
-        if (!WalkAlong(s, y->v[0], start->w, p.ls - 1, TransportMode::Importance, &grown,
-                       &grownT))
+        if (!WalkAlong(s, y->v[0], start->ray.d, p.ls - 1, TransportMode::Importance,
+                       &grown, &grownT))
             return false;
     } else if (!ExtendWalk(s, &y->v.back(), &y->v[size_t(p.l - 1)], p.ls,
                            TransportMode::Importance, &grown, &grownT)) {

@@ -5,52 +5,16 @@
 #include <cmath>
 
 #include "mlt/core/error.h"
-#include "mlt/geometry/ray_caster.h"
 #include "mlt/integrators/mlt/walk.h"
 #include "mlt/path/connect.h"
 #include "mlt/path/measurement.h"
+#include "mlt/path/subpath.h"
 
 namespace mlt {
 namespace {
 
 constexpr uint64_t kBootstrapTag = 0x6d6c742d626f6f74ULL;  // "mlt-boot"
 constexpr uint64_t kDirectTag = 0x6d6c742d64697263ULL;     // "mlt-dirc"
-
-// ---- Subpaths ----------------------------------------------------------------------
-
-/// Walks from the last vertex of `path` along `w` until `maxVertices`, absorption or
-/// escape, with Russian roulette, filling beta, T and the densities of each vertex.
-void RandomWalk(const Sampler& s, Vec3 w, RGB beta, TransportMode mode,
-                size_t maxVertices, std::vector<Vertex>* path) {
-    RGB throughput(1);
-    for (int bounces = 0; path->size() < maxVertices; ++bounces) {
-        // Camera subpaths that leave the scene end on the infinite lights.
-        std::optional<Hop> hop =
-            Propagate(s, path->back(), w, mode == TransportMode::Radiance);
-        if (!hop) return;
-        // The roulette's throughput takes the propagation factor too (T / pdf, about
-        // 1 / sigma_t at a medium vertex), as bdpt's does. Without it a medium vertex
-        // counted sigma_s f_p / p, a length^-1: in fog-room's thin fog (sigma_s 0.06)
-        // from the fourth scattering event on each one in the fog ended the walk with
-        // probability about 0.94 (and survivors weighed 17 times more).
-        const RGB propagation = hop->T / float(hop->pdf);
-        beta *= propagation;
-        throughput *= propagation;
-        if (beta.IsBlack() || !beta.IsFinite()) return;
-        hop->v.beta = beta;
-        hop->v.T = hop->T;
-        path->push_back(hop->v);
-        LinkDensities(s.ctx.scene, mode, path);
-        if (path->size() >= maxVertices || hop->v.infinite) return;
-        std::optional<ScatterSample> sc = ScatterAt(s, &path->back(), -w, mode);
-        if (!sc) return;
-        beta *= sc->weight;
-        throughput *= sc->weight;
-        w = sc->wi;
-        if (beta.IsBlack() || !beta.IsFinite()) return;
-        if (!SurvivesRoulette(bounces, &throughput, &beta, s.rng)) return;
-    }
-}
 
 /// Sample i's raster point: uniform in pixel i mod (width * height), so that the pixels
 /// share the samples evenly (stratification); over a whole number of rounds the points
@@ -65,137 +29,51 @@ Vec2 StratifiedRaster(const Sampler& s, uint64_t sample) {
                 float(p / uint64_t(camera.Width())) + u.y);
 }
 
-void CameraWalk(const Sampler& s, uint64_t sample, std::vector<Vertex>* camera) {
-    const Scene& scene = s.ctx.scene;
-    camera->clear();
-    camera->push_back(CameraVertex(scene.GetCamera()));
-    Vec3 w = scene.GetCamera().GenerateRay(StratifiedRaster(s, sample)).d;
-    if (!(scene.GetCamera().DirectionPdf(w) > 0)) return;
-    RandomWalk(s, w, RGB(1), TransportMode::Radiance, size_t(s.ctx.settings.maxVertices),
-               camera);
-}
-
-void LightWalk(const Sampler& s, std::vector<Vertex>* light) {
-    light->clear();
-    std::optional<LightStart> ls = SampleLightStart(s);
-    if (!ls) return;
-    ls->v.pdfFwd = ls->OriginDensity();
-    ls->v.beta = ls->Le / float(ls->pdfPos);
-    light->push_back(ls->v);
-    RGB beta = ls->Le * (CosAt(ls->v, ls->w) / float(ls->pdfPos * ls->pdfDir));
-    RandomWalk(s, ls->w, beta, TransportMode::Importance,
-               size_t(s.ctx.settings.maxVertices - 1), light);
-}
-
-// ---- Strategies --------------------------------------------------------------------
-
-/// f / p of strategy (s, t) and the transmittance of its connection (s >= 1).
-struct Joined {
-    RGB L;
-    RGB Tc{1};
-};
-
-/// `pt` is camera[t-1], or for s = 0 its copy with the infinite light assigned; `qs`
-/// is light[s-1], or for s = 1 the light vertex sampled from pt.
-std::optional<Joined> Join(const Sampler& sm, const std::vector<Vertex>& light, int s,
-                           const Vertex* qsp, const std::vector<Vertex>& camera, int t,
-                           const Vertex& pt) {
-    const Scene& scene = sm.ctx.scene;
-    Joined j;
-    if (s == 0) {
-        if (!pt.light || (pt.type != VertexType::Surface && !pt.infinite))
-            return std::nullopt;
-        j.L = pt.beta * EmissionFactor(pt, camera[size_t(t - 2)]);
-        return j;
-    }
-    const Vertex& qs = *qsp;
-    if (qs.delta || pt.delta || pt.infinite) return std::nullopt;
-    RGB fq = s == 1 ? EmissionFactor(qs, pt) * float(1 / qs.pdfFwd)
-                    : ScatterFactor(scene, qs, light[size_t(s - 2)], pt) * qs.beta;
-    RGB fp = t == 1 ? ImportanceFactor(scene, pt, qs)
-                    : ScatterFactor(scene, pt, qs, camera[size_t(t - 2)]) * pt.beta;
-    j.L = fq * EdgeFactor(qs, pt, RGB(1)) * fp;
-    if (j.L.IsBlack()) return std::nullopt;
-    j.Tc = VisibleEdgeT(sm, qs, pt);
-    j.L *= j.Tc;
-    if (j.L.IsBlack()) return std::nullopt;
-    return j;
-}
-
-double StrategyWeight(const Scene& scene, const std::vector<Vertex>& light, int s,
-                      const Vertex* qs, const std::vector<Vertex>& camera, int t,
-                      const Vertex& pt, const RGB& Tc) {
-    PathDensities d;
-    ConnectionDensities(scene, light, s, qs, camera, t, pt, Tc, &d);
-    return MisWeight(d, s);
-}
-
-constexpr uint64_t kNeeTag = 0x6d6c742d6e656500ULL;  // "mlt-nee", plus t
-
-/// Strategy s = 1's light vertex for camera vertex pt = camera[t-1]: sampled afresh
-/// from pt, as next-event estimation does (path/subpath.h: SampleLightVertex, whose
-/// density is LightOriginDensity), from its own stream, so that replaying one strategy
-/// needs no other. Several light samples per sample make b cheaper to estimate.
-std::optional<Vertex> NeeVertex(const Sampler& sm, uint64_t seed, uint64_t sample, int t,
-                                const Vertex& pt) {
-    Rng rng(HashSeed(seed, kNeeTag + uint64_t(t), sample));
-    const PdfTransmittance pdfT(sm.ctx.scene);  // SampleLightVertex does not read it
-    WalkContext wc{sm.ctx.scene, pdfT, rng, sm.rays};
-    std::optional<SampledLight> sl = SampleLightVertex(wc, pt);
-    if (!sl) return std::nullopt;
-    return sl->vertex;
-}
-
-/// The light-side end qs of strategy (s, t): light[s-1], or the NEE vertex for s = 1.
-std::optional<Vertex> LightEnd(const Sampler& sm, uint64_t seed, uint64_t sample,
-                               const std::vector<Vertex>& light, int s, int t,
-                               const Vertex& pt) {
-    if (s == 1 && t >= 2 && !pt.infinite && !pt.delta)
-        return NeeVertex(sm, seed, sample, t, pt);
-    if (s >= 1 && s <= int(light.size())) return light[size_t(s - 1)];
-    return std::nullopt;
-}
-
-/// camera[t-1] for strategy (s, t), with infinite light `infinite` assigned when it is
-/// an escaped vertex (s = 0); empty when that light does not apply.
-std::optional<Vertex> EndVertex(const Scene& scene, const std::vector<Vertex>& camera,
-                                int t, int infinite) {
-    Vertex pt = camera[size_t(t - 1)];
-    if (!pt.infinite) return infinite < 0 ? std::optional<Vertex>(pt) : std::nullopt;
-    if (infinite < 0) return pt;
-    pt.lightIndex = infinite;
-    pt.light = scene.Lights()[size_t(infinite)].get();
-    if (pt.light->IsDelta()) return std::nullopt;
-    return pt;
-}
-
-/// Whether strategy (s, t) belongs to the chains: two or more edges, at most max_depth
-/// scattering events, and a t = 1 connection that lands on the image.
-bool ChainStrategy(const MltContext& ctx, const std::vector<Vertex>& light, int s,
-                   const std::vector<Vertex>& camera, int t) {
-    int n = s + t;
-    if (n < 3 || n > ctx.settings.maxVertices) return false;
-    if (t == 1) {
-        if (s > int(light.size())) return false;
-        const Vertex& qs = light[size_t(s - 1)];
-        return bool(ctx.scene.GetCamera().RasterPosition(DirectionTo(camera[0], qs)));
-    }
-    return s <= int(light.size()) || (s == 1 && t >= 2);
-}
-
+/// The camera and light subpaths of a sample: bdpt's (path/subpath.h), in the cell
+/// model.
 void TraceSample(const Sampler& s, uint64_t sample, std::vector<Vertex>* light,
                  std::vector<Vertex>* camera) {
-    CameraWalk(s, sample, camera);
-    LightWalk(s, light);
+    const int maxVertices = s.ctx.settings.maxVertices;
+    CameraSubpath(Walker(s), StratifiedRaster(s, sample), maxVertices, camera);
+    LightSubpath(Walker(s), maxVertices - 1, light);
 }
 
-/// Strategy (s, t) (with infinite light `inf` for an escaped camera vertex): its
-/// contribution and weight, and, when `path` is given, its full path.
-std::optional<StrategyResult> EvaluateStrategy(const Sampler& sm, uint64_t seed,
-                                               uint64_t sample,
-                                               const std::vector<Vertex>& light, int s,
-                                               std::vector<Vertex>& camera, int t,
-                                               int inf, MltPath* path);
+/// Visits the strategies (s, t) of the chains (two or more edges, at most max_depth
+/// scattering events; an escaped camera vertex is one strategy per infinite light)
+/// with a contribution, in a fixed order, as visit(s, t, infiniteLight, c), until it
+/// returns false. The strategies are bdpt's (path/connect.h): s = 1 samples its light
+/// from the sample's stream, so a replay visits the strategies before it again.
+template <typename Visit>
+void ForEachStrategy(const Sampler& sm, const std::vector<Vertex>& light,
+                     const std::vector<Vertex>& camera, Visit&& visit) {
+    const std::vector<int> none = {-1};
+    const int maxVertices = sm.ctx.settings.maxVertices;
+    for (int t = 1; t <= int(camera.size()); ++t) {
+        const bool escaped = camera[size_t(t - 1)].infinite;
+        for (int s = 0; s <= int(light.size()); ++s) {
+            if (s + t < 3 || s + t > maxVertices) continue;
+            for (int inf : s == 0 && escaped ? sm.ctx.scene.InfiniteLights() : none) {
+                std::optional<Contribution> c =
+                    Connect(Walker(sm), light, s, camera, t, inf);
+                if (!c || !(c->weight > 0) || c->L.IsBlack()) continue;
+                if (!visit(s, t, inf, *c)) return;
+            }
+        }
+    }
+}
+
+/// The full path of strategy (s, t) with its edge transmittances: light[0 .. s-1],
+/// then camera[t-1 .. 0], the connection's transmittance between them.
+MltPath AssemblePath(const std::vector<Vertex>& light, int s,
+                     const std::vector<Vertex>& camera, int t, const Contribution& c) {
+    MltPath x;
+    x.v = FullPath(light, s, camera, t, c);
+    for (int i = 1; i < s; ++i) x.T.push_back(light[size_t(i)].T);
+    if (s >= 1) x.T.push_back(c.Tconn);
+    for (int j = t - 1; j >= 1; --j) x.T.push_back(camera[size_t(j)].T);
+    x.v.front().delta = false;
+    return x;
+}
 
 }  // namespace
 
@@ -206,76 +84,12 @@ std::vector<StrategyResult> BootstrapSample(const MltContext& ctx, uint64_t seed
     thread_local std::vector<Vertex> light, camera;
     TraceSample(sm, sample, &light, &camera);
     std::vector<StrategyResult> out;
-    std::vector<int> none = {-1};
-    for (int t = 1; t <= int(camera.size()); ++t) {
-        const bool escaped = camera[size_t(t - 1)].infinite;
-        for (int s = 0; s <= std::max(1, int(light.size())); ++s) {
-            if ((s == 0 && t < 2) || !ChainStrategy(ctx, light, s, camera, t)) continue;
-            // An escaped camera vertex is one strategy per infinite light.
-            for (int inf : s == 0 && escaped ? ctx.scene.InfiniteLights() : none) {
-                std::optional<StrategyResult> r =
-                    EvaluateStrategy(sm, seed, sample, light, s, camera, t, inf, nullptr);
-                if (r) out.push_back(*r);
-            }
-        }
-    }
+    ForEachStrategy(sm, light, camera, [&](int s, int t, int inf, const Contribution& c) {
+        out.push_back(StrategyResult{s, t, inf, c.L, c.weight});
+        return true;
+    });
     return out;
 }
-
-namespace {
-
-/// The full path of strategy (s, t): light[0 .. s-1], then camera[t-1 .. 0].
-MltPath AssemblePath(const std::vector<Vertex>& light, int s,
-                     const std::vector<Vertex>& camera, int t, const RGB& Tc) {
-    MltPath x;
-    for (int i = 0; i < s; ++i) {
-        x.v.push_back(light[size_t(i)]);
-        if (i >= 1) x.T.push_back(light[size_t(i)].T);
-    }
-    if (s >= 1) x.T.push_back(Tc);
-    for (int j = t - 1; j >= 0; --j) {
-        x.v.push_back(camera[size_t(j)]);
-        if (j >= 1) x.T.push_back(camera[size_t(j)].T);
-    }
-    x.v.front().delta = false;
-    return x;
-}
-
-}  // namespace
-
-namespace {
-
-std::optional<StrategyResult> EvaluateStrategy(const Sampler& sm, uint64_t seed,
-                                               uint64_t sample,
-                                               const std::vector<Vertex>& light, int s,
-                                               std::vector<Vertex>& camera, int t,
-                                               int inf, MltPath* path) {
-    const Scene& scene = sm.ctx.scene;
-    std::optional<Vertex> pt = EndVertex(scene, camera, t, inf);
-    if (!pt) return std::nullopt;
-    std::optional<Vertex> qs;
-    if (s >= 1) {
-        qs = LightEnd(sm, seed, sample, light, s, t, *pt);
-        if (!qs) return std::nullopt;
-    }
-    std::optional<Joined> j = Join(sm, light, s, qs ? &*qs : nullptr, camera, t, *pt);
-    if (!j || j->L.IsBlack()) return std::nullopt;
-    double w =
-        StrategyWeight(scene, light, s, qs ? &*qs : nullptr, camera, t, *pt, j->Tc);
-    if (!(w > 0)) return std::nullopt;
-    if (path) {
-        std::vector<Vertex> prefix(light.begin(),
-                                   light.begin() + std::min<int>(s, int(light.size())));
-        if (s >= 1) prefix.resize(size_t(s)), prefix[size_t(s - 1)] = *qs;
-        Vertex saved = camera[size_t(t - 1)];
-        camera[size_t(t - 1)] = *pt;
-        *path = AssemblePath(prefix, s, camera, t, j->Tc);
-        camera[size_t(t - 1)] = saved;
-    }
-    return StrategyResult{s, t, inf, j->L, w};
-}
-
-}  // namespace
 
 std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
                                       uint64_t sample, int s, int t, int infiniteLight,
@@ -284,14 +98,17 @@ std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
     Sampler sm{ctx, rng, *rays};
     std::vector<Vertex> light, camera;
     TraceSample(sm, sample, &light, &camera);
-    if (t > int(camera.size()) || t < 1) return std::nullopt;
-    if (!ChainStrategy(ctx, light, s, camera, t)) return std::nullopt;
-    MltPath x;
-    if (!EvaluateStrategy(sm, seed, sample, light, s, camera, t,
-                          s == 0 ? infiniteLight : -1, &x))
-        return std::nullopt;
-    EvaluatePath(ctx.scene, &x);
-    if (!(x.luminance > 0)) return std::nullopt;
+    std::optional<MltPath> x;
+    const int inf = s == 0 ? infiniteLight : -1;
+    ForEachStrategy(sm, light, camera,
+                    [&](int si, int ti, int infi, const Contribution& c) {
+                        if (si != s || ti != t || infi != inf) return true;
+                        x = AssemblePath(light, s, camera, t, c);
+                        return false;
+                    });
+    if (!x) return std::nullopt;
+    EvaluatePath(ctx.scene, &*x);
+    if (!(x->luminance > 0)) return std::nullopt;
     return x;
 }
 

@@ -74,7 +74,7 @@ MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
         uint64_t rays = 0, bad = 0, samples = 0;
     };
     std::vector<RowCounters> rows(static_cast<size_t>(height));
-    const PdfTransmittance pdfT(scene);
+    const MarcherPropagation media(scene.Media());
     std::atomic<bool> stopped{false};
     bool first = true;
     for (auto [s0, s1] : MakePasses(n)) {
@@ -93,7 +93,7 @@ MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
                 RGB sum(0);
                 for (int s = s0; s < s1; ++s) {
                     Rng rng(HashSeed(base, uint64_t(s)));
-                    WalkContext ctx{scene, pdfT, rng, rays};
+                    WalkContext ctx{scene, media, rng, rays};
                     const int k =
                         int((uint64_t(offset) + uint64_t(s) * uint64_t(stride)) %
                             uint64_t(n));

@@ -135,12 +135,6 @@ bool SameVertex(const Vertex& a, const Vertex& b) {
            (a.type == VertexType::Camera) == (b.type == VertexType::Camera);
 }
 
-RGB EdgeT(const CellMedia& media, const Vertex& a, const Vertex& b) {
-    if (b.infinite) return media.TransmittanceToInfinity(a.p, -b.wInf);
-    if (a.infinite) return media.TransmittanceToInfinity(b.p, -a.wInf);
-    return media.Transmittance(a.p, b.p);
-}
-
 RGB VisibleEdgeT(const Sampler& s, const Vertex& a, const Vertex& b) {
     const Scene& scene = s.ctx.scene;
     ++s.rays;

@@ -1,7 +1,9 @@
 #pragma once
 /// The start-up of Metropolis light transport (docs/algorithm.md section 4; Veach 1997,
 /// 11.3): n bidirectional samples (every strategy (s, t) of one camera and one light
-/// subpath, power-heuristic MIS, in the cell model of the media) estimate the image
+/// subpath, power-heuristic MIS: bdpt's subpaths and strategies, path/subpath.h and
+/// path/connect.h, with the cell model of the media as the propagation model,
+/// path/propagation.h) estimate the image
 /// power b = integral of f over paths of two or more edges, and form a pool of full
 /// paths with their weights w_i = MIS weight * f / p (luminance). A chain's first path
 /// is drawn from the pool in proportion to w_i, so that averaged over runs the image

@@ -10,9 +10,9 @@
 ///   one-edge paths of RenderDirect (bootstrap.h);
 /// - paths that start at an emitting medium point: estimated here, outside the chains,
 ///   by the estimator bdpt uses for them (integrators/bdpt.cpp: SamplePixel), i.e.
-///   camera subpaths (path/subpath.h: CameraSubpath, the scene's own marcher and
-///   PdfTransmittance) adding beta * Le at each of their medium vertices. The image is
-///   added to the chains' one.
+///   camera subpaths (path/subpath.h: CameraSubpath, with the scene's own marcher,
+///   path/propagation.h: MarcherPropagation) adding beta * Le at each of their medium
+///   vertices. The image is added to the chains' one.
 ///
 /// Samples per pixel: as RenderDirect's, `mutations_per_pixel / 8` clamped to
 /// [16, 256], rounded up to a square and stratified over the pixel; none at all (zero

@@ -13,6 +13,8 @@
 #include "mlt/core/rng.h"
 #include "mlt/media/cell_media.h"
 #include "mlt/path/mis.h"
+#include "mlt/path/propagation.h"
+#include "mlt/path/subpath.h"
 #include "mlt/path/vertex.h"
 
 namespace mlt {
@@ -32,6 +34,7 @@ struct MltContext {
     const Scene& scene;
     const CellMedia& media;
     MltSettings settings;
+    CellPropagation propagation{media};  ///< the walks' model (path/propagation.h)
     /// The angle one pixel subtends at the image centre (radians): the unit in which
     /// the light perturbation measures its angles.
     float PixelAngle() const;
@@ -43,6 +46,10 @@ struct Sampler {
     Rng& rng;
     uint64_t& rays;
 };
+/// The same as the context of path/subpath.h's walks, in the cell model.
+inline WalkContext Walker(const Sampler& s) {
+    return {s.ctx.scene, s.ctx.propagation, s.rng, s.rays};
+}
 
 struct MltPath {
     std::vector<Vertex> v;  ///< v[0] emits, v.back() is the eye
@@ -86,8 +93,6 @@ PathDensities FullPathDensities(const Scene& scene, const MltPath& x);
 /// the same kind; at infinity, the same light and direction.
 bool SameVertex(const Vertex& a, const Vertex& b);
 
-/// Transmittance of the edge a-b in the cell model (either may be at infinity).
-RGB EdgeT(const CellMedia& media, const Vertex& a, const Vertex& b);
 /// V(a <-> b) times EdgeT (zero when occluded); one ray.
 RGB VisibleEdgeT(const Sampler& s, const Vertex& a, const Vertex& b);
 
