@@ -2,6 +2,7 @@
 
 #include "mlt/core/fault.h"
 #include "mlt/core/math.h"
+#include "mlt/core/roulette.h"
 #include "mlt/geometry/ray_caster.h"
 
 namespace mlt {
@@ -88,17 +89,11 @@ RGB SampleDirect(const Scene& scene, const ScatterVertex& v, Rng& rng,
     return f * Tr * ls->L * (w / pdfLight);
 }
 
-/// Russian roulette after three scattering events, on the throughput's largest channel.
-/// A path that still carries full throughput (albedo-1 media, white walls) is never
-/// killed: a fixed minimum kill rate would weight the survivors of long random walks
-/// in dense media by 1/0.95^n.
-bool SurvivesRoulette(int depth, RGB* beta, Rng& rng) {
-    if (depth < 3) return true;
-    float q = std::max(0.0f, 1 - beta->MaxComponent());
-    if (q == 0) return true;
-    if (rng.Uniform() < q) return false;
-    *beta *= 1 / (1 - q);
-    return true;
+/// Russian roulette (core/roulette.h) on beta, the walk's throughput.
+bool Roulette(int depth, RGB* beta, Rng& rng) {
+    const float factor = RouletteFactor(depth, *beta, rng);
+    *beta *= factor;
+    return factor > 0;
 }
 
 }  // namespace
@@ -130,7 +125,7 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
                 if (!ms) break;
                 beta *= ms->f / ms->pdf;
                 prev = PrevVertex{p, ms->pdf, false};
-                if (!SurvivesRoulette(depth, &beta, rng)) break;
+                if (!Roulette(depth, &beta, rng)) break;
                 ray = Ray(p, ms->wi);
                 continue;
             }
@@ -156,7 +151,7 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
         beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
         if (beta.IsBlack() || !beta.IsFinite()) break;
         prev = PrevVertex{si->p, bs->pdf, bs->singular};
-        if (!SurvivesRoulette(depth, &beta, rng)) break;
+        if (!Roulette(depth, &beta, rng)) break;
         ray = SpawnRay(si->p, si->ng, Normalize(si->frame.ToWorld(bs->wi)));
     }
     return L;

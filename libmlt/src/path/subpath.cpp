@@ -3,19 +3,10 @@
 #include <algorithm>
 
 #include "mlt/core/math.h"
+#include "mlt/core/roulette.h"
 #include "mlt/geometry/ray_caster.h"
 
 namespace mlt {
-
-bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng) {
-    if (bounces < 3) return true;
-    float q = std::max(0.0f, 1 - throughput->MaxComponent());
-    if (q == 0) return true;
-    if (rng.Uniform() < q) return false;
-    *throughput *= 1 / (1 - q);
-    *beta *= 1 / (1 - q);
-    return true;
-}
 
 Ray SpawnFrom(const Vertex& v, const Vec3& w) {
     return LengthSquared(v.ng) > 0 ? SpawnRay(v.p, v.ng, w) : Ray(v.p, w);
@@ -97,7 +88,10 @@ void RandomWalk(const WalkContext& ctx, Ray ray, RGB beta, TransportMode mode,
         throughput *= sc->weight;
         if (beta.IsBlack() || !beta.IsFinite()) return;
         ray = SpawnFrom(path->back(), sc->wi);
-        if (!SurvivesRoulette(bounces, &throughput, &beta, ctx.rng)) return;
+        const float survival = RouletteFactor(bounces, throughput, ctx.rng);
+        if (survival == 0) return;
+        throughput *= survival;
+        beta *= survival;
     }
 }
 

@@ -95,12 +95,6 @@ struct SampledLight {
 };
 std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref);
 
-/// Russian roulette as the path tracer plays it, from the fourth bounce, on a walk's own
-/// throughput (the product of its propagation and scattering weights, 1 at the start
-/// for light subpaths too): continues with probability max(throughput), dividing both
-/// throughput and beta by it. False when the walk ends.
-bool SurvivesRoulette(int bounces, RGB* throughput, RGB* beta, Rng& rng);
-
 /// After a vertex is appended to `path`: pdfFwd of the new vertex, and pdfRev of the one
 /// two back (sampled from the middle one coming from the new one), using the edges'
 /// Vertex::T. Singular scattering counts its lobe probability both ways, each with its
