@@ -312,14 +312,14 @@ void PrintRow(const char* name, float step, const Errors& e, const Errors& delta
 mlt::SceneDesc CloudBoxDesc(const TempDir& tmp) {
     const std::string path = MLT_SOURCE_DIR "/scenes/cloud-box.json";
     mlt::SceneDesc desc = mlt::ParseSceneFile(path);
-    if (!fs::exists(desc.media.at(0).file)) {
+    if (!fs::exists(desc.media.at(0).Vdb()->file)) {
         const std::string vdb = (tmp.path / "cloud.vdb").string();
         std::printf("  %s missing: generated a 96^3 cloud at %s\n",
-                    desc.media[0].file.c_str(), vdb.c_str());
+                    desc.media[0].Vdb()->file.c_str(), vdb.c_str());
         mlt::WriteProceduralVolume(mlt::ProceduralVolume::Cloud, 96, vdb);
         desc = mlt::ParseSceneFile(path, {{"/media/0/file", vdb}});
     }
-    std::printf("  scene %s, medium %s\n", path.c_str(), desc.media[0].file.c_str());
+    std::printf("  scene %s, medium %s\n", path.c_str(), desc.media[0].Vdb()->file.c_str());
     return desc;
 }
 

@@ -24,7 +24,7 @@ bool SameFile(const std::string& a, const std::string& b) {
 std::vector<std::string> Inputs(const SceneDesc& scene) {
     std::vector<std::string> inputs = {scene.file};
     for (const MediumDesc& m : scene.media)
-        if (!m.file.empty()) inputs.push_back(m.file);
+        if (m.Vdb()) inputs.push_back(m.Vdb()->file);
     for (const ShapeDesc& s : scene.shapes)
         if (!s.file.empty()) inputs.push_back(s.file);
     return inputs;

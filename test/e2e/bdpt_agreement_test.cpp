@@ -110,7 +110,7 @@ TEST(BdptAgreement, GlassInFog) {
         {"glass-in-fog.json", 32, 32, 43, 11, 24, [](SceneDesc* d) {
              d->lights.clear();
              d->render.maxDepth = 6;
-             d->media[0].densityScale = 2.5f;
+             d->media[0].Vdb()->densityScale = 2.5f;
              d->shapes.push_back(AreaLightQuad({0.6f, 3.4f, 0.9f}, {-0.2f, -1, -0.3f},
                                                {1, 0, 0}, 2.5f, RGB(1.6f), "ground"));
              d->shapes.push_back(AreaLightQuad({2.6f, 1.4f, 0.5f}, {-1, 0, 0}, {0, 0, 1},

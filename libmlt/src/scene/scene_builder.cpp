@@ -152,24 +152,24 @@ PhasePtr SceneBuilder::MakePhase(const PhaseDesc& p) const {
 
 MediumPtr SceneBuilder::MakeMedium(const MediumDesc& m) const {
     PhasePtr phase = MakePhase(m.phase);
-    if (m.type == "homogeneous") {
-        std::optional<AABB> box;
-        if (m.bounds) box = AABB(m.bounds->first, m.bounds->second);
-        return std::make_shared<HomogeneousMedium>(m.sigma_a, m.sigma_s, m.emission,
+    std::optional<AABB> box;
+    if (m.bounds) box = AABB(m.bounds->first, m.bounds->second);
+    if (const auto* h = std::get_if<HomogeneousMediumDesc>(&m.kind))
+        return std::make_shared<HomogeneousMedium>(h->sigma_a, h->sigma_s, h->emission,
                                                    phase, box, m.transform);
-    }
+    const VdbMediumDesc& d = *m.Vdb();
     VdbMediumParams v;
-    v.file = m.file;
-    v.grid = m.grid;
-    v.densityScale = m.densityScale;
-    v.sigmaAMul = m.sigma_a;
-    v.sigmaSMul = m.sigma_s;
-    v.emissionGrid = m.emissionGrid;
-    v.emissionScale = m.emissionScale;
-    v.emissionColor = m.emission;
+    v.file = d.file;
+    v.grid = d.grid;
+    v.densityScale = d.densityScale;
+    v.sigmaAMul = d.sigma_a;
+    v.sigmaSMul = d.sigma_s;
+    v.emissionGrid = d.emissionGrid;
+    v.emissionScale = d.emissionScale;
+    v.emissionColor = d.emission;
     v.sceneTransform = m.transform;
-    if (m.bounds) v.clipBounds = AABB(m.bounds->first, m.bounds->second);
-    v.levelSetToFog = m.levelSetToFog;
+    v.clipBounds = box;
+    v.levelSetToFog = d.levelSetToFog;
     v.phase = phase;
     v.sceneFile = m.loc.file;
     v.jsonPath = m.loc.path;

@@ -80,36 +80,41 @@ std::optional<std::pair<Vec3, Vec3>> ParseBounds(Object& o) {
     return std::make_pair(a, c);
 }
 
-void ParseHomogeneous(Object& o, MediumDesc* m) {
-    m->sigma_a = o.Colour("sigma_a", RGB(0), kNonNegative);
-    m->sigma_s = o.Colour("sigma_s", RGB(0), kNonNegative);
-    m->emission = o.Colour("emission", RGB(0), EmissionRange());
+HomogeneousMediumDesc ParseHomogeneous(Object& o) {
+    HomogeneousMediumDesc h;
+    h.sigma_a = o.Colour("sigma_a", RGB(0), kNonNegative);
+    h.sigma_s = o.Colour("sigma_s", RGB(0), kNonNegative);
+    h.emission = o.Colour("emission", RGB(0), EmissionRange());
+    return h;
 }
 
-void ParseVdb(Object& o, const Value& self, const std::string& directory, MediumDesc* m) {
+VdbMediumDesc ParseVdb(Object& o, const Value& self, const std::string& directory) {
+    VdbMediumDesc vdb;
     Value file = o.Require("file");
-    m->fileLoc = file.Loc();
+    vdb.fileLoc = file.Loc();
     std::filesystem::path path(file.String());
-    m->file = path.is_absolute() || directory.empty() ? path.string()
-                                                      : (directory / path).string();
-    if (std::optional<Value> g = o.Find("grid")) m->grid = g->String();
-    m->densityScale = float(o.Number("density_scale", 1, kNonNegative));
+    vdb.file = path.is_absolute() || directory.empty() ? path.string()
+                                                       : (directory / path).string();
+    if (std::optional<Value> g = o.Find("grid")) vdb.grid = g->String();
+    vdb.densityScale = float(o.Number("density_scale", 1, kNonNegative));
     std::optional<Value> albedo = o.Find("albedo"), sa = o.Find("sigma_a"),
                          ss = o.Find("sigma_s");
     if (albedo && (sa || ss))
         self.Fail("give either 'albedo' or 'sigma_a'/'sigma_s', not both");
     if (sa || ss) {
-        m->sigma_a = sa ? sa->Colour(kNonNegative) : RGB(0);
-        m->sigma_s = ss ? ss->Colour(kNonNegative) : RGB(0);
+        vdb.sigma_a = sa ? sa->Colour(kNonNegative) : RGB(0);
+        vdb.sigma_s = ss ? ss->Colour(kNonNegative) : RGB(0);
     } else {
         RGB a = albedo ? albedo->Colour(Range::Closed(0, 1)) : RGB(1);
-        m->sigma_s = a;
-        m->sigma_a = RGB(1) - a;
+        vdb.sigma_s = a;
+        vdb.sigma_a = RGB(1) - a;
     }
-    if (std::optional<Value> eg = o.Find("emission_grid")) m->emissionGrid = eg->String();
-    m->emissionScale = float(o.Number("emission_scale", 1, EmissionRange()));
-    m->emission = o.Colour("emission", RGB(1), EmissionRange());
-    m->levelSetToFog = o.Bool("level_set_to_fog", false);
+    if (std::optional<Value> eg = o.Find("emission_grid"))
+        vdb.emissionGrid = eg->String();
+    vdb.emissionScale = float(o.Number("emission_scale", 1, EmissionRange()));
+    vdb.emission = o.Colour("emission", RGB(1), EmissionRange());
+    vdb.levelSetToFog = o.Bool("level_set_to_fog", false);
+    return vdb;
 }
 
 }  // namespace
@@ -120,11 +125,12 @@ std::vector<MediumDesc> ParseMedia(const Value& value, const std::string& direct
         Object o(element);
         MediumDesc m;
         m.loc = element.Loc();
-        m.type = o.Require("type").Choice({"homogeneous", "vdb"}, "medium type");
-        if (m.type == "homogeneous")
-            ParseHomogeneous(o, &m);
+        std::string type =
+            o.Require("type").Choice({"homogeneous", "vdb"}, "medium type");
+        if (type == "homogeneous")
+            m.kind = ParseHomogeneous(o);
         else
-            ParseVdb(o, element, directory, &m);
+            m.kind = ParseVdb(o, element, directory);
         m.bounds = ParseBounds(o);
         if (std::optional<Value> p = o.Find("phase"))
             m.phase = ParsePhase(*p);

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "mlt/core/spectrum.h"
@@ -124,27 +125,37 @@ struct PhaseDesc {
     std::vector<Lobe> lobes;  ///< schlick_mix, weights normalised to sum 1
 };
 
-/// One entry of `media`.
-struct MediumDesc {
-    SourceLoc loc;
-    std::string type;  ///< homogeneous | vdb
-    /// homogeneous: the coefficients (per scene unit). vdb: multipliers of
-    /// density_scale * density, derived from `albedo` when that is given.
+/// A `homogeneous` medium: coefficients per scene unit.
+struct HomogeneousMediumDesc {
     RGB sigma_a{0}, sigma_s{0};
-    RGB emission{
-        0};  ///< homogeneous: Le per unit length; vdb: colour of the emission grid
-    std::optional<std::pair<Vec3, Vec3>> bounds;  ///< homogeneous: object-space box;
-                                                  ///< vdb: world-space clip box
-    Transform transform;
-    PhaseDesc phase;
-    // vdb only
+    RGB emission{0};  ///< Le per unit length
+};
+
+/// A `vdb` medium: a density grid of a .vdb file (media/vdb_medium.h).
+struct VdbMediumDesc {
     std::string file;  ///< resolved against the scene file's folder
     SourceLoc fileLoc;
     std::string grid = "density";
     float densityScale = 1;
+    /// Multipliers of density_scale * density (derived from `albedo` when that is given).
+    RGB sigma_a{0}, sigma_s{1};
     std::string emissionGrid;  ///< empty: no emission
     float emissionScale = 1;
+    RGB emission{1};  ///< colour of the emission grid
     bool levelSetToFog = false;
+};
+
+/// One entry of `media`: what every kind has, and the kind's own parameters.
+struct MediumDesc {
+    SourceLoc loc;
+    std::variant<HomogeneousMediumDesc, VdbMediumDesc> kind;
+    std::optional<std::pair<Vec3, Vec3>> bounds;  ///< homogeneous: object-space box;
+                                                  ///< vdb: world-space clip box
+    Transform transform;
+    PhaseDesc phase;
+
+    const VdbMediumDesc* Vdb() const { return std::get_if<VdbMediumDesc>(&kind); }
+    VdbMediumDesc* Vdb() { return std::get_if<VdbMediumDesc>(&kind); }
 };
 
 struct SceneDesc {
