@@ -319,7 +319,8 @@ mlt::SceneDesc CloudBoxDesc(const TempDir& tmp) {
         mlt::WriteProceduralVolume(mlt::ProceduralVolume::Cloud, 96, vdb);
         desc = mlt::ParseSceneFile(path, {{"/media/0/file", vdb}});
     }
-    std::printf("  scene %s, medium %s\n", path.c_str(), desc.media[0].Vdb()->file.c_str());
+    std::printf("  scene %s, medium %s\n", path.c_str(),
+                desc.media[0].Vdb()->file.c_str());
     return desc;
 }
 
