@@ -1,5 +1,6 @@
 // mlt-imgtool: statistics, comparison and conversion of the renderer's images.
-// Exit codes: 0 success, 1 bad input or usage (one line on stderr), 2 internal error.
+// Exit codes: 0 success, 1 bad input or usage (one line on stderr), 2 internal error;
+// `check` also exits 1 when the images differ beyond their noise.
 
 #include <CLI/CLI.hpp>
 #include <charconv>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "mlt/core/error.h"
+#include "mlt/io/image_check.h"
 #include "mlt/io/image_file.h"
 #include "mlt/io/metrics.h"
 
@@ -36,6 +38,9 @@ void PrintStats(const std::string& path) {
               << "nan_pixels: " << s.nanCount << "\n"
               << "inf_pixels: " << s.infCount << "\n"
               << "finite_pixels: " << s.finiteCount << "\n";
+    if (std::optional<mlt::ErrorEstimate> e = mlt::EstimateError(img))
+        std::cout << "est_rel_rmse: " << Num(e->relRmse) << "\n"
+                  << "est_rel_mse: " << Num(e->relMse) << "\n";
 }
 
 void PrintDiff(const std::string& pathA, const std::string& pathB) {
@@ -47,6 +52,7 @@ void PrintDiff(const std::string& pathA, const std::string& pathB) {
         throw mlt::InputError(pathA, "", e.message() + " (" + pathB + ")");
     }
     std::cout << "rmse: " << Num(d.rmse) << "\n"
+              << "rel_rmse: " << Num(d.relRmse) << "\n"
               << "rel_mse: " << Num(d.relMse) << "\n"
               << "mean_diff: " << Num(d.meanDiff) << "\n"
               << "max_abs_diff: " << Num(d.maxAbsDiff) << "\n"
@@ -54,18 +60,49 @@ void PrintDiff(const std::string& pathA, const std::string& pathB) {
               << "pixels: " << d.pixelCount << "\n";
 }
 
+const char* const kChannel[] = {"R", "G", "B"};
+
+/// Prints the verdict and the worst tiles; writes the heat map; true when they agree.
+bool Check(const std::string& pathA, const std::string& pathB,
+           const mlt::ImageCheckOptions& options, const std::string& heatmap) {
+    const mlt::Image a = mlt::ReadImage(pathA), b = mlt::ReadImage(pathB);
+    mlt::ImageCheck c;
+    try {
+        c = mlt::CheckImages(a, b, options);
+    } catch (const mlt::InputError& e) {
+        throw mlt::InputError(pathA, "", e.message() + " (" + pathB + ")");
+    }
+    std::cout << "verdict: " << (c.agree ? "agree" : "differ") << "\n"
+              << "comparisons: " << c.comparisons << "\n"
+              << "alpha: " << Num(options.alpha) << "\n"
+              << "critical_z: " << Num(c.critical) << "\n"
+              << "failed: " << c.failed << "\n";
+    for (const mlt::TileZ& t : c.worst)
+        std::cout << "tile: x " << t.x0 << " y " << t.y0 << " channel "
+                  << kChannel[t.channel] << " z " << Num(t.z) << " test " << Num(t.meanA)
+                  << " reference " << Num(t.meanB) << "\n";
+    if (!heatmap.empty())
+        mlt::WriteImage(heatmap, mlt::CheckHeatMap(c, a.width, a.height, options.block),
+                        mlt::PngOptions());
+    return c.agree;
+}
+
 void Convert(const std::string& in, const std::string& out,
              const mlt::PngOptions& options) {
     mlt::ImageFormat outFormat = mlt::FormatFromPath(out);
     mlt::Image img = mlt::ReadImage(in);
     if (outFormat == mlt::ImageFormat::Exr) {
-        for (mlt::RGB& p : img.pixels) p *= std::exp2(options.exposureStops);
+        const float scale = std::exp2(options.exposureStops);
+        for (mlt::RGB& p : img.pixels) p *= scale;
+        for (mlt::RGB& v : img.variance) v *= scale * scale;
     }
     mlt::WriteImage(out, img, options);
 }
 
 struct Options {
     std::string statsImage, diffA, diffB, convertIn, convertOut;
+    std::string checkA, checkB, heatmap;
+    mlt::ImageCheckOptions check;
     std::string toneMap = "clamp";
     mlt::PngOptions png;
 };
@@ -83,6 +120,27 @@ void AddCommands(CLI::App& app, Options& o) {
         "0.01)), mean_diff = mean(A) - mean(B), max_abs_diff, non_finite_pixels.");
     diff->add_option("A", o.diffA, "test image (.exr or .png)")->required();
     diff->add_option("B", o.diffB, "reference image (.exr or .png)")->required();
+
+    CLI::App* check = app.add_subcommand(
+        "check",
+        "Decide from the two images' variance layers whether TEST differs from "
+        "REFERENCE beyond noise: a z-test per tile and channel, Sidak across them, "
+        "so that two unbiased renders of one scene differ with probability alpha. "
+        "Prints the verdict and the worst tiles; exit 0 when they agree, 1 when they "
+        "differ (or on bad input, with a one-line error).");
+    check->add_option("TEST", o.checkA, "test image (.exr with a variance layer)")
+        ->required();
+    check->add_option("REFERENCE", o.checkB, "reference image (.exr, variance layer)")
+        ->required();
+    check->add_option("--block", o.check.block, "tile size in pixels (default 16)")
+        ->check(CLI::Range(1, 1 << 20));
+    check
+        ->add_option("--alpha", o.check.alpha,
+                     "false-alarm rate for the whole image (default 1e-3)")
+        ->check(CLI::Range(1e-300, 0.5));
+    check->add_option(
+        "--heatmap", o.heatmap,
+        "write a PNG of the tiles' |z| (grey within the noise, red beyond)");
 
     CLI::App* convert = app.add_subcommand(
         "convert",
@@ -104,6 +162,8 @@ void AddCommands(CLI::App& app, Options& o) {
 int Run(CLI::App& app, const Options& o) {
     if (app.got_subcommand("stats")) PrintStats(o.statsImage);
     if (app.got_subcommand("diff")) PrintDiff(o.diffA, o.diffB);
+    if (app.got_subcommand("check") && !Check(o.checkA, o.checkB, o.check, o.heatmap))
+        return 1;
     if (app.got_subcommand("convert")) {
         mlt::PngOptions png = o.png;
         png.toneMap = o.toneMap == "reinhard" ? mlt::ToneMap::ReinhardLuminance

@@ -84,6 +84,52 @@ TEST(Imgtool, DiffOfKnownImages) {
     EXPECT_NEAR(std::stod(Value(r.out, "rmse")), std::sqrt(5.0 / 3.0), 1e-12) << r.out;
     EXPECT_NEAR(std::stod(Value(r.out, "rel_mse")), (1 / 1.01 + 4 / 9.01) / 3, 1e-12);
     EXPECT_NEAR(std::stod(Value(r.out, "mean_diff")), -1.0 / 3.0, 1e-12) << r.out;
+    EXPECT_NEAR(std::stod(Value(r.out, "rel_rmse")), std::sqrt(5.0 / 3.0) / 2, 1e-12);
+}
+
+/// An 8 x 8 image of value `v` with variance 0.16 per pixel and channel.
+Image WithVariance(float v) {
+    Image img(8, 8);
+    img.pixels.assign(img.pixels.size(), RGB(v));
+    img.variance.assign(img.pixels.size(), RGB(0.16f));
+    return img;
+}
+
+TEST(Imgtool, CheckAgreesWithinNoiseAndFailsBeyondIt) {
+    const std::string dir = test::TempDir("imgtool_check");
+    WriteExr(dir + "/ref.exr", WithVariance(1.0f));
+    WriteExr(dir + "/near.exr", WithVariance(1.05f));  // z = 0.05 / sqrt(2 * 0.16 / 16)
+    WriteExr(dir + "/far.exr", WithVariance(2.0f));    // z = 7.1, critical 3.93
+    const std::string ref = " " + Quote(dir + "/ref.exr");
+    RunResult r =
+        RunImgtool(dir, "check " + Quote(dir + "/near.exr") + ref + " --block 4");
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(Value(r.out, "verdict"), "agree") << r.out;
+    EXPECT_EQ(Value(r.out, "comparisons"), "12") << r.out;
+    r = RunImgtool(dir, "check " + Quote(dir + "/far.exr") + ref +
+                            " --block 4 --heatmap " + Quote(dir + "/z.png"));
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(Value(r.out, "verdict"), "differ") << r.out;
+    EXPECT_EQ(Value(r.out, "failed"), "12") << r.out;
+    EXPECT_NE(r.out.find("tile: x 0 y 0 channel R z "), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::exists(dir + "/z.png"));
+}
+
+TEST(Imgtool, CheckNeedsVarianceLayers) {
+    const std::string dir = test::TempDir("imgtool_check_novar");
+    WriteExr(dir + "/ref.exr", WithVariance(1.0f));
+    WriteExr(dir + "/plain.exr", Image(8, 8));
+    const RunResult r = RunImgtool(
+        dir, "check " + Quote(dir + "/plain.exr") + " " + Quote(dir + "/ref.exr"));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err.rfind("mlt-imgtool: " + dir +
+                              "/plain.exr: the test image has no "
+                              "variance layer",
+                          0),
+              0u)
+        << r.err;
 }
 
 TEST(Imgtool, DiffOfDifferentSizesFails) {

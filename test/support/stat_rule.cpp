@@ -61,14 +61,6 @@ double InvertTail(double alpha, TailP p) {
 
 }  // namespace
 
-double SidakLevel(double alpha, int m) {
-    return m <= 1 ? alpha : -std::expm1(std::log1p(-alpha) / m);
-}
-
-double NormalTwoSidedP(double z) { return std::erfc(std::abs(z) / std::sqrt(2.0)); }
-
-double NormalTwoSidedCritical(double alpha) { return InvertTail(alpha, NormalTwoSidedP); }
-
 double StudentTwoSidedP(double t, double dof) {
     if (!(dof > 0)) return 1;
     return RegularizedBeta(dof / 2, 0.5, dof / (dof + t * t));

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "mlt/core/statistics.h"
+
 namespace mlt::test {
 
 /// The suite's chance of one false failure per run, and the cases that share it.
@@ -28,13 +30,11 @@ constexpr int kMaxStatCases = 500;
 /// Each statistical case's family-wise false-alarm rate.
 constexpr double kCaseFalseAlarm = kSuiteFalseAlarm / kMaxStatCases;
 
-/// Per-comparison level 1 - (1 - alpha)^(1/m), so that m independent comparisons
-/// reject a correct estimator with probability alpha (Sidak).
-double SidakLevel(double alpha, int m);
-
-/// P(|Z| > z) for a standard normal Z, and its inverse: the two-sided critical value.
-double NormalTwoSidedP(double z);
-double NormalTwoSidedCritical(double alpha);
+/// Sidak's per-comparison level and the normal's two-sided tail and critical value:
+/// the library's own (mlt/core/statistics.h), which mlt-imgtool check uses too.
+using ::mlt::NormalTwoSidedCritical;
+using ::mlt::NormalTwoSidedP;
+using ::mlt::SidakLevel;
 /// P(|T| > t) for Student's t with `dof` > 0 degrees of freedom (real-valued, as
 /// Welch's), and the two-sided critical value at level alpha.
 double StudentTwoSidedP(double t, double dof);

@@ -152,6 +152,26 @@ TEST(Exr, FloatRoundTripIsBitExact) {
                 << "pixel " << i << " channel " << c << ": " << img.pixels[i];
 }
 
+TEST(Exr, VarianceLayerRoundTripsBitExactly) {
+    const std::string path = test::TempDir("exr_variance") + "/a.exr";
+    Image img = ExtremeImage();
+    img.variance.resize(img.pixels.size());
+    for (size_t i = 0; i < img.variance.size(); ++i)
+        img.variance[i] = RGB(float(i) * 0.25f, 1e-30f * float(i), 7.0f + float(i));
+    WriteExr(path, img);
+    const Image back = ReadExr(path);
+    ASSERT_EQ(back.variance.size(), img.variance.size());
+    for (size_t i = 0; i < img.variance.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_EQ(Bits(back.variance[i][c]), Bits(img.variance[i][c])) << i;
+            EXPECT_EQ(Bits(back.pixels[i][c]), Bits(img.pixels[i][c])) << i;
+        }
+    // Without a variance plane the file has none, and reads back without one.
+    img.variance.clear();
+    WriteExr(path, img);
+    EXPECT_FALSE(ReadExr(path).HasVariance());
+}
+
 TEST(Exr, NanRoundTrips) {
     const std::string path = test::TempDir("exr_nan") + "/a.exr";
     Image img(2, 1);

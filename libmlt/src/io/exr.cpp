@@ -30,11 +30,26 @@ bool IsStructuralAttribute(const std::string& name) {
     return names.count(name) > 0;
 }
 
+const char* const kColour[] = {"R", "G", "B"};
+const char* const kVariance[] = {"variance.R", "variance.G", "variance.B"};
+
+/// The three channels `names` of `plane` (RGB, row-major) as slices of `fb`.
+void InsertPlane(Imf::FrameBuffer* fb, const char* const (&names)[3], RGB* plane,
+                 const Imath::Box2i& dw, int width) {
+    char* base = reinterpret_cast<char*>(plane);
+    const size_t xStride = sizeof(RGB), yStride = xStride * size_t(width);
+    for (int c = 0; c < 3; ++c)
+        fb->insert(names[c], Imf::Slice::Make(Imf::FLOAT, base + c * sizeof(float), dw,
+                                              xStride, yStride));
+}
+
 Imf::Header MakeHeader(const std::string& path, const Image& img) {
     Imf::Header header(img.width, img.height);
     header.compression() = Imf::ZIP_COMPRESSION;
-    for (const char* c : {"R", "G", "B"})
-        header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    for (const char* c : kColour) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    if (img.HasVariance())
+        for (const char* c : kVariance)
+            header.channels().insert(c, Imf::Channel(Imf::FLOAT));
     for (const auto& [key, value] : img.metadata) {
         if (key.empty()) throw InputError(path, "metadata", "empty attribute name");
         if (header.find(key) != header.end() || IsStructuralAttribute(key))
@@ -45,14 +60,11 @@ Imf::Header MakeHeader(const std::string& path, const Image& img) {
 }
 
 void WriteExrFile(const std::string& file, const Imf::Header& header, const Image& img) {
-    char* base = reinterpret_cast<char*>(const_cast<RGB*>(img.pixels.data()));
-    const size_t xStride = sizeof(RGB), yStride = xStride * size_t(img.width);
+    const Imath::Box2i dw = header.dataWindow();
     Imf::FrameBuffer fb;
-    for (int c = 0; c < 3; ++c) {
-        const char* name[] = {"R", "G", "B"};
-        fb.insert(name[c],
-                  Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride));
-    }
+    InsertPlane(&fb, kColour, const_cast<RGB*>(img.pixels.data()), dw, img.width);
+    if (img.HasVariance())
+        InsertPlane(&fb, kVariance, const_cast<RGB*>(img.variance.data()), dw, img.width);
     Imf::OutputFile out(file.c_str(), header, Imf::globalThreadCount());
     out.setFrameBuffer(fb);
     out.writePixels(img.height);
@@ -70,16 +82,17 @@ bool HasChannel(const Imf::ChannelList& channels, const char* name) {
     return c && c->xSampling == 1 && c->ySampling == 1;
 }
 
-/// R, G, B channels of any pixel type, converted to float by the library.
+/// R, G, B channels of any pixel type, converted to float by the library, and the
+/// variance layer when the file has all of it.
 void ReadRgbChannels(Imf::InputFile& in, Image& img) {
     const Imath::Box2i dw = in.header().dataWindow();
-    const size_t xStride = sizeof(RGB), yStride = xStride * size_t(img.width);
-    char* base = reinterpret_cast<char*>(img.pixels.data());
     Imf::FrameBuffer fb;
-    for (int c = 0; c < 3; ++c) {
-        const char* name[] = {"R", "G", "B"};
-        fb.insert(name[c], Imf::Slice::Make(Imf::FLOAT, base + c * sizeof(float), dw,
-                                            xStride, yStride));
+    InsertPlane(&fb, kColour, img.pixels.data(), dw, img.width);
+    const Imf::ChannelList& channels = in.header().channels();
+    if (HasChannel(channels, kVariance[0]) && HasChannel(channels, kVariance[1]) &&
+        HasChannel(channels, kVariance[2])) {
+        img.variance.resize(img.pixels.size());
+        InsertPlane(&fb, kVariance, img.variance.data(), dw, img.width);
     }
     in.setFrameBuffer(fb);
     in.readPixels(dw.min.y, dw.max.y);
@@ -118,6 +131,7 @@ Image ReadExrFile(const std::string& path) {
 void WriteExr(const std::string& path, const Image& img) {
     MLT_CHECK(img.width > 0 && img.height > 0);
     MLT_CHECK(img.pixels.size() == size_t(img.width) * size_t(img.height));
+    MLT_CHECK(img.variance.empty() || img.variance.size() == img.pixels.size());
     const Imf::Header header = MakeHeader(path, img);
     WriteFileAtomically(path, [&](const std::string& tmp) {
         try {

@@ -81,9 +81,26 @@ ImageDiff CompareImages(const Image& a, const Image& b) {
     if (d.pixelCount == 0) return d;
     const double n = 3.0 * double(d.pixelCount);
     d.rmse = std::sqrt(sumSq / n);
+    d.relRmse = d.rmse / (sumB / n);
     d.relMse = sumRel / n;
     d.meanDiff = sumA / n - sumB / n;
     return d;
+}
+
+std::optional<ErrorEstimate> EstimateError(const Image& img) {
+    if (!img.HasVariance() || img.pixels.empty()) return std::nullopt;
+    MLT_CHECK(img.variance.size() == img.pixels.size());
+    double sumVar = 0, sumRel = 0, sum = 0;
+    for (size_t i = 0; i < img.pixels.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            const double v = img.variance[i][c], x = img.pixels[i][c];
+            sumVar += v;
+            sumRel += v / (x * x + kRelMseEpsilon);
+            sum += x;
+        }
+    }
+    const double n = 3.0 * double(img.pixels.size());
+    return ErrorEstimate{std::sqrt(sumVar / n) / (sum / n), sumRel / n};
 }
 
 std::vector<double> BlockMeans(const Image& img, int block, int channel) {
@@ -115,9 +132,10 @@ std::ostream& operator<<(std::ostream& os, const ImageStats& s) {
 }
 
 std::ostream& operator<<(std::ostream& os, const ImageDiff& d) {
-    return os << "ImageDiff(rmse=" << d.rmse << ", relMse=" << d.relMse
-              << ", meanDiff=" << d.meanDiff << ", maxAbsDiff=" << d.maxAbsDiff
-              << ", nonFinite=" << d.nonFiniteCount << ", pixels=" << d.pixelCount << ")";
+    return os << "ImageDiff(rmse=" << d.rmse << ", relRmse=" << d.relRmse
+              << ", relMse=" << d.relMse << ", meanDiff=" << d.meanDiff
+              << ", maxAbsDiff=" << d.maxAbsDiff << ", nonFinite=" << d.nonFiniteCount
+              << ", pixels=" << d.pixelCount << ")";
 }
 
 }  // namespace mlt

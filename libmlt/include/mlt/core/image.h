@@ -13,6 +13,9 @@ namespace mlt {
 struct Image {
     int width = 0, height = 0;
     std::vector<RGB> pixels;  // width * height, row-major
+    /// The estimated variance of each pixel's value (of the estimate, not of one
+    /// sample), as pixels; empty when the image carries none. EXR layer "variance".
+    std::vector<RGB> variance;
     /// Free-form string attributes stored in the EXR header (integrator, spp, ...).
     std::map<std::string, std::string> metadata;
 
@@ -20,6 +23,7 @@ struct Image {
     Image(int w, int h) : width(w), height(h), pixels(size_t(w) * size_t(h)) {}
     RGB& at(int x, int y) { return pixels[size_t(y) * width + x]; }
     const RGB& at(int x, int y) const { return pixels[size_t(y) * width + x]; }
+    bool HasVariance() const { return !variance.empty(); }
 };
 
 }  // namespace mlt

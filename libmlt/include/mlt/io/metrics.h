@@ -3,6 +3,7 @@
 /// All sums are accumulated in double. Pure functions, thread-safe.
 
 #include <cstddef>
+#include <optional>
 #include <ostream>
 #include <vector>
 
@@ -29,6 +30,7 @@ ImageStats ComputeStats(const Image& img);
 /// nonFiniteCount says how many pixels are to blame.
 struct ImageDiff {
     double rmse = 0;            ///< sqrt(mean((a - b)^2))
+    double relRmse = 0;         ///< rmse / mean(b) (docs/accuracy.md)
     double relMse = 0;          ///< mean((a - b)^2 / (b^2 + kRelMseEpsilon))
     double meanDiff = 0;        ///< mean(a) - mean(b), over all channel values
     double maxAbsDiff = 0;      ///< max |a - b| over finite values
@@ -44,6 +46,16 @@ constexpr double kRelMseEpsilon = 1e-2;
 /// Compares `a` with the reference `b`.
 /// Throws InputError("", "", ...) when the sizes differ.
 ImageDiff CompareImages(const Image& a, const Image& b);
+
+/// The error of an image estimated from its own variance plane (docs/accuracy.md):
+/// what CompareImages would report against the exact image, for an unbiased render.
+struct ErrorEstimate {
+    double relRmse = 0;  ///< sqrt(mean(variance)) / mean(image)
+    double relMse = 0;   ///< mean(variance / (image^2 + kRelMseEpsilon))
+};
+/// Empty when the image has no variance plane or no pixels; non-finite values
+/// propagate.
+std::optional<ErrorEstimate> EstimateError(const Image& img);
 
 /// `channel` value of BlockMeans that selects Rec.709 luminance instead of R, G or B.
 constexpr int kLuminanceChannel = -1;
