@@ -6,6 +6,7 @@
 
 #include "mlt/core/error.h"
 #include "mlt/core/statistics.h"
+#include "mlt/io/metrics.h"
 
 namespace mlt {
 namespace {
@@ -51,11 +52,7 @@ TileZ Compare(const TileSums& t, int c) {
 }
 
 void CheckSizes(const Image& a, const Image& b) {
-    if (a.width != b.width || a.height != b.height)
-        throw InputError("", "",
-                         "image sizes differ: " + std::to_string(a.width) + "x" +
-                             std::to_string(a.height) + " vs " + std::to_string(b.width) +
-                             "x" + std::to_string(b.height));
+    RequireSameSize(a, b);
     if (!a.HasVariance() || !b.HasVariance())
         throw InputError(
             "", "",

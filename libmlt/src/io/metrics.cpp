@@ -55,12 +55,16 @@ ImageStats ComputeStats(const Image& img) {
     return s;
 }
 
-ImageDiff CompareImages(const Image& a, const Image& b) {
+void RequireSameSize(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height)
         throw InputError("", "",
                          "image sizes differ: " + std::to_string(a.width) + "x" +
                              std::to_string(a.height) + " vs " + std::to_string(b.width) +
                              "x" + std::to_string(b.height));
+}
+
+ImageDiff CompareImages(const Image& a, const Image& b) {
+    RequireSameSize(a, b);
     MLT_CHECK(a.pixels.size() == b.pixels.size());
     ImageDiff d;
     d.pixelCount = a.pixels.size();

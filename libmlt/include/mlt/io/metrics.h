@@ -43,6 +43,9 @@ struct ImageDiff {
 /// reconstruction using greedy error minimization", sec. 4, uses 0.01 as well).
 constexpr double kRelMseEpsilon = 1e-2;
 
+/// Throws InputError("", "", "image sizes differ: ...") unless a and b have one size.
+void RequireSameSize(const Image& a, const Image& b);
+
 /// Compares `a` with the reference `b`.
 /// Throws InputError("", "", ...) when the sizes differ.
 ImageDiff CompareImages(const Image& a, const Image& b);
