@@ -4,6 +4,7 @@
 // written unless the signal came while loading, or twice: interrupt.h).
 #include <CLI/CLI.hpp>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -66,20 +67,32 @@ constexpr SceneFlag kSceneFlags[] = {
      false},
     {"--dmax", "/render/dmax",
      "mlt: largest perturbation, pixels; 0 = 5% of width + height (render.dmax)", false},
+    {"--frames", "/render/frames",
+     "Render frames A to B (every STEP-th): A-B[:STEP]; strings of the scene and the "
+     "output names may hold {frame} or {frame:04} (render.frames)",
+     true},
 };
 constexpr size_t kSceneFlagCount = sizeof kSceneFlags / sizeof kSceneFlags[0];
 
 struct Options {
-    std::string scene, exr, png;
+    std::vector<std::string> scenes;
+    std::string exr, png;
     std::array<std::optional<std::string>, kSceneFlagCount> flags;
     std::vector<std::string> sets;
-    bool quiet = false;
+    bool quiet = false, force = false;
 };
 
 void AddOptions(CLI::App& app, Options& o) {
-    app.add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")
+    app.add_option("scene", o.scenes,
+                   "Scene files (JSON, see docs/scene-format.md); several are a batch")
         ->required();
-    app.add_option("-o,--output", o.exr, "Output EXR (default: <scene name>.exr)");
+    app.add_option(
+        "-o,--output", o.exr,
+        "Output EXR (default: <scene name>.exr, or <scene name>.{frame:04}.exr "
+        "for frames)");
+    app.add_flag("--force", o.force,
+                 "Render frames even when their image exists, is complete and was made "
+                 "from the same scene, settings and version");
     app.add_option("--png", o.png, "Also write an sRGB PNG preview here");
     for (size_t i = 0; i < kSceneFlagCount; ++i)
         app.add_option(kSceneFlags[i].name, o.flags[i], kSceneFlags[i].help);
@@ -159,6 +172,8 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
     auto& m = img.metadata;
     m["mlt/version"] = MLT_VERSION_STRING;
     m["mlt/scene"] = desc.file;
+    m["mlt/input_hash"] = desc.hash;
+    if (desc.frame) m["mlt/frame"] = std::to_string(*desc.frame);
     m["mlt/integrator"] = desc.render.integrator;
     m["mlt/seed"] = std::to_string(desc.render.seed);
     m["mlt/spp"] = std::to_string(desc.render.spp);
@@ -205,9 +220,39 @@ void PrintMltStats(const mlt::Image& img) {
     std::fprintf(stderr, "\n");
 }
 
-int Run(const Options& o) {
-    const std::vector<mlt::SceneOverride> overrides = Overrides(o);
-    mlt::SceneDesc desc = mlt::ParseSceneFile(o.scene, overrides);
+/// One image to make: a scene file, maybe a frame of it, and where it goes.
+struct Job {
+    std::string scene;
+    std::optional<int> frame;
+    std::string exr, png;
+};
+
+/// Whether `exr` is a complete image of the scene `desc` describes (same hash, not
+/// interrupted), so that a batch rerun may skip it.
+bool AlreadyRendered(const std::string& exr, const mlt::SceneDesc& desc) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(exr, ec)) return false;
+    try {
+        const mlt::Image img = mlt::ReadExr(exr);
+        auto get = [&](const char* key) {
+            auto it = img.metadata.find(key);
+            return it == img.metadata.end() ? std::string() : it->second;
+        };
+        return get("mlt/input_hash") == desc.hash && get("mlt/interrupted") == "false";
+    } catch (const mlt::InputError&) {
+        return false;  // unreadable: render it again
+    }
+}
+
+/// Renders one job; false when it was skipped (already rendered).
+bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& overrides,
+               const Job& job) {
+    mlt::SceneDesc desc = mlt::ParseSceneFile(job.scene, overrides, job.frame);
+    if (!job.frame && !desc.framePlaceholder.empty())
+        throw mlt::InputError(desc.file, desc.framePlaceholder,
+                              "holds a frame placeholder: give the frames to render "
+                              "(--frames A-B or render.frames)");
+    if (job.frame && !o.force && AlreadyRendered(job.exr, desc)) return false;
     try {
         mlt::CheckRenderMemory(desc);
     } catch (const mlt::InputError& e) {
@@ -215,11 +260,10 @@ int Run(const Options& o) {
     }
     auto integrator =
         mlt::MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
-    std::string exrPath =
-        o.exr.empty() ? std::filesystem::path(o.scene).stem().string() + ".exr" : o.exr;
-    std::vector<mlt::app::OutputFile> outputs = {{exrPath, "--output"}};
-    if (!o.png.empty()) outputs.push_back({o.png, "--png"});
+    std::vector<mlt::app::OutputFile> outputs = {{job.exr, "--output"}};
+    if (!job.png.empty()) outputs.push_back({job.png, "--png"});
     mlt::app::CheckOutputs(outputs, desc);
+    mlt::app::SetPhase(mlt::app::Phase::Loading);
     std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
 
     mlt::ThreadPool pool(desc.render.threads);
@@ -234,8 +278,8 @@ int Run(const Options& o) {
 
     mlt::app::SetPhase(mlt::app::Phase::Writing);
     AddMetadata(desc, result.stats, pool.Threads(), result.image);
-    mlt::WriteExr(exrPath, result.image);
-    if (!o.png.empty()) mlt::WritePng(o.png, result.image, desc.film.exposure);
+    mlt::WriteExr(job.exr, result.image);
+    if (!job.png.empty()) mlt::WritePng(job.png, result.image, desc.film.exposure);
     const mlt::RenderStats& st = result.stats;
     if (!o.quiet)
         std::fprintf(stderr,
@@ -243,9 +287,116 @@ int Run(const Options& o) {
                      desc.render.integrator.c_str(), st.sppDone, st.seconds,
                      st.rays / std::max(1e-9, st.seconds) * 1e-6,
                      (unsigned long long)st.badSamples,
-                     st.interrupted ? ", interrupted" : "", exrPath.c_str());
+                     st.interrupted ? ", interrupted" : "", job.exr.c_str());
     if (!o.quiet && desc.render.integrator == "mlt") PrintMltStats(result.image);
-    return mlt::app::InterruptExitCode();
+    return true;
+}
+
+/// `name` for frame `frame`: its placeholders replaced, the flag named on a bad one.
+std::string FrameName(const std::string& name, int frame, const char* flag) {
+    std::optional<std::string> s = mlt::SubstituteFrame(name, frame);
+    if (!s)
+        throw mlt::InputError("", flag,
+                              "bad frame placeholder in '" + name +
+                                  "': write {frame} or {frame:0N}, N from 1 to 9");
+    return *s;
+}
+
+/// The jobs of one scene file: one image, or one per frame of render.frames.
+std::vector<Job> JobsOf(const Options& o,
+                        const std::vector<mlt::SceneOverride>& overrides,
+                        const std::string& scene, bool batch) {
+    const mlt::SceneDesc desc = mlt::ParseSceneFile(scene, overrides);
+    const std::string stem = std::filesystem::path(scene).stem().string();
+    if (!desc.render.frames)
+        return {{scene, std::nullopt, o.exr.empty() ? stem + ".exr" : o.exr, o.png}};
+    const std::vector<int> frames = mlt::FrameNumbers(*desc.render.frames);
+    const std::string exr = o.exr.empty() ? stem + ".{frame:04}.exr" : o.exr;
+    for (const auto& [name, flag] : {std::pair(exr, "--output"), {o.png, "--png"}})
+        if ((frames.size() > 1 || batch) && !name.empty() &&
+            !mlt::HasFramePlaceholder(name))
+            throw mlt::InputError("", flag,
+                                  "'" + name +
+                                      "' names one file for several frames: "
+                                      "put {frame} or {frame:04} in it");
+    std::vector<Job> jobs;
+    for (int f : frames)
+        jobs.push_back({scene, f, FrameName(exr, f, "--output"),
+                        o.png.empty() ? "" : FrameName(o.png, f, "--png")});
+    return jobs;
+}
+
+/// One line of a batch's summary.
+struct BatchRow {
+    std::string what;    ///< scene, and frame
+    std::string status;  ///< done | skipped | failed
+    double seconds = 0;
+};
+
+std::string JobName(const Job& job) {
+    return job.frame ? job.scene + " frame " + std::to_string(*job.frame) : job.scene;
+}
+
+/// Runs `job`, reporting its error, if any, in one line; a failure does not stop the
+/// batch.
+BatchRow RunBatchJob(const Options& o, const std::vector<mlt::SceneOverride>& overrides,
+                     const Job& job) {
+    const auto start = std::chrono::steady_clock::now();
+    BatchRow row{JobName(job), "failed", 0};
+    try {
+        row.status = RenderJob(o, overrides, job) ? "done" : "skipped";
+    } catch (const mlt::InputError& e) {
+        std::fprintf(stderr, "mlt-render: %s\n", e.what());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "mlt-render: internal error: %s\n", e.what());
+    }
+    row.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return row;
+}
+
+/// Every frame of every scene, then a summary; exit 1 if any failed.
+int RunBatch(const Options& o, const std::vector<mlt::SceneOverride>& overrides) {
+    std::vector<BatchRow> rows;
+    for (const std::string& scene : o.scenes) {
+        std::vector<Job> jobs;
+        try {
+            jobs = JobsOf(o, overrides, scene, o.scenes.size() > 1);
+        } catch (const mlt::InputError& e) {
+            std::fprintf(stderr, "mlt-render: %s\n", e.what());
+            rows.push_back({scene, "failed", 0});
+        }
+        for (const Job& job : jobs) {
+            if (mlt::app::CancelFlag()) break;
+            rows.push_back(RunBatchJob(o, overrides, job));
+        }
+    }
+    int done = 0, skipped = 0, failed = 0;
+    for (const BatchRow& r : rows)
+        (r.status == "done" ? done : r.status == "skipped" ? skipped : failed) += 1;
+    std::fprintf(stderr, "batch: %d done, %d skipped, %d failed\n", done, skipped,
+                 failed);
+    for (const BatchRow& r : rows)
+        std::fprintf(stderr, "  %s: %s (%.2f s)\n", r.what.c_str(), r.status.c_str(),
+                     r.seconds);
+    const int interrupted = mlt::app::InterruptExitCode();
+    return interrupted ? interrupted : failed ? 1 : 0;
+}
+
+int Run(const Options& o) {
+    const std::vector<mlt::SceneOverride> overrides = Overrides(o);
+    if (o.scenes.size() > 1 && (!o.exr.empty() || !o.png.empty()))
+        throw mlt::InputError("", o.exr.empty() ? "--png" : "--output",
+                              "names one file, but several scenes are given (each "
+                              "gets <scene name>.exr)");
+    if (o.scenes.size() == 1) {
+        std::vector<Job> jobs = JobsOf(o, overrides, o.scenes[0], false);
+        if (jobs.size() == 1 && !jobs[0].frame) {
+            RenderJob(o, overrides, jobs[0]);  // one image: errors end the run
+            return mlt::app::InterruptExitCode();
+        }
+    }
+    return RunBatch(o, overrides);
 }
 
 }  // namespace

@@ -42,6 +42,11 @@ std::vector<LightDesc> ParseLights(const Value& value);
 /// `media`: an array of homogeneous and vdb media (scene_parser_media.cpp). Relative
 /// `file` paths are resolved against `directory`.
 std::vector<MediumDesc> ParseMedia(const Value& value, const std::string& directory);
+/// render.frames: "A-B[:STEP]" or "A".
+FrameRange ParseFrames(const Value& value);
+/// Frame placeholders of every string under `node` (frames.cpp).
+void SubstituteFrames(Json& node, const std::string& at, std::optional<int> frame,
+                      const std::string& file, std::string* firstPlaceholder);
 
 /// A `transform` object: scale, rotate, translate, or a 4x4 row-major `matrix`
 /// (scene_parser_transform.cpp).

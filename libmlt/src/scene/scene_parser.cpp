@@ -65,10 +65,11 @@ InputError NamingFlag(const InputError& e, const std::string& fileLabel,
 }
 
 SceneDesc ParseSceneFile(const std::string& path,
-                         const std::vector<SceneOverride>& overrides) {
+                         const std::vector<SceneOverride>& overrides,
+                         std::optional<int> frame) {
     std::string text = ReadFile(path);
     return ParseSceneString(
-        text, path, std::filesystem::path(path).parent_path().string(), overrides);
+        text, path, std::filesystem::path(path).parent_path().string(), overrides, frame);
 }
 
 namespace {
@@ -204,13 +205,34 @@ SceneDesc ParseDocument(json::Json& document, const std::string& fileLabel,
 
 }  // namespace
 
+namespace {
+
+/// FNV-1a over the document and the renderer's version, as 16 hex digits.
+std::string DocumentHash(const json::Json& document) {
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (const std::string& part : {document.dump(), std::string(MLT_VERSION_STRING)})
+        for (unsigned char c : part) h = (h ^ c) * 0x100000001b3ULL;
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)h);
+    return buf;
+}
+
+}  // namespace
+
 SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel,
                            const std::string& directory,
-                           const std::vector<SceneOverride>& overrides) {
+                           const std::vector<SceneOverride>& overrides,
+                           std::optional<int> frame) {
     json::Json document = json::ParseText(text, fileLabel);
     for (const SceneOverride& o : overrides) ApplyOverride(document, o);
     try {
-        return ParseDocument(document, fileLabel, directory);
+        std::string placeholder;
+        json::SubstituteFrames(document, "", frame, fileLabel, &placeholder);
+        SceneDesc scene = ParseDocument(document, fileLabel, directory);
+        scene.frame = frame;
+        scene.framePlaceholder = placeholder;
+        scene.hash = DocumentHash(document);
+        return scene;
     } catch (const InputError& e) {
         throw NamingFlag(e, fileLabel, overrides);
     }

@@ -126,6 +126,7 @@ RenderDesc ParseRender(const Value& value) {
         o.Find("dmax")->Fail("dmax must be larger than dmin (or 0 for the default)");
     if (std::optional<Value> marcher = o.Find("marcher"))
         r.marcher = ParseMarcher(*marcher);
+    if (std::optional<Value> frames = o.Find("frames")) r.frames = ParseFrames(*frames);
     o.RejectUnknownKeys();
     return r;
 }

@@ -46,6 +46,11 @@ struct MarcherDesc {
         0;  ///< step grows by this fraction per unit of distance to the camera
 };
 
+/// render.frames: frames first, first + step, ... up to last.
+struct FrameRange {
+    int first = 0, last = 0, step = 1;
+};
+
 /// The `render` block; command-line flags override it (see RenderOptions).
 struct RenderDesc {
     SourceLoc loc;
@@ -67,6 +72,7 @@ struct RenderDesc {
     float dmin = 0.1f;             ///< mlt: smallest perturbation, pixels
     float dmax = 0;  ///< mlt: largest perturbation, pixels; 0 = 5% of width + height
     MarcherDesc marcher;
+    std::optional<FrameRange> frames;  ///< a sequence: strings' {frame} placeholders
 };
 
 struct MaterialDesc {
@@ -159,8 +165,15 @@ struct MediumDesc {
 };
 
 struct SceneDesc {
-    std::string file;       ///< the scene file as given
-    std::string directory;  ///< its folder, for relative paths
+    std::string file;          ///< the scene file as given
+    std::string directory;     ///< its folder, for relative paths
+    std::optional<int> frame;  ///< the frame its placeholders were replaced for
+    /// Parsed without a frame: the JSON pointer of the first string holding a frame
+    /// placeholder ("" when none does).
+    std::string framePlaceholder;
+    /// Hash of the document as parsed (overrides applied, placeholders replaced) and
+    /// of the renderer's version: 16 hex digits. Equal hashes, equal renders.
+    std::string hash;
     CameraDesc camera;
     FilmDesc film;
     RenderDesc render;

@@ -5,6 +5,7 @@
 /// resolved and the mesh loader reports their errors. No third-party types; thread-safe
 /// (no shared state).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,14 +43,26 @@ InputError NamingFlag(const InputError& e, const std::string& fileLabel,
 /// a value out of range, an unknown `type` or material name, a missing required key or a
 /// degenerate camera (pointer of the offending value, e.g. "/shapes/2/material").
 /// `overrides` are applied in order first; a bad pointer is InputError("", "--set", ...).
+/// With `frame`, every string's frame placeholders are replaced first
+/// (SubstituteFrame; a malformed one is an error at its pointer); without, they stay
+/// and SceneDesc::framePlaceholder says where the first is.
 SceneDesc ParseSceneFile(const std::string& path,
-                         const std::vector<SceneOverride>& overrides = {});
+                         const std::vector<SceneOverride>& overrides = {},
+                         std::optional<int> frame = std::nullopt);
 
 /// As ParseSceneFile, for JSON text in memory: `fileLabel` names it in errors and in
 /// SceneDesc::file; relative asset paths are resolved against `directory` (left relative
 /// to the working folder when `directory` is empty).
 SceneDesc ParseSceneString(const std::string& json, const std::string& fileLabel,
                            const std::string& directory,
-                           const std::vector<SceneOverride>& overrides = {});
+                           const std::vector<SceneOverride>& overrides = {},
+                           std::optional<int> frame = std::nullopt);
+
+/// `text` with "{frame}" replaced by the frame number and "{frame:0N}" (N from 1 to
+/// 9) by the number zero-padded to N digits; empty when a placeholder is malformed.
+std::optional<std::string> SubstituteFrame(const std::string& text, int frame);
+bool HasFramePlaceholder(const std::string& text);
+/// The frames of a range, in order.
+std::vector<int> FrameNumbers(const FrameRange& range);
 
 }  // namespace mlt
