@@ -4,6 +4,8 @@
 #include "mlt/core/math.h"
 #include "mlt/core/roulette.h"
 #include "mlt/geometry/ray_caster.h"
+#include "mlt/integrators/equiangular.h"
+#include "mlt/media/cell_media.h"
 
 namespace mlt {
 namespace {
@@ -68,10 +70,51 @@ RGB ShadowTransmittance(const Scene& scene, const ScatterVertex& v,
     return scene.Media().Transmittance(Ray(v.p, ls.wi), ls.distance, rng);
 }
 
+/// A point or spot light: a position, the 1/r^2 singularity equiangular sampling
+/// removes.
+bool IsDeltaPosition(const Light& light) {
+    return light.IsDelta() && !light.IsInfinite();
+}
+
+/// The part of a camera ray inside the media, for MIS between free-flight and
+/// equiangular distance sampling of the light scattered towards the camera along it.
+struct MediaSegment {
+    Ray ray;
+    float a = 0, b = 0;  ///< the media's extent along the ray, before the surface
+    const CellMedia* cells = nullptr;
+};
+
+/// The media's extent along `ray` before tMax; empty outside every medium.
+std::optional<MediaSegment> MakeSegment(const Scene& scene, const CellMedia& cells,
+                                        const Ray& ray, float tMax) {
+    thread_local std::vector<MediaSet::Span> spans;
+    scene.Media().CollectSpans(ray, tMax, &spans);
+    if (spans.empty()) return std::nullopt;
+    return MediaSegment{ray, spans.front().t0, spans.back().t1, &cells};
+}
+
+/// The weights' stand-in for the free-flight density at t: avg(sigma_t T) in the cell
+/// model of the media (exact for homogeneous media). Any positive function serves, if
+/// both strategies' weights use the same one: they then sum to one.
+double FreeFlightWeightDensity(const MediaSegment& seg, float t) {
+    const RGB T = Exp(seg.cells->OpticalDepth(seg.ray, t) * -1.0f);
+    return double((seg.cells->At(seg.ray(t)).sigma_t * T).Average());
+}
+
+/// Power-heuristic weight of free-flight sampling at distance t against equiangular
+/// sampling towards `light`.
+float FreeFlightWeight(const MediaSegment& seg, float t, const Vec3& light) {
+    const double pe = EquiangularPdf({seg.ray, seg.a, seg.b, light}, t);
+    return PowerHeuristic(1, float(FreeFlightWeightDensity(seg, t)), 1, float(pe));
+}
+
 /// Next-event estimation: one light chosen by power, one point or direction on it,
-/// MIS-weighted against BSDF or phase sampling unless the light is a delta.
+/// MIS-weighted against BSDF or phase sampling unless the light is a delta; at a medium
+/// vertex sampled at distance `t` along `seg`, a point or spot light's share is
+/// weighted against equiangular sampling (EquiangularDirect).
 RGB SampleDirect(const Scene& scene, const ScatterVertex& v, Rng& rng,
-                 SampleCounters& counters) {
+                 SampleCounters& counters, const MediaSegment* seg = nullptr,
+                 float t = 0) {
     LightSampler::Choice choice = scene.GetLightSampler().Sample(rng.Uniform());
     Vec2 u = rng.Uniform2();
     float uc = rng.Uniform();
@@ -86,7 +129,42 @@ RGB SampleDirect(const Scene& scene, const ScatterVertex& v, Rng& rng,
     float pdfLight = choice.pmf * ls->pdf;
     float w =
         light.IsDelta() ? 1.0f : PowerHeuristic(1, pdfLight, 1, v.Pdf(scene, ls->wi));
+    if (seg && IsDeltaPosition(light))
+        w = FreeFlightWeight(*seg, t, *light.DeltaPosition());
     return f * Tr * ls->L * (w / pdfLight);
+}
+
+/// The light of a point or spot light scattered once towards the camera somewhere on
+/// `seg`, at a distance sampled equiangularly towards the light (Kulla and Fajardo
+/// 2012), MIS-weighted against the free-flight vertex's next-event estimation: beta
+/// times T(0, t) sigma_s f_p Le T(t, light) / (pmf pdf(t)). Other lights: 0.
+RGB EquiangularDirect(const Scene& scene, const MediaSegment& seg, Rng& rng,
+                      SampleCounters& counters) {
+    LightSampler::Choice choice = scene.GetLightSampler().Sample(rng.Uniform());
+    Vec2 u = rng.Uniform2();
+    float uc = rng.Uniform(), ut = rng.Uniform();
+    if (choice.index < 0 || choice.pmf == 0) return RGB(0);
+    const Light& light = *scene.Lights()[choice.index];
+    const std::optional<Vec3> position = light.DeltaPosition();
+    if (!position) return RGB(0);
+    const EquiangularSegment es{seg.ray, seg.a, seg.b, *position};
+    std::optional<float> t = SampleEquiangular(es, ut);
+    if (!t) return RGB(0);
+    const Vec3 x = seg.ray(*t);
+    const MediumPoint mp = scene.Media().At(x);
+    std::optional<LightLiSample> ls = light.SampleLi(x, u, uc);
+    if (mp.count == 0 || !ls || ls->L.IsBlack()) return RGB(0);
+    const ScatterVertex v{x, Vec3(0), -seg.ray.d, nullptr, &mp};
+    const RGB f = v.F(scene, ls->wi);
+    if (f.IsBlack()) return RGB(0);
+    const RGB T0 = scene.Media().Transmittance(seg.ray, *t, rng);
+    if (T0.IsBlack()) return RGB(0);
+    const RGB Tr = ShadowTransmittance(scene, v, *ls, rng, counters);
+    if (Tr.IsBlack()) return RGB(0);
+    const double pdf = EquiangularPdf(es, *t);
+    const float w =
+        PowerHeuristic(1, float(pdf), 1, float(FreeFlightWeightDensity(seg, *t)));
+    return T0 * f * Tr * ls->L * float(w / (double(choice.pmf) * ls->pdf * pdf));
 }
 
 /// Russian roulette (core/roulette.h) on beta, the walk's throughput.
@@ -101,6 +179,11 @@ bool Roulette(int depth, RGB* beta, Rng& rng) {
 RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counters) {
     const int maxDepth = scene.Render().maxDepth;
     const MediaSet& media = scene.Media();
+    // Equiangular sampling only where it can pay: media and a point or spot light.
+    bool equiangular = false;
+    for (const auto& l : scene.Lights())
+        equiangular = equiangular || (scene.HasMedia() && IsDeltaPosition(*l));
+    const CellMedia cells(media, scene.Render().marcher.step);
     RGB L(0), beta(1);
     PrevVertex prev{ray.o, 0, true};
     for (int depth = 0;; ++depth) {
@@ -110,6 +193,11 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
 
         // Propagation: a medium interaction before the surface, or passing through.
         if (scene.HasMedia()) {
+            std::optional<MediaSegment> seg;
+            if (equiangular && depth < maxDepth) {
+                seg = MakeSegment(scene, cells, ray, si ? si->t : kInfinity);
+                if (seg) L += beta * EquiangularDirect(scene, *seg, rng, counters);
+            }
             FreeFlight ff = media.SampleFreeFlight(ray, si ? si->t : kInfinity, rng);
             beta *= ff.weight;
             if (beta.IsBlack() || !beta.IsFinite()) break;
@@ -118,7 +206,8 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
                 L += beta * ff.point.Le;
                 if (depth >= maxDepth) break;
                 ScatterVertex v{p, Vec3(0), wo, nullptr, &ff.point};
-                L += beta * SampleDirect(scene, v, rng, counters);
+                L += beta *
+                     SampleDirect(scene, v, rng, counters, seg ? &*seg : nullptr, ff.t);
                 float uc = rng.Uniform();
                 std::optional<MediumScatter> ms =
                     media.SampleScatter(ff.point, wo, uc, rng.Uniform2());

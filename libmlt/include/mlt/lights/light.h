@@ -95,6 +95,9 @@ public:
     virtual bool IsDelta() const = 0;
     /// Infinite lights are reached by rays that leave the scene (environment, sun).
     virtual bool IsInfinite() const { return false; }
+    /// The position of a light that is a point (point, spot), whatever it emits
+    /// towards a given point; empty for other lights.
+    virtual std::optional<Vec3> DeltaPosition() const { return std::nullopt; }
     virtual std::string ToString() const = 0;
 };
 

@@ -23,6 +23,7 @@ public:
     }
     RGB Power() const override;
     bool IsDelta() const override { return true; }
+    std::optional<Vec3> DeltaPosition() const override { return p_; }
     std::string ToString() const override;
     const Vec3& Position() const { return p_; }
     const RGB& Intensity() const { return I_; }

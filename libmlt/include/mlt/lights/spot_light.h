@@ -23,6 +23,7 @@ public:
     }
     RGB Power() const override;
     bool IsDelta() const override { return true; }
+    std::optional<Vec3> DeltaPosition() const override { return p_; }
     std::string ToString() const override;
     /// Intensity towards the unit world direction `w` (leaving the light).
     RGB Intensity(const Vec3& w) const;

@@ -1,0 +1,29 @@
+#pragma once
+/// Equiangular distance sampling towards a point light (Kulla and Fajardo 2012,
+/// "Importance Sampling Techniques for Path Tracing in Participating Media", sec. 4):
+/// along the ray o + t d, t in [a, b], the density proportional to 1 / |x(t) - c|^2
+/// for the light position c cancels the inverse-square singularity of the light's
+/// contribution. With Delta = dot(c - o, d) and D = |c - x(Delta)| (unit d),
+///   t = Delta + D tan(theta_a + u (theta_b - theta_a)),  theta = atan((t - Delta) / D),
+///   pdf(t) = D / ((theta_b - theta_a) (D^2 + (t - Delta)^2)).
+/// b may be infinite (theta_b = pi / 2). Degenerate cases (the light on the ray's line,
+/// an empty interval) have no sample and density 0 everywhere, consistently.
+
+#include <optional>
+
+#include "mlt/core/ray.h"
+
+namespace mlt {
+
+struct EquiangularSegment {
+    Ray ray;             ///< unit direction
+    float a = 0, b = 0;  ///< the interval, a < b (b may be infinite)
+    Vec3 light;          ///< the light's position c
+};
+
+/// The distance t in [a, b] for u in [0, 1); empty when degenerate.
+std::optional<float> SampleEquiangular(const EquiangularSegment& s, float u);
+/// Its density at t (0 outside [a, b] or when degenerate).
+double EquiangularPdf(const EquiangularSegment& s, float t);
+
+}  // namespace mlt
