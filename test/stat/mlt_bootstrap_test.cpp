@@ -178,7 +178,7 @@ TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {
     test::SampleMean bm = test::MeanOf(rounds);
     double b = bm.mean, bErr = bm.stdErr;
     ThreadPool pool(0);
-    Bootstrap bs = RunBootstrap(*fx.ctx, seed, n, pool, [] { return false; });
+    Bootstrap bs = RunBootstrap(*fx.ctx, seed, n, pool, Stop());
     EXPECT_NEAR(bs.b, b, 1e-12 * b);  // the parallel run sums the same samples
     Image direct = RenderDirect(*fx.ctx, seed, 1024, pool, &rays);
     // The direct part (1024 spp of the directly seen emitters) is taken as exact: the

@@ -14,6 +14,7 @@
 //   emitting media renders none.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -121,7 +122,7 @@ TEST(MltEmission, ChainsAndBootstrapIgnoreMediumEmission) {
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
     ThreadPool pool(0);
     MediumEmission e =
-        RenderMediumEmission(*scene, s.seed, MediumEmissionSpp(*scene), pool, {});
+        RenderMediumEmission(*scene, s.seed, MediumEmissionSpp(*scene), pool, Stop());
     ASSERT_EQ(e.image.pixels.size(), with.image.pixels.size());
     EXPECT_EQ(e.spp, 16);
     EXPECT_EQ(e.samples, 16u * 32 * 32);
@@ -186,12 +187,15 @@ TEST(MltEmission, StoppedAfterTheFirstPassIsUnbiased) {
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
     ThreadPool pool(0);
     // Stopped at once: one sample per pixel (the first pass always completes).
+    const std::atomic<bool> cancel{true};
+    RenderControl control;
+    control.cancel = &cancel;
     MediumEmission once =
-        RenderMediumEmission(*scene, test::Seed(5), 64, pool, [] { return true; });
+        RenderMediumEmission(*scene, test::Seed(5), 64, pool, Stop(control));
     EXPECT_TRUE(once.interrupted);
     EXPECT_EQ(once.samples, uint64_t(48 * 48));
     EXPECT_EQ(once.image.metadata.size(), 0u);
-    MediumEmission full = RenderMediumEmission(*scene, test::Seed(6), 64, pool, {});
+    MediumEmission full = RenderMediumEmission(*scene, test::Seed(6), 64, pool, Stop());
     EXPECT_FALSE(full.interrupted);
     EXPECT_EQ(full.samples, uint64_t(64 * 48 * 48));
     // Pixel by pixel (independent estimates in both images), so that the image's own
@@ -217,7 +221,7 @@ TEST(MltEmission, NoneWithoutEmittingMedia) {
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
     ThreadPool pool(1);
     EXPECT_EQ(MediumEmissionSpp(*scene), 0);
-    MediumEmission e = RenderMediumEmission(*scene, 1, 64, pool, {});
+    MediumEmission e = RenderMediumEmission(*scene, 1, 64, pool, Stop());
     EXPECT_TRUE(e.image.pixels.empty());
     EXPECT_EQ(e.samples, 0u);
     EXPECT_EQ(e.rays, 0u);

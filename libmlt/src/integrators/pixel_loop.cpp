@@ -44,33 +44,19 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool,
     const auto start = Clock::now();
     const RenderDesc& rd = scene.Render();
     const int width = scene.GetCamera().Width(), height = scene.GetCamera().Height();
-    // The clock is read between pixels only when there is a time limit.
-    const bool hasDeadline = control.timeLimit > 0;
-    const auto deadline =
-        start + std::chrono::duration_cast<Clock::duration>(
-                    std::chrono::duration<double>(hasDeadline ? control.timeLimit : 0));
+    const Stop shouldStop(control, start);
 
     Film film(width, height);
     std::vector<Tile> tiles = MakeTiles(width, height);
     std::vector<SampleCounters> tileCounters(tiles.size());
-    std::atomic<bool> stop{false};
     std::atomic<uint64_t> pixelSamplesDone{0};
     const double totalPixelSamples = double(width) * height * rd.spp;
-
-    auto shouldStop = [&] {
-        if (stop.load(std::memory_order_relaxed)) return true;
-        if ((control.cancel && control.cancel->load()) ||
-            (hasDeadline && Clock::now() > deadline)) {
-            stop = true;
-            return true;
-        }
-        return false;
-    };
+    auto stop = [&] { return shouldStop.Stopped(); };
 
     const int64_t batch =
         options.tilesPerBatch > 0 ? options.tilesPerBatch : int64_t(tiles.size());
     for (auto [s0, s1] : MakePasses(rd.spp)) {
-        for (int64_t b0 = 0; b0 < int64_t(tiles.size()) && !stop; b0 += batch) {
+        for (int64_t b0 = 0; b0 < int64_t(tiles.size()) && !stop(); b0 += batch) {
             const int64_t b1 = std::min(int64_t(tiles.size()), b0 + batch);
             pool.ParallelFor(b1 - b0, [&](int64_t bi) {
                 const int64_t ti = b0 + bi;
@@ -79,8 +65,7 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool,
                 // bumps `rays` on every ray, and neighbouring tiles' counters share a
                 // cache line, which two threads would otherwise pass back and forth.
                 SampleCounters counters;
-                for (int y = t.y0; y < t.y1 && !stop.load(std::memory_order_relaxed);
-                     ++y) {
+                for (int y = t.y0; y < t.y1 && !stop(); ++y) {
                     int x = t.x0;
                     for (; x < t.x1 && !shouldStop(); ++x) {
                         uint64_t pixel = uint64_t(y) * width + x;
@@ -117,7 +102,7 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool,
                 std::vector<Splat>().swap(tileCounters[ti].splats);
             }
         }
-        if (stop) break;
+        if (stop()) break;
     }
 
     RenderResult result;
@@ -130,7 +115,7 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool,
     }
     st.samples = taken;
     st.sppDone = double(st.samples) / (double(width) * height);
-    st.interrupted = stop.load();
+    st.interrupted = stop();
     st.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
 }

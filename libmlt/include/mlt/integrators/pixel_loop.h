@@ -2,7 +2,7 @@
 /// The progressive tile loop shared by the pixel-based integrators (pt, bdpt):
 /// passes of a few samples per pixel over 16x16 tiles in parallel. The random numbers
 /// of sample s of pixel p come from Rng(HashSeed(seed, p, s)) only, so the image is
-/// bit-identical for any thread count. Stops between pixels on cancel or deadline;
+/// bit-identical for any thread count. Stops between pixels on cancel or deadline (Stop);
 /// pixels keep their own sample counts, so a partial pass is still a correct average.
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 
 #include "mlt/core/rng.h"
 #include "mlt/integrators/integrator.h"
+#include "mlt/integrators/stop.h"
 #include "mlt/scene/film.h"
 
 namespace mlt {

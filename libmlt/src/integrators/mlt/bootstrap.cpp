@@ -301,7 +301,7 @@ double PoolWeight(const StrategyResult& r) {
 }
 
 Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
-                       ThreadPool& pool, const std::function<bool()>& stop) {
+                       ThreadPool& pool, const Stop& stop) {
     constexpr uint64_t kBatch = 256;
     const int64_t batches = int64_t((samples + kBatch - 1) / kBatch);
     struct BatchResult {
@@ -312,7 +312,7 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
     std::vector<BatchResult> results(static_cast<size_t>(batches));
     std::atomic<bool> stopped{false};
     pool.ParallelFor(batches, [&](int64_t bi) {
-        if (stopped || (stop && stop())) {
+        if (stopped || stop()) {
             stopped = true;
             return;
         }

@@ -57,7 +57,7 @@ void MediumEmission::AddMetadata(Image* img) const {
 }
 
 MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
-                                    ThreadPool& pool, const std::function<bool()>& stop) {
+                                    ThreadPool& pool, const Stop& stop) {
     MediumEmission out;
     if (spp <= 0 || !scene.Media().AnyEmits()) return out;
     const auto start = std::chrono::steady_clock::now();
@@ -82,8 +82,7 @@ MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
             RowCounters& rc = rows[size_t(y)];
             uint64_t rays = 0;
             for (int x = 0; x < width; ++x) {
-                if (!first &&
-                    (stopped.load(std::memory_order_relaxed) || (stop && stop()))) {
+                if (!first && (stopped.load(std::memory_order_relaxed) || stop())) {
                     stopped = true;
                     break;
                 }

@@ -13,6 +13,7 @@
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/integrators/mlt/chain.h"
 #include "mlt/integrators/mlt/medium_emission.h"
+#include "mlt/integrators/stop.h"
 
 namespace mlt {
 namespace {
@@ -52,7 +53,7 @@ struct ChainJob {
     uint64_t seed;
     uint64_t total;  // mutations over all chains
     int chains;
-    std::function<bool()> stop;
+    const Stop& stop;
     std::atomic<uint64_t>* done;
     const RenderControl* control;
 };
@@ -200,16 +201,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     const RenderDesc& rd = scene.Render();
     const Camera& camera = scene.GetCamera();
     const double pixels = double(camera.Width()) * camera.Height();
-    const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>(control.timeLimit));
-    std::atomic<bool> stopped{false};
-    auto stop = [&] {
-        if (stopped.load(std::memory_order_relaxed)) return true;
-        if ((control.cancel && control.cancel->load()) ||
-            (control.timeLimit > 0 && Clock::now() > deadline))
-            stopped = true;
-        return stopped.load();
-    };
+    const Stop stop(control, start);
 
     CellMedia media(scene.Media(), rd.marcher.step);
     MltContext ctx{scene, media, MakeSettings(scene)};
@@ -227,18 +219,13 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     // Paths from emitting media, outside the chains (medium_emission.h); under a time
     // limit at most a quarter of it (after one sample per pixel), the rest for the
     // chains.
-    MediumEmission emission =
-        RenderMediumEmission(scene, rd.seed, MediumEmissionSpp(scene), pool, [&] {
-            return stop() || (control.timeLimit > 0 &&
-                              Clock::now() > start + (deadline - start) / 4);
-        });
+    MediumEmission emission = RenderMediumEmission(
+        scene, rd.seed, MediumEmissionSpp(scene), pool, stop.Phase(1.0 / 4));
 
     // Under a time limit the bootstrap may use up to a third of it (a short limit would
     // otherwise end in the bootstrap, with no chains and an image without their light).
-    Bootstrap bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, [&] {
-        return stop() ||
-               (control.timeLimit > 0 && Clock::now() > start + (deadline - start) / 3);
-    });
+    Bootstrap bs =
+        RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop.Phase(1.0 / 3));
     const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
     const int chains = ChainCount(rd, std::max<uint64_t>(1, total));
     Film film(camera.Width(), camera.Height());
@@ -266,7 +253,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     rs.sppDone = double(st.mutations) / pixels;
     rs.rays = rays + bs.rays + st.rays + emission.rays;
     rs.badSamples = st.bad + bs.bad + emission.bad;
-    rs.interrupted = stopped.load() || emission.interrupted;
+    rs.interrupted = stop.Stopped() || emission.interrupted;
     rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
 }

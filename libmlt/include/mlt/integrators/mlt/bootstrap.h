@@ -23,6 +23,7 @@
 
 #include "mlt/core/image.h"
 #include "mlt/integrators/mlt/path_state.h"
+#include "mlt/integrators/stop.h"
 #include "mlt/parallel/parallel.h"
 
 namespace mlt {
@@ -42,7 +43,7 @@ struct Bootstrap {
 /// image's spatial variance from b; `samples` must then be a whole number of rounds
 /// of the image (the integrator rounds it up when it has at least that many).
 Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
-                       ThreadPool& pool, const std::function<bool()>& stop);
+                       ThreadPool& pool, const Stop& stop);
 
 /// The contribution of every strategy of bootstrap sample `sample`, in a fixed order.
 struct StrategyResult {

@@ -21,9 +21,9 @@
 /// thread count.
 
 #include <cstdint>
-#include <functional>
 
 #include "mlt/core/image.h"
+#include "mlt/integrators/stop.h"
 #include "mlt/parallel/parallel.h"
 #include "mlt/scene/scene.h"
 
@@ -56,6 +56,6 @@ struct MediumEmission {
 /// got, whose strata are a random rotation of a fixed order (each sample is uniform
 /// over its pixel whatever the stop).
 MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
-                                    ThreadPool& pool, const std::function<bool()>& stop);
+                                    ThreadPool& pool, const Stop& stop);
 
 }  // namespace mlt

@@ -1,0 +1,41 @@
+#include "mlt/integrators/stop.h"
+
+namespace mlt {
+
+Stop::Stop(const RenderControl& control, Clock::time_point start)
+    : cancel_(control.cancel),
+      start_(start),
+      budget_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(control.timeLimit > 0 ? control.timeLimit : 0))),
+      hasDeadline_(control.timeLimit > 0),
+      deadline_(start + budget_) {}
+
+Stop::Stop(const Stop& o)
+    : parent_(o.parent_),
+      cancel_(o.cancel_),
+      start_(o.start_),
+      budget_(o.budget_),
+      hasDeadline_(o.hasDeadline_),
+      deadline_(o.deadline_),
+      stopped_(o.Stopped()) {}
+
+Stop Stop::Phase(double fraction) const {
+    Stop phase;
+    phase.parent_ = this;
+    phase.start_ = start_;
+    phase.budget_ = budget_;
+    phase.hasDeadline_ = hasDeadline_;
+    phase.deadline_ =
+        start_ + std::chrono::duration_cast<Clock::duration>(fraction * budget_);
+    return phase;
+}
+
+bool Stop::operator()() const {
+    if (stopped_.load(std::memory_order_relaxed)) return true;
+    const bool stop = (parent_ && (*parent_)()) || (cancel_ && cancel_->load()) ||
+                      (hasDeadline_ && Clock::now() > deadline_);
+    if (stop) stopped_.store(true, std::memory_order_relaxed);
+    return stop;
+}
+
+}  // namespace mlt
