@@ -1,10 +1,12 @@
 // The mlt integrator end to end: the same seed gives a bit-identical image with one or
 // two threads (films summed in chain order); a time limit stops every chain and still
 // gives an image scaled by the mutations done (its chain part then has mean b exactly:
-// each step splats a total luminance of one); statistics reach the metadata; no NaN or
-// Inf contribution on the test scenes.
+// each step splats a total luminance of one); cancellation and a time limit stop the
+// direct image too; statistics reach the metadata; no NaN or Inf contribution on the
+// test scenes.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdlib>
 
 #include "mlt/scene/scene_parser.h"
@@ -65,6 +67,52 @@ TEST(MltRender, TimeLimitStopsTheChainsAndKeepsTheScale) {
     double mean = test::MeanOverPixels(r.image).mean;
     EXPECT_NEAR(mean, b + test::MeanOverPixels(direct.image).mean, 1e-4 * mean);
     EXPECT_EQ(r.image.metadata.at("mlt/rejected_nan_inf"), "0");
+}
+
+/// A render whose direct image alone is long (256 x 256 pixels at 256 samples each,
+/// 16.8M rays through the fog), stopped by `control` from the start or soon after.
+RenderResult RenderStopped(const RenderControl& control) {
+    SceneDesc desc = ParseSceneString(
+        test::Sized(test::FogBoxScene(), 256, 256,
+                    R"(, "integrator": "mlt", "mutations_per_pixel": 2048,
+                       "bootstrap_samples": 1000000, "seed": 6)"),
+        "test.json", ".");
+    ThreadPool pool(0);
+    return MakeIntegrator("mlt", "", "")->Render(*mlt::Scene::Build(desc), pool, control);
+}
+
+/// Every pixel finite and non-negative, and some light in the image.
+void ExpectValidImage(const Image& img) {
+    EXPECT_EQ(img.width, 256);
+    size_t invalid = 0;
+    for (const RGB& c : img.pixels) invalid += !c.IsFinite() || c.HasNegative();
+    EXPECT_EQ(invalid, 0u);
+    EXPECT_GT(test::MeanOverPixels(img).mean, 0);
+}
+
+TEST(MltRender, CancelledBeforeTheStartReturnsAtOnceWithAValidImage) {
+    const std::atomic<bool> cancel{true};
+    RenderControl control;
+    control.cancel = &cancel;
+    RenderResult r = RenderStopped(control);
+    EXPECT_TRUE(r.stats.interrupted);
+    EXPECT_LT(r.stats.seconds, 2.0);
+    EXPECT_EQ(r.stats.samples, 0u);  // no chain ran
+    // The direct image's first pass, one sample per pixel, always completes.
+    EXPECT_EQ(r.image.metadata.at("mlt/direct_spp"), "1");
+    ExpectValidImage(r.image);
+}
+
+TEST(MltRender, TimeLimitStopsTheDirectImage) {
+    RenderControl control;
+    control.timeLimit = 0.3;
+    RenderResult r = RenderStopped(control);
+    EXPECT_TRUE(r.stats.interrupted);
+    EXPECT_LT(r.stats.seconds, 2.5);
+    const double spp = std::atof(r.image.metadata.at("mlt/direct_spp").c_str());
+    EXPECT_GE(spp, 1.0);
+    EXPECT_LT(spp, 256.0);
+    ExpectValidImage(r.image);
 }
 
 TEST(MltRender, StatisticsAreInTheMetadata) {

@@ -21,6 +21,7 @@
 
 #include "mlt/integrators/bdpt.h"
 #include "mlt/integrators/mlt/bootstrap.h"
+#include "mlt/integrators/mlt/direct.h"
 #include "mlt/integrators/mlt/walk.h"
 #include "support/chi2.h"
 #include "support/mlt_scenes.h"
@@ -180,7 +181,7 @@ TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {
     ThreadPool pool(0);
     Bootstrap bs = RunBootstrap(*fx.ctx, seed, n, pool, Stop());
     EXPECT_NEAR(bs.b, b, 1e-12 * b);  // the parallel run sums the same samples
-    Image direct = RenderDirect(*fx.ctx, seed, 1024, pool, &rays);
+    Image direct = RenderDirect(*fx.ctx, seed, 1024, pool, Stop()).image;
     // The direct part (1024 spp of the directly seen emitters) is taken as exact: the
     // spread of its pixels is the image's content, not its error.
     double mlt = b + test::MeanOverPixels(direct).mean;
@@ -226,7 +227,9 @@ std::vector<double> BatchVariances(const std::vector<double>& x, int batches) {
 double BdptSampleValue(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
                        Rng& rng) {
     SampleCounters counters;
-    double v = Bdpt::SamplePixel(scene, pdfT, x, y, rng, counters).Luminance();
+    const Vec2 u = rng.Uniform2();
+    const Vec2 p(float(x) + u.x, float(y) + u.y);
+    double v = Bdpt::SamplePixel(scene, pdfT, p, rng, counters).Luminance();
     for (const Splat& sp : counters.splats) v += sp.value.Luminance();
     return std::isfinite(v) ? v : 0.0;
 }

@@ -46,13 +46,12 @@ RGB AllStrategies(const WalkContext& ctx, const std::vector<Vertex>& light,
 
 }  // namespace
 
-RGB Bdpt::SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
-                      Rng& rng, SampleCounters& counters) {
+RGB Bdpt::SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, Vec2 p, Rng& rng,
+                      SampleCounters& counters) {
     thread_local std::vector<Vertex> camera, light;
     const int maxDepth = scene.Render().maxDepth;
     WalkContext ctx{scene, pdfT, rng, counters.rays};
-    Vec2 jitter = rng.Uniform2();
-    CameraSubpath(ctx, Vec2(x + jitter.x, y + jitter.y), maxDepth + 2, &camera);
+    CameraSubpath(ctx, p, maxDepth + 2, &camera);
     LightSubpath(ctx, maxDepth + 1, &light);
     RGB L(0);
     // Emission of media where the camera subpath scattered: no other strategy has it.
@@ -66,10 +65,11 @@ RenderResult Bdpt::Render(const Scene& scene, ThreadPool& pool,
     PdfTransmittance pdfT(scene);
     PixelLoopOptions options;
     options.tilesPerBatch = std::max(16, 4 * pool.Threads());
+    options.progress = control.progress;
     return RenderPixels(
-        scene, pool, control,
-        [&](int x, int y, Rng& rng, SampleCounters& counters) {
-            return SamplePixel(scene, pdfT, x, y, rng, counters);
+        scene, pool, Stop(control),
+        [&](Vec2 p, Rng& rng, SampleCounters& counters) {
+            return SamplePixel(scene, pdfT, p, rng, counters);
         },
         options);
 }

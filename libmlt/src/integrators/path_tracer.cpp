@@ -165,12 +165,14 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
 RenderResult PathTracer::Render(const Scene& scene, ThreadPool& pool,
                                 const RenderControl& control) {
     const Camera& camera = scene.GetCamera();
+    PixelLoopOptions options;
+    options.progress = control.progress;
     return RenderPixels(
-        scene, pool, control, [&](int x, int y, Rng& rng, SampleCounters& counters) {
-            Vec2 jitter = rng.Uniform2();
-            Ray ray = camera.GenerateRay(Vec2(x + jitter.x, y + jitter.y));
-            return Li(scene, ray, rng, counters);
-        });
+        scene, pool, Stop(control),
+        [&](Vec2 p, Rng& rng, SampleCounters& counters) {
+            return Li(scene, camera.GenerateRay(p), rng, counters);
+        },
+        options);
 }
 
 }  // namespace mlt

@@ -26,9 +26,9 @@ public:
     RenderResult Render(const Scene& scene, ThreadPool& pool,
                         const RenderControl& control) override;
 
-    /// One camera sample in pixel (x, y): returns what goes to that pixel and appends
-    /// the light-tracing splats to `counters.splats`.
-    static RGB SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, int x, int y,
+    /// One camera sample through raster point p: returns what goes to p's pixel and
+    /// appends the light-tracing splats to `counters.splats`.
+    static RGB SamplePixel(const Scene& scene, const PdfTransmittance& pdfT, Vec2 p,
                            Rng& rng, SampleCounters& counters);
 };
 

@@ -2,8 +2,9 @@
 /// Metropolis light transport in path space, extended to participating media (`mlt`;
 /// Pauly, Kollig and Keller 2000; Veach 1997 ch. 11; docs/algorithm.md sections 4-5).
 ///
-/// 1. Paths of one edge (emitters seen directly) are ray traced (RenderDirect); paths
-///    from emitting media are rendered by camera subpaths (medium_emission.h).
+/// 1. Paths of one edge (emitters seen directly) are ray traced (direct.h); paths
+///    from emitting media are rendered by camera subpaths (medium_emission.h); both in
+///    the pixel loop of integrators/pixel_loop.h.
 /// 2. A bidirectional bootstrap estimates b and fills a pool of weighted paths
 ///    (integrators/mlt/bootstrap.h).
 /// 3. Independent chains (`chains`, each with Rng(HashSeed(seed, tag, chain))) start
@@ -12,9 +13,10 @@
 ///    4096: one ThreadPool task per chain and round, its splats in a small buffer that
 ///    is added to the one film in task order, so an image is bit-identical for any
 ///    thread count. The film is scaled by pixels * b / (mutations done).
-/// 4. A time limit or cancellation stops every chain; under a time limit the medium
-///    emission may use a quarter of it and the bootstrap a third, and the scale uses
-///    the mutations done. The implementation: integrators/mlt/mlt_integrator.cpp.
+/// 4. A time limit or cancellation (one Stop, integrators/stop.h) stops every phase
+///    (the direct and emission images after their first pass); under a time limit the
+///    medium emission may use a quarter of it and the bootstrap a third, and the scale
+///    uses the mutations done. The implementation: integrators/mlt/mlt_integrator.cpp.
 ///
 /// The media are the cell model of integrators/mlt/cell_media.h (exact densities).
 /// Lights: area, point, spot, sun and environment; emitting media outside the chains

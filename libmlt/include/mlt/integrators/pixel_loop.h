@@ -1,13 +1,15 @@
 #pragma once
-/// The progressive tile loop shared by the pixel-based integrators (pt, bdpt):
-/// passes of a few samples per pixel over 16x16 tiles in parallel. The random numbers
-/// of sample s of pixel p come from Rng(HashSeed(seed, p, s)) only, so the image is
-/// bit-identical for any thread count. Stops between pixels on cancel or deadline (Stop);
-/// pixels keep their own sample counts, so a partial pass is still a correct average.
+/// The one pixel loop of the integrators (pt's and bdpt's images, mlt's direct and
+/// medium-emission images; not mlt's chains): progressive passes of a few samples per
+/// pixel over 16x16 tiles in parallel. The random numbers of sample s of pixel p come
+/// from Rng(HashSeed(seed, p, s)) only, so the image is bit-identical for any thread
+/// count; the loop draws the sample's raster point from the first two. Stops between
+/// pixels when its Stop says so; pixels keep their own sample counts, so a partial pass
+/// is still a correct average.
 
 #include <cstdint>
 #include <functional>
-#include <utility>
+#include <optional>
 #include <vector>
 
 #include "mlt/core/rng.h"
@@ -35,26 +37,35 @@ struct SampleCounters {
     std::vector<Splat> splats;
 };
 
-/// How the tile loop runs. Integrators without splats need none of it.
+/// How the tile loop runs. pt and bdpt take the scene's sample count and seed.
 struct PixelLoopOptions {
     /// Tiles rendered between two merges of their splats into the film; bounds the
     /// memory splats take. 0 = a whole pass. Does not change the image.
     int tilesPerBatch = 0;
+    /// Samples per pixel; 0 = the scene's `spp`.
+    int spp = 0;
+    /// The seed of the sample streams; empty = the scene's `seed`.
+    std::optional<uint64_t> seed;
+    /// Sample s of a pixel in its own cell of a ceil(sqrt(spp))^2 grid over the pixel
+    /// (the pixel's own rotation of a fixed order of the cells, so that each sample is
+    /// uniform over the pixel whatever the stop); otherwise uniform over the pixel.
+    bool stratify = false;
+    /// The first pass (one sample per pixel) runs whole whatever the Stop, so that
+    /// every pixel is an estimate.
+    bool completeFirstPass = false;
+    /// Called with the fraction of the samples taken after each whole row of a tile,
+    /// from any thread.
+    std::function<void(double)> progress;
 };
 
-/// One camera sample: returns the radiance for the raster point it chooses itself
-/// (from `rng`) inside pixel (x, y).
-using PixelSampleFn =
-    std::function<RGB(int x, int y, Rng& rng, SampleCounters& counters)>;
+/// One camera sample through the raster point `p` (in the pixel the loop is at), whose
+/// random numbers come from `rng` (the loop has drawn p from its first two).
+using PixelSampleFn = std::function<RGB(Vec2 p, Rng& rng, SampleCounters& counters)>;
 
-/// Runs `spp` samples per pixel of `fn` into a film and returns the resolved image
-/// with stats. Non-finite or negative results are counted as bad and replaced by 0.
-RenderResult RenderPixels(const Scene& scene, ThreadPool& pool,
-                          const RenderControl& control, const PixelSampleFn& fn,
-                          const PixelLoopOptions& options = {});
-
-/// Sample ranges [first, end) of the passes over the image: 1, 1, 2, 4, ... up to 16
-/// samples per pass, so that an early stop still covers the whole image evenly.
-std::vector<std::pair<int, int>> MakePasses(int spp);
+/// Runs the samples per pixel of `options` of `fn` into a film and returns the resolved
+/// image with stats (interrupted: fewer samples than asked for). Non-finite or negative
+/// results are counted as bad and replaced by 0.
+RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop,
+                          const PixelSampleFn& fn, const PixelLoopOptions& options = {});
 
 }  // namespace mlt

@@ -14,7 +14,6 @@ namespace mlt {
 namespace {
 
 constexpr uint64_t kBootstrapTag = 0x6d6c742d626f6f74ULL;  // "mlt-boot"
-constexpr uint64_t kDirectTag = 0x6d6c742d64697263ULL;     // "mlt-dirc"
 
 // ---- Subpaths ----------------------------------------------------------------------
 
@@ -379,44 +378,6 @@ std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs,
     if (!chosen) return std::nullopt;
     return ReplayStrategy(ctx, seed, sample, chosen->s, chosen->t, chosen->infiniteLight,
                           rays);
-}
-
-Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& pool,
-                   uint64_t* rays) {
-    const Camera& camera = ctx.scene.GetCamera();
-    const int width = camera.Width(), height = camera.Height();
-    Image img(width, height);
-    const int strata = std::max(1, int(std::ceil(std::sqrt(double(spp)))));
-    std::vector<uint64_t> rowRays(size_t(height), 0);
-    pool.ParallelFor(height, [&](int64_t y) {
-        for (int x = 0; x < width; ++x) {
-            uint64_t pixel = uint64_t(y) * uint64_t(width) + uint64_t(x);
-            Rng rng(HashSeed(seed, kDirectTag, pixel));
-            RGB sum(0);
-            for (int i = 0; i < strata * strata; ++i) {
-                Vec2 u = rng.Uniform2();
-                u = Vec2((float(i % strata) + u.x) / strata,
-                         (float(i / strata) + u.y) / strata);
-                Ray ray = camera.GenerateRay(Vec2(float(x) + u.x, float(y) + u.y));
-                ++rowRays[size_t(y)];
-                std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
-                if (!si) {
-                    RGB Le(0);
-                    for (int i : ctx.scene.InfiniteLights())
-                        Le += ctx.scene.Lights()[size_t(i)]->Le(ray.d);
-                    if (!Le.IsBlack())
-                        sum += Le * ctx.media.TransmittanceToInfinity(ray.o, ray.d);
-                    continue;
-                }
-                if (!si->light) continue;
-                sum +=
-                    si->light->L(si->ng, -ray.d) * ctx.media.Transmittance(ray.o, si->p);
-            }
-            img.at(x, int(y)) = sum / float(strata * strata);
-        }
-    });
-    for (uint64_t r : rowRays) *rays += r;
-    return img;
 }
 
 }  // namespace mlt

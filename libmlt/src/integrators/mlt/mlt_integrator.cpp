@@ -12,6 +12,7 @@
 #include "mlt/integrators/mlt.h"
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/integrators/mlt/chain.h"
+#include "mlt/integrators/mlt/direct.h"
 #include "mlt/integrators/mlt/medium_emission.h"
 #include "mlt/integrators/stop.h"
 
@@ -168,7 +169,7 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
 }
 
 void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
-                 double chainSeconds, int directSpp, Image* img) {
+                 double chainSeconds, const RenderStats& direct, Image* img) {
     auto& m = img->metadata;
     auto num = [](double v) {
         char buf[64];
@@ -183,7 +184,7 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
     m["mlt/mutations_per_second"] =
         num(double(st.mutations) / std::max(1e-9, chainSeconds));
     m["mlt/rejected_nan_inf"] = std::to_string(st.bad + bs.bad);
-    m["mlt/direct_spp"] = std::to_string(directSpp);
+    m["mlt/direct_spp"] = num(direct.sppDone);
     for (int t = 0; t < kMutationTypes; ++t) {
         const MutationCounts& c = st.byType[size_t(t)];
         std::string key = std::string("mlt/acceptance/") + ToString(MutationType(t));
@@ -213,9 +214,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
         ctx.settings.stratifyBootstrap = true;
     }
     RenderResult result;
-    uint64_t rays = 0;
-    const int directSpp = std::clamp(int(rd.mutationsPerPixel / 8), 16, 256);
-    Image direct = RenderDirect(ctx, rd.seed, directSpp, pool, &rays);
+    RenderResult direct = RenderDirect(ctx, rd.seed, DirectSpp(scene), pool, stop);
     // Paths from emitting media, outside the chains (medium_emission.h); under a time
     // limit at most a quarter of it (after one sample per pixel), the rest for the
     // chains.
@@ -242,18 +241,18 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     const double scale = st.mutations ? pixels * bs.b / double(st.mutations) : 0.0;
     result.image = film.Resolve(scale);
     for (size_t i = 0; i < result.image.pixels.size(); ++i)
-        result.image.pixels[i] += direct.pixels[i];
+        result.image.pixels[i] += direct.image.pixels[i];
     for (size_t i = 0; i < emission.image.pixels.size(); ++i)
         result.image.pixels[i] += emission.image.pixels[i];
-    AddMetadata(bs, chains, st, chainSeconds, directSpp, &result.image);
+    AddMetadata(bs, chains, st, chainSeconds, direct.stats, &result.image);
     emission.AddMetadata(&result.image);
 
     RenderStats& rs = result.stats;
     rs.samples = st.mutations;
     rs.sppDone = double(st.mutations) / pixels;
-    rs.rays = rays + bs.rays + st.rays + emission.rays;
-    rs.badSamples = st.bad + bs.bad + emission.bad;
-    rs.interrupted = stop.Stopped() || emission.interrupted;
+    rs.rays = direct.stats.rays + bs.rays + st.rays + emission.rays;
+    rs.badSamples = direct.stats.badSamples + st.bad + bs.bad + emission.bad;
+    rs.interrupted = stop.Stopped() || direct.stats.interrupted || emission.interrupted;
     rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
 }

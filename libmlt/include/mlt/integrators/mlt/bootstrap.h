@@ -15,7 +15,7 @@
 /// for the default 100000), and the result does not depend on the thread count.
 ///
 /// Paths of one edge (a light seen directly) are left out and rendered by ray tracing
-/// (RenderDirect).
+/// (direct.h: RenderDirect).
 
 #include <cstdint>
 #include <optional>
@@ -70,11 +70,5 @@ std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs,
 /// The weight of one strategy in b and in the pool: MIS weight * luminance(f / p); 0
 /// for a non-finite or non-positive one.
 double PoolWeight(const StrategyResult& r);
-
-/// The paths of one edge: the emitters the eye sees, attenuated by the media, with
-/// about `spp` stratified samples per pixel (rounded up to a square; jitter from
-/// Rng(HashSeed(seed, tag, pixel))).
-Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& pool,
-                   uint64_t* rays);
 
 }  // namespace mlt

@@ -7,18 +7,17 @@
 /// - paths that start on a surface emitter or an infinite light: the Markov chains'
 ///   target (path/measurement.h's f has no medium emission: EmissionFactor is zero at
 ///   a medium vertex, and the bootstrap's strategies end on lights only), plus the
-///   one-edge paths of RenderDirect (bootstrap.h);
+///   one-edge paths of RenderDirect (direct.h);
 /// - paths that start at an emitting medium point: estimated here, outside the chains,
 ///   by the estimator bdpt uses for them (integrators/bdpt.cpp: SamplePixel), i.e.
 ///   camera subpaths (path/subpath.h: CameraSubpath, the scene's own marcher and
 ///   PdfTransmittance) adding beta * Le at each of their medium vertices. The image is
 ///   added to the chains' one.
 ///
-/// Samples per pixel: as RenderDirect's, `mutations_per_pixel / 8` clamped to
-/// [16, 256], rounded up to a square and stratified over the pixel; none at all (zero
-/// cost) when no medium of the scene emits. Sample s of pixel p draws its numbers from
-/// Rng(HashSeed(HashSeed(seed, tag, p), s)) only, so the image is bit-identical for any
-/// thread count.
+/// Samples per pixel: as RenderDirect's (DirectSpp), stratified over the pixel; none at
+/// all (zero cost) when no medium of the scene emits. The samples run in the one pixel
+/// loop (pixel_loop.h, streams from HashSeed(seed, tag)), so the image is bit-identical
+/// for any thread count.
 
 #include <cstdint>
 
@@ -30,8 +29,7 @@
 namespace mlt {
 
 /// The camera subpaths per pixel a render of `scene` asks for: 0 when no medium of the
-/// scene emits, else mutations_per_pixel / 8 clamped to [16, 256] and rounded up to a
-/// square (the strata of a pixel).
+/// scene emits, else DirectSpp (direct.h).
 int MediumEmissionSpp(const Scene& scene);
 
 struct MediumEmission {
@@ -49,12 +47,10 @@ struct MediumEmission {
 };
 
 /// Renders the emission of the scene's media with `spp` camera subpaths per pixel
-/// (MediumEmissionSpp; nothing when 0), rows in parallel on `pool`. Progressive: passes
-/// of 1, 1, 2, 4, ... up to 16 samples per pixel; after the first pass (which always
-/// completes, so that every pixel is an unbiased estimate) `stop` is polled between
-/// pixels and, once true, ends the render; each pixel is the mean of the samples it
-/// got, whose strata are a random rotation of a fixed order (each sample is uniform
-/// over its pixel whatever the stop).
+/// (MediumEmissionSpp; nothing when 0). The first sample of every pixel is always
+/// taken, so that every pixel is an unbiased estimate; after it `stop` ends the render
+/// between pixels, and each pixel is the mean of the samples it got (each uniform over
+/// its pixel whatever the stop).
 MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
                                     ThreadPool& pool, const Stop& stop);
 
