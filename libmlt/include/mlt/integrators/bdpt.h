@@ -27,10 +27,10 @@ public:
     RenderResult Render(const Scene& scene, ThreadPool& pool,
                         const RenderControl& control) override;
 
-    /// One camera sample in pixel (x, y): returns what goes to that pixel and appends
-    /// the light-tracing splats to `counters.splats`.
-    static RGB SamplePixel(const Scene& scene, const Propagation& media, int x, int y,
-                           Rng& rng, SampleCounters& counters);
+    /// One camera sample through raster point p: returns what goes to p's pixel and
+    /// appends the light-tracing splats to `counters.splats`.
+    static RGB SamplePixel(const Scene& scene, const Propagation& media, Vec2 p, Rng& rng,
+                           SampleCounters& counters);
 };
 
 }  // namespace mlt

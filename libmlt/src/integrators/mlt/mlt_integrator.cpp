@@ -12,7 +12,9 @@
 #include "mlt/integrators/mlt.h"
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/integrators/mlt/chain.h"
+#include "mlt/integrators/mlt/direct.h"
 #include "mlt/integrators/mlt/medium_emission.h"
+#include "mlt/integrators/stop.h"
 
 namespace mlt {
 namespace {
@@ -52,7 +54,7 @@ struct ChainJob {
     uint64_t seed;
     uint64_t total;  // mutations over all chains
     int chains;
-    std::function<bool()> stop;
+    const Stop& stop;
     std::atomic<uint64_t>* done;
     const RenderControl* control;
 };
@@ -167,7 +169,7 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
 }
 
 void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
-                 double chainSeconds, int directSpp, Image* img) {
+                 double chainSeconds, const RenderStats& direct, Image* img) {
     auto& m = img->metadata;
     auto num = [](double v) {
         char buf[64];
@@ -182,7 +184,7 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
     m["mlt/mutations_per_second"] =
         num(double(st.mutations) / std::max(1e-9, chainSeconds));
     m["mlt/rejected_nan_inf"] = std::to_string(st.bad + bs.bad);
-    m["mlt/direct_spp"] = std::to_string(directSpp);
+    m["mlt/direct_spp"] = num(direct.sppDone);
     for (int t = 0; t < kMutationTypes; ++t) {
         const MutationCounts& c = st.byType[size_t(t)];
         std::string key = std::string("mlt/acceptance/") + ToString(MutationType(t));
@@ -200,16 +202,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     const RenderDesc& rd = scene.Render();
     const Camera& camera = scene.GetCamera();
     const double pixels = double(camera.Width()) * camera.Height();
-    const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>(control.timeLimit));
-    std::atomic<bool> stopped{false};
-    auto stop = [&] {
-        if (stopped.load(std::memory_order_relaxed)) return true;
-        if ((control.cancel && control.cancel->load()) ||
-            (control.timeLimit > 0 && Clock::now() > deadline))
-            stopped = true;
-        return stopped.load();
-    };
+    const Stop stop(control, start);
 
     CellMedia media(scene.Media(), rd.marcher.step);
     MltContext ctx{scene, media, MakeSettings(scene)};
@@ -221,24 +214,17 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
         ctx.settings.stratifyBootstrap = true;
     }
     RenderResult result;
-    uint64_t rays = 0;
-    const int directSpp = std::clamp(int(rd.mutationsPerPixel / 8), 16, 256);
-    Image direct = RenderDirect(ctx, rd.seed, directSpp, pool, &rays);
+    RenderResult direct = RenderDirect(ctx, rd.seed, DirectSpp(scene), pool, stop);
     // Paths from emitting media, outside the chains (medium_emission.h); under a time
     // limit at most a quarter of it (after one sample per pixel), the rest for the
     // chains.
-    MediumEmission emission =
-        RenderMediumEmission(scene, rd.seed, MediumEmissionSpp(scene), pool, [&] {
-            return stop() || (control.timeLimit > 0 &&
-                              Clock::now() > start + (deadline - start) / 4);
-        });
+    MediumEmission emission = RenderMediumEmission(
+        scene, rd.seed, MediumEmissionSpp(scene), pool, stop.Phase(1.0 / 4));
 
     // Under a time limit the bootstrap may use up to a third of it (a short limit would
     // otherwise end in the bootstrap, with no chains and an image without their light).
-    Bootstrap bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, [&] {
-        return stop() ||
-               (control.timeLimit > 0 && Clock::now() > start + (deadline - start) / 3);
-    });
+    Bootstrap bs =
+        RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop.Phase(1.0 / 3));
     const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
     const int chains = ChainCount(rd, std::max<uint64_t>(1, total));
     Film film(camera.Width(), camera.Height());
@@ -255,18 +241,18 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     const double scale = st.mutations ? pixels * bs.b / double(st.mutations) : 0.0;
     result.image = film.Resolve(scale);
     for (size_t i = 0; i < result.image.pixels.size(); ++i)
-        result.image.pixels[i] += direct.pixels[i];
+        result.image.pixels[i] += direct.image.pixels[i];
     for (size_t i = 0; i < emission.image.pixels.size(); ++i)
         result.image.pixels[i] += emission.image.pixels[i];
-    AddMetadata(bs, chains, st, chainSeconds, directSpp, &result.image);
+    AddMetadata(bs, chains, st, chainSeconds, direct.stats, &result.image);
     emission.AddMetadata(&result.image);
 
     RenderStats& rs = result.stats;
     rs.samples = st.mutations;
     rs.sppDone = double(st.mutations) / pixels;
-    rs.rays = rays + bs.rays + st.rays + emission.rays;
-    rs.badSamples = st.bad + bs.bad + emission.bad;
-    rs.interrupted = stopped.load() || emission.interrupted;
+    rs.rays = direct.stats.rays + bs.rays + st.rays + emission.rays;
+    rs.badSamples = direct.stats.badSamples + st.bad + bs.bad + emission.bad;
+    rs.interrupted = stop.Stopped() || direct.stats.interrupted || emission.interrupted;
     rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
 }

@@ -17,7 +17,7 @@
 /// for the default 100000), and the result does not depend on the thread count.
 ///
 /// Paths of one edge (a light seen directly) are left out and rendered by ray tracing
-/// (RenderDirect).
+/// (direct.h: RenderDirect).
 
 #include <cstdint>
 #include <optional>
@@ -25,6 +25,7 @@
 
 #include "mlt/core/image.h"
 #include "mlt/integrators/mlt/path_state.h"
+#include "mlt/integrators/stop.h"
 #include "mlt/parallel/parallel.h"
 
 namespace mlt {
@@ -44,7 +45,7 @@ struct Bootstrap {
 /// image's spatial variance from b; `samples` must then be a whole number of rounds
 /// of the image (the integrator rounds it up when it has at least that many).
 Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
-                       ThreadPool& pool, const std::function<bool()>& stop);
+                       ThreadPool& pool, const Stop& stop);
 
 /// The contribution of every strategy of bootstrap sample `sample`, in a fixed order.
 struct StrategyResult {
@@ -71,11 +72,5 @@ std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs,
 /// The weight of one strategy in b and in the pool: MIS weight * luminance(f / p); 0
 /// for a non-finite or non-positive one.
 double PoolWeight(const StrategyResult& r);
-
-/// The paths of one edge: the emitters the eye sees, attenuated by the media, with
-/// about `spp` stratified samples per pixel (rounded up to a square; jitter from
-/// Rng(HashSeed(seed, tag, pixel))).
-Image RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadPool& pool,
-                   uint64_t* rays);
 
 }  // namespace mlt
