@@ -57,6 +57,8 @@ TEST(MltCli, TimeLimitStopsTheChains) {
     EXPECT_EQ(img.metadata["mlt/interrupted"], "true");
     EXPECT_LT(std::stod(img.metadata["mlt/render_time_s"]), 4.0);
     EXPECT_LT(std::stod(img.metadata["mlt/mutations"]), 1e5 * 48 * 32);
+    // The phases before the chains end by a third of the limit: chains always run.
+    EXPECT_GT(std::stod(img.metadata["mlt/mutations"]), 0.0);
     EXPECT_GT(ComputeStats(img).mean.Luminance(), 0.0f);
 }
 

@@ -15,8 +15,9 @@
 ///    thread count. The film is scaled by pixels * b / (mutations done).
 /// 4. A time limit or cancellation (one Stop, integrators/stop.h) stops every phase
 ///    (the direct and emission images after their first pass); under a time limit the
-///    medium emission may use a quarter of it and the bootstrap a third, and the scale
-///    uses the mutations done. The implementation: integrators/mlt/mlt_integrator.cpp.
+///    direct image ends by an eighth of it, the medium emission by a quarter and the
+///    bootstrap by a third (counted from the start), and the scale uses the mutations
+///    done. The implementation: integrators/mlt/mlt_integrator.cpp.
 ///
 /// The media are the cell model of media/cell_media.h (exact densities).
 /// Lights: area, point, spot, sun and environment; emitting media outside the chains

@@ -214,15 +214,15 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
         ctx.settings.stratifyBootstrap = true;
     }
     RenderResult result;
-    RenderResult direct = RenderDirect(ctx, rd.seed, DirectSpp(scene), pool, stop);
-    // Paths from emitting media, outside the chains (medium_emission.h); under a time
-    // limit at most a quarter of it (after one sample per pixel), the rest for the
-    // chains.
+    // Under a time limit the phases before the chains end at fixed shares of it,
+    // counted from the start (each after its first pass over the image): the directly
+    // seen emitters by an eighth, the light of emitting media (medium_emission.h) by a
+    // quarter, the bootstrap by a third; the chains have the rest.
+    RenderResult direct =
+        RenderDirect(ctx, rd.seed, DirectSpp(scene), pool, stop.Phase(1.0 / 8));
     MediumEmission emission = RenderMediumEmission(
         scene, rd.seed, MediumEmissionSpp(scene), pool, stop.Phase(1.0 / 4));
 
-    // Under a time limit the bootstrap may use up to a third of it (a short limit would
-    // otherwise end in the bootstrap, with no chains and an image without their light).
     Bootstrap bs =
         RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop.Phase(1.0 / 3));
     const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
@@ -252,7 +252,9 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     rs.sppDone = double(st.mutations) / pixels;
     rs.rays = direct.stats.rays + bs.rays + st.rays + emission.rays;
     rs.badSamples = direct.stats.badSamples + st.bad + bs.bad + emission.bad;
-    rs.interrupted = stop.Stopped() || direct.stats.interrupted || emission.interrupted;
+    // A phase cut short by its share of the time limit counts as interrupted too.
+    rs.interrupted = stop.Stopped() || direct.stats.interrupted || emission.interrupted ||
+                     bs.samples < bootstrapSamples;
     rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
 }
