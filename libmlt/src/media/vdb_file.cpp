@@ -7,20 +7,10 @@
 
 #include "mlt/core/error.h"
 #include "vdb_check.h"
+#include "vdb_io.h"
 
 namespace mlt {
 namespace {
-
-VdbGridClass ClassOf(const openvdb::GridBase& grid) {
-    switch (grid.getGridClass()) {
-        case openvdb::GRID_FOG_VOLUME:
-            return VdbGridClass::FogVolume;
-        case openvdb::GRID_LEVEL_SET:
-            return VdbGridClass::LevelSet;
-        default:
-            return VdbGridClass::Unknown;
-    }
-}
 
 /// The active value range of a scalar grid, if it is one and has active values.
 template <typename GridT>
@@ -37,7 +27,7 @@ bool ScalarRange(const openvdb::GridBase& base, VdbGridInfo* info) {
 VdbGridInfo Describe(const openvdb::GridBase& grid) {
     VdbGridInfo info;
     info.name = grid.getName();
-    info.gridClass = ClassOf(grid);
+    info.gridClass = vdb::ClassOf(grid);
     info.valueType = grid.valueType();
     const openvdb::Vec3d vs = grid.voxelSize();
     info.voxelSize = Vec3(float(vs[0]), float(vs[1]), float(vs[2]));
@@ -76,22 +66,17 @@ std::string ToString(VdbGridClass c) {
 }
 
 std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path) {
-    openvdb::initialize();
-    const std::string problem = vdb::LayoutProblem(path, /*needGrids=*/true);
-    if (!problem.empty()) throw InputError(path, "", problem);
     std::vector<VdbGridInfo> infos;
     try {
-        openvdb::io::File file(path);
-        file.open(/*delayLoad=*/false);
-        const openvdb::GridPtrVecPtr grids = file.getGrids();
-        for (const openvdb::GridBase::Ptr& grid : *grids) {
-            const std::string damage = vdb::ConsistencyProblem(*grid);
-            if (!damage.empty()) throw InputError(path, "", damage);
+        openvdb::io::File file = vdb::OpenFile(path, /*needGrids=*/true);
+        for (const openvdb::GridBase::Ptr& grid : vdb::ReadAllGrids(file))
             infos.push_back(Describe(*grid));
-        }
         file.close();
-    } catch (const InputError&) {
-        throw;
+    } catch (const vdb::ReadError& e) {
+        if (e.kind == vdb::ReadError::Kind::OpenVdb)
+            throw InputError(path, "",
+                             std::string("not a readable VDB file: ") + e.what());
+        throw InputError(path, "", e.what());
     } catch (const std::exception& e) {
         throw InputError(path, "", "not a readable VDB file: " + vdb::ReadFailure(e));
     }

@@ -1,22 +1,23 @@
-// VdbMedium: loading and validation, the majorant grid and its DDA, trilinear look-ups.
-// One of the few translation units that include OpenVDB (docs/design.md,
-// "Third-party libraries").
+// VdbMedium: the density (and emission) grid's checks, its geometry in world space, and
+// the Medium interface over vdb_sampler.h's look-ups and majorant_grid.h's spans.
+// OpenVDB stays in this folder (docs/design.md, "Third-party libraries"); the file is
+// read through vdb_io.h.
 
 #include "mlt/media/vdb_medium.h"
 
 #include <openvdb/openvdb.h>
-#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/LevelSetUtil.h>
 
-#include <atomic>
+#include <array>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <sstream>
 
+#include "majorant_grid.h"
 #include "mlt/core/error.h"
 #include "mlt/core/math.h"
-#include "vdb_check.h"
+#include "vdb_io.h"
+#include "vdb_sampler.h"
 
 namespace mlt {
 namespace {
@@ -25,8 +26,7 @@ using openvdb::CoordBBox;
 using openvdb::FloatGrid;
 using openvdb::FloatTree;
 using openvdb::Vec3d;
-/// Unregistered: the tree does not know about it, so it may outlive the tree.
-using Accessor = openvdb::tree::ValueAccessor<const FloatTree, /*IsSafe=*/false>;
+using vdb::GridSampler;
 
 //////////////////////////////////////// Affine maps in double
 
@@ -87,63 +87,6 @@ bool ClipToBox(const Vec3d& o, const Vec3d& d, const Vec3d& lo, const Vec3d& hi,
 }
 
 Vec3d ToVec3d(const Vec3& v) { return {v.x, v.y, v.z}; }
-
-//////////////////////////////////////// Per-thread accessors
-
-/// A few accessors per thread, keyed by grid id (ids are never reused, so an entry of
-/// a destroyed grid is never matched again; it is dropped when its slot is reused).
-struct AccessorCache {
-    static constexpr int kSlots = 4;
-    uint64_t ids[kSlots] = {};
-    std::optional<Accessor> accessors[kSlots];
-    int next = 0;
-};
-
-thread_local AccessorCache tAccessorCache;
-std::atomic<uint64_t> gNextGridId{1};
-
-/// Trilinear sampling of one float grid in index space. Thread-safe.
-class GridSampler {
-public:
-    explicit GridSampler(FloatGrid::ConstPtr grid)
-        : grid_(std::move(grid)), id_(gNextGridId.fetch_add(1)) {}
-    /// Trilinear value at the index-space point `x`: OpenVDB's BoxSampler, with a fast
-    /// path (same arithmetic) when the eight voxels lie in one leaf node.
-    float Sample(const Vec3d& x) const {
-        const Accessor& acc = ThreadAccessor();
-        const openvdb::Coord ijk = openvdb::Coord::floor(x);
-        const int lx = ijk.x() & 7, ly = ijk.y() & 7, lz = ijk.z() & 7;
-        if (lx == 7 || ly == 7 || lz == 7)
-            return openvdb::tools::BoxSampler::sample(acc, x);
-        const FloatTree::LeafNodeType* leaf = acc.probeConstLeaf(ijk);
-        // No leaf: the eight voxels share one tile (or the background): a constant.
-        if (leaf == nullptr) return acc.getValue(ijk);
-        const float* v = leaf->buffer().data() + ((lx << 6) | (ly << 3) | lz);
-        const Vec3d w = x - ijk.asVec3d();
-        // BoxSampler::trilinearInterpolation's order and rounding.
-        auto lerp = [](float a, float b, double t) {
-            return float(a + float((b - a) * t));
-        };
-        return lerp(lerp(lerp(v[0], v[1], w[2]), lerp(v[8], v[9], w[2]), w[1]),
-                    lerp(lerp(v[64], v[65], w[2]), lerp(v[72], v[73], w[2]), w[1]), w[0]);
-    }
-    const FloatGrid& Grid() const { return *grid_; }
-
-private:
-    const Accessor& ThreadAccessor() const {
-        AccessorCache& cache = tAccessorCache;
-        for (int i = 0; i < AccessorCache::kSlots; ++i)
-            if (cache.ids[i] == id_) return *cache.accessors[i];
-        const int slot = cache.next;
-        cache.next = (slot + 1) % AccessorCache::kSlots;
-        cache.accessors[slot].emplace(grid_->tree());
-        cache.ids[slot] = id_;
-        return *cache.accessors[slot];
-    }
-
-    FloatGrid::ConstPtr grid_;
-    uint64_t id_;
-};
 
 //////////////////////////////////////// Scanning and validating a grid
 
@@ -219,44 +162,13 @@ void CheckValues(const GridScan& s, const FloatTree& tree, const std::string& wh
 //////////////////////////////////////// Reading a grid
 
 openvdb::io::File OpenVdbFile(const std::string& path, const ErrorSite& site) {
-    openvdb::initialize();
-    const std::string problem = vdb::LayoutProblem(path, /*needGrids=*/false);
-    if (problem == "no such file")
-        site.Fail("cannot open VDB file " + Quoted(path) + ": no such file");
-    if (!problem.empty())
-        site.Fail("cannot read VDB file " + Quoted(path) + ": " + problem);
-    openvdb::io::File file(path);
     try {
-        file.open(/*delayLoad=*/false);
-    } catch (const std::exception& e) {
-        site.Fail("cannot read VDB file " + Quoted(path) + ": " + vdb::ReadFailure(e));
+        return vdb::OpenFile(path, /*needGrids=*/false);
+    } catch (const vdb::ReadError& e) {
+        if (e.kind == vdb::ReadError::Kind::NoSuchFile)
+            site.Fail("cannot open VDB file " + Quoted(path) + ": " + e.what());
+        site.Fail("cannot read VDB file " + Quoted(path) + ": " + e.what());
     }
-    return file;
-}
-
-std::string ClassName(openvdb::GridClass c) {
-    switch (c) {
-        case openvdb::GRID_LEVEL_SET:
-            return "level set";
-        case openvdb::GRID_FOG_VOLUME:
-            return "fog volume";
-        case openvdb::GRID_STAGGERED:
-            return "staggered";
-        default:
-            return "unknown class";
-    }
-}
-
-/// "a (float, fog volume), b (vec3s, unknown class)": the grids of an open file.
-std::string ListGrids(openvdb::io::File& file) {
-    std::string list;
-    const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
-    for (const openvdb::GridBase::Ptr& g : *grids) {
-        if (!list.empty()) list += ", ";
-        list += Quoted(g->getName()) + " (" + g->valueType() + ", " +
-                ClassName(g->getGridClass()) + ")";
-    }
-    return list.empty() ? "no grids" : "the grids " + list;
 }
 
 /// Reads the FloatGrid `name`, converting a level set when asked. Throws InputError.
@@ -265,15 +177,15 @@ FloatGrid::Ptr ReadFloatGrid(openvdb::io::File& file, const std::string& name,
     const std::string what = "grid " + Quoted(name) + " of " + Quoted(file.filename());
     if (!file.hasGrid(name))
         site.Fail("no grid named " + Quoted(name) + " in " + Quoted(file.filename()) +
-                  "; the file has " + ListGrids(file));
+                  "; the file has " + vdb::ListGrids(file));
     openvdb::GridBase::Ptr base;
     try {
-        base = file.readGrid(name);
-    } catch (const std::exception& e) {
-        site.Fail("cannot read " + what + ": " + vdb::ReadFailure(e));
+        base = vdb::ReadGrid(file, name);
+    } catch (const vdb::ReadError& e) {
+        if (e.kind == vdb::ReadError::Kind::Damaged)
+            site.Fail(Quoted(file.filename()) + " is " + e.what());
+        site.Fail("cannot read " + what + ": " + e.what());
     }
-    const std::string damage = vdb::ConsistencyProblem(*base);
-    if (!damage.empty()) site.Fail(Quoted(file.filename()) + " is " + damage);
     FloatGrid::Ptr grid = openvdb::gridPtrCast<FloatGrid>(base);
     if (!grid)
         site.Fail(what + " holds " + base->valueType() +
@@ -293,133 +205,6 @@ FloatGrid::Ptr ReadFloatGrid(openvdb::io::File& file, const std::string& name,
     return grid;
 }
 
-//////////////////////////////////////// The majorant grid
-
-/// In 64 bits: voxel coordinates reach the ends of int, and the sums below overflow it.
-int64_t FloorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-int64_t CeilDiv(int64_t a, int64_t b) { return -FloorDiv(-a, b); }
-
-/// Dense macro cells of S^3 voxels (S = 1 << shift), cell c covering the index-space
-/// interval [c S, c S + S) along each axis. A cell holds the largest voxel value over
-/// [c S - 1, c S + S + 1]: the trilinear support of the cell dilated by one voxel, so
-/// that points rounded slightly outside their cell are still bounded.
-class MacroGrid {
-public:
-    MacroGrid() = default;
-    /// At most 2^24 cells, whatever the extent: cells grow until they fit (voxels
-    /// 2^31 apart once asked for 8.6e9 cells, and std::bad_alloc).
-    MacroGrid(const CoordBBox& support, bool withEmission) {
-        while (true) {
-            const int64_t s = int64_t(1) << shift_;
-            for (int a = 0; a < 3; ++a) {
-                lo_[a] = int(CeilDiv(int64_t(support.min()[a]) - s - 1, s));
-                dims_[a] = int(FloorDiv(int64_t(support.max()[a]) + 1, s) - lo_[a] + 1);
-            }
-            if (CellCount() <= (size_t(1) << 24)) break;
-            ++shift_;
-        }
-        maxDensity_.assign(CellCount(), 0.0f);
-        if (withEmission) emissive_.assign(CellCount(), 0);
-    }
-
-    size_t CellCount() const { return size_t(dims_[0]) * dims_[1] * dims_[2]; }
-    int CellVoxels() const { return 1 << shift_; }
-
-    /// Raises the cells influenced by the index box `voxels` to `v` (density) or marks
-    /// them emissive.
-    void Splat(const CoordBBox& voxels, float v, bool emission) {
-        const int64_t s = int64_t(1) << shift_;
-        int c0[3], c1[3];
-        for (int a = 0; a < 3; ++a) {
-            c0[a] = int(std::max<int64_t>(
-                CeilDiv(int64_t(voxels.min()[a]) - s - 1, s) - lo_[a], 0));
-            c1[a] = int(std::min<int64_t>(
-                FloorDiv(int64_t(voxels.max()[a]) + 1, s) - lo_[a], dims_[a] - 1));
-        }
-        for (int z = c0[2]; z <= c1[2]; ++z)
-            for (int y = c0[1]; y <= c1[1]; ++y)
-                for (int x = c0[0]; x <= c1[0]; ++x) {
-                    const size_t i = Index(x, y, z);
-                    if (emission)
-                        emissive_[i] = 1;
-                    else
-                        maxDensity_[i] = std::max(maxDensity_[i], v);
-                }
-    }
-
-    void SplatTree(const FloatTree& tree, bool emission) {
-        for (auto it = tree.cbeginValueAll(); it; ++it)
-            if (*it > 0) Splat(it.getBoundingBox(), *it, emission);
-    }
-
-    /// Spans of the index-space ray o + t d, t in [t0, t1] (inside the grid's support),
-    /// with majorant = scale * cell value, appended to `spans` (3D DDA).
-    void March(const Vec3d& o, const Vec3d& d, double t0, double t1, float scale,
-               std::vector<MediumSpan>* spans) const;
-
-private:
-    size_t Index(int x, int y, int z) const {
-        return (size_t(z) * dims_[1] + y) * dims_[0] + x;
-    }
-    bool Empty(size_t i) const {
-        return maxDensity_[i] == 0 && (emissive_.empty() || !emissive_[i]);
-    }
-
-    int shift_ = 3;
-    int lo_[3] = {0, 0, 0};    ///< cell coordinates of cell (0, 0, 0)
-    int dims_[3] = {0, 0, 0};  ///< cells along x, y, z
-    std::vector<float> maxDensity_;
-    std::vector<uint8_t> emissive_;
-};
-
-/// Appends [t0, t1] with `majorant`, merging it into the previous span (appended by
-/// the same march, from index `first` on) when they touch and share the majorant.
-void PushSpan(std::vector<MediumSpan>* spans, size_t first, float t0, float t1,
-              float majorant) {
-    if (!(t1 > t0)) return;
-    if (spans->size() > first && spans->back().t1 == t0 &&
-        spans->back().majorant == majorant) {
-        spans->back().t1 = t1;
-        return;
-    }
-    spans->push_back({t0, t1, majorant, false});
-}
-
-void MacroGrid::March(const Vec3d& o, const Vec3d& d, double t0, double t1, float scale,
-                      std::vector<MediumSpan>* spans) const {
-    // Set-up (Amanatides & Woo 1987): the start cell, the t of the next cell boundary
-    // along each axis and the t between boundaries.
-    const double s = CellVoxels();
-    const double inf = std::numeric_limits<double>::infinity();
-    int cell[3], step[3], stop[3];
-    double tNext[3], tDelta[3];
-    for (int a = 0; a < 3; ++a) {
-        const double x = (o[a] + d[a] * t0) / s;
-        cell[a] = std::clamp(int(std::floor(x)) - lo_[a], 0, dims_[a] - 1);
-        const double lower = (cell[a] + lo_[a]) * s;
-        step[a] = d[a] > 0 ? 1 : (d[a] < 0 ? -1 : 0);
-        stop[a] = d[a] > 0 ? dims_[a] : -1;
-        tNext[a] = d[a] > 0 ? (lower + s - o[a]) / d[a]
-                            : (d[a] < 0 ? (lower - o[a]) / d[a] : inf);
-        tDelta[a] = d[a] != 0 ? s / std::abs(d[a]) : inf;
-    }
-    // Walk: one step per cell; non-empty cells become spans.
-    const size_t first = spans->size();
-    double t = t0;
-    while (t < t1) {
-        const int a = tNext[0] < tNext[1] ? (tNext[0] < tNext[2] ? 0 : 2)
-                                          : (tNext[1] < tNext[2] ? 1 : 2);
-        const double tExit = std::min(tNext[a], t1);
-        const size_t i = Index(cell[0], cell[1], cell[2]);
-        if (!Empty(i))
-            PushSpan(spans, first, float(t), float(tExit), maxDensity_[i] * scale);
-        t = std::max(t, tExit);
-        cell[a] += step[a];
-        if (cell[a] == stop[a]) break;
-        tNext[a] += tDelta[a];
-    }
-}
-
 }  // namespace
 
 //////////////////////////////////////// VdbMedium::Impl
@@ -433,7 +218,7 @@ struct VdbMedium::Impl {
     Vec3d supportLo, supportHi;  ///< index space, continuous: non-zero bbox +- 1 voxel
     AABB worldBounds;
     float voxelSize = 0;
-    MacroGrid macro;
+    MajorantGrid majorants;
     GridScan densityScan;
     bool emits = false;
 };
@@ -485,6 +270,18 @@ void SetGeometry(VdbMedium::Impl* m, const CoordBBox& support) {
     }
 }
 
+IndexBox ToIndexBox(const CoordBBox& b) {
+    return {{b.min().x(), b.min().y(), b.min().z()},
+            {b.max().x(), b.max().y(), b.max().z()}};
+}
+
+/// Raises the majorants over every positive value of `tree` (voxels and tiles, active
+/// or not), or marks their cells emissive.
+void SplatTree(const FloatTree& tree, bool emission, MajorantGrid* majorants) {
+    for (auto it = tree.cbeginValueAll(); it; ++it)
+        if (*it > 0) majorants->Splat(ToIndexBox(it.getBoundingBox()), *it, emission);
+}
+
 /// Fails unless the medium's world box is within kMaxWorldCoordinate (a voxel size or
 /// an offset in the file's transform can carry it far past the scene's limit).
 void CheckWorldExtent(const AABB& b, const ErrorSite& site) {
@@ -532,11 +329,11 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     // A zero emission scale or colour emits nothing: integrators then skip the work
     // emission needs (mlt's emission pass, for one). (A grid of zeros is refused.)
     m->emits = emission && !m->LePerEmission.IsBlack();
-    m->macro = MacroGrid(support, emission != nullptr);
-    m->macro.SplatTree(density->tree(), false);
+    m->majorants = MajorantGrid(ToIndexBox(support), emission != nullptr);
+    SplatTree(density->tree(), false, &m->majorants);
     if (emission) {
         m->emission.emplace(emission);
-        m->macro.SplatTree(emission->tree(), true);
+        SplatTree(emission->tree(), true, &m->majorants);
     }
     return std::unique_ptr<VdbMedium>(new VdbMedium(std::move(m)));
 }
@@ -571,7 +368,7 @@ void VdbMedium::AppendSpans(const Ray& ray, float tMin, float tMax,
     const Vec3d o = m.indexFromWorld.Point(ray.o), d = m.indexFromWorld.Vector(ray.d);
     if (!ClipToBox(o, d, m.supportLo, m.supportHi, &t0, &t1)) return;
     const size_t first = spans->size();
-    m.macro.March(o, d, t0, t1, m.majorantPerDensity, spans);
+    m.majorants.March(o.asPointer(), d.asPointer(), t0, t1, m.majorantPerDensity, spans);
     if (spans->size() == first) return;
     // Widen the outer ends by one float ulp against the rounding of t to float.
     MediumSpan& front = (*spans)[first];
@@ -585,9 +382,9 @@ float VdbMedium::VoxelSize() const { return impl_->voxelSize; }
 
 bool VdbMedium::Emits() const { return impl_->emits; }
 
-int VdbMedium::MacroCellVoxels() const { return impl_->macro.CellVoxels(); }
+int VdbMedium::MacroCellVoxels() const { return impl_->majorants.CellVoxels(); }
 
-size_t VdbMedium::MacroCellCount() const { return impl_->macro.CellCount(); }
+size_t VdbMedium::MacroCellCount() const { return impl_->majorants.CellCount(); }
 
 std::string VdbMedium::ToString() const {
     const Impl& m = *impl_;

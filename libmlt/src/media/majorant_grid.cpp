@@ -1,0 +1,100 @@
+// MajorantGrid: macro cells of voxel maxima and their DDA.
+
+#include "majorant_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mlt {
+namespace {
+
+/// In 64 bits: voxel coordinates reach the ends of int, and the sums below overflow it.
+int64_t FloorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int64_t CeilDiv(int64_t a, int64_t b) { return -FloorDiv(-a, b); }
+
+/// Appends [t0, t1] with `majorant`, merging it into the previous span (appended by
+/// the same march, from index `first` on) when they touch and share the majorant.
+void PushSpan(std::vector<MediumSpan>* spans, size_t first, float t0, float t1,
+              float majorant) {
+    if (!(t1 > t0)) return;
+    if (spans->size() > first && spans->back().t1 == t0 &&
+        spans->back().majorant == majorant) {
+        spans->back().t1 = t1;
+        return;
+    }
+    spans->push_back({t0, t1, majorant, false});
+}
+
+}  // namespace
+
+MajorantGrid::MajorantGrid(const IndexBox& support, bool withEmission) {
+    while (true) {
+        const int64_t s = int64_t(1) << shift_;
+        for (int a = 0; a < 3; ++a) {
+            lo_[a] = int(CeilDiv(int64_t(support.lo[a]) - s - 1, s));
+            dims_[a] = int(FloorDiv(int64_t(support.hi[a]) + 1, s) - lo_[a] + 1);
+        }
+        if (CellCount() <= (size_t(1) << 24)) break;
+        ++shift_;
+    }
+    maxDensity_.assign(CellCount(), 0.0f);
+    if (withEmission) emissive_.assign(CellCount(), 0);
+}
+
+void MajorantGrid::Splat(const IndexBox& voxels, float v, bool emission) {
+    const int64_t s = int64_t(1) << shift_;
+    int c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+        c0[a] =
+            int(std::max<int64_t>(CeilDiv(int64_t(voxels.lo[a]) - s - 1, s) - lo_[a], 0));
+        c1[a] = int(std::min<int64_t>(FloorDiv(int64_t(voxels.hi[a]) + 1, s) - lo_[a],
+                                      dims_[a] - 1));
+    }
+    for (int z = c0[2]; z <= c1[2]; ++z)
+        for (int y = c0[1]; y <= c1[1]; ++y)
+            for (int x = c0[0]; x <= c1[0]; ++x) {
+                const size_t i = Index(x, y, z);
+                if (emission)
+                    emissive_[i] = 1;
+                else
+                    maxDensity_[i] = std::max(maxDensity_[i], v);
+            }
+}
+
+void MajorantGrid::March(const double o[3], const double d[3], double t0, double t1,
+                         float scale, std::vector<MediumSpan>* spans) const {
+    // Set-up (Amanatides & Woo 1987): the start cell, the t of the next cell boundary
+    // along each axis and the t between boundaries.
+    const double s = CellVoxels();
+    const double inf = std::numeric_limits<double>::infinity();
+    int cell[3], step[3], stop[3];
+    double tNext[3], tDelta[3];
+    for (int a = 0; a < 3; ++a) {
+        const double x = (o[a] + d[a] * t0) / s;
+        cell[a] = std::clamp(int(std::floor(x)) - lo_[a], 0, dims_[a] - 1);
+        const double lower = (cell[a] + lo_[a]) * s;
+        step[a] = d[a] > 0 ? 1 : (d[a] < 0 ? -1 : 0);
+        stop[a] = d[a] > 0 ? dims_[a] : -1;
+        tNext[a] = d[a] > 0 ? (lower + s - o[a]) / d[a]
+                            : (d[a] < 0 ? (lower - o[a]) / d[a] : inf);
+        tDelta[a] = d[a] != 0 ? s / std::abs(d[a]) : inf;
+    }
+    // Walk: one step per cell; non-empty cells become spans.
+    const size_t first = spans->size();
+    double t = t0;
+    while (t < t1) {
+        const int a = tNext[0] < tNext[1] ? (tNext[0] < tNext[2] ? 0 : 2)
+                                          : (tNext[1] < tNext[2] ? 1 : 2);
+        const double tExit = std::min(tNext[a], t1);
+        const size_t i = Index(cell[0], cell[1], cell[2]);
+        if (!Empty(i))
+            PushSpan(spans, first, float(t), float(tExit), maxDensity_[i] * scale);
+        t = std::max(t, tExit);
+        cell[a] += step[a];
+        if (cell[a] == stop[a]) break;
+        tNext[a] += tDelta[a];
+    }
+}
+
+}  // namespace mlt
