@@ -16,6 +16,17 @@ target_link_libraries(mlt
     nlohmann_json::nlohmann_json
     tinyobjloader::tinyobjloader
     PNG::PNG)
+# OpenVDB's own codecs: media/vdb_check.cpp asks blosc whether a block of a .vdb file
+# is safe to decompress, and decompresses some blocks (blosc or zip) to see that
+# OpenVDB will, before OpenVDB reads them; a build without them refuses such files.
+if(TARGET Blosc::blosc)
+  target_link_libraries(mlt PRIVATE Blosc::blosc)
+  target_compile_definitions(mlt PRIVATE MLT_HAVE_BLOSC=1)
+endif()
+if(TARGET ZLIB::ZLIB)
+  target_link_libraries(mlt PRIVATE ZLIB::ZLIB)
+  target_compile_definitions(mlt PRIVATE MLT_HAVE_ZLIB=1)
+endif()
 if(MLT_WERROR)
   target_compile_options(mlt PRIVATE -Werror)
 endif()

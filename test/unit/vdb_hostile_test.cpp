@@ -5,7 +5,10 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <limits>
+#include <vector>
 
 #include "mlt/core/error.h"
 #include "mlt/media/vdb_file.h"
@@ -102,6 +105,109 @@ TEST(VdbHostile, GridsThatContradictTheirStatisticsAreDamaged) {
     EXPECT_EQ(e.field(), "/media/0/grid");
     EXPECT_NE(e.message().find("is damaged: grid 'density' has 512"), std::string::npos)
         << e.message();
+}
+
+// Issue 11's fuzz finding: 8 bytes of box.vdb overwritten by 0xff made a leaf's block
+// say it held 4294967216 raw bytes; OpenVDB read them into the leaf's 1024-byte buffer
+// and crashed. Its grid data is now parsed before OpenVDB reads it.
+TEST(VdbHostile, FuzzFindingLeafLengthIsRefusedBeforeOpenVdbReadsIt) {
+    const std::string path = test::SourcePath("test/data/bad/leaf_length.vdb");
+    const std::string damage =
+        "damaged: grid 'density' has a leaf's values at byte 113565 said to be "
+        "4294967216 bytes, where the node holds 1024";
+    const InputError e = VdbLoadError(VdbParams(path));
+    EXPECT_EQ(e.field(), "/media/0/grid");
+    EXPECT_EQ(e.message(), "'" + path + "' is " + damage);
+    EXPECT_EQ(DescribeError(path).message(), damage);
+}
+
+/// GoodFile's one leaf (8^3 voxels of 1, all active, blosc + active mask): where its
+/// buffers start (the last 64 bytes of 0xff: its value mask; the topology's copy
+/// comes first), then its compression tag, its block length, its blosc header.
+size_t LeafBuffers(const std::string& bytes) {
+    const size_t at = bytes.rfind(std::string(64, '\xff'));
+    EXPECT_NE(at, std::string::npos);
+    return at;
+}
+
+// Every length and tag of a leaf's values is checked against the leaf before OpenVDB
+// sees them.
+TEST(VdbHostile, LeafBlocksAreCheckedAgainstTheirLeaf) {
+    const std::string dir = test::TempDir("vdb_hostile_leaf");
+    const std::string good = ReadBytes(GoodFile(dir, "good.vdb"));
+    const size_t mask = LeafBuffers(good), tag = mask + 64, length = tag + 1;
+    const size_t blosc = length + 8;
+    ASSERT_EQ(good[tag], 0);  // no inactive values
+    struct Case {
+        std::string name;
+        std::function<void(std::string*)> damage;
+        std::string message;  ///< what follows "damaged: grid 'density' "
+    };
+    auto setLength = [length](int64_t n) {
+        return [length, n](std::string* b) { std::memcpy(&(*b)[length], &n, 8); };
+    };
+    const std::string at = std::to_string(length);
+    const std::vector<Case> cases = {
+        {"raw, 8 bytes too long", setLength(-2056),
+         "has a leaf's values at byte " + at +
+             " said to be 2056 bytes, where the node "
+             "holds 2048"},
+        {"raw, the most negative", setLength(std::numeric_limits<int64_t>::min()),
+         "has a leaf's values at byte " + at +
+             " said to be 9223372036854775808 bytes, where the node holds 2048"},
+        {"compressed, past the end", setLength(int64_t(1) << 40),
+         "has a leaf's values at byte " + std::to_string(length + 8) +
+             " needing 1099511627776 bytes, past byte " + std::to_string(good.size()) +
+             " where the grid ends"},
+        {"blosc header says 4096 bytes",
+         [blosc](std::string* b) {
+             const uint32_t n = 4096;
+             std::memcpy(&(*b)[blosc + 4], &n, 4);
+         },
+         "has a leaf's values at byte " + at +
+             " in a blosc block that does not hold the 2048 bytes of its node"},
+        {"unknown tag", [tag](std::string* b) { (*b)[tag] = 7; },
+         "has a leaf's values at byte " + std::to_string(tag) +
+             " with an unknown compression tag 7"},
+        {"value mask differs", [mask](std::string* b) { (*b)[mask] = '\x7f'; },
+         "has a leaf at (0, 0, 0) whose value mask at byte " + std::to_string(mask) +
+             " differs from its topology's"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        std::string bytes = good;
+        c.damage(&bytes);
+        const std::string path = dir + "/damaged.vdb";
+        WriteBytes(path, bytes);
+        const InputError e = VdbLoadError(VdbParams(path));
+        EXPECT_EQ(e.field(), "/media/0/grid");
+        EXPECT_EQ(e.message(), "'" + path + "' is damaged: grid 'density' " + c.message);
+        EXPECT_EQ(DescribeError(path).message(), "damaged: grid 'density' " + c.message);
+    }
+}
+
+// OpenVDB reads a metadata value of a known type by the type's size, whatever size the
+// file gives, and sizes the tables of "__delayedload" by the counts in them.
+TEST(VdbHostile, MetadataValuesAreCheckedAgainstTheirType) {
+    const std::string path = GoodFile("vdb_hostile_meta", "good.vdb");
+    const std::string good = ReadBytes(path);
+    std::string bytes = good;
+    Patch(&bytes, std::string("file_voxel_count\x05\0\0\0int64", 25), uint32_t(9));
+    WriteBytes(path, bytes);
+    EXPECT_NE(VdbLoadError(VdbParams(path))
+                  .message()
+                  .find("damaged: grid metadata 'file_voxel_count' of type int64 says 9 "
+                        "bytes, not 8"),
+              std::string::npos);
+    bytes = good;
+    Patch(&bytes, std::string("__delayedload\x15\0\0\0", 17), uint32_t(0x7fffffff));
+    WriteBytes(path, bytes);
+    EXPECT_NE(
+        DescribeError(path).message().find(
+            "damaged: grid metadata '__delayedload' counts 2147483647 leaves, more than "
+            "the file can hold"),
+        std::string::npos)
+        << DescribeError(path).message();
 }
 
 TEST(VdbHostile, FileWithoutGridsSaysSo) {

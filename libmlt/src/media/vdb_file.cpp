@@ -68,10 +68,9 @@ std::string ToString(VdbGridClass c) {
 std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path) {
     std::vector<VdbGridInfo> infos;
     try {
-        openvdb::io::File file = vdb::OpenFile(path, /*needGrids=*/true);
-        for (const openvdb::GridBase::Ptr& grid : vdb::ReadAllGrids(file))
+        vdb::CheckedFile file(path, /*needGrids=*/true);
+        for (const openvdb::GridBase::Ptr& grid : file.ReadAllGrids())
             infos.push_back(Describe(*grid));
-        file.close();
     } catch (const vdb::ReadError& e) {
         if (e.kind == vdb::ReadError::Kind::OpenVdb)
             throw InputError(path, "",

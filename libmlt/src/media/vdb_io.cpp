@@ -2,7 +2,7 @@
 
 #include "vdb_io.h"
 
-#include "vdb_check.h"
+#include <openvdb/io/GridDescriptor.h>
 
 namespace mlt::vdb {
 namespace {
@@ -32,25 +32,50 @@ void CheckConsistency(const openvdb::GridBase& grid) {
     if (!damage.empty()) throw ReadError(ReadError::Kind::Damaged, damage);
 }
 
+/// Whether OpenVDB's io::File::readGrid(name) could take `grid`: by its name without
+/// the suffix that tells duplicates apart, or by its unique name ("name[1]").
+bool MayBeRead(const GridRecord& grid, const std::string& name) {
+    using openvdb::io::GridDescriptor;
+    const std::string unique = GridDescriptor::stringAsUniqueName(name);
+    const std::string gridName = GridDescriptor::stripSuffix(grid.uniqueName);
+    return gridName == name || gridName == GridDescriptor::stripSuffix(unique) ||
+           grid.uniqueName == name || grid.uniqueName == unique;
+}
+
+/// OpenVDB's registries are filled before the first io::File is made.
+const std::string& AfterInitialize(const std::string& path) {
+    openvdb::initialize();
+    return path;
+}
+
 }  // namespace
 
-openvdb::io::File OpenFile(const std::string& path, bool needGrids) {
-    openvdb::initialize();
-    const std::string problem = LayoutProblem(path, needGrids);
+CheckedFile::CheckedFile(const std::string& path, bool needGrids)
+    : path_(AfterInitialize(path)), file_(path) {
+    const std::string problem = LayoutProblem(path, needGrids, &grids_);
     if (problem == "no such file") throw ReadError(ReadError::Kind::NoSuchFile, problem);
     if (!problem.empty()) throw ReadError(ReadError::Kind::Layout, problem);
-    openvdb::io::File file(path);
+    checked_.assign(grids_.size(), false);
     try {
-        file.open(/*delayLoad=*/false);
+        file_.open(/*delayLoad=*/false);
     } catch (const std::exception& e) {
         throw ReadError(ReadError::Kind::OpenVdb, ReadFailure(e));
     }
-    return file;
 }
 
-std::string ListGrids(openvdb::io::File& file) {
+void CheckedFile::CheckData(size_t i) {
+    if (checked_[i]) return;
+    const std::string problem = GridDataProblem(path_, grids_[i]);
+    if (!problem.empty())
+        throw ReadError(problem.rfind("damaged: ", 0) == 0 ? ReadError::Kind::Damaged
+                                                           : ReadError::Kind::Unsupported,
+                        problem);
+    checked_[i] = true;
+}
+
+std::string CheckedFile::ListGrids() {
     std::string list;
-    const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
+    const openvdb::GridPtrVecPtr grids = file_.readAllGridMetadata();
     for (const openvdb::GridBase::Ptr& g : *grids) {
         if (!list.empty()) list += ", ";
         list += "'" + g->getName() + "' (" + g->valueType() + ", " + ClassName(*g) + ")";
@@ -58,10 +83,16 @@ std::string ListGrids(openvdb::io::File& file) {
     return list.empty() ? "no grids" : "the grids " + list;
 }
 
-openvdb::GridBase::Ptr ReadGrid(openvdb::io::File& file, const std::string& name) {
+openvdb::GridBase::Ptr CheckedFile::ReadGrid(const std::string& name) {
+    for (size_t i = 0; i < grids_.size(); ++i) {
+        if (!MayBeRead(grids_[i], name)) continue;
+        CheckData(i);
+        for (size_t j = 0; j < grids_.size(); ++j)
+            if (grids_[j].uniqueName == grids_[i].instanceParent) CheckData(j);
+    }
     openvdb::GridBase::Ptr grid;
     try {
-        grid = file.readGrid(name);
+        grid = file_.readGrid(name);
     } catch (const std::exception& e) {
         throw ReadError(ReadError::Kind::OpenVdb, ReadFailure(e));
     }
@@ -69,10 +100,11 @@ openvdb::GridBase::Ptr ReadGrid(openvdb::io::File& file, const std::string& name
     return grid;
 }
 
-openvdb::GridPtrVec ReadAllGrids(openvdb::io::File& file) {
+openvdb::GridPtrVec CheckedFile::ReadAllGrids() {
+    for (size_t i = 0; i < grids_.size(); ++i) CheckData(i);
     openvdb::GridPtrVecPtr grids;
     try {
-        grids = file.getGrids();
+        grids = file_.getGrids();
     } catch (const std::exception& e) {
         throw ReadError(ReadError::Kind::OpenVdb, ReadFailure(e));
     }

@@ -1,16 +1,18 @@
 #pragma once
 /// Internal to libmlt/src/media: reading .vdb files, once for every user (VdbMedium,
-/// DescribeVdbFile). Opening runs the checks of vdb_check.h before OpenVDB sees the
-/// file; reading a grid checks it against the statistics written with it. Problems are
-/// thrown as ReadError, whose text never names the file: each caller words its own
-/// InputError around it.
+/// DescribeVdbFile). Opening runs the layout checks of vdb_check.h before OpenVDB sees
+/// the file; reading a grid first checks its data, then checks it against the
+/// statistics written with it. Problems are thrown as ReadError, whose text never names
+/// the file: each caller words its own InputError around it.
 
 #include <openvdb/openvdb.h>
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "mlt/media/vdb_file.h"
+#include "vdb_check.h"
 
 namespace mlt::vdb {
 
@@ -18,32 +20,53 @@ namespace mlt::vdb {
 class ReadError : public std::runtime_error {
 public:
     enum class Kind {
-        NoSuchFile,  ///< the path names nothing
-        Layout,      ///< the file's layout is wrong (LayoutProblem's text)
-        OpenVdb,     ///< OpenVDB threw while reading (ReadFailure's text)
-        Damaged,     ///< a grid read contradicts its file ("damaged: ...")
+        NoSuchFile,   ///< the path names nothing
+        Layout,       ///< the file's layout is wrong (LayoutProblem's text)
+        OpenVdb,      ///< OpenVDB threw while reading (ReadFailure's text)
+        Damaged,      ///< a grid's data or statistics are wrong ("damaged: ...")
+        Unsupported,  ///< a grid of a tree type whose data cannot be checked
     };
     ReadError(Kind kind, const std::string& text)
         : std::runtime_error(text), kind(kind) {}
     Kind kind;
 };
 
-/// openvdb::initialize(), then the file's layout check (LayoutProblem: the file must
-/// hold a grid when `needGrids`), then io::File::open without delayed loading.
-/// Throws ReadError (NoSuchFile, Layout or OpenVdb).
-openvdb::io::File OpenFile(const std::string& path, bool needGrids);
+/// An open .vdb file whose layout was checked. Each grid's data is checked before
+/// OpenVDB reads it (GridDataProblem) and the grid read against the statistics its
+/// file wrote with it (ConsistencyProblem). Not thread-safe; one per reader.
+class CheckedFile {
+public:
+    /// openvdb::initialize(), then the file's layout check (LayoutProblem: the file must
+    /// hold a grid when `needGrids`), then io::File::open without delayed loading.
+    /// Throws ReadError (NoSuchFile, Layout or OpenVdb).
+    CheckedFile(const std::string& path, bool needGrids);
+    CheckedFile(const CheckedFile&) = delete;
+    CheckedFile& operator=(const CheckedFile&) = delete;
 
-/// "the grids 'a' (float, fog volume), 'b' (vec3s, unknown class)" or "no grids": the
-/// grids of an open file, for messages. Throws what OpenVDB throws.
-std::string ListGrids(openvdb::io::File& file);
+    const std::string& Path() const { return path_; }
+    bool HasGrid(const std::string& name) const { return file_.hasGrid(name); }
 
-/// Reads grid `name` (which the file must have: io::File::hasGrid) and checks it
-/// against its file's statistics. Throws ReadError (OpenVdb or Damaged).
-openvdb::GridBase::Ptr ReadGrid(openvdb::io::File& file, const std::string& name);
+    /// "the grids 'a' (float, fog volume), 'b' (vec3s, unknown class)" or "no grids":
+    /// the file's grids, for messages. Throws what OpenVDB throws.
+    std::string ListGrids();
 
-/// Reads every grid of the file, each checked as ReadGrid does, in io::File::getGrids
-/// order. Throws ReadError (OpenVdb or Damaged).
-openvdb::GridPtrVec ReadAllGrids(openvdb::io::File& file);
+    /// Reads grid `name` (which the file must have: HasGrid). Every grid that OpenVDB
+    /// could take for that name, and the parent of an instance, is checked first.
+    /// Throws ReadError (Damaged, Unsupported or OpenVdb).
+    openvdb::GridBase::Ptr ReadGrid(const std::string& name);
+
+    /// Reads every grid, each checked first, in io::File::getGrids order. Throws
+    /// ReadError (Damaged, Unsupported or OpenVdb).
+    openvdb::GridPtrVec ReadAllGrids();
+
+private:
+    void CheckData(size_t i);
+
+    std::string path_;
+    std::vector<GridRecord> grids_;  ///< in file order
+    std::vector<bool> checked_;      ///< grids_[i]'s data passed GridDataProblem
+    openvdb::io::File file_;
+};
 
 /// The grid's class (OpenVDB's staggered and unknown classes are both Unknown) and its
 /// name in messages: "level set", "fog volume", "staggered" or "unknown class".

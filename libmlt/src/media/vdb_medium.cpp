@@ -161,9 +161,11 @@ void CheckValues(const GridScan& s, const FloatTree& tree, const std::string& wh
 
 //////////////////////////////////////// Reading a grid
 
-openvdb::io::File OpenVdbFile(const std::string& path, const ErrorSite& site) {
+/// The file of `path`, open. Throws InputError.
+std::unique_ptr<vdb::CheckedFile> OpenVdbFile(const std::string& path,
+                                              const ErrorSite& site) {
     try {
-        return vdb::OpenFile(path, /*needGrids=*/false);
+        return std::make_unique<vdb::CheckedFile>(path, /*needGrids=*/false);
     } catch (const vdb::ReadError& e) {
         if (e.kind == vdb::ReadError::Kind::NoSuchFile)
             site.Fail("cannot open VDB file " + Quoted(path) + ": " + e.what());
@@ -172,18 +174,18 @@ openvdb::io::File OpenVdbFile(const std::string& path, const ErrorSite& site) {
 }
 
 /// Reads the FloatGrid `name`, converting a level set when asked. Throws InputError.
-FloatGrid::Ptr ReadFloatGrid(openvdb::io::File& file, const std::string& name,
+FloatGrid::Ptr ReadFloatGrid(vdb::CheckedFile& file, const std::string& name,
                              bool levelSetToFog, const ErrorSite& site) {
-    const std::string what = "grid " + Quoted(name) + " of " + Quoted(file.filename());
-    if (!file.hasGrid(name))
-        site.Fail("no grid named " + Quoted(name) + " in " + Quoted(file.filename()) +
-                  "; the file has " + vdb::ListGrids(file));
+    const std::string what = "grid " + Quoted(name) + " of " + Quoted(file.Path());
+    if (!file.HasGrid(name))
+        site.Fail("no grid named " + Quoted(name) + " in " + Quoted(file.Path()) +
+                  "; the file has " + file.ListGrids());
     openvdb::GridBase::Ptr base;
     try {
-        base = vdb::ReadGrid(file, name);
+        base = file.ReadGrid(name);
     } catch (const vdb::ReadError& e) {
         if (e.kind == vdb::ReadError::Kind::Damaged)
-            site.Fail(Quoted(file.filename()) + " is " + e.what());
+            site.Fail(Quoted(file.Path()) + " is " + e.what());
         site.Fail("cannot read " + what + ": " + e.what());
     }
     FloatGrid::Ptr grid = openvdb::gridPtrCast<FloatGrid>(base);
@@ -226,7 +228,7 @@ struct VdbMedium::Impl {
 namespace {
 
 /// The emission grid must share the density grid's index space (one DDA serves both).
-FloatGrid::Ptr ReadEmissionGrid(openvdb::io::File& file, const VdbMediumParams& p,
+FloatGrid::Ptr ReadEmissionGrid(vdb::CheckedFile& file, const VdbMediumParams& p,
                                 const FloatGrid& density, GridScan* scan) {
     const ErrorSite site{p.sceneFile, p.jsonPath + "/emission_grid"};
     FloatGrid::Ptr grid = ReadFloatGrid(file, p.emissionGrid, false, site);
@@ -306,11 +308,11 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     MLT_CHECK(params.phase != nullptr);
     auto m = std::make_unique<Impl>();
     m->params = params;
-    openvdb::io::File file =
+    std::unique_ptr<vdb::CheckedFile> file =
         OpenVdbFile(params.file, {params.sceneFile, params.jsonPath + "/file"});
     const ErrorSite gridSite{params.sceneFile, params.jsonPath + "/grid"};
     FloatGrid::Ptr density =
-        ReadFloatGrid(file, params.grid, params.levelSetToFog, gridSite);
+        ReadFloatGrid(*file, params.grid, params.levelSetToFog, gridSite);
     m->densityScan = ScanTree(density->tree());
     CheckValues(m->densityScan, density->tree(), "grid " + Quoted(params.grid),
                 "a density", gridSite);
@@ -318,10 +320,10 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     FloatGrid::Ptr emission;
     if (!params.emissionGrid.empty()) {
         GridScan emissionScan;
-        emission = ReadEmissionGrid(file, params, *density, &emissionScan);
+        emission = ReadEmissionGrid(*file, params, *density, &emissionScan);
         support.expand(emissionScan.support);
     }
-    file.close();
+    file.reset();  // closes it
 
     m->density.emplace(density);
     SetGeometry(m.get(), support);

@@ -36,10 +36,12 @@ struct VdbGridInfo {
     bool affine = true;  ///< false for a frustum transform
 };
 
-/// Reads every grid of `path` (trees included: counts and ranges need them).
-/// Throws InputError(path, "", ...) when the file is missing, not a regular file, not
-/// a readable VDB file, damaged ("damaged: ...") or holds no grid ("the file has no
-/// grids"). Thread-safe.
+/// Reads every grid of `path` (trees included: counts and ranges need them), each
+/// checked before OpenVDB reads it. Throws InputError(path, "", ...) when the file is
+/// missing, not a regular file, not a readable VDB file, damaged ("damaged: ..."),
+/// holds no grid ("the file has no grids") or a grid whose data the check does not
+/// know (points, strings, trees other than 5-4-3 of float, double, int32, int64,
+/// vec3i, vec3s, vec3d, bool or mask values: "grid 'p' has type ..."). Thread-safe.
 std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path);
 
 }  // namespace mlt

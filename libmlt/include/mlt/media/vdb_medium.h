@@ -56,9 +56,10 @@ class VdbMedium : public Medium {
 public:
     /// Reads and validates the grid(s) and builds the majorant grid.
     /// Throws InputError(params.sceneFile, params.jsonPath + "/<field>", ...) for a
-    /// missing or unreadable file ("/file"); a missing, non-float, level-set, non-affine,
-    /// empty grid, or one with NaN, infinite or negative values ("/grid", or
-    /// "/emission_grid" for the emission grid). Thread-safe.
+    /// missing, unreadable or damaged file ("/file"); a missing, damaged (its data is
+    /// checked before OpenVDB reads it), non-float, level-set, non-affine, empty grid,
+    /// or one with NaN, infinite or negative values ("/grid", or "/emission_grid" for
+    /// the emission grid). Thread-safe.
     static std::unique_ptr<VdbMedium> Load(const VdbMediumParams& params);
     ~VdbMedium() override;
 
