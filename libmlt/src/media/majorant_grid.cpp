@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "optical_depth.h"
+
 namespace mlt {
 namespace {
 
@@ -64,37 +66,25 @@ void MajorantGrid::Splat(const IndexBox& voxels, float v, bool emission) {
 
 void MajorantGrid::March(const double o[3], const double d[3], double t0, double t1,
                          float scale, std::vector<MediumSpan>* spans) const {
-    // Set-up (Amanatides & Woo 1987): the start cell, the t of the next cell boundary
-    // along each axis and the t between boundaries.
-    const double s = CellVoxels();
-    const double inf = std::numeric_limits<double>::infinity();
-    int cell[3], step[3], stop[3];
-    double tNext[3], tDelta[3];
-    for (int a = 0; a < 3; ++a) {
-        const double x = (o[a] + d[a] * t0) / s;
-        cell[a] = std::clamp(int(std::floor(x)) - lo_[a], 0, dims_[a] - 1);
-        const double lower = (cell[a] + lo_[a]) * s;
-        step[a] = d[a] > 0 ? 1 : (d[a] < 0 ? -1 : 0);
-        stop[a] = d[a] > 0 ? dims_[a] : -1;
-        tNext[a] = d[a] > 0 ? (lower + s - o[a]) / d[a]
-                            : (d[a] < 0 ? (lower - o[a]) / d[a] : inf);
-        tDelta[a] = d[a] != 0 ? s / std::abs(d[a]) : inf;
-    }
-    // Walk: one step per cell; non-empty cells become spans.
+    // The lattice of macro cells in index space (optical_depth.h's DDA); [t0, t1] lies
+    // in the grid's support, so a start cell outside the grid is rounding: clamped in.
+    // The walk ends when it leaves the grid.
     const size_t first = spans->size();
-    double t = t0;
-    while (t < t1) {
-        const int a = tNext[0] < tNext[1] ? (tNext[0] < tNext[2] ? 0 : 2)
-                                          : (tNext[1] < tNext[2] ? 1 : 2);
-        const double tExit = std::min(tNext[a], t1);
-        const size_t i = Index(cell[0], cell[1], cell[2]);
-        if (!Empty(i))
-            PushSpan(spans, first, float(t), float(tExit), maxDensity_[i] * scale);
-        t = std::max(t, tExit);
-        cell[a] += step[a];
-        if (cell[a] == stop[a]) break;
-        tNext[a] += tDelta[a];
-    }
+    bool start = true;
+    optical::ForEachLatticeCell(
+        o, d, t0, t1, CellVoxels(), [&](double a, double b, const long long* cell) {
+            int c[3];
+            for (int k = 0; k < 3; ++k) {
+                const long long local = cell[k] - lo_[k];
+                if (!start && (local < 0 || local >= dims_[k])) return false;
+                c[k] = int(std::clamp<long long>(local, 0, dims_[k] - 1));
+            }
+            start = false;
+            const size_t i = Index(c[0], c[1], c[2]);
+            if (!Empty(i))
+                PushSpan(spans, first, float(a), float(b), maxDensity_[i] * scale);
+            return true;
+        });
 }
 
 }  // namespace mlt

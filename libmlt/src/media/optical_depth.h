@@ -22,14 +22,14 @@ inline RGB Depth(const RGB& sigma, float length) {
     return d;
 }
 
-/// The cells of the lattice of spacing h (cell i covers [i h, (i + 1) h) on each axis)
-/// that the ray o + t d crosses for t in [a, b], in order (Amanatides and Woo 1987):
-/// visit(t0, t1, cell) with integer cell coordinates, until it returns false. Cell
-/// boundaries are computed from o, not from a, so every caller sees the same cuts.
-/// Returns false when `visit` stopped the walk.
+/// The cells of the lattice of spacing h (o and d: three doubles each) (cell i covers [i
+/// h, (i + 1) h) on each axis) that the ray o + t d crosses for t in [a, b], in order
+/// (Amanatides and Woo 1987): visit(t0, t1, cell) with integer cell coordinates, until it
+/// returns false. Cell boundaries are computed from o, not from a, so every caller sees
+/// the same cuts. Returns false when `visit` stopped the walk.
 template <typename Visit>
-bool ForEachLatticeCell(const double (&o)[3], const double (&d)[3], double a, double b,
-                        double h, Visit&& visit) {
+bool ForEachLatticeCell(const double* o, const double* d, double a, double b, double h,
+                        Visit&& visit) {
     long long cell[3];
     double tNext[3], tDelta[3];
     int step[3];
