@@ -73,14 +73,17 @@ void MajorantGrid::March(const double o[3], const double d[3], double t0, double
     bool start = true;
     optical::ForEachLatticeCell(
         o, d, t0, t1, CellVoxels(), [&](double a, double b, const long long* cell) {
-            int c[3];
-            for (int k = 0; k < 3; ++k) {
-                const long long local = cell[k] - lo_[k];
-                if (!start && (local < 0 || local >= dims_[k])) return false;
-                c[k] = int(std::clamp<long long>(local, 0, dims_[k] - 1));
+            long long c[3] = {cell[0] - lo_[0], cell[1] - lo_[1], cell[2] - lo_[2]};
+            if (start) {
+                for (int k = 0; k < 3; ++k)
+                    c[k] = std::clamp<long long>(c[k], 0, dims_[k] - 1);
+                start = false;
+            } else if (uint64_t(c[0]) >= uint64_t(dims_[0]) ||
+                       uint64_t(c[1]) >= uint64_t(dims_[1]) ||
+                       uint64_t(c[2]) >= uint64_t(dims_[2])) {
+                return false;
             }
-            start = false;
-            const size_t i = Index(c[0], c[1], c[2]);
+            const size_t i = Index(int(c[0]), int(c[1]), int(c[2]));
             if (!Empty(i))
                 PushSpan(spans, first, float(a), float(b), maxDensity_[i] * scale);
             return true;
