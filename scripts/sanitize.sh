@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzz gate: builds the library, the apps, the unit and e2e tests and
 # the input fuzzer with AddressSanitizer and UndefinedBehaviorSanitizer (-O1) in
-# build-asan/, runs the unit tests and the e2e tests (every shipped scene with every
-# integrator at a tiny size among them) under them, then MLT_FUZZ_CASES (default 400)
-# cases of test/fuzz's input fuzzer against the sanitized mlt-render; any report, crash,
-# hang or unclean message fails the run. The statistical e2e renders (furnaces, slabs,
+# build-asan/ (MLT_ASAN_BUILD_DIR), runs the unit tests and the e2e tests (every shipped
+# scene with every integrator at a tiny size among them) under them, then
+# MLT_FUZZ_CASES (default 400) cases of test/fuzz's input fuzzer against the sanitized
+# mlt-render, and MLT_FUZZ_VDB_CASES (default 200) more that each damage a .vdb file;
+# any report, crash, hang or unclean message fails the run. The statistical e2e renders (furnaces, slabs,
 # agreement) are left to the Release run: the same code at 20x the cost. Called by
 # scripts/test.sh (when it runs the whole suite); MLT_SKIP_SANITIZERS=1 skips it there.
 set -euo pipefail
@@ -22,7 +23,6 @@ export ASAN_OPTIONS=abort_on_error=0:halt_on_error=1:detect_leaks=1:exitcode=99
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd "$build_dir" &&
   ctest --output-on-failure -j"$(nproc)" -L 'unit|e2e' -E 'Agreement|Furnace|Slab' "$@")
-# Damaged .vdb files stay out until OpenVDB's leaf reading is guarded (test/fuzz/README.md).
 "$build_dir/test/mlt-fuzz-inputs" --render "$PWD/$build_dir/apps/mlt-render" \
-  --cases "${MLT_FUZZ_CASES:-400}" --seed "${MLT_FUZZ_SEED:-1}" --timeout 120 --vdb 0 \
-  --corpus "$build_dir/fuzz-findings"
+  --cases "${MLT_FUZZ_CASES:-400}" --vdb "${MLT_FUZZ_VDB_CASES:-200}" \
+  --seed "${MLT_FUZZ_SEED:-1}" --timeout 120 --corpus "$build_dir/fuzz-findings"

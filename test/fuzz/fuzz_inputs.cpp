@@ -8,10 +8,12 @@
 // a second line) is a finding: the case is saved under --corpus and the run fails.
 //
 //   mlt-fuzz-inputs --render PATH [--cases N] [--seed S] [--timeout SECONDS]
-//                   [--corpus DIR] [--vdb 0|1]
+//                   [--corpus DIR] [--vdb M]
 //
-// --vdb 0 leaves out the damaged .vdb files: OpenVDB's reader trusts the sizes inside a
-// grid's data, and a length overwritten there can still crash it (test/fuzz/README.md).
+// The N cases damage a .vdb file now and then (one in eight); --vdb M (default 50)
+// adds M cases that each damage one of the shipped .vdb files (box.vdb, whose leaves
+// are all alike, or cloud.vdb, sparse, with tiles and partly active leaves) read by
+// cloud-box.json. --vdb 0 leaves damaged .vdb files out entirely.
 //
 // Same seed, same cases (PCG32 from core/rng.h).
 #include <algorithm>
@@ -209,7 +211,7 @@ struct Options {
     int cases = 200;
     uint64_t seed = 1;
     int timeout = 60;
-    bool vdb = true;
+    int vdbCases = 50;
 };
 
 /// Runs one case; returns an empty string when it is classified as fine.
@@ -284,7 +286,7 @@ int main(int argc, char** argv) {
         else if (k == "--corpus")
             o.corpus = v;
         else if (k == "--vdb")
-            o.vdb = v != "0";
+            o.vdbCases = std::atoi(v.c_str());
     }
     if (o.render.empty()) {
         std::fprintf(stderr,
@@ -293,20 +295,31 @@ int main(int argc, char** argv) {
     }
     const std::vector<std::string> seeds = Seeds();
     const std::string dir = MirrorTree(mlt::test::TempDir("fuzz"));
-    const std::string vdb = mlt::test::SourcePath("vdb_assets/box.vdb");
-    const std::string vdbBytes = ReadAll(vdb);
+    const std::string vdbBytes = ReadAll(mlt::test::SourcePath("vdb_assets/box.vdb"));
+    const std::string cloudBytes = ReadAll(mlt::test::SourcePath("vdb_assets/cloud.vdb"));
     const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
+    const std::string vdbScene = mlt::test::SourcePath("scenes/cloud-box.json");
     int findings = 0, ok = 0;
-    for (int c = 0; c < o.cases; ++c) {
-        Rng rng(mlt::HashSeed(o.seed, uint64_t(c)));
-        const std::string source = seeds[Pick(rng, seeds.size())];
+    // Cases 0..N-1 mutate anything; N..N+M-1 damage a .vdb file (their own streams).
+    for (int c = 0; c < o.cases + o.vdbCases; ++c) {
+        const bool vdbCase = c >= o.cases;
+        Rng rng(vdbCase ? mlt::HashSeed(o.seed ^ 0x7664620000000000ull, uint64_t(c))
+                        : mlt::HashSeed(o.seed, uint64_t(c)));
+        const std::string source = vdbCase ? vdbScene : seeds[Pick(rng, seeds.size())];
         std::string scene = ReadAll(source), what, extra;
         // The mutated scene lives at the same relative place in a mirror of the tree,
         // whose assets are links to the real ones (nothing is written into the tree).
         const std::string scenePath =
             dir + "/" + fs::relative(source, mlt::test::SourcePath("")).string();
-        if (Pick(rng, 4) == 0) {  // a damaged .vdb or OBJ read by a fog or mesh scene
-            const bool asVdb = Pick(rng, 2) == 0 && o.vdb;
+        if (vdbCase) {
+            const bool cloud = Pick(rng, 2) == 0;
+            const std::string damaged = dir + "/damaged.vdb";
+            WriteAll(damaged, MutateFile(cloud ? cloudBytes : vdbBytes, rng, &what));
+            what = std::string(cloud ? "cloud.vdb: " : "box.vdb: ") + what;
+            extra = " --set /media/0/file=" + mlt::test::Quote(damaged);
+        } else if (Pick(rng, 4) == 0) {
+            // A damaged .vdb or OBJ read by a fog or mesh scene.
+            const bool asVdb = Pick(rng, 2) == 0 && o.vdbCases > 0;
             const std::string damaged = dir + (asVdb ? "/damaged.vdb" : "/damaged.obj");
             WriteAll(damaged, MutateFile(asVdb ? vdbBytes : obj, rng, &what));
             scene = ReadAll(mlt::test::SourcePath(asVdb ? "scenes/cloud-box.json"
@@ -336,7 +349,9 @@ int main(int argc, char** argv) {
         std::printf("FINDING case %d (%s, %s%s): %s -> %s\n", c, source.c_str(),
                     what.c_str(), extra.c_str(), finding.c_str(), keep.c_str());
     }
-    std::printf("%d cases (seed %llu): %d classified clean, %d findings\n", o.cases,
-                (unsigned long long)o.seed, ok, findings);
+    std::printf(
+        "%d cases, %d of them damaged .vdb files (seed %llu): %d classified clean, "
+        "%d findings\n",
+        o.cases + o.vdbCases, o.vdbCases, (unsigned long long)o.seed, ok, findings);
     return findings == 0 ? 0 : 1;
 }
