@@ -27,6 +27,7 @@
 #endif
 
 #include "mlt/io/input_file.h"
+#include "vdb_reader.h"
 
 namespace mlt::vdb {
 namespace {
@@ -34,63 +35,19 @@ namespace {
 constexpr int64_t kMagic = 0x56444220;
 constexpr uint32_t kFirstVersion = 222;  // OpenVDB 3.0 and later (node mask compression)
 
-/// Bounds-checked little reads; the first failure is kept as the problem.
-class Reader {
+/// Reads of the whole file, failures in the words of a damaged file.
+class Reader : public ByteReader {
 public:
-    Reader(const std::string& path, uint64_t size)
-        : in_(path, std::ios::binary), size_(size) {}
+    Reader(const std::string& path, uint64_t size) : ByteReader(path, 0, size) {}
+    void Fail(const std::string& problem) { Keep(problem); }
 
-    bool Ok() const { return problem_.empty(); }
-    const std::string& Problem() const { return problem_; }
-    uint64_t Pos() const { return pos_; }
-    void Fail(const std::string& problem) {
-        if (problem_.empty()) problem_ = problem;
+protected:
+    std::string PastLimit(uint64_t n, const char* what) const override {
+        return "damaged: " + std::string(what) + " at byte " + std::to_string(Pos()) +
+               " needs " + std::to_string(n) + " bytes, but the file ends at byte " +
+               std::to_string(Limit());
     }
-    template <typename T>
-    T Read(const char* what) {
-        T v{};
-        if (Need(sizeof(T), what)) in_.read(reinterpret_cast<char*>(&v), sizeof(T));
-        Advance(sizeof(T));
-        return v;
-    }
-    std::string String(const char* what) { return Bytes(Read<uint32_t>(what), what); }
-    std::string Bytes(uint64_t n, const char* what) {
-        std::string s;
-        if (!Need(n, what)) return s;
-        s.resize(n);
-        in_.read(&s[0], std::streamsize(n));
-        Advance(n);
-        return s;
-    }
-    void Skip(uint64_t n, const char* what) {
-        if (!Need(n, what)) return;
-        in_.seekg(std::streamoff(n), std::ios::cur);
-        Advance(n);
-    }
-    void Seek(uint64_t pos) {
-        if (!Ok()) return;
-        in_.seekg(std::streamoff(pos));
-        pos_ = pos;
-    }
-
-private:
-    bool Need(uint64_t n, const char* what) {
-        if (!Ok()) return false;
-        if (n <= size_ - pos_) return true;
-        Fail("damaged: " + std::string(what) + " at byte " + std::to_string(pos_) +
-             " needs " + std::to_string(n) + " bytes, but the file ends at byte " +
-             std::to_string(size_));
-        return false;
-    }
-    void Advance(uint64_t n) {
-        if (!Ok()) return;
-        pos_ += n;
-        if (!in_) Fail("cannot read the file");
-    }
-
-    std::ifstream in_;
-    uint64_t size_, pos_ = 0;
-    std::string problem_;
+    std::string Unreadable() const override { return "cannot read the file"; }
 };
 
 void CheckHeader(Reader& r) {

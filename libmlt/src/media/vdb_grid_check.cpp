@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "vdb_check.h"
+#include "vdb_reader.h"
 
 namespace mlt::vdb {
 namespace {
@@ -98,14 +99,10 @@ bool BitOn(const std::string& mask, uint32_t i) {
 
 /// The parse of one grid's data: bounded reads from its part of the file, the first
 /// problem kept.
-class GridParse {
+class GridParse : public ByteReader {
 public:
     GridParse(const std::string& path, const GridRecord& g, const TreeLayout* layout)
-        : in_(path, std::ios::binary), g_(g), layout_(layout), pos_(g.transformPos) {
-        in_.seekg(std::streamoff(pos_));
-        if (!in_) Fail("cannot be read from the file");
-    }
-    const std::string& Problem() const { return problem_; }
+        : ByteReader(path, g.transformPos, g.endPos), g_(g), layout_(layout) {}
 
     /// The transform: up to the grid's end for an instance, else the topology follows.
     void Transform(bool instance) {
@@ -140,54 +137,29 @@ private:
         int active;  ///< value mask bits on (Values and Bool leaves)
     };
 
-    bool Ok() const { return problem_.empty(); }
     void Fail(const std::string& what) {
-        if (problem_.empty())
-            problem_ = "damaged: grid '" +
-                       openvdb::io::GridDescriptor::nameAsString(g_.uniqueName) + "' " +
-                       what;
+        Keep("damaged: grid '" +
+             openvdb::io::GridDescriptor::nameAsString(g_.uniqueName) + "' " + what);
     }
     void SetLimit(uint64_t limit, const char* name) {
-        limit_ = limit;
+        ByteReader::SetLimit(limit);
         limitName_ = name;
     }
-    bool Need(uint64_t n, const char* what) {
-        if (!Ok()) return false;
-        if (pos_ <= limit_ && n <= limit_ - pos_) return true;
-        Fail("has " + std::string(what) + " at byte " + std::to_string(pos_) +
-             " needing " + std::to_string(n) + " bytes, past byte " +
-             std::to_string(limit_) + " where " + limitName_);
-        return false;
+    std::string PastLimit(uint64_t n, const char* what) const override {
+        return "damaged: grid '" +
+               openvdb::io::GridDescriptor::nameAsString(g_.uniqueName) + "' has " +
+               std::string(what) + " at byte " + std::to_string(Pos()) + " needing " +
+               std::to_string(n) + " bytes, past byte " + std::to_string(Limit()) +
+               " where " + limitName_;
     }
-    template <typename T>
-    T Read(const char* what) {
-        T v{};
-        if (Need(sizeof(T), what)) in_.read(reinterpret_cast<char*>(&v), sizeof(T));
-        Advance(sizeof(T));
-        return v;
-    }
-    std::string Bytes(uint64_t n, const char* what) {
-        std::string s;
-        if (!Need(n, what)) return s;
-        s.resize(n);
-        in_.read(&s[0], std::streamsize(n));
-        Advance(n);
-        return s;
-    }
-    std::string String(const char* what) { return Bytes(Read<uint32_t>(what), what); }
-    void Skip(uint64_t n, const char* what) {
-        if (!Need(n, what)) return;
-        in_.seekg(std::streamoff(n), std::ios::cur);
-        Advance(n);
-    }
-    void Advance(uint64_t n) {
-        if (!Ok()) return;
-        pos_ += n;
-        if (!in_) Fail("cannot be read from the file");
+    std::string Unreadable() const override {
+        return "damaged: grid '" +
+               openvdb::io::GridDescriptor::nameAsString(g_.uniqueName) +
+               "' cannot be read from the file";
     }
     void ExpectAt(uint64_t at, const char* part, const char* where) {
-        if (Ok() && pos_ != at)
-            Fail("has " + std::string(part) + " ending at byte " + std::to_string(pos_) +
+        if (Ok() && Pos() != at)
+            Fail("has " + std::string(part) + " ending at byte " + std::to_string(Pos()) +
                  ", not at byte " + std::to_string(at) + " where " + where);
     }
     Coord ReadCoord(const char* what) {
@@ -197,7 +169,7 @@ private:
     }
     /// A bool (a tile's active flag, a bool tree's value) must be 0 or 1.
     void Bool(const char* what) {
-        const uint64_t at = pos_;
+        const uint64_t at = Pos();
         const uint8_t b = Read<uint8_t>(what);
         if (Ok() && b > 1)
             Fail("has " + std::string(what) + " of " + std::to_string(b) + " at byte " +
@@ -244,7 +216,7 @@ private:
         }
     }
     Coord RootOrigin(const Coord* previous) {
-        const uint64_t at = pos_;
+        const uint64_t at = Pos();
         const Coord c = ReadCoord("the root node");
         if (!Ok()) return c;
         const int32_t align = (1 << (5 + 4 + 3)) - 1;
@@ -282,7 +254,7 @@ private:
     }
 
     void LeafBuffers(const Leaf& leaf) {
-        const uint64_t at = pos_;
+        const uint64_t at = Pos();
         const std::string mask = Bytes(64, "a leaf's buffers");
         if (!Ok()) return;
         if (layout_->leaf != TreeLayout::Leaf::Mask && Popcount(mask) != leaf.active) {
@@ -294,7 +266,7 @@ private:
             NodeValues(512, leaf.active, "a leaf's values");
             return;
         }
-        const uint64_t originAt = pos_;
+        const uint64_t originAt = Pos();
         if (ReadCoord("a leaf's origin") != leaf.origin && Ok())
             Fail("has a leaf at " + Str(leaf.origin) + " whose buffers at byte " +
                  std::to_string(originAt) + " give another origin");
@@ -308,7 +280,7 @@ private:
     /// once read; a leaf's values are read into a whole tree).
     void NodeValues(uint32_t size, int active, const char* what,
                     bool mustDecompress = false) {
-        const uint64_t at = pos_;
+        const uint64_t at = Pos();
         const int8_t tag = Read<int8_t>(what);
         if (!Ok()) return;
         if (tag < 0 || tag > 6) {
@@ -333,7 +305,7 @@ private:
 
     /// A blosc or zip block of a node's `bytes` bytes of values.
     void Block(uint64_t bytes, bool blosc, bool mustDecompress, const char* what) {
-        const uint64_t at = pos_;
+        const uint64_t at = Pos();
         const int64_t n = Read<int64_t>(what);
         if (!Ok()) return;
         if (n <= 0) {  // stored raw
@@ -360,13 +332,10 @@ private:
                  " bytes of its node");
     }
 
-    std::ifstream in_;
     const GridRecord& g_;
     const TreeLayout* layout_;
-    uint64_t pos_, limit_ = 0;
-    const char* limitName_ = "";
+    const char* limitName_ = "the grid ends";
     std::vector<Leaf> leaves_;
-    std::string problem_;
 };
 
 }  // namespace
