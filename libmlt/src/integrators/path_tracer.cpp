@@ -174,16 +174,25 @@ bool Roulette(int depth, RGB* beta, Rng& rng) {
     return factor > 0;
 }
 
-}  // namespace
+/// What every sample of a render shares: whether equiangular sampling can pay (media
+/// and a point or spot light), and the cell model its MIS weights use.
+struct PtSetup {
+    explicit PtSetup(const Scene& scene)
+        : cells(scene.Media(), scene.Render().marcher.step) {
+        for (const auto& l : scene.Lights())
+            equiangular = equiangular || (scene.HasMedia() && IsDeltaPosition(*l));
+    }
+    bool equiangular = false;
+    CellMedia cells;
+};
 
-RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counters) {
+/// Radiance arriving at the origin of `ray` (unit direction), one sample.
+RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, Rng& rng,
+       SampleCounters& counters) {
     const int maxDepth = scene.Render().maxDepth;
     const MediaSet& media = scene.Media();
-    // Equiangular sampling only where it can pay: media and a point or spot light.
-    bool equiangular = false;
-    for (const auto& l : scene.Lights())
-        equiangular = equiangular || (scene.HasMedia() && IsDeltaPosition(*l));
-    const CellMedia cells(media, scene.Render().marcher.step);
+    const bool equiangular = setup.equiangular;
+    const CellMedia& cells = setup.cells;
     RGB L(0), beta(1);
     PrevVertex prev{ray.o, 0, true};
     for (int depth = 0;; ++depth) {
@@ -246,15 +255,18 @@ RGB PathTracer::Li(const Scene& scene, Ray ray, Rng& rng, SampleCounters& counte
     return L;
 }
 
+}  // namespace
+
 RenderResult PathTracer::Render(const Scene& scene, ThreadPool& pool,
                                 const RenderControl& control) {
     const Camera& camera = scene.GetCamera();
+    const PtSetup setup(scene);
     PixelLoopOptions options;
     options.progress = control.progress;
     return RenderPixels(
         scene, pool, Stop(control),
         [&](Vec2 p, Rng& rng, SampleCounters& counters) {
-            return Li(scene, camera.GenerateRay(p), rng, counters);
+            return Li(scene, setup, camera.GenerateRay(p), rng, counters);
         },
         options);
 }
