@@ -1,5 +1,6 @@
-// SplatBuffer: the list and the dense form add the same sums to a film, and splats off
-// the image are dropped, as Film::AddSplat drops them.
+// SplatBuffer: the list and the dense form add the same sums to a film (and to a chain
+// group's float sums), and splats off the image are dropped, as Film::AddSplat drops
+// them.
 #include "mlt/integrators/mlt/splat_buffer.h"
 
 #include <gtest/gtest.h>
@@ -28,12 +29,19 @@ TEST(SplatBuffer, ListAndDenseAddTheSameSumsAsTheFilm) {
     Film shortFilm(w, h);
     shortList.AddTo(&shortFilm);
     longList.AddTo(&fromLong);
+    // The float sums of a chain group (chain_groups.h) get the same splats.
+    std::vector<float> groupShort(3 * w * h, 0.0f), groupLong(3 * w * h, 0.0f);
+    shortList.AddTo(groupShort.data());
+    longList.AddTo(groupLong.data());
     Image a = direct.Resolve(1), b = fromLong.Resolve(1);
     Image c = fromShort.Resolve(1), d = shortFilm.Resolve(1);
     for (size_t i = 0; i < a.pixels.size(); ++i) {
         EXPECT_NEAR(a.pixels[i].r, b.pixels[i].r, 1e-5);
         EXPECT_NEAR(a.pixels[i].b, b.pixels[i].b, 1e-5);
         EXPECT_EQ(c.pixels[i].g, d.pixels[i].g);
+        EXPECT_NEAR(groupLong[3 * i], a.pixels[i].r, 1e-5);
+        EXPECT_NEAR(groupLong[3 * i + 2], a.pixels[i].b, 1e-5);
+        EXPECT_EQ(groupShort[3 * i + 1], c.pixels[i].g);
     }
 }
 

@@ -18,6 +18,18 @@ constexpr uint64_t kFilmBytes = 56;           // Film: 2 x 3 doubles + a count
 constexpr uint64_t kImageBytes = 12;          // float RGB
 constexpr uint64_t kPoolBytes = 12;           // one bootstrap pool entry
 constexpr uint64_t kRoundSplatBytes = 65536;  // 4096 splats of one round, 16 bytes each
+// The variance estimate (docs/accuracy.md): 8 groups of float RGB sums (sample sums,
+// and as many splat sums for bdpt; mlt's chain groups), the direct image's probes
+// (sample_groups.h) and the variance layer of each image.
+constexpr uint64_t kGroupBytes = 8 * 12;
+constexpr uint64_t kProbeBytes = 25;
+
+/// Bytes a pixel of the variance estimate of `integrator`.
+uint64_t VarianceBytes(const std::string& integrator) {
+    if (integrator == "mlt")  // the pixel loop's groups and probes, the chain groups
+        return kGroupBytes + kProbeBytes + kGroupBytes + 3 * kImageBytes;
+    return kGroupBytes * (integrator == "bdpt" ? 2 : 1) + kImageBytes;
+}
 
 std::string Megabytes(uint64_t bytes) {
     char s[32];
@@ -42,6 +54,7 @@ MemoryEstimate EstimateRenderMemory(const SceneDesc& desc) {
     add("film " + std::to_string(desc.film.width) + "x" +
             std::to_string(desc.film.height),
         pixels * (kFilmBytes + 3 * kImageBytes), film);
+    add("variance estimate", pixels * VarianceBytes(r.integrator), film);
     if (r.integrator == "mlt") {
         add("direct and emission images", pixels * (kFilmBytes + kImageBytes), film);
         add("bootstrap pool", uint64_t(r.bootstrapSamples) * kPoolBytes,

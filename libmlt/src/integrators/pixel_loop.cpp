@@ -5,14 +5,19 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <string>
 #include <utility>
 #include <vector>
+
+#include "mlt/core/math.h"
+#include "mlt/integrators/sample_groups.h"
 
 namespace mlt {
 namespace {
 
 constexpr int kTileSize = 16;
 constexpr uint64_t kStrataTag = 0x6d6c742d73747261ULL;  // "mlt-stra"
+constexpr uint64_t kProbeTag = 0x6d6c742d70726f62ULL;   // "mlt-prob"
 
 struct Tile {
     int x0, y0, x1, y1;
@@ -50,29 +55,49 @@ int CellStride(int n) {
     return stride % n;
 }
 
+/// The cells along each side of a pixel: ceil(sqrt(spp)) when stratified, else 1.
+int CellsX(const PixelLoopOptions& o, int spp) {
+    return o.stratify ? int(std::ceil(std::sqrt(double(spp)))) : 1;
+}
+
+/// The cells to probe (sample_groups.h): all spp of them when asked for, the samples
+/// are stratified and fill the cells, else none.
+int ProbedCells(const PixelLoopOptions& o, int spp) {
+    const int cells = CellsX(o, spp) * CellsX(o, spp);
+    return o.probeCells && cells > 1 && cells == spp ? cells : 0;
+}
+
+/// Probe pairs of a pixel of n cells: n / 4 (at least 2), so that the pairs that land in
+/// the cells an edge crosses (about sqrt(n) of n) grow with the resolution.
+int ProbePairs(int cells) { return std::max(2, cells / 4); }
+
 /// Everything the tasks of one render share.
 struct Loop {
     Loop(const Scene& scene, const PixelSampleFn& f, const PixelLoopOptions& o,
-         const Stop& st, Film& fm)
+         const Stop& st, Film& fm, SampleGroups& g)
         : fn(f),
           options(o),
           stop(st),
           film(fm),
+          groups(g),
           seed(o.seed.value_or(scene.Render().seed)),
           width(fm.Width()),
           spp(o.spp > 0 ? o.spp : scene.Render().spp),
-          cellsX(o.stratify ? int(std::ceil(std::sqrt(double(spp)))) : 1),
+          cellsX(CellsX(o, spp)),
           cells(cellsX * cellsX),
           stride(CellStride(cells)),
+          probed(ProbedCells(o, spp) > 0),
           totalSamples(double(fm.Width()) * fm.Height() * spp) {}
 
     const PixelSampleFn& fn;
     const PixelLoopOptions& options;
     const Stop& stop;
     Film& film;
+    SampleGroups& groups;  // the variance estimate
     const uint64_t seed;
     const int width, spp;
     const int cellsX, cells, stride;  // stratification: cellsX^2 cells per pixel
+    const bool probed;                // ProbeCells in the last pass
     const double totalSamples;
     std::atomic<uint64_t> samplesDone{0};
 };
@@ -101,7 +126,32 @@ Vec2 RasterPoint(const Loop& loop, int x, int y, int k, Rng& rng) {
     return Vec2(float(x) + (float(cx) + u.x) / n, float(y) + (float(cy) + u.y) / n);
 }
 
-/// Samples [s0, s1) of pixel (x, y) into the film.
+/// The probes of pixel (x, y) (sample_groups.h): ProbePairs pairs of samples, both of
+/// a pair in one cell chosen uniformly, with streams of their own; their splats and bad
+/// values are dropped (they are not in the image), their rays counted.
+void ProbeCells(const Loop& loop, int x, int y, SampleCounters& counters) {
+    const uint64_t pixel = uint64_t(y) * uint64_t(loop.width) + uint64_t(x);
+    const uint64_t base = HashSeed(loop.seed, kProbeTag, pixel);
+    const int pairs = ProbePairs(loop.cells);
+    SampleCounters scratch;
+    double spread[3] = {0, 0, 0};
+    for (uint64_t j = 0; j < uint64_t(pairs); ++j) {
+        const int k = int(HashSeed(base, j) % uint64_t(loop.cells));
+        RGB v[2];
+        for (uint64_t i = 0; i < 2; ++i) {
+            Rng rng(HashSeed(base, j, i + 1));
+            v[i] = loop.fn(RasterPoint(loop, x, y, k, rng), rng, scratch);
+            if (!v[i].IsFinite() || v[i].HasNegative()) v[i] = RGB(0);
+        }
+        for (int c = 0; c < 3; ++c) spread[c] += 0.5 * Sqr(double(v[0][c] - v[1][c]));
+    }
+    counters.rays += scratch.rays;
+    loop.groups.SetProbes(size_t(pixel), spread[0] / pairs, spread[1] / pairs,
+                          spread[2] / pairs);
+}
+
+/// Samples [s0, s1) of pixel (x, y) into the film and their groups; each sample's
+/// splats are tagged with its group. A stratified pixel's last pass probes its cells.
 void RenderPixel(const Loop& loop, int x, int y, int s0, int s1,
                  SampleCounters& counters) {
     const uint64_t pixel = uint64_t(y) * uint64_t(loop.width) + uint64_t(x);
@@ -114,7 +164,12 @@ void RenderPixel(const Loop& loop, int x, int y, int s0, int s1,
             L = RGB(0);
         }
         loop.film.AddSample(x, y, L);
+        loop.groups.AddSample(size_t(pixel), s, L);
+        counters.splatGroups.resize(counters.splats.size(),
+                                    uint8_t(loop.groups.GroupOf(s)));
     }
+    if (loop.probed && s1 == loop.spp && loop.groups.Varied(size_t(pixel)))
+        ProbeCells(loop, x, y, counters);
 }
 
 /// Samples [s0, s1) of every pixel of tile t, row by row, until `stop` (when it may).
@@ -136,10 +191,14 @@ void RenderTile(Loop& loop, const Tile& t, int s0, int s1, bool mayStop,
 void AddCounters(SampleCounters&& from, SampleCounters* to) {
     to->rays += from.rays;
     to->bad += from.bad;
-    if (to->splats.empty())
+    if (to->splats.empty()) {
         to->splats = std::move(from.splats);
-    else
-        to->splats.insert(to->splats.end(), from.splats.begin(), from.splats.end());
+        to->splatGroups = std::move(from.splatGroups);
+        return;
+    }
+    to->splats.insert(to->splats.end(), from.splats.begin(), from.splats.end());
+    to->splatGroups.insert(to->splatGroups.end(), from.splatGroups.begin(),
+                           from.splatGroups.end());
 }
 
 /// One pass, samples [s0, s1) of every pixel, in batches of tiles; splats go to the
@@ -159,9 +218,13 @@ void RenderPass(Loop& loop, ThreadPool& pool, const std::vector<Tile>& tiles, in
             AddCounters(std::move(counters), &(*tileCounters)[size_t(b0 + bi)]);
         });
         for (int64_t ti = b0; ti < b1; ++ti) {
-            for (const Splat& sp : (*tileCounters)[size_t(ti)].splats)
-                loop.film.AddSplat(sp.p, sp.value);
-            std::vector<Splat>().swap((*tileCounters)[size_t(ti)].splats);
+            SampleCounters& c = (*tileCounters)[size_t(ti)];
+            for (size_t j = 0; j < c.splats.size(); ++j) {
+                loop.film.AddSplat(c.splats[j].p, c.splats[j].value);
+                loop.groups.AddSplat(c.splatGroups[j], c.splats[j].p, c.splats[j].value);
+            }
+            std::vector<Splat>().swap(c.splats);
+            std::vector<uint8_t>().swap(c.splatGroups);
         }
     }
 }
@@ -173,7 +236,9 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     const auto start = std::chrono::steady_clock::now();
     const int width = scene.GetCamera().Width(), height = scene.GetCamera().Height();
     Film film(width, height);
-    Loop loop(scene, fn, options, stop, film);
+    const int spp = options.spp > 0 ? options.spp : scene.Render().spp;
+    SampleGroups groups(width, height, spp, ProbedCells(options, spp));
+    Loop loop(scene, fn, options, stop, film, groups);
     std::vector<Tile> tiles = MakeTiles(width, height);
     std::vector<SampleCounters> tileCounters(tiles.size());
     bool first = true;
@@ -187,6 +252,7 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     RenderResult result;
     const uint64_t taken = film.TotalSamples();
     result.image = film.Resolve(taken ? double(width) * height / double(taken) : 0.0);
+    result.image.variance = groups.Variance(film);
     RenderStats& st = result.stats;
     for (const SampleCounters& c : tileCounters) {
         st.rays += c.rays;
@@ -195,6 +261,10 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     st.samples = taken;
     st.sppDone = double(st.samples) / (double(width) * height);
     st.interrupted = double(taken) < loop.totalSamples;
+    result.image.metadata["error/method"] =
+        result.image.HasVariance()
+            ? "groups of samples (" + std::to_string(groups.Groups()) + ")"
+            : "none (fewer than 2 samples in a pixel)";
     st.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;

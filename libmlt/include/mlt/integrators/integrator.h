@@ -35,6 +35,9 @@ struct RenderStats {
     double sppDone = 0;        ///< mean samples per pixel actually taken
 };
 
+/// The image carries its variance layer when the integrator could estimate it (two or
+/// more samples in every pixel, two or more chain groups), and in its metadata
+/// "error/method" how it was estimated or why not (docs/accuracy.md).
 struct RenderResult {
     Image image;
     RenderStats stats;

@@ -4,7 +4,8 @@
 /// a message instead of ending in an out-of-memory kill halfway.
 ///
 /// Counted: the film (56 bytes a pixel: double sums, splats, sample counts), the
-/// resolved image and its copies for the EXR and PNG writers (~28 bytes a pixel), and for
+/// resolved image and its copies for the EXR and PNG writers (~28 bytes a pixel), the
+/// variance estimate (108 bytes a pixel for pt, 204 for bdpt, 253 for mlt), and for
 /// mlt the direct and emission images, the bootstrap pool (12 bytes a sample) and the
 /// chains' splat window; not counted: the scene itself (its files are bounded by their
 /// size), which the 64 MB base allowance covers for ordinary scenes.

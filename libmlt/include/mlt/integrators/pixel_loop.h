@@ -35,6 +35,8 @@ struct SampleCounters {
     /// by (pixel count / samples taken): the splats of one sample estimate the whole
     /// image.
     std::vector<Splat> splats;
+    /// The sample group (sample_groups.h) of each splat, set by the loop, not by `fn`.
+    std::vector<uint8_t> splatGroups;
 };
 
 /// How the tile loop runs. pt and bdpt take the scene's sample count and seed.
@@ -50,6 +52,11 @@ struct PixelLoopOptions {
     /// (the pixel's own rotation of a fixed order of the cells, so that each sample is
     /// uniform over the pixel whatever the stop); otherwise uniform over the pixel.
     bool stratify = false;
+    /// With `stratify` and a square spp: `fn` is (nearly) a function of the raster point
+    /// alone (mlt's direct image), so that the sample groups would overstate the
+    /// variance many times over; complete pixels whose samples differ take it from probes
+    /// of their cells instead (sample_groups.h).
+    bool probeCells = false;
     /// The first pass (one sample per pixel) runs whole whatever the Stop, so that
     /// every pixel is an estimate.
     bool completeFirstPass = false;
@@ -64,7 +71,11 @@ using PixelSampleFn = std::function<RGB(Vec2 p, Rng& rng, SampleCounters& counte
 
 /// Runs the samples per pixel of `options` of `fn` into a film and returns the resolved
 /// image with stats (interrupted: fewer samples than asked for). Non-finite or negative
-/// results are counted as bad and replaced by 0.
+/// results are counted as bad and replaced by 0. The image's variance layer comes from
+/// independent groups of samples (sample_groups.h; none when a pixel has fewer than
+/// two samples), its method in the metadata "error/method". With stratified samples the
+/// groups are not independent and the layer overestimates the variance: it is about that
+/// of as many unstratified samples.
 RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop,
                           const PixelSampleFn& fn, const PixelLoopOptions& options = {});
 

@@ -159,17 +159,23 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
     if (ctx.settings.stratifyBootstrap && keep < samples && keep >= round)
         keep -= keep % round;
     Bootstrap bs;
-    double sum = 0;
+    double sum = 0, sumSq = 0;
     for (const BatchResult& r : results) {  // in sample order, whatever thread ran them
         bs.rays += r.rays;
         bs.bad += r.bad;
         for (size_t j = 0; j < r.pool.size() && r.pool[j] < keep; ++j) {
             bs.pool.push_back(r.pool[j]);
             bs.cdf.push_back(sum += r.weights[j]);
+            sumSq += r.weights[j] * r.weights[j];
         }
     }
     bs.samples = keep;
     bs.b = keep ? sum / double(keep) : 0;
+    // Var(b) = s^2 / n, s^2 = (sum W^2 - n b^2) / (n - 1) over all n samples.
+    if (keep > 1)
+        bs.bVariance =
+            std::max(0.0, (sumSq - double(keep) * bs.b * bs.b) / double(keep - 1)) /
+            double(keep);
     return bs;
 }
 

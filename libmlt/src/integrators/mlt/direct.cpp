@@ -41,6 +41,7 @@ RenderResult RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadP
     options.spp = spp;
     options.seed = HashSeed(seed, kDirectTag);
     options.stratify = true;
+    options.probeCells = true;  // a function of the raster point alone
     options.completeFirstPass = true;
     return RenderPixels(
         ctx.scene, pool, stop,

@@ -7,11 +7,14 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "mlt/core/error.h"
 #include "mlt/integrators/mlt.h"
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/integrators/mlt/chain.h"
+#include "mlt/integrators/mlt/chain_groups.h"
 #include "mlt/integrators/mlt/direct.h"
 #include "mlt/integrators/mlt/medium_emission.h"
 #include "mlt/integrators/stop.h"
@@ -119,7 +122,10 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
 /// has then been added, so its state is ready, and there is no barrier between rounds.
 /// Up to 8 tasks per thread are in flight (a task's buffer is a list of at most 8192
 /// splats, 128 KB), so that a slow segment seldom stalls the others.
-void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* stats) {
+/// Each task's splats also go to its chain's group (chain_groups.h), which does not
+/// change the film.
+void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* groups,
+               ChainStats* stats) {
     std::vector<ChainSlot> slots(size_t(job.chains));
     const int64_t rounds =
         int64_t((Share(job, 0) + kRoundMutations - 1) / kRoundMutations);
@@ -154,7 +160,11 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
                 finished.emplace(t, std::move(o));
                 for (auto it = finished.find(merged); it != finished.end();
                      it = finished.find(merged)) {
-                    if (it->second.splats) it->second.splats->AddTo(total);
+                    if (it->second.splats) {
+                        it->second.splats->AddTo(total);
+                        groups->Add(int(merged % job.chains), *it->second.splats,
+                                    it->second.stats.mutations);
+                    }
                     stats->Add(it->second.stats);
                     finished.erase(it);
                     ++merged;
@@ -166,6 +176,32 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainStats* s
         }
     });
     if (error) std::rethrow_exception(error);
+}
+
+/// The variance layer of the image: the chains' (`chains`: given b, plus b's own), the
+/// direct image's and the emission image's (when rendered); independent estimates,
+/// so their variances add. Empty when one of them has none.
+std::vector<RGB> AddVariances(std::vector<RGB> chains, const Image& direct,
+                              const Image& emission) {
+    const bool emits = !emission.pixels.empty();
+    if (chains.empty() || !direct.HasVariance() || (emits && !emission.HasVariance()))
+        return {};
+    for (size_t i = 0; i < chains.size(); ++i) {
+        chains[i] += direct.variance[i];
+        if (emits) chains[i] += emission.variance[i];
+    }
+    return chains;
+}
+
+/// "error/method": which estimates the variance layer adds up (docs/accuracy.md).
+std::string ErrorMethod(bool layer, int chainGroups, bool emission) {
+    if (!layer)
+        return "none (fewer than 2 chain groups, or a pixel of the direct or emission "
+               "image with fewer than 2 samples)";
+    std::string m;
+    if (chainGroups > 0)
+        m = "chain replicas (" + std::to_string(chainGroups) + ") + bootstrap + ";
+    return m + "direct" + (emission ? " + medium emission" : "");
 }
 
 void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
@@ -228,22 +264,33 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
     const int chains = ChainCount(rd, std::max<uint64_t>(1, total));
     Film film(camera.Width(), camera.Height());
+    ChainGroups groups(camera.Width(), camera.Height(), chains);
     ChainStats st;
     const auto chainStart = Clock::now();
     if (bs.b > 0 && !bs.pool.empty() && total > 0) {
         MutationSet mutations(rd.mutationWeights);
         std::atomic<uint64_t> done{0};
         ChainJob job{ctx, mutations, bs, rd.seed, total, chains, stop, &done, &control};
-        RunChains(job, pool, &film, &st);
+        RunChains(job, pool, &film, &groups, &st);
     }
     const double chainSeconds =
         std::chrono::duration<double>(Clock::now() - chainStart).count();
     const double scale = st.mutations ? pixels * bs.b / double(st.mutations) : 0.0;
     result.image = film.Resolve(scale);
+    // Without indirect light (b = 0) or mutations the chains' image is exactly 0.
+    const bool chainsHadWork = bs.b > 0 && total > 0;
+    std::vector<RGB> variance = chainsHadWork
+                                    ? groups.Variance(result.image, bs.b, bs.bVariance)
+                                    : std::vector<RGB>(result.image.pixels.size());
     for (size_t i = 0; i < result.image.pixels.size(); ++i)
         result.image.pixels[i] += direct.image.pixels[i];
     for (size_t i = 0; i < emission.image.pixels.size(); ++i)
         result.image.pixels[i] += emission.image.pixels[i];
+    result.image.variance =
+        AddVariances(std::move(variance), direct.image, emission.image);
+    result.image.metadata["error/method"] =
+        ErrorMethod(result.image.HasVariance(), chainsHadWork ? groups.Groups() : 0,
+                    !emission.image.pixels.empty());
     AddMetadata(bs, chains, st, chainSeconds, direct.stats, &result.image);
     emission.AddMetadata(&result.image);
 

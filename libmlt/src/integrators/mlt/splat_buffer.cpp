@@ -46,6 +46,15 @@ void SplatBuffer::AddTo(Film* film) const {
         film->AddSplatSum(i, dense_[3 * i], dense_[3 * i + 1], dense_[3 * i + 2]);
 }
 
+void SplatBuffer::AddTo(float* rgb) const {
+    for (const Entry& e : list_) {
+        rgb[3 * size_t(e.pixel)] += e.r;
+        rgb[3 * size_t(e.pixel) + 1] += e.g;
+        rgb[3 * size_t(e.pixel) + 2] += e.b;
+    }
+    for (size_t i = 0; i < dense_.size(); ++i) rgb[i] += float(dense_[i]);
+}
+
 size_t SplatBuffer::Bytes() const {
     return list_.capacity() * sizeof(Entry) + dense_.capacity() * sizeof(double);
 }

@@ -31,7 +31,11 @@
 namespace mlt {
 
 struct Bootstrap {
-    double b = 0;          ///< estimate of the image power (mean luminance, chains' part)
+    double b = 0;  ///< estimate of the image power (mean luminance, chains' part)
+    /// The estimated variance of b: the sample variance of the samples' weights W_i
+    /// (zero for samples without a contribution) over `samples`. Stratified samples
+    /// make it an overestimate (it ignores the stratification over the pixels).
+    double bVariance = 0;
     uint64_t samples = 0;  ///< bootstrap samples taken
     uint64_t rays = 0;
     uint64_t bad = 0;            ///< NaN or infinite contributions left out

@@ -22,6 +22,8 @@ public:
     /// Adds every splat to `film` (same size): the list in the order of the splats, or
     /// the dense sums pixel by pixel.
     void AddTo(Film* film) const;
+    /// Adds every splat to `rgb`, r, g, b per pixel (a chain group's sums).
+    void AddTo(float* rgb) const;
     size_t Bytes() const;
     bool Dense() const { return !dense_.empty(); }
 

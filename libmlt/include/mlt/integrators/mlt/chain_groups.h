@@ -1,0 +1,41 @@
+#pragma once
+/// The replicas behind mlt's variance layer (docs/accuracy.md, docs/mlt.md). Metropolis
+/// samples are correlated along a chain, so the spread of single splats says nothing
+/// about the image's error; the chains are independent given the bootstrap, so they
+/// fall into G groups (chain c in group c mod G, G = min(8, chains)), each with its own
+/// splat sums and mutation count M_g beside the one film. Group g's image
+/// pixels * b / M_g * (its splats) is an independent estimate of the chains' image
+/// C = pixels * b / M * (all splats) = sum_g (M_g / M) C_g, with variance about
+/// inversely proportional to M_g: GroupMoments gives Var(C | b). b, common to all
+/// groups, adds Var(b) / b^2 * C^2 (first order in the relative error of b).
+///
+/// Memory: 12 bytes a pixel per group (float sums). The film and so the image do not
+/// depend on the groups.
+
+#include <cstdint>
+#include <vector>
+
+#include "mlt/core/image.h"
+#include "mlt/integrators/mlt/splat_buffer.h"
+
+namespace mlt {
+
+class ChainGroups {
+public:
+    static constexpr int kMaxGroups = 8;
+    ChainGroups(int width, int height, int chains);
+    int Groups() const { return groups_; }
+    /// A segment's splats and mutations of chain `chain`.
+    void Add(int chain, const SplatBuffer& splats, uint64_t mutations);
+    /// The variance of each pixel of the chains' image `chains` (pixels * b / M * film),
+    /// given b, plus bVariance / b^2 * chains^2; empty when fewer than two groups ran.
+    std::vector<RGB> Variance(const Image& chains, double b, double bVariance) const;
+
+private:
+    int groups_;
+    size_t pixels_;
+    std::vector<float> sums_;          ///< group-major: r, g, b per pixel
+    std::vector<uint64_t> mutations_;  ///< M_g
+};
+
+}  // namespace mlt
