@@ -16,6 +16,7 @@
 #include "mlt/integrators/integrators.h"
 #include "mlt/integrators/memory_estimate.h"
 #include "mlt/io/exr.h"
+#include "mlt/io/metrics.h"
 #include "mlt/io/png.h"
 #include "mlt/scene/scene_parser.h"
 #include "outputs.h"
@@ -167,8 +168,29 @@ std::vector<mlt::SceneOverride> Overrides(const Options& o) {
     return overrides;
 }
 
+/// "error/rel_rmse" and "error/rel_mse": the image's own estimate of its error, from
+/// its variance layer (docs/accuracy.md); none without the layer ("error/method", set
+/// by the integrator, says why).
+void AddErrorMetadata(mlt::Image& img) {
+    const std::optional<mlt::ErrorEstimate> e = mlt::EstimateError(img);
+    if (!e) return;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", e->relRmse);
+    img.metadata["error/rel_rmse"] = buf;
+    std::snprintf(buf, sizeof buf, "%.6g", e->relMse);
+    img.metadata["error/rel_mse"] = buf;
+}
+
+/// ", est. rel. RMSE 0.042" for the stats line, or ", no error estimate".
+std::string ErrorNote(const mlt::Image& img) {
+    auto it = img.metadata.find("error/rel_rmse");
+    return it == img.metadata.end() ? ", no error estimate"
+                                    : ", est. rel. RMSE " + it->second;
+}
+
 void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int threads,
                  mlt::Image& img) {
+    AddErrorMetadata(img);
     auto& m = img.metadata;
     m["mlt/version"] = MLT_VERSION_STRING;
     m["mlt/scene"] = desc.file;
@@ -282,12 +304,13 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     if (!job.png.empty()) mlt::WritePng(job.png, result.image, desc.film.exposure);
     const mlt::RenderStats& st = result.stats;
     if (!o.quiet)
-        std::fprintf(stderr,
-                     "%s: %.1f spp in %.2f s (%.2f M rays/s), %llu bad samples%s -> %s\n",
-                     desc.render.integrator.c_str(), st.sppDone, st.seconds,
-                     st.rays / std::max(1e-9, st.seconds) * 1e-6,
-                     (unsigned long long)st.badSamples,
-                     st.interrupted ? ", interrupted" : "", job.exr.c_str());
+        std::fprintf(
+            stderr,
+            "%s: %.1f spp in %.2f s (%.2f M rays/s), %llu bad samples%s%s -> %s\n",
+            desc.render.integrator.c_str(), st.sppDone, st.seconds,
+            st.rays / std::max(1e-9, st.seconds) * 1e-6,
+            (unsigned long long)st.badSamples, ErrorNote(result.image).c_str(),
+            st.interrupted ? ", interrupted" : "", job.exr.c_str());
     if (!o.quiet && desc.render.integrator == "mlt") PrintMltStats(result.image);
     return true;
 }

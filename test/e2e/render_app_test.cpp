@@ -143,3 +143,56 @@ TEST(RenderApp, HelpDocumentsEveryFlag) {
 
 }  // namespace
 }  // namespace mlt
+
+namespace mlt {
+namespace {
+
+/// A small fog-room render with `flags`; its image, and the stats line in `log`.
+Image RenderFogRoom(const std::string& name, const std::string& flags, std::string* log) {
+    const std::string dir = test::TempDir(name);
+    auto r = test::RunCommand(Render() + test::SourcePath("scenes/fog-room.json") +
+                              " --width 32 --height 24 --max-depth 4 " + flags + " -o " +
+                              dir + "/f.exr");
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    *log = r.output;
+    return ReadExr(dir + "/f.exr");
+}
+
+// Every render states its error (docs/accuracy.md): the variance layer, the EXR's
+// error/rel_rmse and error/rel_mse (EstimateError of the written image), error/method,
+// and the stats line; with one sample per pixel there is no estimate and it says so.
+TEST(RenderApp, ImageCarriesItsErrorEstimate) {
+    struct Case {
+        const char* flags;
+        const char* method;
+    };
+    for (const Case& c :
+         {Case{"--integrator pt --spp 16", "groups of samples (8)"},
+          Case{"--integrator bdpt --spp 4", "groups of samples (4)"},
+          Case{"--integrator mlt --mutations-per-pixel 64 --bootstrap-samples 4096",
+               "chain replicas (8) + bootstrap + direct"}}) {
+        std::string log;
+        Image img = RenderFogRoom("error-estimate", c.flags, &log);
+        ASSERT_TRUE(img.HasVariance()) << c.flags;
+        const std::optional<ErrorEstimate> e = EstimateError(img);
+        ASSERT_TRUE(e) << c.flags;
+        EXPECT_NEAR(std::stod(img.metadata["error/rel_rmse"]), e->relRmse,
+                    1e-5 * e->relRmse)
+            << c.flags;
+        EXPECT_NEAR(std::stod(img.metadata["error/rel_mse"]), e->relMse, 1e-5 * e->relMse)
+            << c.flags;
+        EXPECT_EQ(img.metadata["error/method"], c.method) << c.flags;
+        EXPECT_NE(log.find("est. rel. RMSE " + img.metadata["error/rel_rmse"]),
+                  std::string::npos)
+            << log;
+    }
+    std::string log;
+    Image one = RenderFogRoom("error-estimate-1spp", "--integrator pt --spp 1", &log);
+    EXPECT_FALSE(one.HasVariance());
+    EXPECT_EQ(one.metadata.count("error/rel_rmse"), 0u);
+    EXPECT_EQ(one.metadata["error/method"], "none (fewer than 2 samples in a pixel)");
+    EXPECT_NE(log.find("no error estimate"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace mlt

@@ -57,8 +57,8 @@ void CheckSizes(const Image& a, const Image& b) {
         throw InputError(
             "", "",
             std::string(a.HasVariance() ? "the reference" : "the test image") +
-                " has no variance layer (render it with mlt-render, which "
-                "writes one)");
+                " has no variance layer (mlt-render writes one with 2 or more "
+                "samples per pixel)");
 }
 
 }  // namespace
