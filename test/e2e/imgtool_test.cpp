@@ -9,6 +9,7 @@
 #include "mlt/io/png.h"
 #include "support/paths.h"
 #include "support/run_tool.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -114,6 +115,40 @@ TEST(Imgtool, CheckAgreesWithinNoiseAndFailsBeyondIt) {
     EXPECT_EQ(Value(r.out, "failed"), "12") << r.out;
     EXPECT_NE(r.out.find("tile: x 0 y 0 channel R z "), std::string::npos) << r.out;
     EXPECT_TRUE(fs::exists(dir + "/z.png"));
+}
+
+/// pt renders fog-room at 64 x 48, 256 samples per pixel, max_depth 6, to `out`.
+void RenderFogRoom(const std::string& out, int seed, const std::string& extra = "") {
+    const RunResult r = test::RunTool(
+        MLT_RENDER_EXE, test::TempDir("imgtool_check_render"),
+        Quote(test::SourcePath("scenes/fog-room.json")) +
+            " --integrator pt --width 64 --height 48 --spp 256 --max-depth 6 --seed " +
+            std::to_string(seed) + " -q " + extra + " -o " + Quote(out));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+}
+
+// mlt-imgtool check on real renders (issue 12): two renders of fog-room with different
+// seeds agree; with its one light 2% brighter (so the whole image, lit by it alone) the
+// render differs. One 64 x 48 tile (--block 64: the image mean) and alpha 1e-6, the
+// case's false-alarm rate within 2e-6. Power: the image mean's relative standard error
+// is about 0.066 / sqrt(3072) = 0.0012 a render, so 2% is z = 10.5 (measured: 10.2 to
+// 11) against the critical 5.1; a miss has probability below 1e-7.
+TEST(Imgtool, CheckOfRendersAgreesAndFindsALightTwoPercentBrighter) {
+    const std::string dir = test::TempDir("imgtool_check_renders");
+    RenderFogRoom(dir + "/a.exr", int(test::Seed(31) % 100000));
+    RenderFogRoom(dir + "/b.exr", int(test::Seed(32) % 100000));
+    RenderFogRoom(dir + "/bright.exr", int(test::Seed(33) % 100000),
+                  "--set /shapes/35/emission=12.24");  // the light, 12 in the file
+    const std::string options = " --block 64 --alpha 1e-6";
+    RunResult r = RunImgtool(
+        dir, "check " + Quote(dir + "/a.exr") + " " + Quote(dir + "/b.exr") + options);
+    EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_EQ(Value(r.out, "verdict"), "agree") << r.out;
+    r = RunImgtool(dir, "check " + Quote(dir + "/bright.exr") + " " +
+                            Quote(dir + "/a.exr") + options);
+    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+    EXPECT_EQ(Value(r.out, "verdict"), "differ") << r.out;
+    std::printf("%s", r.out.c_str());
 }
 
 TEST(Imgtool, CheckNeedsVarianceLayers) {
