@@ -194,7 +194,11 @@ TEST(MltEmission, StoppedAfterTheFirstPassIsUnbiased) {
         RenderMediumEmission(*scene, test::Seed(5), 64, pool, Stop(control));
     EXPECT_TRUE(once.interrupted);
     EXPECT_EQ(once.samples, uint64_t(48 * 48));
-    EXPECT_EQ(once.image.metadata.size(), 0u);
+    // One sample a pixel: no variance layer, and the pixel loop's word for it alone.
+    EXPECT_FALSE(once.image.HasVariance());
+    EXPECT_EQ(once.image.metadata.size(), 1u);
+    EXPECT_EQ(once.image.metadata["error/method"],
+              "none (fewer than 2 samples in a pixel)");
     MediumEmission full = RenderMediumEmission(*scene, test::Seed(6), 64, pool, Stop());
     EXPECT_FALSE(full.interrupted);
     EXPECT_EQ(full.samples, uint64_t(64 * 48 * 48));
