@@ -34,12 +34,18 @@ struct SceneFlag {
 };
 
 constexpr SceneFlag kSceneFlags[] = {
-    {"--integrator", "/render/integrator", "pt, bdpt or mlt (render.integrator)", true},
+    {"--integrator", "/render/integrator",
+     "pt, bdpt, mlt, or auto: a short pilot of each, then the best (render.integrator)",
+     true},
     {"--spp", "/render/spp", "Samples per pixel (render.spp)", false},
     {"--max-depth", "/render/max_depth", "Maximum scattering events (render.max_depth)",
      false},
     {"--time-limit", "/render/time_limit",
      "Stop after this many seconds and write what is done (render.time_limit)", false},
+    {"--target-error", "/render/target_error",
+     "Stop once the estimated relative RMSE is at most this (render.target_error); "
+     "without --spp (mlt: --mutations-per-pixel) there is no sample cap",
+     false},
     {"--threads", "/render/threads", "Worker threads, 0 = all (render.threads)", false},
     {"--seed", "/render/seed", "Random seed (render.seed)", false},
     {"--width", "/film/width", "Image width in pixels (film.width)", false},
@@ -169,28 +175,52 @@ std::vector<mlt::SceneOverride> Overrides(const Options& o) {
 }
 
 /// "error/rel_rmse" and "error/rel_mse": the image's own estimate of its error, from
-/// its variance layer (docs/accuracy.md); none without the layer ("error/method", set
-/// by the integrator, says why).
-void AddErrorMetadata(mlt::Image& img) {
-    const std::optional<mlt::ErrorEstimate> e = mlt::EstimateError(img);
-    if (!e) return;
+/// its variance layer (docs/accuracy.md; none without the layer: "error/method", set
+/// by the integrator, says why), "error/reliable" whether it can be trusted.
+void AddErrorMetadata(const mlt::RenderStats& st, double target, mlt::Image& img) {
+    img.metadata["error/reliable"] = st.error.Reliability();
+    if (target > 0) img.metadata["error/target"] = std::to_string(target);
+    img.metadata["mlt/stopped_by"] = mlt::ToString(st.stoppedBy);
+    if (!st.error.valid) return;
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", e->relRmse);
+    std::snprintf(buf, sizeof buf, "%.6g", st.error.relRmse);
     img.metadata["error/rel_rmse"] = buf;
-    std::snprintf(buf, sizeof buf, "%.6g", e->relMse);
+    std::snprintf(buf, sizeof buf, "%.6g", st.error.relMse);
     img.metadata["error/rel_mse"] = buf;
 }
 
-/// ", est. rel. RMSE 0.042" for the stats line, or ", no error estimate".
+/// ", est. rel. RMSE 0.042" for the stats line ("(unreliable)" after it when it is),
+/// or ", no error estimate".
 std::string ErrorNote(const mlt::Image& img) {
     auto it = img.metadata.find("error/rel_rmse");
-    return it == img.metadata.end() ? ", no error estimate"
-                                    : ", est. rel. RMSE " + it->second;
+    if (it == img.metadata.end()) return ", no error estimate";
+    auto r = img.metadata.find("error/reliable");
+    const bool reliable = r != img.metadata.end() && r->second == "yes";
+    return ", est. rel. RMSE " + it->second + (reliable ? "" : " (unreliable)");
+}
+
+/// ", stopped by the target error" etc. for the stats line; nothing when the render
+/// took what it was asked for.
+std::string StopNote(const mlt::RenderStats& st, const mlt::RenderDesc& rd) {
+    const bool mlt = rd.integrator == "mlt";
+    switch (st.stoppedBy) {
+        case mlt::StopReason::Done:
+            if (!(rd.targetError > 0)) return "";
+            return std::string(", stopped by the ") +
+                   (mlt ? "mutations_per_pixel" : "spp") + " cap before the target error";
+        case mlt::StopReason::TargetError:
+            return ", target error reached";
+        case mlt::StopReason::TimeLimit:
+            return ", stopped by the time limit";
+        case mlt::StopReason::Cancelled:
+            return ", interrupted";
+    }
+    return "";
 }
 
 void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int threads,
                  mlt::Image& img) {
-    AddErrorMetadata(img);
+    AddErrorMetadata(st, desc.render.targetError, img);
     auto& m = img.metadata;
     m["mlt/version"] = MLT_VERSION_STRING;
     m["mlt/scene"] = desc.file;
@@ -210,7 +240,8 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
     m["mlt/rays"] = std::to_string(st.rays);
     m["mlt/bad_samples"] = std::to_string(st.badSamples);
     m["mlt/interrupted"] = st.interrupted ? "true" : "false";
-    if (desc.render.integrator == "mlt") {
+    auto choice = m.find("auto/choice");
+    if ((choice == m.end() ? desc.render.integrator : choice->second) == "mlt") {
         const mlt::RenderDesc& r = desc.render;
         m["mlt/mutations_per_pixel"] = std::to_string(r.mutationsPerPixel);
         std::ostringstream w;
@@ -240,6 +271,15 @@ void PrintMltStats(const mlt::Image& img) {
                      get(std::string("acceptance/") + k.name).c_str(),
                      get(std::string("proposed/") + k.name).c_str());
     std::fprintf(stderr, "\n");
+}
+
+/// The pilots of `auto` (auto_select.h) and its choice, one line each.
+void PrintAutoPilots(const mlt::Image& img) {
+    for (const auto& [key, value] : img.metadata)
+        if (key.rfind("auto/pilot/", 0) == 0)
+            std::fprintf(stderr, "auto: pilot %s: %s\n", key.substr(11).c_str(),
+                         value.c_str());
+    std::fprintf(stderr, "auto: chose %s\n", img.metadata.at("auto/choice").c_str());
 }
 
 /// One image to make: a scene file, maybe a frame of it, and where it goes.
@@ -294,6 +334,9 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     control.cancel = &mlt::app::CancelFlag();
     control.timeLimit = desc.render.timeLimit;
     control.progress = [&](double f) { progress.Update(f); };
+    control.error = [&](const mlt::ErrorFigure& f) {
+        progress.SetError(f.relRmse, f.reliable);
+    };
     mlt::app::SetPhase(mlt::app::Phase::Rendering);
     mlt::RenderResult result = integrator->Render(*scene, pool, control);
     progress.Finish();
@@ -303,15 +346,20 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     mlt::WriteExr(job.exr, result.image);
     if (!job.png.empty()) mlt::WritePng(job.png, result.image, desc.film.exposure);
     const mlt::RenderStats& st = result.stats;
+    std::string used = desc.render.integrator;
+    if (auto it = result.image.metadata.find("auto/choice");
+        it != result.image.metadata.end())
+        used = it->second;
+    if (!o.quiet && used != desc.render.integrator) PrintAutoPilots(result.image);
     if (!o.quiet)
         std::fprintf(
             stderr,
             "%s: %.1f spp in %.2f s (%.2f M rays/s), %llu bad samples%s%s -> %s\n",
-            desc.render.integrator.c_str(), st.sppDone, st.seconds,
+            used.c_str(), st.sppDone, st.seconds,
             st.rays / std::max(1e-9, st.seconds) * 1e-6,
             (unsigned long long)st.badSamples, ErrorNote(result.image).c_str(),
-            st.interrupted ? ", interrupted" : "", job.exr.c_str());
-    if (!o.quiet && desc.render.integrator == "mlt") PrintMltStats(result.image);
+            StopNote(st, desc.render).c_str(), job.exr.c_str());
+    if (!o.quiet && used == "mlt") PrintMltStats(result.image);
     return true;
 }
 

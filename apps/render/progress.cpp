@@ -45,8 +45,9 @@ void Progress::Update(double fraction) {
         lastDecile_ = decile;
         shown_ = fraction;
         double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : NAN;
-        std::fprintf(stderr, "progress: %3d%%  elapsed %s  eta %s\n", decile * 10,
-                     FormatSeconds(elapsed).c_str(), FormatSeconds(eta).c_str());
+        std::fprintf(stderr, "progress: %3d%%  elapsed %s  eta %s%s\n", decile * 10,
+                     FormatSeconds(elapsed).c_str(), FormatSeconds(eta).c_str(),
+                     ErrorText().c_str());
     }
 }
 
@@ -56,11 +57,24 @@ void Progress::Draw(double fraction, double elapsed) {
     std::string bar(size_t(filled), '#');
     bar.append(size_t(width - filled), '.');
     double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : NAN;
-    std::fprintf(stderr, "\r[%s] %5.1f%%  elapsed %s  eta %s ", bar.c_str(),
+    std::fprintf(stderr, "\r[%s] %5.1f%%  elapsed %s  eta %s%s ", bar.c_str(),
                  fraction * 100, FormatSeconds(elapsed).c_str(),
-                 FormatSeconds(eta).c_str());
+                 FormatSeconds(eta).c_str(), ErrorText().c_str());
     std::fflush(stderr);
     drawn_ = true;
+}
+
+void Progress::SetError(double relRmse, bool reliable) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error_ = relRmse;
+    errorReliable_ = reliable;
+}
+
+std::string Progress::ErrorText() const {
+    if (!(error_ >= 0)) return "";
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "  err %.3g%s", error_, errorReliable_ ? "" : "?");
+    return buf;
 }
 
 void Progress::Finish() {

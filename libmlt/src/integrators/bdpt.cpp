@@ -63,9 +63,8 @@ RGB Bdpt::SamplePixel(const Scene& scene, const Propagation& media, Vec2 p, Rng&
 RenderResult Bdpt::Render(const Scene& scene, ThreadPool& pool,
                           const RenderControl& control) {
     const MarcherPropagation media(scene.Media());
-    PixelLoopOptions options;
+    PixelLoopOptions options = ImageOptions(scene, control);
     options.tilesPerBatch = std::max(16, 4 * pool.Threads());
-    options.progress = control.progress;
     return RenderPixels(
         scene, pool, Stop(control),
         [&](Vec2 p, Rng& rng, SampleCounters& counters) {

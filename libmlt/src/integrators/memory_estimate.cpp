@@ -40,6 +40,16 @@ std::string Megabytes(uint64_t bytes) {
 }  // namespace
 
 MemoryEstimate EstimateRenderMemory(const SceneDesc& desc) {
+    if (desc.render.integrator == "auto") {  // whichever it picks: the largest
+        MemoryEstimate largest;
+        for (const char* name : {"pt", "bdpt", "mlt"}) {
+            SceneDesc d = desc;
+            d.render.integrator = name;
+            MemoryEstimate e = EstimateRenderMemory(d);
+            if (e.bytes > largest.bytes) largest = e;
+        }
+        return largest;
+    }
     const RenderDesc& r = desc.render;
     const uint64_t pixels = uint64_t(desc.film.width) * uint64_t(desc.film.height);
     MemoryEstimate e;

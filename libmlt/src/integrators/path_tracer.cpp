@@ -261,8 +261,7 @@ RenderResult PathTracer::Render(const Scene& scene, ThreadPool& pool,
                                 const RenderControl& control) {
     const Camera& camera = scene.GetCamera();
     const PtSetup setup(scene);
-    PixelLoopOptions options;
-    options.progress = control.progress;
+    PixelLoopOptions options = ImageOptions(scene, control);
     return RenderPixels(
         scene, pool, Stop(control),
         [&](Vec2 p, Rng& rng, SampleCounters& counters) {

@@ -4,11 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "mlt/core/error.h"
 #include "mlt/core/math.h"
 #include "mlt/integrators/sample_groups.h"
 
@@ -32,19 +34,12 @@ std::vector<Tile> MakeTiles(int width, int height) {
     return tiles;
 }
 
-/// Sample ranges [first, end) of the passes over the image: 1, 1, 2, 4, ... up to 16
-/// samples per pass, so that an early stop still covers the whole image evenly.
-std::vector<std::pair<int, int>> MakePasses(int spp) {
-    std::vector<std::pair<int, int>> passes;
-    int s = 0, size = 1;
-    while (s < spp) {
-        int e = std::min(spp, s + size);
-        passes.push_back({s, e});
-        s = e;
-        if (passes.size() > 1) size = std::min(16, size * 2);
-    }
-    return passes;
-}
+/// The samples of pass k over the image: 1, 1, 2, 4, ... up to 16, so that an early
+/// stop still covers the whole image evenly.
+int PassSize(int k) { return k == 0 ? 1 : k > 5 ? 16 : 1 << (k - 1); }
+
+/// The sample count that stands for "no cap" (an int: sample indices are ints).
+constexpr int kUncappedSpp = std::numeric_limits<int>::max();
 
 /// A step through the n cells of a pixel that visits each once (coprime to n) and
 /// jumps far between consecutive samples (about 0.618 n).
@@ -74,7 +69,7 @@ int ProbePairs(int cells) { return std::max(2, cells / 4); }
 /// Everything the tasks of one render share.
 struct Loop {
     Loop(const Scene& scene, const PixelSampleFn& f, const PixelLoopOptions& o,
-         const Stop& st, Film& fm, SampleGroups& g)
+         const Stop& st, Film& fm, SampleGroups& g, int samples)
         : fn(f),
           options(o),
           stop(st),
@@ -82,7 +77,7 @@ struct Loop {
           groups(g),
           seed(o.seed.value_or(scene.Render().seed)),
           width(fm.Width()),
-          spp(o.spp > 0 ? o.spp : scene.Render().spp),
+          spp(samples),
           cellsX(CellsX(o, spp)),
           cells(cellsX * cellsX),
           stride(CellStride(cells)),
@@ -183,7 +178,7 @@ void RenderTile(Loop& loop, const Tile& t, int s0, int s1, bool mayStop,
         // pixel); progress after each whole row.
         const uint64_t rowSamples = uint64_t(x - t.x0) * uint64_t(s1 - s0);
         const uint64_t done = loop.samplesDone.fetch_add(rowSamples) + rowSamples;
-        if (loop.options.progress && x == t.x1)
+        if (loop.options.progress && !loop.options.uncapped && x == t.x1)
             loop.options.progress(double(done) / loop.totalSamples);
     }
 }
@@ -229,29 +224,76 @@ void RenderPass(Loop& loop, ThreadPool& pool, const std::vector<Tile>& tiles, in
     }
 }
 
+int SamplesPerPixel(const Scene& scene, const PixelLoopOptions& o) {
+    MLT_CHECK(!(o.uncapped && o.stratify));
+    return o.uncapped ? kUncappedSpp : o.spp > 0 ? o.spp : scene.Render().spp;
+}
+
+/// The error figure of `film`'s image with its groups' variance (error_figure.h).
+ErrorFigure Figure(const Image& image, const SampleGroups& groups, const Film& film) {
+    return AssessError(image.pixels, image.variance,
+                       groups.Variance(film, GroupHalf::Even),
+                       groups.Variance(film, GroupHalf::Odd));
+}
+
+/// The image so far.
+Image Resolve(const Film& film) {
+    const uint64_t taken = film.TotalSamples();
+    return film.Resolve(taken ? double(film.Width()) * film.Height() / double(taken)
+                              : 0.0);
+}
+
+/// After a whole pass ending at sample `end`: whether the target error is reached
+/// (reporting the figure and, uncapped, the progress).
+bool TargetReached(const Loop& loop, const SampleGroups& groups, int end) {
+    const PixelLoopOptions& o = loop.options;
+    if (end < SampleGroups::kMaxGroups || (!o.targetError && !o.figure)) return false;
+    Image image = Resolve(loop.film);
+    image.variance = groups.Variance(loop.film);
+    const ErrorFigure f = Figure(image, groups, loop.film);
+    if (o.figure) o.figure(f);
+    if (o.progress && o.uncapped) {
+        double done = loop.stop.TimeFraction();
+        if (o.targetError > 0 && f.relRmse > 0)
+            done = std::max(done, Sqr(o.targetError / f.relRmse));
+        o.progress(std::min(done, 1.0));
+    }
+    return o.targetError > 0 && f.reliable && f.relRmse <= o.targetError;
+}
+
 }  // namespace
+
+PixelLoopOptions ImageOptions(const Scene& scene, const RenderControl& control) {
+    PixelLoopOptions o;
+    o.uncapped = Uncapped(scene.Render(), control, false);
+    o.targetError = scene.Render().targetError;
+    o.progress = control.progress;
+    o.figure = control.error;
+    return o;
+}
 
 RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop,
                           const PixelSampleFn& fn, const PixelLoopOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const int width = scene.GetCamera().Width(), height = scene.GetCamera().Height();
     Film film(width, height);
-    const int spp = options.spp > 0 ? options.spp : scene.Render().spp;
+    const int spp = SamplesPerPixel(scene, options);
     SampleGroups groups(width, height, spp, ProbedCells(options, spp));
-    Loop loop(scene, fn, options, stop, film, groups);
+    Loop loop(scene, fn, options, stop, film, groups, spp);
     std::vector<Tile> tiles = MakeTiles(width, height);
     std::vector<SampleCounters> tileCounters(tiles.size());
-    bool first = true;
-    for (auto [s0, s1] : MakePasses(loop.spp)) {
-        const bool mayStop = !(first && options.completeFirstPass);
+    bool reached = false;
+    for (int k = 0, s0 = 0; s0 < spp && !reached && !stop.Stopped(); ++k) {
+        const int s1 = spp - s0 > PassSize(k) ? s0 + PassSize(k) : spp;
+        const bool mayStop = !(k == 0 && options.completeFirstPass);
         RenderPass(loop, pool, tiles, s0, s1, mayStop, &tileCounters);
-        first = false;
-        if (stop.Stopped()) break;
+        if (!stop.Stopped()) reached = TargetReached(loop, groups, s1);
+        s0 = s1;
     }
 
     RenderResult result;
     const uint64_t taken = film.TotalSamples();
-    result.image = film.Resolve(taken ? double(width) * height / double(taken) : 0.0);
+    result.image = Resolve(film);
     result.image.variance = groups.Variance(film);
     RenderStats& st = result.stats;
     for (const SampleCounters& c : tileCounters) {
@@ -260,7 +302,13 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     }
     st.samples = taken;
     st.sppDone = double(st.samples) / (double(width) * height);
-    st.interrupted = double(taken) < loop.totalSamples;
+    st.interrupted = !reached && (options.uncapped || double(taken) < loop.totalSamples);
+    st.stoppedBy = reached ? StopReason::TargetError
+                   : st.interrupted
+                       ? (stop.Reason() == StopReason::Cancelled ? StopReason::Cancelled
+                                                                 : StopReason::TimeLimit)
+                       : StopReason::Done;
+    st.error = Figure(result.image, groups, film);
     result.image.metadata["error/method"] =
         result.image.HasVariance()
             ? "groups of samples (" + std::to_string(groups.Groups()) + ")"

@@ -38,13 +38,13 @@ RGB SampleGroups::ProbeVariance(size_t i) const {
     return RGB(probes_[3 * i] / n, probes_[3 * i + 1] / n, probes_[3 * i + 2] / n);
 }
 
-RGB SampleGroups::GroupVariance(size_t i, uint64_t n,
-                                const std::vector<uint64_t>& taken) const {
+RGB SampleGroups::GroupVariance(size_t i, uint64_t n, const std::vector<uint64_t>& taken,
+                                GroupHalf half) const {
     const double pixels = double(width_) * double(height_);
     GroupMoments m;
     for (int g = 0; g < groups_; ++g) {
         const uint64_t ng = InGroup(n, g);
-        if (ng == 0) continue;
+        if (ng == 0 || !InHalf(half, g)) continue;
         const size_t k = 3 * (i * size_t(groups_) + size_t(g));
         const double scale = pixels / double(taken[size_t(g)]);
         double x[3];
@@ -53,22 +53,24 @@ RGB SampleGroups::GroupVariance(size_t i, uint64_t n,
                    (splats_.empty() ? 0.0 : scale * splats_[k + size_t(c)]);
         m.Add(x[0], x[1], x[2], double(ng));
     }
-    return m.VarianceOfMean();
+    return m.VarianceOfMean(double(n));
 }
 
-std::vector<RGB> SampleGroups::Variance(const Film& film) const {
+std::vector<RGB> SampleGroups::Variance(const Film& film, GroupHalf half) const {
     const size_t pixels = size_t(width_) * size_t(height_);
+    const uint64_t minSamples = half == GroupHalf::All ? 2 : uint64_t(kMaxGroups);
+    if (half != GroupHalf::All && groups_ < kMaxGroups) return {};
     std::vector<uint64_t> counts(pixels), taken(size_t(groups_), 0);
     for (size_t i = 0; i < pixels; ++i) {
         counts[i] = film.SampleCount(int(i % size_t(width_)), int(i / size_t(width_)));
-        if (counts[i] < 2) return {};
+        if (counts[i] < minSamples) return {};
         for (int g = 0; g < groups_; ++g) taken[size_t(g)] += InGroup(counts[i], g);
     }
     std::vector<RGB> v(pixels);
     for (size_t i = 0; i < pixels; ++i)
-        v[i] = cells_ && counts[i] == uint64_t(cells_)
+        v[i] = half == GroupHalf::All && cells_ && counts[i] == uint64_t(cells_)
                    ? ProbeVariance(i)
-                   : GroupVariance(i, counts[i], taken);
+                   : GroupVariance(i, counts[i], taken, half);
     return v;
 }
 

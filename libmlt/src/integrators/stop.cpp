@@ -17,7 +17,8 @@ Stop::Stop(const Stop& o)
       budget_(o.budget_),
       hasDeadline_(o.hasDeadline_),
       deadline_(o.deadline_),
-      stopped_(o.Stopped()) {}
+      stopped_(o.Stopped()),
+      cancelled_(o.cancelled_.load()) {}
 
 Stop Stop::Phase(double fraction) const {
     Stop phase;
@@ -32,10 +33,25 @@ Stop Stop::Phase(double fraction) const {
 
 bool Stop::operator()() const {
     if (stopped_.load(std::memory_order_relaxed)) return true;
-    const bool stop = (parent_ && (*parent_)()) || (cancel_ && cancel_->load()) ||
-                      (hasDeadline_ && Clock::now() > deadline_);
+    const bool parentStopped = parent_ && (*parent_)();
+    const bool cancelled = (cancel_ && cancel_->load()) ||
+                           (parentStopped && parent_->Reason() == StopReason::Cancelled);
+    const bool stop =
+        cancelled || parentStopped || (hasDeadline_ && Clock::now() > deadline_);
+    if (cancelled) cancelled_.store(true, std::memory_order_relaxed);
     if (stop) stopped_.store(true, std::memory_order_relaxed);
     return stop;
+}
+
+StopReason Stop::Reason() const {
+    if (!Stopped()) return StopReason::Done;
+    return cancelled_.load(std::memory_order_relaxed) ? StopReason::Cancelled
+                                                      : StopReason::TimeLimit;
+}
+
+double Stop::TimeFraction() const {
+    if (!hasDeadline_ || budget_.count() <= 0) return 0;
+    return std::chrono::duration<double>(Clock::now() - start_) / budget_;
 }
 
 }  // namespace mlt

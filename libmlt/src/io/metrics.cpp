@@ -92,18 +92,23 @@ ImageDiff CompareImages(const Image& a, const Image& b) {
 }
 
 std::optional<ErrorEstimate> EstimateError(const Image& img) {
-    if (!img.HasVariance() || img.pixels.empty()) return std::nullopt;
-    MLT_CHECK(img.variance.size() == img.pixels.size());
+    return EstimateError(img.pixels, img.variance);
+}
+
+std::optional<ErrorEstimate> EstimateError(const std::vector<RGB>& pixels,
+                                           const std::vector<RGB>& variance) {
+    if (variance.empty() || pixels.empty()) return std::nullopt;
+    MLT_CHECK(variance.size() == pixels.size());
     double sumVar = 0, sumRel = 0, sum = 0;
-    for (size_t i = 0; i < img.pixels.size(); ++i) {
+    for (size_t i = 0; i < pixels.size(); ++i) {
         for (int c = 0; c < 3; ++c) {
-            const double v = img.variance[i][c], x = img.pixels[i][c];
+            const double v = variance[i][c], x = pixels[i][c];
             sumVar += v;
             sumRel += v / (x * x + kRelMseEpsilon);
             sum += x;
         }
     }
-    const double n = 3.0 * double(img.pixels.size());
+    const double n = 3.0 * double(pixels.size());
     return ErrorEstimate{std::sqrt(sumVar / n) / (sum / n), sumRel / n};
 }
 

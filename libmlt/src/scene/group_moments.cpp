@@ -18,9 +18,9 @@ void GroupMoments::Add(double r, double g, double b, double w) {
     }
 }
 
-RGB GroupMoments::VarianceOfMean() const {
+RGB GroupMoments::VarianceOfMean(double total) const {
     MLT_CHECK(groups >= 2);
-    const double d = double(groups - 1) * weight;
+    const double d = double(groups - 1) * total;
     return RGB(float(std::max(0.0, m2[0] / d)), float(std::max(0.0, m2[1] / d)),
                float(std::max(0.0, m2[2] / d)));
 }

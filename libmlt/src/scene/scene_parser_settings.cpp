@@ -106,13 +106,16 @@ RenderDesc ParseRender(const Value& value) {
     r.loc = value.Loc();
     r.marcher.loc = {value.File(), value.ChildPath("marcher")};
     r.integrator =
-        o.Choice("integrator", r.integrator, {"pt", "bdpt", "mlt"}, "integrator");
+        o.Choice("integrator", r.integrator, {"pt", "bdpt", "mlt", "auto"}, "integrator");
     if (std::optional<Value> seed = o.Find("seed")) r.seed = seed->UInt64();
     r.spp = o.Int("spp", r.spp, Range::AtLeast(1));
     r.mutationsPerPixel =
         o.Number("mutations_per_pixel", r.mutationsPerPixel, Range::Open(0, 1e9));
     r.maxDepth = o.Int("max_depth", r.maxDepth, Range::AtLeast(0));
     r.timeLimit = o.Number("time_limit", r.timeLimit, Range::AtLeast(0));
+    r.targetError = o.Number("target_error", r.targetError, Range::Closed(0, 1e9));
+    r.sppGiven = o.Find("spp").has_value();
+    r.mutationsGiven = o.Find("mutations_per_pixel").has_value();
     r.threads = o.Int("threads", r.threads, Range::Closed(0, kMaxThreads));
     r.bootstrapSamples =
         o.Int("bootstrap_samples", r.bootstrapSamples, Range::AtLeast(1));

@@ -13,4 +13,15 @@ double SidakLevel(double alpha, int m);
 double NormalTwoSidedP(double z);
 double NormalTwoSidedCritical(double alpha);
 
+/// The regularized incomplete beta function I_x(a, b), a, b > 0, x in [0, 1].
+double RegularizedBeta(double a, double b, double x);
+
+/// P(F <= f) for F with (d1, d2) degrees of freedom, d1, d2 > 0.
+double FCdf(double f, double d1, double d2);
+
+/// The two-sided p-value of the ratio r = s1 / s2 of two independent variance
+/// estimates of one variance, with d degrees of freedom each: 2 min(P(F <= r),
+/// P(F >= r)) for F with (d, d), at most 1.
+double EqualVarianceP(double r, double d);
+
 }  // namespace mlt

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mlt/core/image.h"
+#include "mlt/integrators/error_figure.h"
 #include "mlt/parallel/parallel.h"
 #include "mlt/scene/scene.h"
 
@@ -17,13 +18,27 @@ namespace mlt {
 
 /// How a render is steered from outside: cancellation (Ctrl-C), a time limit, and
 /// progress reports. A cancelled or timed-out render still returns a valid image of
-/// the work done.
+/// the work done. (The scene's render.target_error is the other stop condition.)
 struct RenderControl {
     const std::atomic<bool>* cancel = nullptr;  ///< render stops soon after it turns true
     double timeLimit = 0;                       ///< seconds, 0 = none
+    /// No cap on samples or mutations: the render runs until the time limit, the target
+    /// error or cancel (the pilots of `auto`). Needs one of the first two.
+    bool uncapped = false;
     /// Called with the fraction of the work done, from any thread (must be thread-safe).
     std::function<void(double)> progress;
+    /// Called with the error figure of the image so far after each whole-image round
+    /// (a pass of pt or bdpt, a round of mlt's chains), from one thread at a time.
+    std::function<void(const ErrorFigure&)> error;
 };
+
+/// Why a render ended.
+enum class StopReason { Done, TargetError, TimeLimit, Cancelled };
+const char* ToString(StopReason r);
+
+/// Whether a render of `rd` has no sample (`mlt`: mutation) cap: asked for by
+/// `control`, or a target error with no render.spp (mutations_per_pixel) given.
+bool Uncapped(const RenderDesc& rd, const RenderControl& control, bool mlt);
 
 /// What a render did, for the log and the EXR metadata.
 struct RenderStats {
@@ -33,6 +48,8 @@ struct RenderStats {
     double seconds = 0;
     bool interrupted = false;  ///< stopped by the time limit or cancellation
     double sppDone = 0;        ///< mean samples per pixel actually taken
+    StopReason stoppedBy = StopReason::Done;
+    ErrorFigure error;  ///< of the image returned (error_figure.h)
 };
 
 /// The image carries its variance layer when the integrator could estimate it (two or

@@ -46,6 +46,14 @@ struct PixelLoopOptions {
     int tilesPerBatch = 0;
     /// Samples per pixel; 0 = the scene's `spp`.
     int spp = 0;
+    /// No cap: passes of 16 samples until the Stop or the target error (not with
+    /// `stratify`, whose cells need the count).
+    bool uncapped = false;
+    /// Stop after the first whole pass (from 8 samples on) whose error figure is
+    /// reliable and at most this; 0 = none.
+    double targetError = 0;
+    /// Called with the error figure after each whole pass from 8 samples on, when set.
+    std::function<void(const ErrorFigure&)> figure;
     /// The seed of the sample streams; empty = the scene's `seed`.
     std::optional<uint64_t> seed;
     /// Sample s of a pixel in its own cell of a ceil(sqrt(spp))^2 grid over the pixel
@@ -61,9 +69,14 @@ struct PixelLoopOptions {
     /// every pixel is an estimate.
     bool completeFirstPass = false;
     /// Called with the fraction of the samples taken after each whole row of a tile,
-    /// from any thread.
+    /// from any thread; uncapped, with the larger of the time limit's fraction used
+    /// and (target / figure)^2 after each pass.
     std::function<void(double)> progress;
 };
+
+/// The options of an integrator's own image (pt, bdpt): the scene's samples and
+/// target error, `control`'s progress, error reports and cap.
+PixelLoopOptions ImageOptions(const Scene& scene, const RenderControl& control);
 
 /// One camera sample through the raster point `p` (in the pixel the loop is at), whose
 /// random numbers come from `rng` (the loop has drawn p from its first two).
@@ -75,7 +88,8 @@ using PixelSampleFn = std::function<RGB(Vec2 p, Rng& rng, SampleCounters& counte
 /// independent groups of samples (sample_groups.h; none when a pixel has fewer than
 /// two samples), its method in the metadata "error/method". With stratified samples the
 /// groups are not independent and the layer overestimates the variance: it is about that
-/// of as many unstratified samples.
+/// of as many unstratified samples. The stats' error figure is that of the image (from
+/// 8 samples a pixel on, reliable or not: error_figure.h).
 RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop,
                           const PixelSampleFn& fn, const PixelLoopOptions& options = {});
 

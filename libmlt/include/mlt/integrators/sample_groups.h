@@ -35,6 +35,7 @@
 
 #include "mlt/core/spectrum.h"
 #include "mlt/core/vec.h"
+#include "mlt/integrators/error_figure.h"
 #include "mlt/scene/film.h"
 
 namespace mlt {
@@ -64,7 +65,9 @@ public:
     void SetProbes(size_t pixel, double r, double g, double b);
     /// The variance of every pixel of `film`'s image (whose sample counts say how many
     /// samples, 0 .. n - 1, each pixel took); empty when a pixel has fewer than two.
-    std::vector<RGB> Variance(const Film& film) const;
+    /// A `half` of the groups (error_figure.h) gives its own estimate of the same, from
+    /// the groups alone (no probes); empty unless there are 8 groups with samples.
+    std::vector<RGB> Variance(const Film& film, GroupHalf half = GroupHalf::All) const;
 
 private:
     /// The samples of group g among samples 0 .. n - 1.
@@ -74,7 +77,8 @@ private:
     /// The variance of a complete stratified pixel from its probes, or of any pixel
     /// with n samples from its groups (pixel i of the image, `taken`: per group).
     RGB ProbeVariance(size_t i) const;
-    RGB GroupVariance(size_t i, uint64_t n, const std::vector<uint64_t>& taken) const;
+    RGB GroupVariance(size_t i, uint64_t n, const std::vector<uint64_t>& taken,
+                      GroupHalf half) const;
 
     int width_, height_, groups_, cells_;
     std::vector<float> sums_;      ///< pixel-major: per pixel, per group, r g b

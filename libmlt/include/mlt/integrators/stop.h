@@ -32,6 +32,11 @@ public:
     bool operator()() const;
     /// Whether operator() has returned true.
     bool Stopped() const { return stopped_.load(std::memory_order_relaxed); }
+    /// Why it stopped: Cancelled or TimeLimit (a phase's own share counts as the time
+    /// limit); Done while it has not.
+    StopReason Reason() const;
+    /// The fraction of the time limit used so far; 0 without one.
+    double TimeFraction() const;
 
 private:
     const Stop* parent_ = nullptr;
@@ -41,6 +46,7 @@ private:
     bool hasDeadline_ = false;
     Clock::time_point deadline_{};
     mutable std::atomic<bool> stopped_{false};
+    mutable std::atomic<bool> cancelled_{false};
 };
 
 }  // namespace mlt

@@ -59,6 +59,9 @@ struct ErrorEstimate {
 /// Empty when the image has no variance plane or no pixels; non-finite values
 /// propagate.
 std::optional<ErrorEstimate> EstimateError(const Image& img);
+/// The same of `pixels` with their `variance` (of one size).
+std::optional<ErrorEstimate> EstimateError(const std::vector<RGB>& pixels,
+                                           const std::vector<RGB>& variance);
 
 /// `channel` value of BlockMeans that selects Rec.709 luminance instead of R, G or B.
 constexpr int kLuminanceChannel = -1;

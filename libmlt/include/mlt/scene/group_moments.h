@@ -25,7 +25,10 @@ struct GroupMoments {
     /// Adds group estimate x (r, g, b) of weight w; w <= 0 is ignored.
     void Add(double r, double g, double b, double w);
     /// The estimated variance of the weighted mean, per channel; needs groups >= 2.
-    RGB VarianceOfMean() const;
+    RGB VarianceOfMean() const { return VarianceOfMean(weight); }
+    /// The same for a mean of total weight `total` of groups like these (m2 / ((G - 1)
+    /// total)): a half of the groups' estimate of the variance of all of them.
+    RGB VarianceOfMean(double total) const;
 };
 
 }  // namespace mlt

@@ -60,6 +60,12 @@ struct RenderDesc {
     double mutationsPerPixel = 500;
     int maxDepth = 64;
     double timeLimit = 0;  ///< seconds; 0 = none
+    /// Stop once the estimated relative RMSE is at most this (and reliable), at a
+    /// whole-image round; 0 = none.
+    double targetError = 0;
+    /// Whether spp, mutations_per_pixel were given (by the file or a flag): without,
+    /// a target error has no sample cap.
+    bool sppGiven = false, mutationsGiven = false;
     int threads = 0;       ///< 0 = all hardware threads
     double maxMemoryMB =
         0;  ///< refuse renders estimated to need more; 0 = what is available

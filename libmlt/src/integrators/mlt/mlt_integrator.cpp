@@ -5,6 +5,8 @@
 #include <condition_variable>
 #include <cstdio>
 #include <exception>
+#include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <string>
@@ -60,6 +62,13 @@ struct ChainJob {
     const Stop& stop;
     std::atomic<uint64_t>* done;
     const RenderControl* control;
+    bool uncapped;  // chains run until the stop or the target error
+    /// Called after each whole round has been added (under RunChains' lock); true
+    /// ends the render there (the target error is reached).
+    std::function<bool()> roundEnd;
+    std::atomic<bool> reached{false};  // roundEnd said so: nothing more is added
+
+    bool Stopping() const { return stop() || reached.load(std::memory_order_relaxed); }
 };
 
 /// Mutations per chain per round: every chain advances by this much before any goes
@@ -70,6 +79,7 @@ constexpr uint64_t kRoundMutations = 4096;
 
 /// Chain c's mutations in all.
 uint64_t Share(const ChainJob& job, int c) {
+    if (job.uncapped) return std::numeric_limits<uint64_t>::max() / 2;
     return job.total / uint64_t(job.chains) +
            (uint64_t(c) < job.total % uint64_t(job.chains) ? 1 : 0);
 }
@@ -102,8 +112,9 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
     for (uint64_t i = slot->done; i < end; ++i) {
         if (i % 256 == 0 && i > slot->done) {
             uint64_t d = job.done->fetch_add(256) + 256;
-            if (job.control->progress) job.control->progress(double(d) / job.total);
-            if (job.stop()) break;
+            if (job.control->progress && !job.uncapped)
+                job.control->progress(double(d) / job.total);
+            if (job.Stopping()) break;
         }
         slot->chain->Step(out.splats.get());
         ++slot->done;
@@ -124,11 +135,14 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
 /// splats, 128 KB), so that a slow segment seldom stalls the others.
 /// Each task's splats also go to its chain's group (chain_groups.h), which does not
 /// change the film.
-void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* groups,
+/// After each whole round, job.roundEnd may end the render: the later tasks are then
+/// not added, so the image holds whole rounds.
+void RunChains(ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* groups,
                ChainStats* stats) {
     std::vector<ChainSlot> slots(size_t(job.chains));
     const int64_t rounds =
-        int64_t((Share(job, 0) + kRoundMutations - 1) / kRoundMutations);
+        job.uncapped ? std::numeric_limits<int64_t>::max() / (2 * job.chains)
+                     : int64_t((Share(job, 0) + kRoundMutations - 1) / kRoundMutations);
     const int64_t tasks = rounds * job.chains;
     const int64_t window = std::min<int64_t>(8 * pool.Threads(), job.chains);
     std::mutex mutex;
@@ -141,7 +155,7 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* 
             int64_t t;
             {
                 std::unique_lock<std::mutex> lock(mutex);
-                if (next >= tasks || error || job.stop()) return;
+                if (next >= tasks || error || job.Stopping()) return;
                 t = next++;
                 added.wait(lock, [&] { return error || t < merged + window; });
                 if (error) return;
@@ -158,8 +172,8 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* 
             std::lock_guard<std::mutex> lock(mutex);
             try {
                 finished.emplace(t, std::move(o));
-                for (auto it = finished.find(merged); it != finished.end();
-                     it = finished.find(merged)) {
+                for (auto it = finished.find(merged);
+                     it != finished.end() && !job.reached; it = finished.find(merged)) {
                     if (it->second.splats) {
                         it->second.splats->AddTo(total);
                         groups->Add(int(merged % job.chains), *it->second.splats,
@@ -168,6 +182,8 @@ void RunChains(const ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* 
                     stats->Add(it->second.stats);
                     finished.erase(it);
                     ++merged;
+                    if (merged % job.chains == 0 && job.roundEnd && job.roundEnd())
+                        job.reached = true;
                 }
             } catch (...) {  // out of memory: stop every worker (waiters see `error`)
                 if (!error) error = std::current_exception();
@@ -230,6 +246,108 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
     }
 }
 
+/// The mean over pixels and channels of `img` (0 when empty).
+double ChannelMean(const Image& img) {
+    double sum = 0;
+    for (const RGB& c : img.pixels) sum += double(c.r) + c.g + c.b;
+    return img.pixels.empty() ? 0 : sum / (3.0 * double(img.pixels.size()));
+}
+
+/// The relative RMSE that `img`'s variance adds to an image of mean `mean`.
+double ShareOfError(const Image& img, double mean) {
+    if (!img.HasVariance() || !(mean > 0)) return 0;
+    double sum = 0;
+    for (const RGB& v : img.variance) sum += double(v.r) + v.g + v.b;
+    return std::sqrt(sum / (3.0 * double(img.variance.size()))) / mean;
+}
+
+/// The largest stratified sample count of the direct and emission images under a
+/// target error (64 x 64 strata).
+constexpr int kMaxRefinedSpp = 4096;
+
+/// Under a target error E, the direct image (and the emission image) get more samples
+/// until each adds at most E / 2 to the relative RMSE of the image (of mean about the
+/// images' means plus b): otherwise the chains could never reach E. Each re-render
+/// takes the square number of samples that the 1/n law predicts (at least 4 times, at
+/// most 16 times as many), up to kMaxRefinedSpp; it ends early at half the time limit.
+void RefineForTarget(const MltContext& ctx, const Bootstrap& bs, ThreadPool& pool,
+                     const Stop& stop, RenderResult* direct, MediumEmission* emission) {
+    const Scene& scene = ctx.scene;
+    const RenderDesc& rd = scene.Render();
+    const double goal = rd.targetError / 2;
+    const double mean = ChannelMean(direct->image) + ChannelMean(emission->image) + bs.b;
+    const Stop phase = stop.Phase(0.5);
+    auto next = [&](int spp, double share) {
+        const double want = std::clamp(spp * Sqr(share / goal), 4.0 * spp, 16.0 * spp);
+        const int side =
+            int(std::ceil(std::sqrt(std::min(want, double(kMaxRefinedSpp)))));
+        return side * side;
+    };
+    for (int spp = DirectSpp(scene); spp < kMaxRefinedSpp && !phase();) {
+        const double share = ShareOfError(direct->image, mean);
+        if (share <= goal) break;
+        spp = next(spp, share);
+        *direct = RenderDirect(ctx, rd.seed, spp, pool, phase);
+    }
+    for (int spp = MediumEmissionSpp(scene);
+         spp > 0 && spp < kMaxRefinedSpp && !phase();) {
+        const double share = ShareOfError(emission->image, mean);
+        if (share <= goal) break;
+        spp = next(spp, share);
+        *emission = RenderMediumEmission(scene, rd.seed, spp, pool, phase);
+    }
+}
+
+/// What the image is made of: the chains' film and groups, and the images rendered
+/// before them.
+struct Parts {
+    const Film& film;
+    const ChainGroups& groups;
+    const Bootstrap& bs;
+    const RenderResult& direct;
+    const MediumEmission& emission;
+    bool chainsHadWork;  // b > 0 and mutations asked for: else the chains' image is 0
+};
+
+/// The image after `mutations` mutations, with its variance layer and error figure
+/// (the halves test on the chain replicas, given b).
+std::pair<Image, ErrorFigure> Compose(const Parts& p, uint64_t mutations) {
+    const double pixels = double(p.film.Width()) * p.film.Height();
+    const double scale = mutations ? pixels * p.bs.b / double(mutations) : 0.0;
+    Image image = p.film.Resolve(scale);
+    std::vector<RGB> variance = p.chainsHadWork
+                                    ? p.groups.Variance(image, p.bs.b, p.bs.bVariance)
+                                    : std::vector<RGB>(image.pixels.size());
+    std::vector<RGB> halfA, halfB;
+    if (p.chainsHadWork) {
+        halfA = p.groups.ReplicaVariance(p.bs.b, GroupHalf::Even);
+        halfB = p.groups.ReplicaVariance(p.bs.b, GroupHalf::Odd);
+    }
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        image.pixels[i] += p.direct.image.pixels[i];
+    for (size_t i = 0; i < p.emission.image.pixels.size(); ++i)
+        image.pixels[i] += p.emission.image.pixels[i];
+    image.variance = AddVariances(std::move(variance), p.direct.image, p.emission.image);
+    ErrorFigure f = AssessError(image.pixels, image.variance, halfA, halfB);
+    // Without chains there is nothing random left to disagree on but the direct image.
+    if (!p.chainsHadWork) f.reliable = f.valid && std::isfinite(f.relRmse);
+    return {std::move(image), f};
+}
+
+/// The round check of RunChains: the figure reported, the progress (uncapped), and
+/// whether the target error is reached.
+bool RoundEnd(const Parts& p, const ChainStats& st, const Stop& stop,
+              const RenderControl& control, double target, bool uncapped) {
+    const ErrorFigure f = Compose(p, st.mutations).second;
+    if (control.error) control.error(f);
+    if (control.progress && uncapped) {
+        double done = stop.TimeFraction();
+        if (target > 0 && f.relRmse > 0) done = std::max(done, Sqr(target / f.relRmse));
+        control.progress(std::min(done, 1.0));
+    }
+    return target > 0 && f.reliable && f.relRmse <= target;
+}
+
 }  // namespace
 
 RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
@@ -239,6 +357,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     const Camera& camera = scene.GetCamera();
     const double pixels = double(camera.Width()) * camera.Height();
     const Stop stop(control, start);
+    const bool uncapped = Uncapped(rd, control, true);
 
     CellMedia media(scene.Media(), rd.marcher.step);
     MltContext ctx{scene, media, MakeSettings(scene)};
@@ -261,33 +380,36 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
 
     Bootstrap bs =
         RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop.Phase(1.0 / 3));
-    const uint64_t total = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
-    const int chains = ChainCount(rd, std::max<uint64_t>(1, total));
+    if (rd.targetError > 0) RefineForTarget(ctx, bs, pool, stop, &direct, &emission);
+    // The chain count comes from the mutations asked for (or the default) also when
+    // uncapped, so that it does not depend on how the render stops.
+    const uint64_t nominal = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
+    const uint64_t total = uncapped ? std::numeric_limits<uint64_t>::max() : nominal;
+    const int chains = ChainCount(rd, std::max<uint64_t>(1, nominal));
     Film film(camera.Width(), camera.Height());
     ChainGroups groups(camera.Width(), camera.Height(), chains);
     ChainStats st;
+    const bool chainsHadWork = bs.b > 0 && total > 0;
+    const Parts parts{film, groups, bs, direct, emission, chainsHadWork};
+    bool reached = false;
     const auto chainStart = Clock::now();
     if (bs.b > 0 && !bs.pool.empty() && total > 0) {
         MutationSet mutations(rd.mutationWeights);
         std::atomic<uint64_t> done{0};
-        ChainJob job{ctx, mutations, bs, rd.seed, total, chains, stop, &done, &control};
+        std::function<bool()> roundEnd;
+        if (rd.targetError > 0 || control.error)
+            roundEnd = [&] {
+                return RoundEnd(parts, st, stop, control, rd.targetError, uncapped);
+            };
+        ChainJob job{ctx,  mutations, bs,       rd.seed,  total,   chains,
+                     stop, &done,     &control, uncapped, roundEnd};
         RunChains(job, pool, &film, &groups, &st);
+        reached = job.reached;
     }
     const double chainSeconds =
         std::chrono::duration<double>(Clock::now() - chainStart).count();
-    const double scale = st.mutations ? pixels * bs.b / double(st.mutations) : 0.0;
-    result.image = film.Resolve(scale);
-    // Without indirect light (b = 0) or mutations the chains' image is exactly 0.
-    const bool chainsHadWork = bs.b > 0 && total > 0;
-    std::vector<RGB> variance = chainsHadWork
-                                    ? groups.Variance(result.image, bs.b, bs.bVariance)
-                                    : std::vector<RGB>(result.image.pixels.size());
-    for (size_t i = 0; i < result.image.pixels.size(); ++i)
-        result.image.pixels[i] += direct.image.pixels[i];
-    for (size_t i = 0; i < emission.image.pixels.size(); ++i)
-        result.image.pixels[i] += emission.image.pixels[i];
-    result.image.variance =
-        AddVariances(std::move(variance), direct.image, emission.image);
+    auto [image, figure] = Compose(parts, st.mutations);
+    result.image = std::move(image);
     result.image.metadata["error/method"] =
         ErrorMethod(result.image.HasVariance(), chainsHadWork ? groups.Groups() : 0,
                     !emission.image.pixels.empty());
@@ -299,9 +421,14 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     rs.sppDone = double(st.mutations) / pixels;
     rs.rays = direct.stats.rays + bs.rays + st.rays + emission.rays;
     rs.badSamples = direct.stats.badSamples + st.bad + bs.bad + emission.bad;
+    rs.error = figure;
     // A phase cut short by its share of the time limit counts as interrupted too.
-    rs.interrupted = stop.Stopped() || direct.stats.interrupted || emission.interrupted ||
-                     bs.samples < bootstrapSamples;
+    rs.interrupted = !reached && (stop.Stopped() || direct.stats.interrupted ||
+                                  emission.interrupted || bs.samples < bootstrapSamples);
+    rs.stoppedBy = reached                                  ? StopReason::TargetError
+                   : !rs.interrupted                        ? StopReason::Done
+                   : stop.Reason() == StopReason::Cancelled ? StopReason::Cancelled
+                                                            : StopReason::TimeLimit;
     rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "mlt/core/image.h"
+#include "mlt/integrators/error_figure.h"
 #include "mlt/integrators/mlt/splat_buffer.h"
 
 namespace mlt {
@@ -30,6 +31,10 @@ public:
     /// The variance of each pixel of the chains' image `chains` (pixels * b / M * film),
     /// given b, plus bVariance / b^2 * chains^2; empty when fewer than two groups ran.
     std::vector<RGB> Variance(const Image& chains, double b, double bVariance) const;
+    /// Var(C | b) of each pixel from the groups of `half` (error_figure.h): all of
+    /// them, or one half's estimate of the same; empty when fewer than two of them ran
+    /// (or, for a half, there are fewer than 8 groups).
+    std::vector<RGB> ReplicaVariance(double b, GroupHalf half) const;
 
 private:
     int groups_;

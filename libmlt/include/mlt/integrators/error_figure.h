@@ -1,0 +1,52 @@
+#pragma once
+/// The error figure a render takes of itself while it runs (docs/accuracy.md): the
+/// estimated relative RMSE of its image (what EstimateError reads from the variance
+/// layer) and whether that estimate can be trusted. `--target-error` stops on it,
+/// `--integrator auto` compares integrators by it, the progress line shows it.
+///
+/// Trust. The variance layer comes from G = 8 independent groups of samples (or chain
+/// replicas). Split them into two halves of 4: each half estimates the same variance
+/// from its own samples. Where the estimator's tails are light, the two halves'
+/// image sums S_A, S_B of per-pixel variance agree within an F(nu, nu) law, with nu =
+/// 3 (Sum u)^2 / Sum u^2 (3 degrees of freedom per pixel from 4 groups; u a pixel's
+/// variance summed over channels, Satterthwaite's effective count). Rare samples far
+/// above the rest (a caustic, the singularity near a point light) land in one half
+/// and make the two disagree beyond it: the figure is then unreliable, and neither
+/// stopping rule trusts it. What no sample has seen yet, no test can see: an image whose
+/// tail is still unsampled looks reliable (docs/accuracy.md).
+
+#include <string>
+#include <vector>
+
+#include "mlt/core/spectrum.h"
+
+namespace mlt {
+
+/// The level of the halves test, per figure taken.
+constexpr double kHalvesAlpha = 1e-3;
+
+struct ErrorFigure {
+    bool valid = false;     ///< there was a variance layer to read
+    double relRmse = 0;     ///< sqrt(mean(variance)) / mean(image), as EstimateError
+    double relMse = 0;      ///< mean(variance / (image^2 + kRelMseEpsilon))
+    bool reliable = false;  ///< valid, finite, and the halves agree (p >= kHalvesAlpha)
+    double halvesP = 0;     ///< the halves test's p-value; 0 without halves
+    /// "yes", or why not: "no estimate", "fewer than 8 groups", "the halves disagree
+    /// (p = ...)"; for the metadata "error/reliable".
+    std::string Reliability() const;
+};
+
+/// The figure of `pixels` with its `variance`; `halfA`, `halfB` the two halves'
+/// estimates of a part of that variance (empty when there are none: unreliable).
+ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& variance,
+                        const std::vector<RGB>& halfA, const std::vector<RGB>& halfB);
+
+/// Which groups make a variance estimate: all, or one half (even or odd groups).
+enum class GroupHalf { All, Even, Odd };
+
+/// Whether group g belongs to `half`.
+inline bool InHalf(GroupHalf half, int g) {
+    return half == GroupHalf::All || (g % 2 == 0) == (half == GroupHalf::Even);
+}
+
+}  // namespace mlt
