@@ -9,6 +9,9 @@
 // 2. Thread scaling: mutations per second of mlt at 1 and 2 threads, and their ratio.
 // 3. Many lights (paper fig. 8): rooms-10x10 / fog-room render time at equal mutations
 //    per pixel (the paper reports 27 / 24 minutes, +13%).
+// 5. Time to target: the time pt, bdpt, mlt and auto need to reach --target-error
+//    0.05 on each scene (at most 4 x the equal-time budget), with the actual error.
+// Section 1 also runs `auto` and prints its RMSE over the best fixed integrator's.
 // 4. Memory: the resident set after the scene is built and the peak during an mlt
 //    render of door-slit at two sizes; the difference less the films and images the
 //    integrator must hold is what the chains, the pool and the workers cost.
@@ -128,7 +131,8 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
         ref.push_back({"/render/marcher", R"({"method": "delta"})"});
         ref.push_back({"/render/spp", "1000000"});
         mlt::Image reference = Reference(name, ref, refSeconds);
-        for (const char* in : {"pt", "bdpt", "mlt"}) {
+        std::map<std::string, double> rmse;
+        for (const char* in : {"pt", "bdpt", "mlt", "auto"}) {
             std::vector<mlt::SceneOverride> oi = o;
             oi.push_back({"/render/spp", "1000000"});
             oi.push_back({"/render/mutations_per_pixel", "1000000"});
@@ -139,9 +143,18 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
                 {"/render/bootstrap_samples", std::to_string(2 * width * height)});
             Run r = Render(name, in, oi, seconds, 0);
             mlt::ImageDiff d = mlt::CompareImages(r.image, reference);
-            std::printf("%-15s %-5s %11.5f %11.5f %12.1f %10llu\n", name.c_str(), in,
+            rmse[in] = d.rmse;
+            std::printf("%-15s %-5s %11.5f %11.5f %12.1f %10llu", name.c_str(), in,
                         d.rmse, d.relMse, r.stats.sppDone,
                         (unsigned long long)r.stats.badSamples);
+            if (std::string(in) == "auto") {
+                const double best = std::min({rmse["pt"], rmse["bdpt"], rmse["mlt"]});
+                const double worst = std::max({rmse["pt"], rmse["bdpt"], rmse["mlt"]});
+                std::printf("  chose %s: %.2f x the best%s",
+                            r.image.metadata["auto/choice"].c_str(), d.rmse / best,
+                            d.rmse >= worst ? ", the worst" : "");
+            }
+            std::printf("\n");
             if (std::string(in) == "mlt")
                 std::printf(
                     "%-15s       acceptance: bidirectional %s, sensor %s, light %s, "
@@ -154,6 +167,48 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
                     Meta(r.image, "mutations_per_second").c_str());
         }
         std::fflush(stdout);
+    }
+}
+
+/// 5. The time each integrator needs to reach a target error of 0.05 on each scene
+/// (no sample cap, at most `cap` seconds), and the actual relative RMSE against the
+/// reference of section 1.
+void TimeToTarget(const std::vector<std::string>& scenes, double refSeconds, int width,
+                  double cap) {
+    std::printf("\n== Time to --target-error 0.05 (at most %.0f s), %d pixels wide ==\n",
+                cap, width);
+    std::printf("%-15s %-5s %9s %12s %10s %10s  %s\n", "scene", "int.", "seconds",
+                "samples/px", "figure", "actual", "stopped by");
+    for (const std::string& name : scenes) {
+        const int height = HeightFor(name, width);
+        std::vector<mlt::SceneOverride> o = Size(width, height);
+        std::vector<mlt::SceneOverride> ref = o;
+        ref.push_back({"/render/marcher", R"({"method": "delta"})"});
+        ref.push_back({"/render/spp", "1000000"});
+        const mlt::Image reference = Reference(name, ref, refSeconds);
+        for (const char* in : {"pt", "bdpt", "mlt", "auto"}) {
+            std::vector<mlt::SceneOverride> oi = o;
+            oi.push_back({"/render/target_error", "0.05"});
+            oi.push_back({"/render/integrator", "\"" + std::string(in) + "\""});
+            mlt::SceneDesc desc = mlt::ParseSceneFile(ScenePath(name), oi);
+            desc.render.sppGiven = desc.render.mutationsGiven = false;
+            std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
+            mlt::ThreadPool pool(0);
+            mlt::RenderControl control;
+            control.timeLimit = cap;
+            const auto start = Clock::now();
+            mlt::RenderResult r =
+                mlt::MakeIntegrator(in, "", "")->Render(*scene, pool, control);
+            const double t = std::chrono::duration<double>(Clock::now() - start).count();
+            const mlt::ImageDiff d = mlt::CompareImages(r.image, reference);
+            std::printf("%-15s %-5s %9.2f %12.1f %10.4f %10.4f  %s%s\n", name.c_str(), in,
+                        t, r.stats.sppDone, r.stats.error.relRmse, d.relRmse,
+                        mlt::ToString(r.stats.stoppedBy),
+                        r.image.metadata.count("auto/choice")
+                            ? (" (chose " + r.image.metadata["auto/choice"] + ")").c_str()
+                            : "");
+            std::fflush(stdout);
+        }
     }
 }
 
@@ -264,6 +319,8 @@ int main(int argc, char** argv) {
             EqualTime(scenes, seconds, refSeconds, width);
         if (sections.find('2') != std::string::npos) ThreadScaling(width);
         if (sections.find('3') != std::string::npos) ManyLights(width);
+        if (sections.find('5') != std::string::npos)
+            TimeToTarget(scenes, refSeconds, width, 4 * seconds);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "mlt_bench: %s\n", e.what());
         return 1;

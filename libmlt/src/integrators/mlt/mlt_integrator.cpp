@@ -229,6 +229,7 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
         return std::string(buf);
     };
     m["mlt/b"] = num(bs.b);
+    m["mlt/b_rel_stderr"] = num(bs.b > 0 ? std::sqrt(bs.bVariance) / bs.b : 0.0);
     m["mlt/bootstrap_samples"] = std::to_string(bs.samples);
     m["mlt/pool_samples"] = std::to_string(bs.pool.size());
     m["mlt/chains"] = std::to_string(chains);
