@@ -153,6 +153,9 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
                 std::printf("  chose %s: %.2f x the best%s",
                             r.image.metadata["auto/choice"].c_str(), d.rmse / best,
                             d.rmse >= worst ? ", the worst" : "");
+                for (const char* p : {"pt", "bdpt", "mlt"})
+                    std::printf("\n%-15s       pilot %-4s %s", "", p,
+                                r.image.metadata[std::string("auto/pilot/") + p].c_str());
             }
             std::printf("\n");
             if (std::string(in) == "mlt")

@@ -1,4 +1,5 @@
-// Every shipped scene renders (small, few samples) with no NaN, Inf or bad sample.
+// Every shipped scene renders (small, few samples) with no NaN, Inf or bad sample, with
+// each integrator, and with `auto` under a target error and a time limit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,9 +26,11 @@ class ShippedScene : public testing::TestWithParam<SceneCase> {};
 TEST_P(ShippedScene, RendersFinite) {
     const std::string name = GetParam().name, integrator = GetParam().integrator;
     std::string dir = test::TempDir("scene-" + name + "-" + integrator);
-    std::string budget = integrator == "mlt"
-                             ? " --mutations-per-pixel 2 --bootstrap-samples 2000"
-                             : " --spp 2";
+    std::string budget =
+        integrator == "mlt" ? " --mutations-per-pixel 2 --bootstrap-samples 2000"
+        : integrator == "auto"
+            ? " --target-error 0.2 --time-limit 1.5 --bootstrap-samples 2000"
+            : " --spp 2";
     test::CommandResult r = test::RunCommand(
         std::string(MLT_RENDER_EXE) + " " + test::SourcePath("scenes/" + name + ".json") +
         " --integrator " + integrator + " --width 48 --height 40" + budget + " -q -o " +
@@ -46,7 +49,7 @@ std::vector<SceneCase> SceneCases() {
         if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
     std::sort(names.begin(), names.end());
     std::vector<SceneCase> cases;
-    for (const char* integrator : {"pt", "bdpt", "mlt"})
+    for (const char* integrator : {"pt", "bdpt", "mlt", "auto"})
         for (const std::string& n : names) cases.push_back({n, integrator});
     return cases;
 }

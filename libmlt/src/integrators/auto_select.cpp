@@ -17,10 +17,15 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// The pilot's share of a time limit, and its length without one (per integrator).
-constexpr double kPilotShare = 0.075;
+constexpr double kPilotShare = 0.1;
 constexpr double kPilotSecondsEach = 0.5;
 constexpr const char* kCandidates[] = {"pt", "bdpt", "mlt"};
 constexpr int kCandidateCount = 3;
+/// pt's and bdpt's pilots take at least this many samples a pixel, whatever the time,
+/// so that their figures have halves to test (error_figure.h).
+constexpr int kPilotMinSpp = 8;
+/// ... unless that takes more than this many times the pilot's share.
+constexpr double kPilotMaxStretch = 3;
 
 /// A pilot's figure and how its time split: `startup` before the error starts to fall
 /// as 1/time (mlt's direct image and bootstrap; 0 for pt and bdpt), `work` after.
@@ -39,9 +44,12 @@ struct Pilot {
     double startupFull = 0;
 
     /// relRmse^2 x work: about constant as the render runs; infinite without a finite
-    /// figure.
+    /// figure. A figure whose halves disagree counts as understating its MSE by the
+    /// larger half's share (error_figure.h: 1 to 2).
     double Cost() const {
-        const double c = Sqr(figure.relRmse) * work;
+        const double spread = figure.reliable ? 1 : figure.halvesSpread;
+        const double c = Sqr(figure.relRmse) * spread * work;
+        if (!(work > 0)) return std::numeric_limits<double>::infinity();  // no chains
         return figure.valid && std::isfinite(c) ? c
                                                 : std::numeric_limits<double>::infinity();
     }
@@ -113,6 +121,8 @@ Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
     pilot.cancel = control.cancel;
     pilot.timeLimit = seconds;
     pilot.uncapped = true;
+    pilot.minSpp = kPilotMinSpp;
+    pilot.minSppTimeLimit = kPilotMaxStretch * seconds;
     const RenderResult r = MakeIntegrator(name, "", "")->Render(scene, pool, pilot);
     Pilot p;
     p.name = name;
@@ -132,18 +142,21 @@ Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
     return p;
 }
 
-/// The pilot with the lowest predicted error at `budget` among the reliable ones, else
-/// among all.
+/// The pilot with the lowest predicted error at `budget` among those with a figure
+/// that do not miss light, else among all with a figure; bdpt when none has one.
 const Pilot& Winner(const Pilot (&pilots)[kCandidateCount], double budget) {
     const Pilot* best = nullptr;
-    for (bool needReliable : {true, false}) {
+    for (bool strict : {true, false}) {
         for (const Pilot& p : pilots) {
-            if (needReliable && (!p.figure.reliable || p.missesLightOf)) continue;
+            if (!p.figure.valid || !(p.figure.relRmse > 0) ||
+                !std::isfinite(p.Predicted(budget)))
+                continue;
+            if (strict && p.missesLightOf) continue;
             if (!best || p.Predicted(budget) < best->Predicted(budget)) best = &p;
         }
-        if (best) break;
+        if (best) return *best;
     }
-    return *best;
+    return pilots[1];  // bdpt: every strategy, no start-up
 }
 
 }  // namespace

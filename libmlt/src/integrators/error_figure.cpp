@@ -1,5 +1,6 @@
 #include "mlt/integrators/error_figure.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -10,8 +11,9 @@
 namespace mlt {
 namespace {
 
-/// The halves test (error_figure.h): the p-value of S_A / S_B under F(nu, nu).
-double HalvesP(const std::vector<RGB>& a, const std::vector<RGB>& b) {
+/// The halves test (error_figure.h): the p-value of S_A / S_B under F(nu, nu), and
+/// max(S_A, S_B) / mean(S_A, S_B) in `spread`.
+double HalvesP(const std::vector<RGB>& a, const std::vector<RGB>& b, double* spread) {
     MLT_CHECK(a.size() == b.size());
     double sa = 0, sb = 0, su = 0, su2 = 0;
     for (size_t i = 0; i < a.size(); ++i) {
@@ -23,6 +25,7 @@ double HalvesP(const std::vector<RGB>& a, const std::vector<RGB>& b) {
         su += u;
         su2 += u * u;
     }
+    *spread = sa + sb > 0 ? 2 * std::max(sa, sb) / (sa + sb) : 1;
     if (!(su > 0)) return sa == sb ? 1 : 0;  // both zero: no noise to disagree on
     // u^2 overstates sigma^4 by (k + 1) / k for the mean of two halves of k = 3
     // degrees of freedom each (E[u^2] = sigma^4 (1 + 1 / k)).
@@ -51,7 +54,8 @@ ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& 
     f.valid = true;
     f.relRmse = e.relRmse;
     f.relMse = e.relMse;
-    if (!halfA.empty() && !halfB.empty()) f.halvesP = HalvesP(halfA, halfB);
+    if (!halfA.empty() && !halfB.empty())
+        f.halvesP = HalvesP(halfA, halfB, &f.halvesSpread);
     f.reliable = std::isfinite(f.relRmse) && f.halvesP >= kHalvesAlpha;
     return f;
 }

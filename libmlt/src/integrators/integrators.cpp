@@ -6,10 +6,14 @@ namespace mlt {
 
 const char* ToString(StopReason r) {
     switch (r) {
-        case StopReason::Done: return "done";
-        case StopReason::TargetError: return "target error";
-        case StopReason::TimeLimit: return "time limit";
-        case StopReason::Cancelled: return "cancelled";
+        case StopReason::Done:
+            return "done";
+        case StopReason::TargetError:
+            return "target error";
+        case StopReason::TimeLimit:
+            return "time limit";
+        case StopReason::Cancelled:
+            return "cancelled";
     }
     return "?";
 }

@@ -168,11 +168,11 @@ void RenderPixel(const Loop& loop, int x, int y, int s0, int s1,
 }
 
 /// Samples [s0, s1) of every pixel of tile t, row by row, until `stop` (when it may).
-void RenderTile(Loop& loop, const Tile& t, int s0, int s1, bool mayStop,
+void RenderTile(Loop& loop, const Tile& t, int s0, int s1, const Stop* stop,
                 SampleCounters& counters) {
-    for (int y = t.y0; y < t.y1 && !(mayStop && loop.stop.Stopped()); ++y) {
+    for (int y = t.y0; y < t.y1 && !(stop && stop->Stopped()); ++y) {
         int x = t.x0;
-        for (; x < t.x1 && !(mayStop && loop.stop()); ++x)
+        for (; x < t.x1 && !(stop && (*stop)()); ++x)
             RenderPixel(loop, x, y, s0, s1, counters);
         // The row's pixel samples counted at once (one atomic add per row, not per
         // pixel); progress after each whole row.
@@ -199,17 +199,17 @@ void AddCounters(SampleCounters&& from, SampleCounters* to) {
 /// One pass, samples [s0, s1) of every pixel, in batches of tiles; splats go to the
 /// film in tile order after each batch, whatever thread made them.
 void RenderPass(Loop& loop, ThreadPool& pool, const std::vector<Tile>& tiles, int s0,
-                int s1, bool mayStop, std::vector<SampleCounters>* tileCounters) {
+                int s1, const Stop* stop, std::vector<SampleCounters>* tileCounters) {
     const int64_t n = int64_t(tiles.size());
     const int64_t batch = loop.options.tilesPerBatch > 0 ? loop.options.tilesPerBatch : n;
-    for (int64_t b0 = 0; b0 < n && !(mayStop && loop.stop.Stopped()); b0 += batch) {
+    for (int64_t b0 = 0; b0 < n && !(stop && stop->Stopped()); b0 += batch) {
         const int64_t b1 = std::min(n, b0 + batch);
         pool.ParallelFor(b1 - b0, [&](int64_t bi) {
             // Counted in the task and added to the tile's at the end: the integrator
             // bumps `rays` on every ray, and neighbouring tiles' counters share a
             // cache line, which two threads would otherwise pass back and forth.
             SampleCounters counters;
-            RenderTile(loop, tiles[size_t(b0 + bi)], s0, s1, mayStop, counters);
+            RenderTile(loop, tiles[size_t(b0 + bi)], s0, s1, stop, counters);
             AddCounters(std::move(counters), &(*tileCounters)[size_t(b0 + bi)]);
         });
         for (int64_t ti = b0; ti < b1; ++ti) {
@@ -269,6 +269,8 @@ PixelLoopOptions ImageOptions(const Scene& scene, const RenderControl& control) 
     o.targetError = scene.Render().targetError;
     o.progress = control.progress;
     o.figure = control.error;
+    o.minSpp = control.minSpp;
+    o.minSppTimeLimit = control.minSppTimeLimit;
     return o;
 }
 
@@ -283,11 +285,16 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     std::vector<Tile> tiles = MakeTiles(width, height);
     std::vector<SampleCounters> tileCounters(tiles.size());
     bool reached = false;
-    for (int k = 0, s0 = 0; s0 < spp && !reached && !stop.Stopped(); ++k) {
+    // Passes below minSpp stop only by `early` (if any), the later ones by `stop`.
+    const Stop early = stop.WithLimit(options.minSppTimeLimit);
+    const Stop* earlyStop = options.minSppTimeLimit > 0 ? &early : nullptr;
+    for (int k = 0, s0 = 0; s0 < spp && !reached; ++k) {
+        const Stop* passStop = s0 >= options.minSpp ? &stop : earlyStop;
+        if (passStop && (*passStop)()) break;
         const int s1 = spp - s0 > PassSize(k) ? s0 + PassSize(k) : spp;
-        const bool mayStop = !(k == 0 && options.completeFirstPass);
-        RenderPass(loop, pool, tiles, s0, s1, mayStop, &tileCounters);
-        if (!stop.Stopped()) reached = TargetReached(loop, groups, s1);
+        RenderPass(loop, pool, tiles, s0, s1, passStop, &tileCounters);
+        if (passStop && passStop->Stopped()) break;
+        reached = TargetReached(loop, groups, s1);
         s0 = s1;
     }
 

@@ -31,6 +31,13 @@ Stop Stop::Phase(double fraction) const {
     return phase;
 }
 
+Stop Stop::WithLimit(double seconds) const {
+    RenderControl control;
+    control.cancel = cancel_;
+    control.timeLimit = seconds;
+    return Stop(control, start_);
+}
+
 bool Stop::operator()() const {
     if (stopped_.load(std::memory_order_relaxed)) return true;
     const bool parentStopped = parent_ && (*parent_)();

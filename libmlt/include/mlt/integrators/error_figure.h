@@ -31,6 +31,9 @@ struct ErrorFigure {
     double relMse = 0;      ///< mean(variance / (image^2 + kRelMseEpsilon))
     bool reliable = false;  ///< valid, finite, and the halves agree (p >= kHalvesAlpha)
     double halvesP = 0;     ///< the halves test's p-value; 0 without halves
+    /// The larger half's variance sum over the mean of the two (1 to 2; 1 without
+    /// halves): what a figure whose halves disagree may understate its MSE by, at least.
+    double halvesSpread = 1;
     /// "yes", or why not: "no estimate", "fewer than 8 groups", "the halves disagree
     /// (p = ...)"; for the metadata "error/reliable".
     std::string Reliability() const;

@@ -25,6 +25,12 @@ struct RenderControl {
     /// No cap on samples or mutations: the render runs until the time limit, the target
     /// error or cancel (the pilots of `auto`). Needs one of the first two.
     bool uncapped = false;
+    /// pt and bdpt: the time limit does not stop the render before every pixel has
+    /// this many samples (whole passes), so that it has an error figure (`auto`'s
+    /// pilots: 8, for the halves of the groups), unless `minSppTimeLimit` seconds
+    /// (0 = none) have passed; cancel stops it in any case.
+    int minSpp = 0;
+    double minSppTimeLimit = 0;
     /// Called with the fraction of the work done, from any thread (must be thread-safe).
     std::function<void(double)> progress;
     /// Called with the error figure of the image so far after each whole-image round

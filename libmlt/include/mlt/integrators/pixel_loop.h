@@ -65,9 +65,12 @@ struct PixelLoopOptions {
     /// variance many times over; complete pixels whose samples differ take it from probes
     /// of their cells instead (sample_groups.h).
     bool probeCells = false;
-    /// The first pass (one sample per pixel) runs whole whatever the Stop, so that
-    /// every pixel is an estimate.
-    bool completeFirstPass = false;
+    /// The passes up to this many samples a pixel run whole whatever the Stop: 1 so
+    /// that every pixel is an estimate, 2 so that it has a variance too...
+    int minSpp = 0;
+    /// ... unless (when > 0) this many seconds have passed since the Stop's start, or it
+    /// is cancelled.
+    double minSppTimeLimit = 0;
     /// Called with the fraction of the samples taken after each whole row of a tile,
     /// from any thread; uncapped, with the larger of the time limit's fraction used
     /// and (target / figure)^2 after each pass.

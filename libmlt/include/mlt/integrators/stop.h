@@ -27,6 +27,10 @@ public:
     /// limit, the same as this one. Refers to this one, which must outlive it.
     Stop Phase(double fraction) const;
 
+    /// A condition with the same start and cancel flag but a time limit of `seconds`
+    /// (0 = none) instead, longer or shorter; independent of this one.
+    Stop WithLimit(double seconds) const;
+
     /// Whether to stop now. Thread-safe; without cancel flag or time limit, one atomic
     /// load; the clock is read only under a time limit.
     bool operator()() const;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <numeric>
 
 #include "mlt/core/error.h"
 #include "mlt/integrators/mlt/walk.h"
@@ -15,14 +16,29 @@ namespace {
 
 constexpr uint64_t kBootstrapTag = 0x6d6c742d626f6f74ULL;  // "mlt-boot"
 
-/// Sample i's raster point: uniform in pixel i mod (width * height), so that the pixels
-/// share the samples evenly (stratification); over a whole number of rounds the points
-/// are uniform over the image, the density the camera's DirectionPdf assumes.
-Vec2 StratifiedRaster(const Sampler& s, uint64_t sample) {
+/// A step through the n pixels of a round that visits each once (coprime to n) and
+/// jumps about 0.618 n between consecutive samples, so that any prefix of a round is
+/// spread evenly over the image.
+uint64_t PixelStride(uint64_t n) {
+    if (n <= 2) return 1;
+    uint64_t stride = std::max<uint64_t>(1, uint64_t(std::llround(0.618 * double(n))));
+    while (std::gcd(stride, n) != 1) ++stride;
+    return stride % n;
+}
+
+/// Sample i's raster point: uniform in pixel (offset + (i mod n) * stride) mod n of the
+/// n = width * height pixels, so that the pixels share the samples evenly
+/// (stratification); over a whole number of rounds the points are uniform over the
+/// image, the density the camera's DirectionPdf assumes. The offset comes from the
+/// seed: a bootstrap cut short within its first round (a short time limit) then
+/// still samples pixels spread over the image, each sample's pixel uniform over
+/// the seeds, not the top rows only.
+Vec2 StratifiedRaster(const Sampler& s, uint64_t seed, uint64_t sample) {
     if (!s.ctx.settings.stratifyBootstrap) return SampleRaster(s);
     const Camera& camera = s.ctx.scene.GetCamera();
     const uint64_t pixels = uint64_t(camera.Width()) * uint64_t(camera.Height());
-    const uint64_t p = sample % pixels;
+    const uint64_t offset = HashSeed(seed, kBootstrapTag, pixels) % pixels;
+    const uint64_t p = (offset + (sample % pixels) * PixelStride(pixels)) % pixels;
     Vec2 u = s.rng.Uniform2();
     return Vec2(float(p % uint64_t(camera.Width())) + u.x,
                 float(p / uint64_t(camera.Width())) + u.y);
@@ -30,10 +46,10 @@ Vec2 StratifiedRaster(const Sampler& s, uint64_t sample) {
 
 /// The camera and light subpaths of a sample: bdpt's (path/subpath.h), in the cell
 /// model.
-void TraceSample(const Sampler& s, uint64_t sample, std::vector<Vertex>* light,
-                 std::vector<Vertex>* camera) {
+void TraceSample(const Sampler& s, uint64_t seed, uint64_t sample,
+                 std::vector<Vertex>* light, std::vector<Vertex>* camera) {
     const int maxVertices = s.ctx.settings.maxVertices;
-    CameraSubpath(Walker(s), StratifiedRaster(s, sample), maxVertices, camera);
+    CameraSubpath(Walker(s), StratifiedRaster(s, seed, sample), maxVertices, camera);
     LightSubpath(Walker(s), maxVertices - 1, light);
 }
 
@@ -81,7 +97,7 @@ std::vector<StrategyResult> BootstrapSample(const MltContext& ctx, uint64_t seed
     Rng rng(HashSeed(seed, kBootstrapTag, sample));
     Sampler sm{ctx, rng, *rays};
     thread_local std::vector<Vertex> light, camera;
-    TraceSample(sm, sample, &light, &camera);
+    TraceSample(sm, seed, sample, &light, &camera);
     std::vector<StrategyResult> out;
     ForEachStrategy(sm, light, camera, [&](int s, int t, int inf, const Contribution& c) {
         out.push_back(StrategyResult{s, t, inf, c.L, c.weight});
@@ -96,7 +112,7 @@ std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
     Rng rng(HashSeed(seed, kBootstrapTag, sample));
     Sampler sm{ctx, rng, *rays};
     std::vector<Vertex> light, camera;
-    TraceSample(sm, sample, &light, &camera);
+    TraceSample(sm, seed, sample, &light, &camera);
     std::optional<MltPath> x;
     const int inf = s == 0 ? infiniteLight : -1;
     ForEachStrategy(sm, light, camera,

@@ -42,7 +42,7 @@ RenderResult RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadP
     options.seed = HashSeed(seed, kDirectTag);
     options.stratify = true;
     options.probeCells = true;  // a function of the raster point alone
-    options.completeFirstPass = true;
+    options.minSpp = 2;         // every pixel an estimate with a variance
     return RenderPixels(
         ctx.scene, pool, stop,
         [&](Vec2 p, Rng&, SampleCounters& counters) {

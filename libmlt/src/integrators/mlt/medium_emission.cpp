@@ -50,7 +50,7 @@ MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
     options.spp = spp;
     options.seed = HashSeed(seed, kEmissionTag);
     options.stratify = true;
-    options.completeFirstPass = true;
+    options.minSpp = 2;  // every pixel an estimate with a variance
     RenderResult r = RenderPixels(
         scene, pool, stop,
         [&](Vec2 p, Rng& rng, SampleCounters& counters) {
