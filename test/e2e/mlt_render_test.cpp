@@ -105,8 +105,8 @@ TEST(MltRender, CancelledBeforeTheStartReturnsAtOnceWithAValidImage) {
     EXPECT_TRUE(r.stats.interrupted);
     EXPECT_LT(r.stats.seconds, 2.0);
     EXPECT_EQ(r.stats.samples, 0u);  // no chain ran
-    // The direct image's first pass, one sample per pixel, always completes.
-    EXPECT_EQ(r.image.metadata.at("mlt/direct_spp"), "1");
+    // The direct image's first two passes, two samples per pixel, always complete.
+    EXPECT_EQ(r.image.metadata.at("mlt/direct_spp"), "2");
     ExpectValidImage(r.image);
 }
 

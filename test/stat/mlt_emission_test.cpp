@@ -179,26 +179,27 @@ TEST(MltEmission, SameImageForOneAndTwoThreads) {
     EXPECT_EQ(one.stats.rays, two.stats.rays);
 }
 
-TEST(MltEmission, StoppedAfterTheFirstPassIsUnbiased) {
+TEST(MltEmission, StoppedAfterTheFirstTwoPassesIsUnbiased) {
     const std::string file = WriteFire(test::TempDir("mlt-emission-stop"));
     RenderSetup s;
     s.width = s.height = 48;
     SceneDesc desc = ParseSceneString(SceneJson(file, s), "test.json", ".");
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
     ThreadPool pool(0);
-    // Stopped at once: one sample per pixel (the first pass always completes).
+    // Stopped at once: two samples per pixel (the first two passes always complete, so
+    // that the image has a variance layer).
     const std::atomic<bool> cancel{true};
     RenderControl control;
     control.cancel = &cancel;
     MediumEmission once =
         RenderMediumEmission(*scene, test::Seed(5), 64, pool, Stop(control));
     EXPECT_TRUE(once.interrupted);
-    EXPECT_EQ(once.samples, uint64_t(48 * 48));
-    // One sample a pixel: no variance layer, and the pixel loop's word for it alone.
-    EXPECT_FALSE(once.image.HasVariance());
+    EXPECT_EQ(once.samples, uint64_t(2 * 48 * 48));
+    // Two samples a pixel: a variance layer from two groups, the pixel loop's word for
+    // it alone in the metadata.
+    EXPECT_TRUE(once.image.HasVariance());
     EXPECT_EQ(once.image.metadata.size(), 1u);
-    EXPECT_EQ(once.image.metadata["error/method"],
-              "none (fewer than 2 samples in a pixel)");
+    EXPECT_EQ(once.image.metadata["error/method"], "groups of samples (8)");
     MediumEmission full = RenderMediumEmission(*scene, test::Seed(6), 64, pool, Stop());
     EXPECT_FALSE(full.interrupted);
     EXPECT_EQ(full.samples, uint64_t(64 * 48 * 48));
@@ -208,13 +209,13 @@ TEST(MltEmission, StoppedAfterTheFirstPassIsUnbiased) {
     for (size_t i = 0; i < diff.pixels.size(); ++i)
         diff.pixels[i] = once.image.pixels[i] - full.image.pixels[i];
     test::PixelMean d = test::MeanOverPixels(diff);
-    std::printf("one sample per pixel minus 64: %+.5f +- %.5f (image mean %.5f)\n",
+    std::printf("two samples per pixel minus 64: %+.5f +- %.5f (image mean %.5f)\n",
                 d.mean, d.stdErr, test::MeanOverPixels(full.image).mean);
     test::Family family(1);
     EXPECT_TRUE(family.CheckNormal(d.mean / d.stdErr)) << d.mean << " +- " << d.stdErr;
     Image img;
     once.AddMetadata(&img);
-    EXPECT_EQ(img.metadata.at("mlt/medium_emission_spp"), "1");
+    EXPECT_EQ(img.metadata.at("mlt/medium_emission_spp"), "2");
 }
 
 TEST(MltEmission, NoneWithoutEmittingMedia) {

@@ -14,7 +14,8 @@
 ///    is added to the one film in task order, so an image is bit-identical for any
 ///    thread count. The film is scaled by pixels * b / (mutations done).
 /// 4. A time limit or cancellation (one Stop, integrators/stop.h) stops every phase
-///    (the direct and emission images after their first pass); under a time limit the
+///    (the direct and emission images after two samples a pixel, so that each has a
+///    variance layer); under a time limit the
 ///    direct image ends by an eighth of it, the medium emission by a quarter and the
 ///    bootstrap by a third (counted from the start), and the scale uses the mutations
 ///    done. The implementation: integrators/mlt/mlt_integrator.cpp.

@@ -47,8 +47,9 @@ struct MediumEmission {
 };
 
 /// Renders the emission of the scene's media with `spp` camera subpaths per pixel
-/// (MediumEmissionSpp; nothing when 0). The first sample of every pixel is always
-/// taken, so that every pixel is an unbiased estimate; after it `stop` ends the render
+/// (MediumEmissionSpp; nothing when 0). The first two samples of every pixel are always
+/// taken, so that every pixel is an unbiased estimate with a variance; after them `stop`
+/// ends the render
 /// between pixels, and each pixel is the mean of the samples it got (each uniform over
 /// its pixel whatever the stop).
 MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
