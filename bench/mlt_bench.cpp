@@ -10,7 +10,8 @@
 // 3. Many lights (paper fig. 8): rooms-10x10 / fog-room render time at equal mutations
 //    per pixel (the paper reports 27 / 24 minutes, +13%).
 // 5. Time to target: the time pt, bdpt, mlt and auto need to reach --target-error
-//    0.05 on each scene (at most 4 x the equal-time budget), with the actual error.
+//    0.05 on each scene (at most 4 x the equal-time budget), with the actual error
+//    (less the reference's own, from its variance layer).
 // Section 1 also runs `auto` and prints its RMSE over the best fixed integrator's.
 // 4. Memory: the resident set after the scene is built and the peak during an mlt
 //    render of door-slit at two sizes; the difference less the films and images the
@@ -23,10 +24,12 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -203,9 +206,13 @@ void TimeToTarget(const std::vector<std::string>& scenes, double refSeconds, int
             mlt::RenderResult r =
                 mlt::MakeIntegrator(in, "", "")->Render(*scene, pool, control);
             const double t = std::chrono::duration<double>(Clock::now() - start).count();
+            // The actual error less the reference's own (its variance layer).
             const mlt::ImageDiff d = mlt::CompareImages(r.image, reference);
+            const std::optional<mlt::ErrorEstimate> own = mlt::EstimateError(reference);
+            const double actual = std::sqrt(std::max(
+                0.0, d.relRmse * d.relRmse - (own ? own->relRmse * own->relRmse : 0.0)));
             std::printf("%-15s %-5s %9.2f %12.1f %10.4f %10.4f  %s%s\n", name.c_str(), in,
-                        t, r.stats.sppDone, r.stats.error.relRmse, d.relRmse,
+                        t, r.stats.sppDone, r.stats.error.relRmse, actual,
                         mlt::ToString(r.stats.stoppedBy),
                         r.image.metadata.count("auto/choice")
                             ? (" (chose " + r.image.metadata["auto/choice"] + ")").c_str()
