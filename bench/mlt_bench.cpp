@@ -119,6 +119,14 @@ mlt::Image Reference(const std::string& name, const std::vector<mlt::SceneOverri
     return std::move(r.image);
 }
 
+/// The reference of sections 1 and 5: bdpt with delta tracking at the size `size`.
+mlt::Image DeltaReference(const std::string& name, std::vector<mlt::SceneOverride> size,
+                          double seconds) {
+    size.push_back({"/render/marcher", R"({"method": "delta"})"});
+    size.push_back({"/render/spp", "1000000"});
+    return Reference(name, size, seconds);
+}
+
 void EqualTime(const std::vector<std::string>& scenes, double seconds, double refSeconds,
                int width) {
     std::printf(
@@ -129,11 +137,8 @@ void EqualTime(const std::vector<std::string>& scenes, double seconds, double re
                 "samples/px", "bad");
     for (const std::string& name : scenes) {
         const int height = HeightFor(name, width);
-        std::vector<mlt::SceneOverride> o = Size(width, height);
-        std::vector<mlt::SceneOverride> ref = o;
-        ref.push_back({"/render/marcher", R"({"method": "delta"})"});
-        ref.push_back({"/render/spp", "1000000"});
-        mlt::Image reference = Reference(name, ref, refSeconds);
+        const std::vector<mlt::SceneOverride> o = Size(width, height);
+        const mlt::Image reference = DeltaReference(name, o, refSeconds);
         std::map<std::string, double> rmse;
         for (const char* in : {"pt", "bdpt", "mlt", "auto"}) {
             std::vector<mlt::SceneOverride> oi = o;
@@ -186,12 +191,8 @@ void TimeToTarget(const std::vector<std::string>& scenes, double refSeconds, int
     std::printf("%-15s %-5s %9s %12s %10s %10s  %s\n", "scene", "int.", "seconds",
                 "samples/px", "figure", "actual", "stopped by");
     for (const std::string& name : scenes) {
-        const int height = HeightFor(name, width);
-        std::vector<mlt::SceneOverride> o = Size(width, height);
-        std::vector<mlt::SceneOverride> ref = o;
-        ref.push_back({"/render/marcher", R"({"method": "delta"})"});
-        ref.push_back({"/render/spp", "1000000"});
-        const mlt::Image reference = Reference(name, ref, refSeconds);
+        const std::vector<mlt::SceneOverride> o = Size(width, HeightFor(name, width));
+        const mlt::Image reference = DeltaReference(name, o, refSeconds);
         for (const char* in : {"pt", "bdpt", "mlt", "auto"}) {
             std::vector<mlt::SceneOverride> oi = o;
             oi.push_back({"/render/target_error", "0.05"});

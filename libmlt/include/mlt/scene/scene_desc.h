@@ -66,7 +66,7 @@ struct RenderDesc {
     /// Whether spp, mutations_per_pixel were given (by the file or a flag): without,
     /// a target error has no sample cap.
     bool sppGiven = false, mutationsGiven = false;
-    int threads = 0;       ///< 0 = all hardware threads
+    int threads = 0;  ///< 0 = all hardware threads
     double maxMemoryMB =
         0;  ///< refuse renders estimated to need more; 0 = what is available
     int bootstrapSamples =
