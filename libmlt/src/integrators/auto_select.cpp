@@ -47,9 +47,10 @@ struct Pilot {
     /// figure. A figure whose halves disagree counts as understating its MSE by the
     /// larger half's share (error_figure.h: 1 to 2).
     double Cost() const {
+        // No work after the start-up (mlt: no chain ran) predicts nothing.
+        if (!(work > 0)) return std::numeric_limits<double>::infinity();
         const double spread = figure.reliable ? 1 : figure.halvesSpread;
         const double c = Sqr(figure.relRmse) * spread * work;
-        if (!(work > 0)) return std::numeric_limits<double>::infinity();  // no chains
         return figure.valid && std::isfinite(c) ? c
                                                 : std::numeric_limits<double>::infinity();
     }
