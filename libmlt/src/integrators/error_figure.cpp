@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "mlt/core/error.h"
+#include "mlt/core/math.h"
 #include "mlt/core/statistics.h"
 #include "mlt/io/metrics.h"
 
@@ -58,6 +59,12 @@ ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& 
         f.halvesP = HalvesP(halfA, halfB, &f.halvesSpread);
     f.reliable = std::isfinite(f.relRmse) && f.halvesP >= kHalvesAlpha;
     return f;
+}
+
+double TargetProgress(const ErrorFigure& f, double target, double timeFraction) {
+    double done = timeFraction;
+    if (target > 0 && f.relRmse > 0) done = std::max(done, Sqr(target / f.relRmse));
+    return std::min(done, 1.0);
 }
 
 }  // namespace mlt

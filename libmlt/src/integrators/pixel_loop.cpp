@@ -252,13 +252,9 @@ bool TargetReached(const Loop& loop, const SampleGroups& groups, int end) {
     image.variance = groups.Variance(loop.film);
     const ErrorFigure f = Figure(image, groups, loop.film);
     if (o.figure) o.figure(f);
-    if (o.progress && o.uncapped) {
-        double done = loop.stop.TimeFraction();
-        if (o.targetError > 0 && f.relRmse > 0)
-            done = std::max(done, Sqr(o.targetError / f.relRmse));
-        o.progress(std::min(done, 1.0));
-    }
-    return o.targetError > 0 && f.reliable && f.relRmse <= o.targetError;
+    if (o.progress && o.uncapped)
+        o.progress(TargetProgress(f, o.targetError, loop.stop.TimeFraction()));
+    return MeetsTarget(f, o.targetError);
 }
 
 }  // namespace

@@ -44,6 +44,16 @@ struct ErrorFigure {
 ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& variance,
                         const std::vector<RGB>& halfA, const std::vector<RGB>& halfB);
 
+/// Whether `f` ends a render with target error `target` (> 0): reliable and at most it.
+inline bool MeetsTarget(const ErrorFigure& f, double target) {
+    return target > 0 && f.reliable && f.relRmse <= target;
+}
+
+/// The progress of an uncapped render towards target error `target` (0 = none), which
+/// has used `timeFraction` of its time limit: the larger of that and (target / figure)^2
+/// (the MSE falls as 1 / samples), at most 1.
+double TargetProgress(const ErrorFigure& f, double target, double timeFraction);
+
 /// Which groups make a variance estimate: all, or one half (even or odd groups).
 enum class GroupHalf { All, Even, Odd };
 

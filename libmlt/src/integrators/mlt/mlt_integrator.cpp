@@ -20,6 +20,7 @@
 #include "mlt/integrators/mlt/direct.h"
 #include "mlt/integrators/mlt/medium_emission.h"
 #include "mlt/integrators/stop.h"
+#include "mlt/io/metrics.h"
 
 namespace mlt {
 namespace {
@@ -249,9 +250,8 @@ void AddMetadata(const Bootstrap& bs, int chains, const ChainStats& st,
 
 /// The mean over pixels and channels of `img` (0 when empty).
 double ChannelMean(const Image& img) {
-    double sum = 0;
-    for (const RGB& c : img.pixels) sum += double(c.r) + c.g + c.b;
-    return img.pixels.empty() ? 0 : sum / (3.0 * double(img.pixels.size()));
+    const RGB m = ComputeStats(img).mean;
+    return (double(m.r) + m.g + m.b) / 3;
 }
 
 /// The relative RMSE that `img`'s variance adds to an image of mean `mean`.
@@ -341,12 +341,9 @@ bool RoundEnd(const Parts& p, const ChainStats& st, const Stop& stop,
               const RenderControl& control, double target, bool uncapped) {
     const ErrorFigure f = Compose(p, st.mutations).second;
     if (control.error) control.error(f);
-    if (control.progress && uncapped) {
-        double done = stop.TimeFraction();
-        if (target > 0 && f.relRmse > 0) done = std::max(done, Sqr(target / f.relRmse));
-        control.progress(std::min(done, 1.0));
-    }
-    return target > 0 && f.reliable && f.relRmse <= target;
+    if (control.progress && uncapped)
+        control.progress(TargetProgress(f, target, stop.TimeFraction()));
+    return MeetsTarget(f, target);
 }
 
 }  // namespace
