@@ -176,7 +176,9 @@ std::vector<mlt::SceneOverride> Overrides(const Options& o) {
 
 /// "error/rel_rmse" and "error/rel_mse": the image's own estimate of its error, from
 /// its variance layer (docs/accuracy.md; none without the layer: "error/method", set
-/// by the integrator, says why), "error/reliable" whether it can be trusted.
+/// by the integrator, says why), "error/reliable" whether it can be trusted,
+/// "error/rel_rmse_bound90" its 90% upper bound (what --target-error stops on) from
+/// "error/dof", its effective degrees of freedom.
 void AddErrorMetadata(const mlt::RenderStats& st, double target, mlt::Image& img) {
     img.metadata["error/reliable"] = st.error.Reliability();
     if (target > 0) img.metadata["error/target"] = std::to_string(target);
@@ -187,6 +189,10 @@ void AddErrorMetadata(const mlt::RenderStats& st, double target, mlt::Image& img
     img.metadata["error/rel_rmse"] = buf;
     std::snprintf(buf, sizeof buf, "%.6g", st.error.relMse);
     img.metadata["error/rel_mse"] = buf;
+    std::snprintf(buf, sizeof buf, "%.6g", st.error.relRmseBound);
+    img.metadata["error/rel_rmse_bound90"] = buf;
+    std::snprintf(buf, sizeof buf, "%.4g", st.error.dof);
+    img.metadata["error/dof"] = buf;
 }
 
 /// ", est. rel. RMSE 0.042" for the stats line ("(unreliable)" after it when it is),

@@ -1,11 +1,13 @@
 // A render's own error figure (EstimateError: the estimated relative RMSE from its
 // variance layer, docs/accuracy.md) against its actual relative RMSE, on small versions
 // of cornell (64 x 64: glass, mirror, a small light seen directly, so heavy-tailed
-// pixels) and fog-room (48 x 36), max_depth 6, for pt, bdpt and mlt: the median over
-// the runs (different seeds) of estimate / actual must lie within [0.75, 1.33] for pt
-// and bdpt and within [0.5, 2] for mlt (issue 12).
+// pixels), fog-room (48 x 36), cloud-box (32 x 32: a dense cloud, HG phase, the lamp
+// seen directly) and volume-caustic (32 x 32: a point light through glass into fog),
+// max_depth 6, for pt, bdpt and mlt: the median over the runs (different seeds) of
+// estimate / actual must lie within [0.75, 1.33] for pt and bdpt and within [0.5, 2]
+// for mlt (issue 12).
 //
-// The long reference of run i is the mean of the other runs (24 or 8 times its
+// The long reference of run i is the mean of the other runs (14 to 30 times its
 // samples); its own variance, the other runs' per-pixel sample variance over their
 // number, is subtracted from the mean squared difference, so that the actual error is
 // measured without any variance layer.
@@ -18,8 +20,13 @@
 // runs (6 below, 2 above) and no mlt run. The median of n runs leaves the band only when
 // n/2 + 1 of them fall beyond one end: for bdpt on cornell, with 0.08 a run (twice the
 // rate seen), C(25, 13) 0.08^13 0.92^12 = 1e-8; fog-room's 9 runs lie within 4% of 1.
-// Far below the case's 2e-6 (two scenes at 1e-6 each). Budget: 5, 12 and 11 s for
-// pt, bdpt and mlt in Release on 2 idle cores (15, 35 and 35 s on busy ones).
+// On cloud-box and volume-caustic, 75 runs each (5 seed sets): log sd 0.18 / 0.10 (pt),
+// 0.13 / 0.06 (bdpt), 0.20 / 0.34 (mlt), mean within 0.05 of 0; beyond one end at most
+// 6 pt runs (cloud-box, below), 3 bdpt (cloud-box, above), 3 mlt (volume-caustic,
+// below). With twice those rates: C(31, 16) 0.16^16 0.84^15 = 4e-6 (pt, 31 runs),
+// C(15, 8) 0.08^8 0.92^7 = 6e-6 (bdpt, 15), C(25, 13) 0.08^13 0.92^12 = 1e-7 (mlt, 25);
+// the others lower. Every case below 2e-5 (four scenes at 5e-6 or less each). Budget:
+// 18, 20 and 28 s for pt, bdpt and mlt in Release on 2 idle cores.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,7 +48,8 @@ struct SceneSize {
     const char* name;
     int width, height;
 };
-constexpr SceneSize kCornell{"cornell", 64, 64}, kFogRoom{"fog-room", 48, 36};
+constexpr SceneSize kCornell{"cornell", 64, 64}, kFogRoom{"fog-room", 48, 36},
+    kCloudBox{"cloud-box", 32, 32}, kCaustic{"volume-caustic", 32, 32};
 
 Image Render(const SceneSize& s, const std::string& integrator, uint64_t seed,
              const std::vector<SceneOverride>& work) {
@@ -118,11 +126,15 @@ std::vector<SceneOverride> Spp(int spp) { return {{"/render/spp", std::to_string
 TEST(ErrorEstimate, PtMatchesActualError) {
     CheckScene(kCornell, 25, "pt", Spp(64), 0.75, 1.33);
     CheckScene(kFogRoom, 9, "pt", Spp(64), 0.75, 1.33);
+    CheckScene(kCloudBox, 31, "pt", Spp(64), 0.75, 1.33);
+    CheckScene(kCaustic, 15, "pt", Spp(64), 0.75, 1.33);
 }
 
 TEST(ErrorEstimate, BdptMatchesActualError) {
     CheckScene(kCornell, 25, "bdpt", Spp(32), 0.75, 1.33);
     CheckScene(kFogRoom, 9, "bdpt", Spp(32), 0.75, 1.33);
+    CheckScene(kCloudBox, 15, "bdpt", Spp(16), 0.75, 1.33);
+    CheckScene(kCaustic, 15, "bdpt", Spp(32), 0.75, 1.33);
 }
 
 std::vector<SceneOverride> Mlt(const SceneSize& s) {
@@ -136,6 +148,8 @@ std::vector<SceneOverride> Mlt(const SceneSize& s) {
 TEST(ErrorEstimate, MltMatchesActualError) {
     CheckScene(kCornell, 15, "mlt", Mlt(kCornell), 0.5, 2);
     CheckScene(kFogRoom, 9, "mlt", Mlt(kFogRoom), 0.5, 2);
+    CheckScene(kCloudBox, 15, "mlt", Mlt(kCloudBox), 0.5, 2);
+    CheckScene(kCaustic, 25, "mlt", Mlt(kCaustic), 0.5, 2);
 }
 
 }  // namespace

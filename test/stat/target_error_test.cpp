@@ -15,11 +15,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "mlt/io/metrics.h"
 #include "mlt/scene/scene_parser.h"
 #include "support/mlt_scenes.h"
 #include "support/paths.h"
+#include "support/stat_rule.h"
 
 namespace mlt {
 namespace {
@@ -75,13 +77,82 @@ void CheckTarget(const std::string& integrator) {
     EXPECT_EQ(r.stats.stoppedBy, StopReason::TargetError);
     EXPECT_FALSE(r.stats.interrupted);
     EXPECT_TRUE(r.stats.error.reliable);
-    EXPECT_LE(r.stats.error.relRmse, 0.05);
+    EXPECT_LE(r.stats.error.relRmseBound, 0.05);
     EXPECT_LE(actual, 0.065);
 }
 
 TEST(TargetError, PtStopsAtTheTargetAndMeetsIt) { CheckTarget("pt"); }
 TEST(TargetError, BdptStopsAtTheTargetAndMeetsIt) { CheckTarget("bdpt"); }
 TEST(TargetError, MltStopsAtTheTargetAndMeetsIt) { CheckTarget("mlt"); }
+
+/// Scene `name` of scenes/ at `size` x `size`, max_depth 6, bdpt, target 0.05, no cap.
+SceneDesc SmallUncapped(const char* name, int size, uint64_t seed) {
+    SceneDesc d =
+        ParseSceneFile(test::SourcePath(std::string("scenes/") + name + ".json"),
+                       {{"/film/width", std::to_string(size)},
+                        {"/film/height", std::to_string(size)},
+                        {"/render/max_depth", "6"},
+                        {"/render/integrator", "\"bdpt\""},
+                        {"/render/target_error", "0.05"},
+                        {"/render/seed", std::to_string(seed)}});
+    d.render.sppGiven = d.render.mutationsGiven = false;
+    return d;
+}
+
+// cloud-box of the calibration (error_estimate_test.cpp) at 24 x 24, with bdpt (pt
+// needs 2400 samples a pixel there). No reference is rendered: K renders A_k stopped by
+// the rule, with independent seeds, have E[Sum_k (A_k - mean_k A)^2] = (K - 1) var A,
+// so the root of the pixels' mean of Sum_k (A_k - mean_k A)^2 / (K - 1), over the image
+// mean, is the root mean square of their actual relative RMSEs, and must be at most
+// 0.065. At 24 x 24 a few pixels (the lamp's edge) carry much of the error.
+// False-alarm rate: over 5 seed sets (MLT_TEST_SEED=0..4) of 2 renders the root mean
+// squares lay at 0.74 to 1.20 x the target, log mean -0.10, sd 0.19; with K = 8 the sd
+// is about 0.095, and 1.3 x is 3.8 sd away: about 7e-5.
+// Left out, measured (docs/accuracy.md): cornell at 24 x 24, where the figure of one
+// render spreads by +-25% around the actual error (the light seen in the glass), so
+// that renders stopped by the rule have a mean actual error of 0.93 to 1.02 x the
+// target (8 renders against a reference of 8192 samples; 8 in this test's form) and
+// single renders up to 1.15 x: within 1.3 x, but not at a rate this suite can assert;
+// and volume-caustic, where the rule waits for the halves test to accept the caustic's
+// heavy tail, 600 to 18000 samples (4 to 64 s a pair; the pairs at 0.79 to 0.91 x).
+TEST(TargetError, BdptMeetsTheTargetOnCloudBox) {
+    const struct {
+        const char* name;
+        int renders;
+    } scenes[] = {{"cloud-box", 8}};
+    for (const auto& sc : scenes) {
+        const auto start = std::chrono::steady_clock::now();
+        std::vector<RenderResult> r;
+        for (int k = 0; k < sc.renders; ++k)
+            r.push_back(test::RenderDescription(
+                SmallUncapped(sc.name, 24, test::Seed(41 + uint64_t(k)))));
+        const double K = double(sc.renders);
+        double spread = 0, sum = 0;
+        for (size_t i = 0; i < r[0].image.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                double m = 0;
+                for (const RenderResult& x : r) m += x.image.pixels[i][c] / K;
+                for (const RenderResult& x : r) spread += Sqr(x.image.pixels[i][c] - m);
+                sum += m;
+            }
+        const double n = 3.0 * double(r[0].image.pixels.size());
+        const double actual = std::sqrt(spread / (K - 1) / n) / (sum / n);
+        std::printf("%-14s bdpt, %d renders: spp", sc.name, sc.renders);
+        for (const RenderResult& x : r) std::printf(" %.0f", x.stats.sppDone);
+        std::printf(", figures");
+        for (const RenderResult& x : r) std::printf(" %.4f", x.stats.error.relRmse);
+        std::printf(
+            "; their actual (rms) %.4f, %.2f x the target; %.1f s\n", actual,
+            actual / 0.05,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                .count());
+        for (const RenderResult& x : r) {
+            EXPECT_EQ(x.stats.stoppedBy, StopReason::TargetError) << sc.name;
+            EXPECT_LE(x.stats.error.relRmseBound, 0.05) << sc.name;
+        }
+        EXPECT_LE(actual, 0.065) << sc.name;
+    }
+}
 
 // Stopping at whole rounds from the render's own figures keeps it deterministic.
 TEST(TargetError, IsBitIdenticalForAnyThreadCount) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "mlt/core/error.h"
 #include "mlt/core/math.h"
@@ -34,6 +35,31 @@ double HalvesP(const std::vector<RGB>& a, const std::vector<RGB>& b, double* spr
     return EqualVarianceP(sa / sb, nu);
 }
 
+/// The effective degrees of freedom of a variance layer from G = 8 groups (k = 7 per
+/// pixel): nu = k (Sum sigma^2)^2 / Sum sigma^4, with Sum sigma^4 estimated by
+/// Sum u^2 / (1 + 2 / k) (E[u^2] = sigma^4 (1 + 2 / k) for u = sigma^2 chi2_k / k).
+double LayerDof(const std::vector<RGB>& variance) {
+    constexpr double k = 7;
+    double su = 0, su2 = 0;
+    for (const RGB& v : variance) {
+        const double u = double(v.r) + v.g + v.b;
+        su += u;
+        su2 += u * u;
+    }
+    return su2 > 0 ? (k + 2) * su * su / su2 : 0;
+}
+
+/// The upper bound of a relative RMSE `e` whose MSE has `dof` degrees of freedom:
+/// e * sqrt(dof / chi2_p(dof)), p = 1 - kBoundConfidence, with the Wilson-Hilferty
+/// quantile chi2_p(n) = n (1 - 2 / (9 n) + z_p sqrt(2 / (9 n)))^3.
+double UpperBound(double e, double dof) {
+    if (!(dof > 0) || !std::isfinite(e)) return e;
+    const double z = -NormalTwoSidedCritical(2 * (1 - kBoundConfidence));
+    const double c = 1 - 2 / (9 * dof) + z * std::sqrt(2 / (9 * dof));
+    if (!(c > 0)) return std::numeric_limits<double>::infinity();
+    return e * std::sqrt(1 / (c * c * c));
+}
+
 }  // namespace
 
 std::string ErrorFigure::Reliability() const {
@@ -55,6 +81,8 @@ ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& 
     f.valid = true;
     f.relRmse = e.relRmse;
     f.relMse = e.relMse;
+    f.dof = LayerDof(variance);
+    f.relRmseBound = UpperBound(f.relRmse, f.dof);
     if (!halfA.empty() && !halfB.empty())
         f.halvesP = HalvesP(halfA, halfB, &f.halvesSpread);
     f.reliable = std::isfinite(f.relRmse) && f.halvesP >= kHalvesAlpha;
@@ -63,7 +91,8 @@ ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& 
 
 double TargetProgress(const ErrorFigure& f, double target, double timeFraction) {
     double done = timeFraction;
-    if (target > 0 && f.relRmse > 0) done = std::max(done, Sqr(target / f.relRmse));
+    if (target > 0 && f.relRmseBound > 0)
+        done = std::max(done, Sqr(target / f.relRmseBound));
     return std::min(done, 1.0);
 }
 

@@ -24,11 +24,18 @@ namespace mlt {
 
 /// The level of the halves test, per figure taken.
 constexpr double kHalvesAlpha = 1e-3;
+/// The confidence of the figure's upper bound, on which --target-error stops.
+constexpr double kBoundConfidence = 0.9;
 
 struct ErrorFigure {
-    bool valid = false;     ///< there was a variance layer to read
-    double relRmse = 0;     ///< sqrt(mean(variance)) / mean(image), as EstimateError
-    double relMse = 0;      ///< mean(variance / (image^2 + kRelMseEpsilon))
+    bool valid = false;  ///< there was a variance layer to read
+    double relRmse = 0;  ///< sqrt(mean(variance)) / mean(image), as EstimateError
+    double relMse = 0;   ///< mean(variance / (image^2 + kRelMseEpsilon))
+    /// The variance layer's effective degrees of freedom (Satterthwaite: a few pixels
+    /// that carry most of the variance make it small), and the upper bound of relRmse
+    /// at kBoundConfidence from it: relRmse * sqrt(dof / chi2_{1 - confidence}(dof)).
+    double dof = 0;
+    double relRmseBound = 0;
     bool reliable = false;  ///< valid, finite, and the halves agree (p >= kHalvesAlpha)
     double halvesP = 0;     ///< the halves test's p-value; 0 without halves
     /// The larger half's variance sum over the mean of the two (1 to 2; 1 without
@@ -44,13 +51,15 @@ struct ErrorFigure {
 ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& variance,
                         const std::vector<RGB>& halfA, const std::vector<RGB>& halfB);
 
-/// Whether `f` ends a render with target error `target` (> 0): reliable and at most it.
+/// Whether `f` ends a render with target error `target` (> 0): reliable, and its upper
+/// bound at most the target (so that a figure that happens to be low on a few pixels'
+/// luck does not end the render early).
 inline bool MeetsTarget(const ErrorFigure& f, double target) {
-    return target > 0 && f.reliable && f.relRmse <= target;
+    return target > 0 && f.reliable && f.relRmseBound <= target;
 }
 
 /// The progress of an uncapped render towards target error `target` (0 = none), which
-/// has used `timeFraction` of its time limit: the larger of that and (target / figure)^2
+/// has used `timeFraction` of its time limit: the larger of that and (target / bound)^2
 /// (the MSE falls as 1 / samples), at most 1.
 double TargetProgress(const ErrorFigure& f, double target, double timeFraction);
 
