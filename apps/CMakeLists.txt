@@ -2,6 +2,9 @@ add_executable(mlt-render render/main.cpp render/interrupt.cpp render/outputs.cp
   render/progress.cpp)
 target_link_libraries(mlt-render PRIVATE mlt CLI11::CLI11)
 
+add_executable(mlt-merge merge/main.cpp)
+target_link_libraries(mlt-merge PRIVATE mlt CLI11::CLI11)
+
 add_executable(mlt-imgtool imgtool/main.cpp)
 target_link_libraries(mlt-imgtool PRIVATE mlt CLI11::CLI11)
 
@@ -14,7 +17,7 @@ foreach(tool vdbgen vdbinfo)
 endforeach()
 
 if(MLT_WERROR)
-  foreach(app mlt-render mlt-imgtool mlt-vdbgen mlt-vdbinfo)
+  foreach(app mlt-render mlt-merge mlt-imgtool mlt-vdbgen mlt-vdbinfo)
     if(TARGET ${app})
       target_compile_options(${app} PRIVATE -Werror)
     endif()

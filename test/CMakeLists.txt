@@ -23,9 +23,10 @@ foreach(label unit stat e2e)
   endif()
 endforeach()
 if(TARGET mlt_e2e_tests)
-  add_dependencies(mlt_e2e_tests mlt-render mlt-imgtool)
+  add_dependencies(mlt_e2e_tests mlt-render mlt-imgtool mlt-merge)
   target_compile_definitions(mlt_e2e_tests PRIVATE
     MLT_RENDER_EXE="$<TARGET_FILE:mlt-render>"
+    MLT_MERGE_EXE="$<TARGET_FILE:mlt-merge>"
     MLT_IMGTOOL_EXE="$<TARGET_FILE:mlt-imgtool>")
   foreach(tool vdbgen vdbinfo)
     if(TARGET mlt-${tool})

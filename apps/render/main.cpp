@@ -15,6 +15,8 @@
 #include "mlt/core/error.h"
 #include "mlt/integrators/integrators.h"
 #include "mlt/integrators/memory_estimate.h"
+#include "mlt/integrators/sample_groups.h"
+#include "mlt/integrators/shard_file.h"
 #include "mlt/io/exr.h"
 #include "mlt/io/metrics.h"
 #include "mlt/io/png.h"
@@ -86,6 +88,7 @@ struct Options {
     std::string exr, png;
     std::array<std::optional<std::string>, kSceneFlagCount> flags;
     std::vector<std::string> sets;
+    std::string shard;  ///< "I/N", empty = the whole render
     bool quiet = false, force = false;
 };
 
@@ -101,6 +104,11 @@ void AddOptions(CLI::App& app, Options& o) {
                  "Render frames even when their image exists, is complete and was made "
                  "from the same scene, settings and version");
     app.add_option("--png", o.png, "Also write an sRGB PNG preview here");
+    app.add_option(
+        "--shard", o.shard,
+        "I/N: render part I (0 to N-1) of N of the render (pt, bdpt; N at most "
+        "8) into a shard file (default <scene name>.shard-I-of-N.mlts) for "
+        "mlt-merge (docs/farm.md)");
     for (size_t i = 0; i < kSceneFlagCount; ++i)
         app.add_option(kSceneFlags[i].name, o.flags[i], kSceneFlags[i].help);
     app.add_option(
@@ -295,12 +303,18 @@ struct Job {
     std::string exr, png;
 };
 
-/// Whether `exr` is a complete image of the scene `desc` describes (same hash, not
-/// interrupted), so that a batch rerun may skip it.
-bool AlreadyRendered(const std::string& exr, const mlt::SceneDesc& desc) {
+/// Whether `exr` is a complete image (or `shard` file) of the scene `desc` describes
+/// (same hash, not interrupted), so that a batch rerun may skip it.
+bool AlreadyRendered(const std::string& exr, const mlt::SceneDesc& desc, bool shard) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(exr, ec)) return false;
     try {
+        if (shard) {
+            const mlt::ShardFile f = mlt::ReadShardFile(exr);
+            auto it = f.header.find("meta/mlt/input_hash");
+            return it != f.header.end() && it->second == desc.hash &&
+                   f.header.at("interrupted") == "false";
+        }
         const mlt::Image img = mlt::ReadExr(exr);
         auto get = [&](const char* key) {
             auto it = img.metadata.find(key);
@@ -312,6 +326,63 @@ bool AlreadyRendered(const std::string& exr, const mlt::SceneDesc& desc) {
     }
 }
 
+/// The shard of `--shard I/N`; the whole render when not given.
+mlt::Shard ParseShard(const std::string& text) {
+    mlt::Shard shard;
+    if (text.empty()) return shard;
+    int i = -1, n = 0, used = 0;
+    if (std::sscanf(text.c_str(), "%d/%d%n", &i, &n, &used) != 2 ||
+        used != int(text.size()) || n < 1 || i < 0 || i >= n)
+        throw mlt::InputError("", "--shard",
+                              "'" + text + "' is not I/N with 0 <= I < N (e.g. 0/4)");
+    shard.index = i;
+    shard.count = n;
+    return shard;
+}
+
+/// The rules a sharded render must keep (docs/farm.md), checked before any work.
+void CheckShard(const mlt::Shard& shard, const mlt::SceneDesc& desc) {
+    const mlt::RenderDesc& r = desc.render;
+    if (r.integrator != "pt" && r.integrator != "bdpt")
+        throw mlt::InputError(
+            desc.file, "--shard",
+            "shards are made by pt and bdpt (not yet by " + r.integrator + ")");
+    if (r.targetError > 0)
+        throw mlt::InputError(desc.file, "--shard",
+                              "a shard cannot stop on a target error (the error is the "
+                              "merged image's): drop render.target_error");
+    const int groups = std::min(r.spp, mlt::SampleGroups::kMaxGroups);
+    if (shard.count > groups)
+        throw mlt::InputError(
+            desc.file, "--shard",
+            "N = " + std::to_string(shard.count) + " is more than the " +
+                std::to_string(groups) +
+                " sample groups of the render (at most 8, at most spp)");
+}
+
+/// The shard file of a render: its groups, what render it belongs to, its statistics
+/// and the image metadata.
+void WriteShard(const std::string& path, const mlt::Shard& shard,
+                const mlt::SceneDesc& desc, const mlt::RenderResult& result) {
+    mlt::ShardFile f;
+    auto& h = f.header;
+    h["version"] = MLT_VERSION_STRING;
+    h["render_hash"] = desc.renderHash;
+    h["scene"] = desc.file;
+    h["integrator"] = desc.render.integrator;
+    h["seed"] = std::to_string(desc.render.seed);
+    h["shard_index"] = std::to_string(shard.index);
+    h["shard_count"] = std::to_string(shard.count);
+    h["samples"] = std::to_string(result.stats.samples);
+    h["rays"] = std::to_string(result.stats.rays);
+    h["bad_samples"] = std::to_string(result.stats.badSamples);
+    h["seconds"] = std::to_string(result.stats.seconds);
+    h["interrupted"] = result.stats.interrupted ? "true" : "false";
+    for (const auto& [key, value] : result.image.metadata) h["meta/" + key] = value;
+    f.groups = result.groups->Save();
+    mlt::WriteShardFile(path, f);
+}
+
 /// Renders one job; false when it was skipped (already rendered).
 bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& overrides,
                const Job& job) {
@@ -320,7 +391,10 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
         throw mlt::InputError(desc.file, desc.framePlaceholder,
                               "holds a frame placeholder: give the frames to render "
                               "(--frames A-B or render.frames)");
-    if (job.frame && !o.force && AlreadyRendered(job.exr, desc)) return false;
+    const mlt::Shard shard = ParseShard(o.shard);
+    if (!o.shard.empty()) CheckShard(shard, desc);
+    if (job.frame && !o.force && AlreadyRendered(job.exr, desc, !o.shard.empty()))
+        return false;
     try {
         mlt::CheckRenderMemory(desc);
     } catch (const mlt::InputError& e) {
@@ -339,6 +413,7 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     mlt::RenderControl control;
     control.cancel = &mlt::app::CancelFlag();
     control.timeLimit = desc.render.timeLimit;
+    control.shard = shard;
     control.progress = [&](double f) { progress.Update(f); };
     control.error = [&](const mlt::ErrorFigure& f) {
         progress.SetError(f.relRmse, f.reliable);
@@ -349,8 +424,12 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
 
     mlt::app::SetPhase(mlt::app::Phase::Writing);
     AddMetadata(desc, result.stats, pool.Threads(), result.image);
-    mlt::WriteExr(job.exr, result.image);
-    if (!job.png.empty()) mlt::WritePng(job.png, result.image, desc.film.exposure);
+    if (!o.shard.empty()) {
+        WriteShard(job.exr, shard, desc, result);
+    } else {
+        mlt::WriteExr(job.exr, result.image);
+        if (!job.png.empty()) mlt::WritePng(job.png, result.image, desc.film.exposure);
+    }
     const mlt::RenderStats& st = result.stats;
     std::string used = desc.render.integrator;
     if (auto it = result.image.metadata.find("auto/choice");
@@ -385,10 +464,16 @@ std::vector<Job> JobsOf(const Options& o,
                         const std::string& scene, bool batch) {
     const mlt::SceneDesc desc = mlt::ParseSceneFile(scene, overrides);
     const std::string stem = std::filesystem::path(scene).stem().string();
+    std::string ext = ".exr";
+    if (!o.shard.empty()) {
+        const mlt::Shard shard = ParseShard(o.shard);
+        ext = ".shard-" + std::to_string(shard.index) + "-of-" +
+              std::to_string(shard.count) + ".mlts";
+    }
     if (!desc.render.frames)
-        return {{scene, std::nullopt, o.exr.empty() ? stem + ".exr" : o.exr, o.png}};
+        return {{scene, std::nullopt, o.exr.empty() ? stem + ext : o.exr, o.png}};
     const std::vector<int> frames = mlt::FrameNumbers(*desc.render.frames);
-    const std::string exr = o.exr.empty() ? stem + ".{frame:04}.exr" : o.exr;
+    const std::string exr = o.exr.empty() ? stem + ".{frame:04}" + ext : o.exr;
     for (const auto& [name, flag] : {std::pair(exr, "--output"), {o.png, "--png"}})
         if ((frames.size() > 1 || batch) && !name.empty() &&
             !mlt::HasFramePlaceholder(name))

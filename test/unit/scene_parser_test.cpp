@@ -419,21 +419,21 @@ TEST(SceneParser, MinimalTestSceneIsValid) {
 namespace mlt {
 namespace {
 
-// The estimate counts 92 bytes a film pixel (film sums, image, writer copies), 108 for
-// pt's variance estimate (253 for mlt's), and for mlt the direct and emission images,
-// 12 bytes a bootstrap sample and the splat window.
+// The estimate counts 92 bytes a film pixel (film sums, image, writer copies), 180 for
+// pt's groups beyond the film they replace (325 for mlt's), and for mlt the direct and
+// emission images, 12 bytes a bootstrap sample and the splat window.
 TEST(MemoryEstimate, CountsFilmPoolAndBuffers) {
     SceneDesc d;
     d.film.width = 1000;
     d.film.height = 500;
     const uint64_t base = 64ull << 20;
-    EXPECT_EQ(EstimateRenderMemory(d).bytes, 500000ull * (92 + 108) + base);
+    EXPECT_EQ(EstimateRenderMemory(d).bytes, 500000ull * (92 + 180) + base);
     d.render.integrator = "mlt";
     d.render.loc.path = "/render";
     d.render.bootstrapSamples = 1000000;
     d.render.threads = 2;
     MemoryEstimate e = EstimateRenderMemory(d);
-    EXPECT_EQ(e.bytes, 500000ull * (92 + 253 + 68) + 12000000ull + 16 * 65536ull + base);
+    EXPECT_EQ(e.bytes, 500000ull * (92 + 325 + 68) + 12000000ull + 16 * 65536ull + base);
     d.render.bootstrapSamples = 2000000000;
     EXPECT_EQ(EstimateRenderMemory(d).largestField, "/render/bootstrap_samples");
     d.render.maxMemoryMB = 100;

@@ -18,17 +18,21 @@ constexpr uint64_t kFilmBytes = 56;           // Film: 2 x 3 doubles + a count
 constexpr uint64_t kImageBytes = 12;          // float RGB
 constexpr uint64_t kPoolBytes = 12;           // one bootstrap pool entry
 constexpr uint64_t kRoundSplatBytes = 65536;  // 4096 splats of one round, 16 bytes each
-// The variance estimate (docs/accuracy.md): 8 groups of float RGB sums (sample sums,
-// and as many splat sums for bdpt; mlt's chain groups), the direct image's probes
-// (sample_groups.h) and the variance layer of each image.
+// The variance estimate (docs/accuracy.md): the pixel loop's 8 groups of double RGB
+// sums with a count (the image is resolved from them, sample_groups.h) and as many
+// splat sums for bdpt, the direct image's probes, mlt's chain groups (float RGB) and
+// the variance layer of each image. The pixel loop's groups replace its film.
+constexpr uint64_t kPixelGroupBytes = 8 * 28, kPixelSplatBytes = 8 * 24;
 constexpr uint64_t kGroupBytes = 8 * 12;
 constexpr uint64_t kProbeBytes = 25;
 
-/// Bytes a pixel of the variance estimate of `integrator`.
+/// Bytes a pixel of the variance estimate of `integrator`, less the film it replaces.
 uint64_t VarianceBytes(const std::string& integrator) {
     if (integrator == "mlt")  // the pixel loop's groups and probes, the chain groups
-        return kGroupBytes + kProbeBytes + kGroupBytes + 3 * kImageBytes;
-    return kGroupBytes * (integrator == "bdpt" ? 2 : 1) + kImageBytes;
+        return kPixelGroupBytes - kFilmBytes + kProbeBytes + kGroupBytes +
+               3 * kImageBytes;
+    return kPixelGroupBytes - kFilmBytes + (integrator == "bdpt" ? kPixelSplatBytes : 0) +
+           kImageBytes;
 }
 
 std::string Megabytes(uint64_t bytes) {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -66,29 +67,36 @@ int ProbedCells(const PixelLoopOptions& o, int spp) {
 /// the cells an edge crosses (about sqrt(n) of n) grow with the resolution.
 int ProbePairs(int cells) { return std::max(2, cells / 4); }
 
+/// The samples a pixel of a complete render takes in `shard`'s groups.
+double OwnedSamples(const Shard& shard, const SampleGroups& g, int spp) {
+    const int groups = g.Groups();
+    double n = 0;
+    for (int k = 0; k < groups; ++k)
+        if (shard.Owns(k)) n += double(spp / groups + (k < spp % groups ? 1 : 0));
+    return n;
+}
+
 /// Everything the tasks of one render share.
 struct Loop {
     Loop(const Scene& scene, const PixelSampleFn& f, const PixelLoopOptions& o,
-         const Stop& st, Film& fm, SampleGroups& g, int samples)
+         const Stop& st, SampleGroups& g, int samples)
         : fn(f),
           options(o),
           stop(st),
-          film(fm),
           groups(g),
           seed(o.seed.value_or(scene.Render().seed)),
-          width(fm.Width()),
+          width(g.Width()),
           spp(samples),
           cellsX(CellsX(o, spp)),
           cells(cellsX * cellsX),
           stride(CellStride(cells)),
           probed(ProbedCells(o, spp) > 0),
-          totalSamples(double(fm.Width()) * fm.Height() * spp) {}
+          totalSamples(double(g.Width()) * g.Height() * OwnedSamples(o.shard, g, spp)) {}
 
     const PixelSampleFn& fn;
     const PixelLoopOptions& options;
     const Stop& stop;
-    Film& film;
-    SampleGroups& groups;  // the variance estimate
+    SampleGroups& groups;  // the image and its variance
     const uint64_t seed;
     const int width, spp;
     const int cellsX, cells, stride;  // stratification: cellsX^2 cells per pixel
@@ -151,6 +159,7 @@ void RenderPixel(const Loop& loop, int x, int y, int s0, int s1,
                  SampleCounters& counters) {
     const uint64_t pixel = uint64_t(y) * uint64_t(loop.width) + uint64_t(x);
     for (int s = s0, k = FirstCell(loop, pixel, s0); s < s1; ++s, k = NextCell(loop, k)) {
+        if (!loop.options.shard.Owns(loop.groups.GroupOf(s))) continue;
         Rng rng(HashSeed(loop.seed, pixel, uint64_t(s)));
         const Vec2 p = RasterPoint(loop, x, y, k, rng);
         RGB L = loop.fn(p, rng, counters);
@@ -158,7 +167,6 @@ void RenderPixel(const Loop& loop, int x, int y, int s0, int s1,
             ++counters.bad;
             L = RGB(0);
         }
-        loop.film.AddSample(x, y, L);
         loop.groups.AddSample(size_t(pixel), s, L);
         counters.splatGroups.resize(counters.splats.size(),
                                     uint8_t(loop.groups.GroupOf(s)));
@@ -215,7 +223,6 @@ void RenderPass(Loop& loop, ThreadPool& pool, const std::vector<Tile>& tiles, in
         for (int64_t ti = b0; ti < b1; ++ti) {
             SampleCounters& c = (*tileCounters)[size_t(ti)];
             for (size_t j = 0; j < c.splats.size(); ++j) {
-                loop.film.AddSplat(c.splats[j].p, c.splats[j].value);
                 loop.groups.AddSplat(c.splatGroups[j], c.splats[j].p, c.splats[j].value);
             }
             std::vector<Splat>().swap(c.splats);
@@ -229,18 +236,10 @@ int SamplesPerPixel(const Scene& scene, const PixelLoopOptions& o) {
     return o.uncapped ? kUncappedSpp : o.spp > 0 ? o.spp : scene.Render().spp;
 }
 
-/// The error figure of `film`'s image with its groups' variance (error_figure.h).
-ErrorFigure Figure(const Image& image, const SampleGroups& groups, const Film& film) {
-    return AssessError(image.pixels, image.variance,
-                       groups.Variance(film, GroupHalf::Even),
-                       groups.Variance(film, GroupHalf::Odd));
-}
-
-/// The image so far.
-Image Resolve(const Film& film) {
-    const uint64_t taken = film.TotalSamples();
-    return film.Resolve(taken ? double(film.Width()) * film.Height() / double(taken)
-                              : 0.0);
+/// The error figure of the groups' image (error_figure.h).
+ErrorFigure Figure(const Image& image, const SampleGroups& groups) {
+    return AssessError(image.pixels, image.variance, groups.Variance(GroupHalf::Even),
+                       groups.Variance(GroupHalf::Odd));
 }
 
 /// After a whole pass ending at sample `end`: whether the target error is reached
@@ -248,9 +247,9 @@ Image Resolve(const Film& film) {
 bool TargetReached(const Loop& loop, const SampleGroups& groups, int end) {
     const PixelLoopOptions& o = loop.options;
     if (end < SampleGroups::kMaxGroups || (!o.targetError && !o.figure)) return false;
-    Image image = Resolve(loop.film);
-    image.variance = groups.Variance(loop.film);
-    const ErrorFigure f = Figure(image, groups, loop.film);
+    Image image = groups.Resolve();
+    image.variance = groups.Variance();
+    const ErrorFigure f = Figure(image, groups);
     if (o.figure) o.figure(f);
     if (o.progress && o.uncapped)
         o.progress(TargetProgress(f, o.targetError, loop.stop.TimeFraction()));
@@ -267,6 +266,7 @@ PixelLoopOptions ImageOptions(const Scene& scene, const RenderControl& control) 
     o.figure = control.error;
     o.minSpp = control.minSpp;
     o.minSppTimeLimit = control.minSppTimeLimit;
+    o.shard = control.shard;
     return o;
 }
 
@@ -274,10 +274,13 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
                           const PixelSampleFn& fn, const PixelLoopOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const int width = scene.GetCamera().Width(), height = scene.GetCamera().Height();
-    Film film(width, height);
     const int spp = SamplesPerPixel(scene, options);
-    SampleGroups groups(width, height, spp, ProbedCells(options, spp));
-    Loop loop(scene, fn, options, stop, film, groups, spp);
+    auto groups =
+        std::make_shared<SampleGroups>(width, height, spp, ProbedCells(options, spp));
+    MLT_CHECK(options.shard.count <= groups->Groups() &&
+              (options.shard.count == 1 ||
+               (!options.probeCells && !options.uncapped && !options.targetError)));
+    Loop loop(scene, fn, options, stop, *groups, spp);
     std::vector<Tile> tiles = MakeTiles(width, height);
     std::vector<SampleCounters> tileCounters(tiles.size());
     bool reached = false;
@@ -290,14 +293,14 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
         const int s1 = spp - s0 > PassSize(k) ? s0 + PassSize(k) : spp;
         RenderPass(loop, pool, tiles, s0, s1, passStop, &tileCounters);
         if (passStop && passStop->Stopped()) break;
-        reached = TargetReached(loop, groups, s1);
+        reached = TargetReached(loop, *groups, s1);
         s0 = s1;
     }
 
     RenderResult result;
-    const uint64_t taken = film.TotalSamples();
-    result.image = Resolve(film);
-    result.image.variance = groups.Variance(film);
+    const uint64_t taken = groups->TotalSamples();
+    result.image = groups->Resolve();
+    result.image.variance = groups->Variance();
     RenderStats& st = result.stats;
     for (const SampleCounters& c : tileCounters) {
         st.rays += c.rays;
@@ -311,13 +314,14 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
                        ? (stop.Reason() == StopReason::Cancelled ? StopReason::Cancelled
                                                                  : StopReason::TimeLimit)
                        : StopReason::Done;
-    st.error = Figure(result.image, groups, film);
+    st.error = Figure(result.image, *groups);
     result.image.metadata["error/method"] =
         result.image.HasVariance()
-            ? "groups of samples (" + std::to_string(groups.Groups()) + ")"
+            ? "groups of samples (" + std::to_string(groups->Groups()) + ")"
             : "none (fewer than 2 samples in a pixel)";
     st.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.groups = std::move(groups);
     return result;
 }
 

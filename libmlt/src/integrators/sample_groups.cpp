@@ -1,17 +1,69 @@
 #include "mlt/integrators/sample_groups.h"
 
 #include <algorithm>
+#include <cstring>
 
+#include "mlt/core/error.h"
 #include "mlt/scene/group_moments.h"
 
 namespace mlt {
+namespace {
+
+constexpr char kMagic[8] = {'M', 'L', 'T', 'G', 'R', 'P', '1', '\n'};
+
+template <typename T>
+void Put(std::string* out, const T& v) {
+    out->append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+template <typename T>
+void PutArray(std::string* out, const std::vector<T>& v) {
+    Put(out, uint64_t(v.size()));
+    out->append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+/// Reads what Put and PutArray wrote, throwing on a short buffer or a size that
+/// does not fit.
+struct Reader {
+    const std::string& bytes;
+    const std::string& file;
+    size_t at = 0;
+
+    void Need(size_t n) const {
+        if (n > bytes.size() - at)
+            throw InputError(file, "", "truncated sample groups (a damaged shard file?)");
+    }
+    template <typename T>
+    T Get() {
+        Need(sizeof(T));
+        T v;
+        std::memcpy(&v, bytes.data() + at, sizeof v);
+        at += sizeof v;
+        return v;
+    }
+    /// An array of `expected` elements, or (allowEmpty) none.
+    template <typename T>
+    std::vector<T> GetArray(size_t expected, bool allowEmpty = false) {
+        const uint64_t n = Get<uint64_t>();
+        if (n != expected && !(allowEmpty && n == 0))
+            throw InputError(file, "", "sample groups of an unexpected size");
+        Need(size_t(n) * sizeof(T));
+        std::vector<T> v(static_cast<size_t>(n));
+        if (n) std::memcpy(v.data(), bytes.data() + at, size_t(n) * sizeof(T));
+        at += size_t(n) * sizeof(T);
+        return v;
+    }
+};
+
+}  // namespace
 
 SampleGroups::SampleGroups(int width, int height, int spp, int cells)
     : width_(width),
       height_(height),
       groups_(std::clamp(spp, 1, kMaxGroups)),
       cells_(cells > 1 ? cells : 0),
-      sums_(3 * size_t(width) * size_t(height) * size_t(groups_), 0.0f),
+      sums_(3 * size_t(width) * size_t(height) * size_t(groups_), 0.0),
+      counts_(size_t(width) * size_t(height) * size_t(groups_), 0),
       probes_(cells_ ? 3 * size_t(width) * size_t(height) : 0, 0.0f),
       first_(cells_ ? size_t(width) * size_t(height) : 0),
       varied_(first_.size(), 0) {}
@@ -19,9 +71,9 @@ SampleGroups::SampleGroups(int width, int height, int spp, int cells)
 void SampleGroups::AddSplat(int group, Vec2 p, const RGB& v) {
     const int x = int(p.x), y = int(p.y);
     if (!(p.x >= 0 && p.y >= 0) || x >= width_ || y >= height_) return;
-    if (splats_.empty()) splats_.assign(sums_.size(), 0.0f);
+    if (splats_.empty()) splats_.assign(sums_.size(), 0.0);
     const size_t pixel = size_t(y) * size_t(width_) + size_t(x);
-    float* s = &splats_[3 * (pixel * size_t(groups_) + size_t(group))];
+    double* s = &splats_[3 * (pixel * size_t(groups_) + size_t(group))];
     s[0] += v.r;
     s[1] += v.g;
     s[2] += v.b;
@@ -33,45 +85,151 @@ void SampleGroups::SetProbes(size_t pixel, double r, double g, double b) {
     probes_[3 * pixel + 2] = float(b);
 }
 
+uint64_t SampleGroups::Samples(size_t pixel) const {
+    uint64_t n = 0;
+    for (int g = 0; g < groups_; ++g) n += counts_[pixel * size_t(groups_) + size_t(g)];
+    return n;
+}
+
+std::vector<uint64_t> SampleGroups::Taken() const {
+    std::vector<uint64_t> taken(size_t(groups_), 0);
+    for (size_t k = 0; k < counts_.size(); ++k) taken[k % size_t(groups_)] += counts_[k];
+    return taken;
+}
+
+uint64_t SampleGroups::TotalSamples() const {
+    uint64_t n = 0;
+    for (uint32_t c : counts_) n += c;
+    return n;
+}
+
+Image SampleGroups::Resolve() const {
+    const size_t pixels = size_t(width_) * size_t(height_);
+    const uint64_t taken = TotalSamples();
+    const double scale = taken ? double(pixels) / double(taken) : 0.0;
+    Image img;
+    img.width = width_;
+    img.height = height_;
+    img.pixels.resize(pixels);
+    for (size_t i = 0; i < pixels; ++i) {
+        double sum[3] = {0, 0, 0}, splat[3] = {0, 0, 0};
+        const size_t k0 = 3 * i * size_t(groups_);
+        for (size_t k = 0; k < 3 * size_t(groups_); ++k) {
+            sum[k % 3] += sums_[k0 + k];
+            if (!splats_.empty()) splat[k % 3] += splats_[k0 + k];
+        }
+        const uint64_t n = Samples(i);
+        for (int c = 0; c < 3; ++c)
+            img.pixels[i][c] = float((n ? sum[c] / double(n) : 0.0) + scale * splat[c]);
+    }
+    return img;
+}
+
 RGB SampleGroups::ProbeVariance(size_t i) const {
     const float n = float(cells_);
     return RGB(probes_[3 * i] / n, probes_[3 * i + 1] / n, probes_[3 * i + 2] / n);
 }
 
-RGB SampleGroups::GroupVariance(size_t i, uint64_t n, const std::vector<uint64_t>& taken,
+RGB SampleGroups::GroupVariance(size_t i, const std::vector<uint64_t>& taken,
                                 GroupHalf half) const {
     const double pixels = double(width_) * double(height_);
     GroupMoments m;
+    uint64_t n = 0;
     for (int g = 0; g < groups_; ++g) {
-        const uint64_t ng = InGroup(n, g);
+        const size_t k = i * size_t(groups_) + size_t(g);
+        const uint64_t ng = counts_[k];
+        n += ng;
         if (ng == 0 || !InHalf(half, g)) continue;
-        const size_t k = 3 * (i * size_t(groups_) + size_t(g));
         const double scale = pixels / double(taken[size_t(g)]);
         double x[3];
-        for (int c = 0; c < 3; ++c)
-            x[c] = sums_[k + size_t(c)] / double(ng) +
-                   (splats_.empty() ? 0.0 : scale * splats_[k + size_t(c)]);
+        for (size_t c = 0; c < 3; ++c)
+            x[c] = sums_[3 * k + c] / double(ng) +
+                   (splats_.empty() ? 0.0 : scale * splats_[3 * k + c]);
         m.Add(x[0], x[1], x[2], double(ng));
     }
     return m.VarianceOfMean(double(n));
 }
 
-std::vector<RGB> SampleGroups::Variance(const Film& film, GroupHalf half) const {
+std::vector<RGB> SampleGroups::Variance(GroupHalf half) const {
     const size_t pixels = size_t(width_) * size_t(height_);
-    const uint64_t minSamples = half == GroupHalf::All ? 2 : uint64_t(kMaxGroups);
     if (half != GroupHalf::All && groups_ < kMaxGroups) return {};
-    std::vector<uint64_t> counts(pixels), taken(size_t(groups_), 0);
+    // All: two groups with samples in every pixel (one sample each, with samples taken
+    // in order, in one process; a shard may hold a single group); a half: all 8.
+    const int need = half == GroupHalf::All ? 2 : groups_;
     for (size_t i = 0; i < pixels; ++i) {
-        counts[i] = film.SampleCount(int(i % size_t(width_)), int(i / size_t(width_)));
-        if (counts[i] < minSamples) return {};
-        for (int g = 0; g < groups_; ++g) taken[size_t(g)] += InGroup(counts[i], g);
+        int with = 0;
+        for (int g = 0; g < groups_; ++g)
+            with += counts_[i * size_t(groups_) + size_t(g)] > 0 ? 1 : 0;
+        if (with < need) return {};
     }
+    const std::vector<uint64_t> taken = Taken();
     std::vector<RGB> v(pixels);
     for (size_t i = 0; i < pixels; ++i)
-        v[i] = half == GroupHalf::All && cells_ && counts[i] == uint64_t(cells_)
+        v[i] = half == GroupHalf::All && cells_ && Samples(i) == uint64_t(cells_)
                    ? ProbeVariance(i)
-                   : GroupVariance(i, counts[i], taken, half);
+                   : GroupVariance(i, taken, half);
     return v;
+}
+
+bool SampleGroups::HasGroup(int g) const {
+    for (size_t k = size_t(g); k < counts_.size(); k += size_t(groups_))
+        if (counts_[k]) return true;
+    return false;
+}
+
+void SampleGroups::TakeGroups(const SampleGroups& o) {
+    MLT_CHECK(o.width_ == width_ && o.height_ == height_ && o.groups_ == groups_ &&
+              o.cells_ == 0 && cells_ == 0);
+    if (splats_.empty() && !o.splats_.empty()) splats_.assign(sums_.size(), 0.0);
+    for (int g = 0; g < groups_; ++g) {
+        if (!o.HasGroup(g)) continue;
+        MLT_CHECK(!HasGroup(g));
+        for (size_t k = size_t(g); k < counts_.size(); k += size_t(groups_)) {
+            counts_[k] = o.counts_[k];
+            for (size_t c = 0; c < 3; ++c) {
+                sums_[3 * k + c] = o.sums_[3 * k + c];
+                if (!o.splats_.empty()) splats_[3 * k + c] = o.splats_[3 * k + c];
+            }
+        }
+    }
+}
+
+std::string SampleGroups::Save() const {
+    std::string out(kMagic, sizeof kMagic);
+    for (int v : {width_, height_, groups_, cells_}) Put(&out, int32_t(v));
+    PutArray(&out, sums_);
+    PutArray(&out, counts_);
+    PutArray(&out, splats_);
+    PutArray(&out, probes_);
+    PutArray(&out, first_);
+    PutArray(&out, varied_);
+    return out;
+}
+
+SampleGroups SampleGroups::Load(const std::string& bytes, const std::string& file) {
+    if (bytes.size() < sizeof kMagic ||
+        bytes.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0)
+        throw InputError(file, "", "not sample groups of this renderer's version");
+    Reader r{bytes, file, sizeof kMagic};
+    SampleGroups s;
+    s.width_ = r.Get<int32_t>();
+    s.height_ = r.Get<int32_t>();
+    s.groups_ = r.Get<int32_t>();
+    s.cells_ = r.Get<int32_t>();
+    if (s.width_ <= 0 || s.height_ <= 0 || s.groups_ < 1 || s.groups_ > kMaxGroups ||
+        s.cells_ < 0 || double(s.width_) * s.height_ > 1e9)
+        throw InputError(file, "", "sample groups with a bad size");
+    const size_t pixels = size_t(s.width_) * size_t(s.height_);
+    const size_t slots = pixels * size_t(s.groups_);
+    s.sums_ = r.GetArray<double>(3 * slots);
+    s.counts_ = r.GetArray<uint32_t>(slots);
+    s.splats_ = r.GetArray<double>(3 * slots, true);
+    s.probes_ = r.GetArray<float>(s.cells_ ? 3 * pixels : 0);
+    s.first_ = r.GetArray<RGB>(s.cells_ ? pixels : 0);
+    s.varied_ = r.GetArray<uint8_t>(s.cells_ ? pixels : 0);
+    if (r.at != bytes.size())
+        throw InputError(file, "", "trailing bytes after the sample groups");
+    return s;
 }
 
 }  // namespace mlt

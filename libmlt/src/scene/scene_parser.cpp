@@ -232,6 +232,11 @@ SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel
         scene.frame = frame;
         scene.framePlaceholder = placeholder;
         scene.hash = DocumentHash(document);
+        if (document.contains("render") && document["render"].is_object()) {
+            document["render"].erase("threads");
+            document["render"].erase("time_limit");
+        }
+        scene.renderHash = DocumentHash(document);
         return scene;
     } catch (const InputError& e) {
         throw NamingFlag(e, fileLabel, overrides);

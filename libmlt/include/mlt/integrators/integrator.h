@@ -19,12 +19,25 @@ namespace mlt {
 /// How a render is steered from outside: cancellation (Ctrl-C), a time limit, and
 /// progress reports. A cancelled or timed-out render still returns a valid image of
 /// the work done. (The scene's render.target_error is the other stop condition.)
+class SampleGroups;
+
+/// Part `index` of `count` of a render (docs/farm.md): the sample groups of the pixel
+/// loop (pt, bdpt) g with g mod count = index. Merged, the parts give the whole
+/// render's image bit for bit (mlt-merge).
+struct Shard {
+    int index = 0, count = 1;
+    bool Owns(int group) const { return group % count == index; }
+    bool Whole() const { return count == 1; }
+};
+
 struct RenderControl {
     const std::atomic<bool>* cancel = nullptr;  ///< render stops soon after it turns true
     double timeLimit = 0;                       ///< seconds, 0 = none
     /// No cap on samples or mutations: the render runs until the time limit, the target
     /// error or cancel (the pilots of `auto`). Needs one of the first two.
     bool uncapped = false;
+    /// Render only this part (pt, bdpt; not with a target error or uncapped).
+    Shard shard;
     /// pt and bdpt: the time limit does not stop the render before every pixel has
     /// this many samples (whole passes), so that it has an error figure (`auto`'s
     /// pilots: 8, for the halves of the groups), unless `minSppTimeLimit` seconds
@@ -64,6 +77,9 @@ struct RenderStats {
 struct RenderResult {
     Image image;
     RenderStats stats;
+    /// pt and bdpt: the sample groups the image was resolved from (what a shard writes
+    /// for mlt-merge); null for mlt.
+    std::shared_ptr<const SampleGroups> groups;
 };
 
 class Integrator {

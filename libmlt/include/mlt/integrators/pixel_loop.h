@@ -44,6 +44,9 @@ struct PixelLoopOptions {
     /// Tiles rendered between two merges of their splats into the film; bounds the
     /// memory splats take. 0 = a whole pass. Does not change the image.
     int tilesPerBatch = 0;
+    /// Only these sample groups (integrator.h); not with probeCells, uncapped or a
+    /// target error.
+    Shard shard;
     /// Samples per pixel; 0 = the scene's `spp`.
     int spp = 0;
     /// No cap: passes of 16 samples until the Stop or the target error (not with

@@ -25,18 +25,24 @@
 /// Pixels whose samples are all equal are not probed (variance 0: what no sample saw,
 /// no estimate sees); pixels cut short by a stop keep the groups' estimate.
 ///
-/// Memory: 12 bytes a pixel per group for the sample sums, and as much again for the
-/// splat sums once there is a splat (floats: a group holds a few hundred values); 12
-/// more for the probes, 13 for each pixel's first sample and whether another differed.
+/// The groups are also the whole image: its pixels are formed from the groups' sums in
+/// group order (Resolve), so that shards of a render (pixel_loop.h: a shard renders the
+/// groups g with g mod N = I) merged group by group give the same image, bit for bit,
+/// as one process (docs/farm.md). Sums are in double: long renders add many samples.
+///
+/// Memory: 24 bytes a pixel per group for the sample sums and 4 for their count, and 24
+/// again for the splat sums once there is a splat; 12 more for the probes, 13 for each
+/// pixel's first sample and whether another differed.
 /// Thread safety: AddSample from the task that owns the pixel; AddSplat from one thread.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "mlt/core/image.h"
 #include "mlt/core/spectrum.h"
 #include "mlt/core/vec.h"
 #include "mlt/integrators/error_figure.h"
-#include "mlt/scene/film.h"
 
 namespace mlt {
 
@@ -45,14 +51,18 @@ public:
     static constexpr int kMaxGroups = 8;
     /// `cells`: the cells of stratified samples to probe (spp == cells), else 0.
     SampleGroups(int width, int height, int spp, int cells);
+    int Width() const { return width_; }
+    int Height() const { return height_; }
     int Groups() const { return groups_; }
     int GroupOf(int sample) const { return sample % groups_; }
     /// Sample `sample` of pixel `pixel` (y * width + x).
     void AddSample(size_t pixel, int sample, const RGB& L) {
-        float* s = &sums_[3 * (pixel * size_t(groups_) + size_t(GroupOf(sample)))];
+        const size_t k = pixel * size_t(groups_) + size_t(GroupOf(sample));
+        double* s = &sums_[3 * k];
         s[0] += L.r;
         s[1] += L.g;
         s[2] += L.b;
+        ++counts_[k];
         if (cells_ == 0) return;
         if (sample == 0) first_[pixel] = L;
         varied_[pixel] |= uint8_t(!(L == first_[pixel]));
@@ -63,29 +73,43 @@ public:
     void AddSplat(int group, Vec2 p, const RGB& v);
     /// The mean of (a - b)^2 / 2 over the probes of pixel `pixel`.
     void SetProbes(size_t pixel, double r, double g, double b);
-    /// The variance of every pixel of `film`'s image (whose sample counts say how many
-    /// samples, 0 .. n - 1, each pixel took); empty when a pixel has fewer than two.
-    /// A `half` of the groups (error_figure.h) gives its own estimate of the same, from
-    /// the groups alone (no probes); empty unless there are 8 groups with samples.
-    std::vector<RGB> Variance(const Film& film, GroupHalf half = GroupHalf::All) const;
+    /// The samples of pixel `pixel` over all groups, and of the whole image.
+    uint64_t Samples(size_t pixel) const;
+    uint64_t TotalSamples() const;
+    /// The image: per pixel the mean of its samples plus the splats scaled by
+    /// pixels / (samples taken), the groups' sums added in group order.
+    Image Resolve() const;
+    /// The variance of every pixel of the image; empty when a pixel has fewer than two
+    /// samples. A `half` of the groups (error_figure.h) gives its own estimate of the
+    /// same, from the groups alone (no probes); empty unless all 8 groups have samples
+    /// in every pixel.
+    std::vector<RGB> Variance(GroupHalf half = GroupHalf::All) const;
+
+    /// Shards (docs/farm.md): whether group g has any sample, and the groups of `other`
+    /// (same size and groups, none of them in this) added to this one.
+    bool HasGroup(int g) const;
+    void TakeGroups(const SampleGroups& other);
+    /// The state as bytes (little-endian, versioned) and back; Load throws
+    /// InputError(`file`, ...) on a malformed or truncated buffer.
+    std::string Save() const;
+    static SampleGroups Load(const std::string& bytes, const std::string& file);
 
 private:
-    /// The samples of group g among samples 0 .. n - 1.
-    uint64_t InGroup(uint64_t n, int g) const {
-        return n / uint64_t(groups_) + (uint64_t(g) < n % uint64_t(groups_) ? 1 : 0);
-    }
-    /// The variance of a complete stratified pixel from its probes, or of any pixel
-    /// with n samples from its groups (pixel i of the image, `taken`: per group).
+    SampleGroups() = default;
+    /// The variance of a complete stratified pixel from its probes, or of pixel i from
+    /// its groups (`taken`: samples per group).
     RGB ProbeVariance(size_t i) const;
-    RGB GroupVariance(size_t i, uint64_t n, const std::vector<uint64_t>& taken,
-                      GroupHalf half) const;
+    RGB GroupVariance(size_t i, const std::vector<uint64_t>& taken, GroupHalf half) const;
+    /// Samples per group over the image.
+    std::vector<uint64_t> Taken() const;
 
-    int width_, height_, groups_, cells_;
-    std::vector<float> sums_;      ///< pixel-major: per pixel, per group, r g b
-    std::vector<float> splats_;    ///< the same layout, allocated at the first splat
-    std::vector<float> probes_;    ///< r g b per pixel, with cells_ > 1
-    std::vector<RGB> first_;       ///< sample 0 of each pixel, with cells_ > 1
-    std::vector<uint8_t> varied_;  ///< 1 when a sample differs from it
+    int width_ = 0, height_ = 0, groups_ = 0, cells_ = 0;
+    std::vector<double> sums_;      ///< pixel-major: per pixel, per group, r g b
+    std::vector<uint32_t> counts_;  ///< per pixel, per group
+    std::vector<double> splats_;    ///< as sums_, allocated at the first splat
+    std::vector<float> probes_;     ///< r g b per pixel, with cells_ > 1
+    std::vector<RGB> first_;        ///< sample 0 of each pixel, with cells_ > 1
+    std::vector<uint8_t> varied_;   ///< 1 when a sample differs from it
 };
 
 }  // namespace mlt

@@ -180,6 +180,9 @@ struct SceneDesc {
     /// Hash of the document as parsed (overrides applied, placeholders replaced) and
     /// of the renderer's version: 16 hex digits. Equal hashes, equal renders.
     std::string hash;
+    /// The same without render.threads and render.time_limit, which do not change what
+    /// a sample computes: equal for the shards of one render (docs/farm.md).
+    std::string renderHash;
     CameraDesc camera;
     FilmDesc film;
     RenderDesc render;
