@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libtinyobjloader-dev libpng-dev
   clang-format git
+  slurm-wlm
 )
 
 missing=()

@@ -10,6 +10,8 @@
 
 #include "mlt/core/error.h"
 #include "mlt/integrators/error_figure.h"
+#include "mlt/integrators/mlt/chain_groups.h"
+#include "mlt/integrators/mlt/compose.h"
 #include "mlt/integrators/sample_groups.h"
 #include "mlt/integrators/shard_file.h"
 #include "mlt/io/exr.h"
@@ -80,23 +82,88 @@ std::string Missing(const std::vector<Shard>& shards, int n) {
     return list;
 }
 
-/// The merged image: groups, pixels, variance, metadata (the lowest shard's, with the
-/// sums of the shards' statistics).
-mlt::Image Merge(const std::vector<Shard>& shards, const std::string& missing) {
-    mlt::SampleGroups groups =
-        mlt::SampleGroups::Load(shards[0].file.groups, shards[0].path);
+/// A merged image with its error figure and its samples (or mutations) per pixel.
+struct Merged {
+    mlt::Image image;
+    mlt::ErrorFigure figure;
+    double perPixel = 0;
+    std::string method;
+};
+
+/// pt, bdpt: the shards' sample groups, resolved (sample_groups.h).
+Merged MergePixelLoop(const std::vector<Shard>& shards) {
+    auto load = [](const Shard& s) {
+        return mlt::SampleGroups::Load(s.file.Part("groups", s.path), s.path);
+    };
+    mlt::SampleGroups groups = load(shards[0]);
     for (size_t i = 1; i < shards.size(); ++i) {
-        const mlt::SampleGroups g =
-            mlt::SampleGroups::Load(shards[i].file.groups, shards[i].path);
+        const mlt::SampleGroups g = load(shards[i]);
         if (g.Width() != groups.Width() || g.Height() != groups.Height() ||
             g.Groups() != groups.Groups())
-            throw mlt::InputError(shards[i].path, "", "sample groups of another size");
+            throw mlt::InputError(shards[i].path, "groups",
+                                  "sample groups of another size");
         groups.TakeGroups(g);
     }
-    mlt::Image img = groups.Resolve();
-    img.variance = groups.Variance();
+    Merged m;
+    m.image = groups.Resolve();
+    m.image.variance = groups.Variance();
+    m.figure = mlt::AssessError(m.image.pixels, m.image.variance,
+                                groups.Variance(mlt::GroupHalf::Even),
+                                groups.Variance(mlt::GroupHalf::Odd));
+    m.perPixel = double(groups.TotalSamples()) / (double(m.image.width) * m.image.height);
+    m.method = m.image.HasVariance()
+                   ? "groups of samples (" + std::to_string(groups.Groups()) +
+                         ", merged from shards)"
+                   : "none (fewer than 2 samples in a pixel)";
+    return m;
+}
+
+/// mlt: the shards' chain groups, with the direct and emission images and b of the
+/// first (every shard renders them whole and alike: docs/farm.md).
+Merged MergeMlt(const std::vector<Shard>& shards) {
+    const Shard& a = shards[0];
+    for (const Shard& s : shards)
+        for (const char* key : {"mlt_b", "mlt_b_variance"})
+            if (s.file.Get(key, s.path) != a.file.Get(key, a.path))
+                throw mlt::InputError(
+                    s.path, key,
+                    "differs from that of " + a.path +
+                        ": their bootstraps differ (cut short by a time limit?)");
+    auto load = [](const Shard& s) {
+        return mlt::ChainGroups::Load(s.file.Part("chain_groups", s.path), s.path);
+    };
+    mlt::ChainGroups groups = load(a);
+    for (size_t i = 1; i < shards.size(); ++i) {
+        const mlt::ChainGroups g = load(shards[i]);
+        if (g.Groups() != groups.Groups())
+            throw mlt::InputError(shards[i].path, "chain_groups",
+                                  "chain groups of another count");
+        groups.TakeGroups(g);
+    }
+    const mlt::Image direct = mlt::UnpackImage(a.file.Part("direct", a.path), a.path);
+    const mlt::Image emission = mlt::UnpackImage(a.file.Part("emission", a.path), a.path);
+    const bool work = a.file.Get("mlt_chains_had_work", a.path) == "true";
+    Merged m;
+    auto [image, figure] =
+        mlt::ComposeMltImage({groups, Number(a, "mlt_b"), Number(a, "mlt_b_variance"),
+                              direct, emission, work});
+    m.image = std::move(image);
+    m.figure = figure;
+    m.perPixel = double(groups.Mutations()) / (double(m.image.width) * m.image.height);
+    m.image.metadata["mlt/mutations"] = std::to_string(groups.Mutations());
+    return m;
+}
+
+/// The merged image with the lowest shard's metadata and the sums of the shards'
+/// statistics.
+mlt::Image Merge(const std::vector<Shard>& shards, const std::string& missing) {
+    const bool isMlt = shards[0].file.Get("integrator", shards[0].path) == "mlt";
+    Merged merged = isMlt ? MergeMlt(shards) : MergePixelLoop(shards);
+    mlt::Image img = std::move(merged.image);
+    std::map<std::string, std::string> own = std::move(img.metadata);
     for (const auto& [key, value] : shards[0].file.header)
         if (key.rfind("meta/", 0) == 0) img.metadata[key.substr(5)] = value;
+    for (auto& [key, value] : own) img.metadata[key] = value;
     double seconds = 0, wall = 0, rays = 0, bad = 0;
     bool interrupted = !missing.empty();
     for (const Shard& s : shards) {
@@ -106,12 +173,9 @@ mlt::Image Merge(const std::vector<Shard>& shards, const std::string& missing) {
         bad += Number(s, "bad_samples");
         interrupted |= s.file.Get("interrupted", s.path) == "true";
     }
-    const double pixels = double(img.width) * img.height;
-    const mlt::ErrorFigure f =
-        mlt::AssessError(img.pixels, img.variance, groups.Variance(mlt::GroupHalf::Even),
-                         groups.Variance(mlt::GroupHalf::Odd));
+    const mlt::ErrorFigure& f = merged.figure;
     auto& m = img.metadata;
-    m["mlt/spp_done"] = std::to_string(double(groups.TotalSamples()) / pixels);
+    m["mlt/spp_done"] = std::to_string(merged.perPixel);
     m["mlt/render_time_s"] = std::to_string(seconds);
     m["mlt/wall_time_s"] = std::to_string(wall);
     m["mlt/rays"] = std::to_string((unsigned long long)rays);
@@ -121,11 +185,11 @@ mlt::Image Merge(const std::vector<Shard>& shards, const std::string& missing) {
     m["mlt/shards_merged"] = std::to_string(shards.size());
     if (!missing.empty()) m["mlt/shards_missing"] = missing;
     m.erase("mlt/threads");
-    m.erase("error/rel_rmse");
-    m.erase("error/rel_mse");
-    m.erase("error/rel_rmse_bound90");
-    m.erase("error/dof");
+    for (const char* key :
+         {"error/rel_rmse", "error/rel_mse", "error/rel_rmse_bound90", "error/dof"})
+        m.erase(key);
     m["error/reliable"] = f.Reliability();
+    if (!merged.method.empty()) m["error/method"] = merged.method;
     if (f.valid) {
         char buf[32];
         std::snprintf(buf, sizeof buf, "%.6g", f.relRmse);
@@ -137,10 +201,6 @@ mlt::Image Merge(const std::vector<Shard>& shards, const std::string& missing) {
         std::snprintf(buf, sizeof buf, "%.4g", f.dof);
         m["error/dof"] = buf;
     }
-    m["error/method"] = f.valid
-                            ? "groups of samples (" + std::to_string(groups.Groups()) +
-                                  ", merged from shards)"
-                            : "none (fewer than 2 samples in a pixel)";
     return img;
 }
 

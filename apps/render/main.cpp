@@ -343,21 +343,25 @@ mlt::Shard ParseShard(const std::string& text) {
 /// The rules a sharded render must keep (docs/farm.md), checked before any work.
 void CheckShard(const mlt::Shard& shard, const mlt::SceneDesc& desc) {
     const mlt::RenderDesc& r = desc.render;
-    if (r.integrator != "pt" && r.integrator != "bdpt")
-        throw mlt::InputError(
-            desc.file, "--shard",
-            "shards are made by pt and bdpt (not yet by " + r.integrator + ")");
+    if (r.integrator != "pt" && r.integrator != "bdpt" && r.integrator != "mlt")
+        throw mlt::InputError(desc.file, "--shard",
+                              "shards are made by pt, bdpt and mlt, not by " +
+                                  r.integrator + " (name the integrator)");
     if (r.targetError > 0)
         throw mlt::InputError(desc.file, "--shard",
                               "a shard cannot stop on a target error (the error is the "
                               "merged image's): drop render.target_error");
-    const int groups = std::min(r.spp, mlt::SampleGroups::kMaxGroups);
+    // mlt: chain groups, min(8, chains) (at least 16 chains unless render.chains).
+    const bool mlt = r.integrator == "mlt";
+    const int groups = std::min(mlt ? (r.chains > 0 ? r.chains : 16) : r.spp,
+                                mlt::SampleGroups::kMaxGroups);
     if (shard.count > groups)
         throw mlt::InputError(
             desc.file, "--shard",
             "N = " + std::to_string(shard.count) + " is more than the " +
                 std::to_string(groups) +
-                " sample groups of the render (at most 8, at most spp)");
+                (mlt ? " chain groups of the render (at most 8, at most render.chains)"
+                     : " sample groups of the render (at most 8, at most spp)"));
 }
 
 /// The shard file of a render: its groups, what render it belongs to, its statistics
@@ -379,7 +383,8 @@ void WriteShard(const std::string& path, const mlt::Shard& shard,
     h["seconds"] = std::to_string(result.stats.seconds);
     h["interrupted"] = result.stats.interrupted ? "true" : "false";
     for (const auto& [key, value] : result.image.metadata) h["meta/" + key] = value;
-    f.groups = result.groups->Save();
+    for (const auto& [key, value] : result.shardHeader) h[key] = value;
+    f.parts = result.shardParts;
     mlt::WriteShardFile(path, f);
 }
 
@@ -414,6 +419,7 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     control.cancel = &mlt::app::CancelFlag();
     control.timeLimit = desc.render.timeLimit;
     control.shard = shard;
+    control.shard.active = !o.shard.empty();
     control.progress = [&](double f) { progress.Update(f); };
     control.error = [&](const mlt::ErrorFigure& f) {
         progress.SetError(f.relRmse, f.reliable);

@@ -1,7 +1,8 @@
 // Shards and merge (issue 13, docs/farm.md): `mlt-render --shard I/N` renders the
 // sample groups g with g mod N = I into a shard file, and `mlt-merge` combines the N
 // files into the image one process renders, bit for bit (pixels and variance layer),
-// for N = 1, 2, 3 and 7, pt and bdpt, with shards on different thread counts. It
+// for N = 1, 2, 3 and 7, pt, bdpt and mlt (whose shards run the chains of their chain
+// groups after the same bootstrap and direct image), with shards on 1 and 2 threads. It
 // refuses shards of another render, a duplicate and a missing one (unless --partial)
 // with one line naming the file and writes nothing.
 #include <gtest/gtest.h>
@@ -19,13 +20,14 @@ namespace {
 namespace fs = std::filesystem;
 using test::Quote;
 
-/// fog-room at 40 x 30, 16 spp, with `integrator` and `extra` flags, in `dir`.
+/// fog-room at 40 x 30, 16 spp (mlt: 32 mutations a pixel), with `integrator` and `extra`
+/// flags, in `dir`.
 test::CommandResult Render(const std::string& dir, const std::string& integrator,
                            const std::string& extra) {
     return test::RunCommand("cd " + Quote(dir) + " && " + MLT_RENDER_EXE + " -q " +
                             Quote(test::SourcePath("scenes/fog-room.json")) +
                             " --width 40 --height 30 --spp 16 --max-depth 6 "
-                            "--integrator " +
+                            "--mutations-per-pixel 32 --integrator " +
                             integrator + " " + extra + " 2>&1");
 }
 
@@ -54,7 +56,7 @@ Image MergedRender(const std::string& dir, const std::string& integrator, int n)
 }
 
 TEST(ShardMerge, MergedShardsEqualTheOneProcessRenderBitForBit) {
-    for (const char* integrator : {"pt", "bdpt"}) {
+    for (const char* integrator : {"pt", "bdpt", "mlt"}) {
         const std::string dir = test::TempDir(std::string("shards-") + integrator);
         ASSERT_EQ(Render(dir, integrator, "-o one.exr").exitCode, 0);
         const Image one = ReadExr(dir + "/one.exr");

@@ -8,6 +8,8 @@
 //   (Sidak over 1 comparison, and over the 8 types x paths of the second test).
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "mlt/integrators/mlt/chain.h"
 #include "mlt/integrators/mlt/light_perturbation.h"
 #include "mlt/integrators/mlt/propagation_perturbation.h"
@@ -58,11 +60,11 @@ TEST(MltChain, SplatsSumToTheNumberOfSteps) {
     const int steps = 4000;
     for (int i = 0; i < steps; ++i) chain.Step(&splats);
     EXPECT_TRUE(splats.Dense());  // 8000 splats outgrow a list for 768 pixels
-    Film film(32, 24);
-    splats.AddTo(&film);
-    Image img = film.Resolve(1.0);
+    std::vector<double> sums(3 * 32 * 24, 0.0);
+    splats.AddTo(sums.data());
     double sum = 0;
-    for (const RGB& p : img.pixels) sum += p.Luminance();
+    for (size_t i = 0; i < sums.size(); i += 3)
+        sum += RGB(float(sums[i]), float(sums[i + 1]), float(sums[i + 2])).Luminance();
     EXPECT_NEAR(sum, steps, 1e-3 * steps);
     EXPECT_EQ(chain.Stats().mutations, uint64_t(steps));
     EXPECT_EQ(chain.Stats().bad, 0u);

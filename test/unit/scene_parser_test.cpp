@@ -420,7 +420,7 @@ namespace mlt {
 namespace {
 
 // The estimate counts 92 bytes a film pixel (film sums, image, writer copies), 180 for
-// pt's groups beyond the film they replace (325 for mlt's), and for mlt the direct and
+// pt's groups beyond the film they replace (365 for mlt's), and for mlt the direct and
 // emission images, 12 bytes a bootstrap sample and the splat window.
 TEST(MemoryEstimate, CountsFilmPoolAndBuffers) {
     SceneDesc d;
@@ -433,7 +433,7 @@ TEST(MemoryEstimate, CountsFilmPoolAndBuffers) {
     d.render.bootstrapSamples = 1000000;
     d.render.threads = 2;
     MemoryEstimate e = EstimateRenderMemory(d);
-    EXPECT_EQ(e.bytes, 500000ull * (92 + 325 + 68) + 12000000ull + 16 * 65536ull + base);
+    EXPECT_EQ(e.bytes, 500000ull * (92 + 365 + 68) + 12000000ull + 16 * 65536ull + base);
     d.render.bootstrapSamples = 2000000000;
     EXPECT_EQ(EstimateRenderMemory(d).largestField, "/render/bootstrap_samples");
     d.render.maxMemoryMB = 100;

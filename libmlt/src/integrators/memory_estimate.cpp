@@ -20,16 +20,17 @@ constexpr uint64_t kPoolBytes = 12;           // one bootstrap pool entry
 constexpr uint64_t kRoundSplatBytes = 65536;  // 4096 splats of one round, 16 bytes each
 // The variance estimate (docs/accuracy.md): the pixel loop's 8 groups of double RGB
 // sums with a count (the image is resolved from them, sample_groups.h) and as many
-// splat sums for bdpt, the direct image's probes, mlt's chain groups (float RGB) and
-// the variance layer of each image. The pixel loop's groups replace its film.
+// splat sums for bdpt, the direct image's probes, mlt's 8 chain groups (double RGB) and
+// the variance layer of each image. The groups replace the films of the pixel loop and
+// of mlt's chains.
 constexpr uint64_t kPixelGroupBytes = 8 * 28, kPixelSplatBytes = 8 * 24;
-constexpr uint64_t kGroupBytes = 8 * 12;
+constexpr uint64_t kGroupBytes = 8 * 24;
 constexpr uint64_t kProbeBytes = 25;
 
 /// Bytes a pixel of the variance estimate of `integrator`, less the film it replaces.
 uint64_t VarianceBytes(const std::string& integrator) {
     if (integrator == "mlt")  // the pixel loop's groups and probes, the chain groups
-        return kPixelGroupBytes - kFilmBytes + kProbeBytes + kGroupBytes +
+        return kPixelGroupBytes - kFilmBytes + kProbeBytes + kGroupBytes - kFilmBytes +
                3 * kImageBytes;
     return kPixelGroupBytes - kFilmBytes + (integrator == "bdpt" ? kPixelSplatBytes : 0) +
            kImageBytes;

@@ -276,7 +276,7 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     const int width = scene.GetCamera().Width(), height = scene.GetCamera().Height();
     const int spp = SamplesPerPixel(scene, options);
     auto groups =
-        std::make_shared<SampleGroups>(width, height, spp, ProbedCells(options, spp));
+        std::make_unique<SampleGroups>(width, height, spp, ProbedCells(options, spp));
     MLT_CHECK(options.shard.count <= groups->Groups() &&
               (options.shard.count == 1 ||
                (!options.probeCells && !options.uncapped && !options.targetError)));
@@ -321,7 +321,7 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
             : "none (fewer than 2 samples in a pixel)";
     st.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.groups = std::move(groups);
+    if (options.shard.active) result.shardParts["groups"] = groups->Save();
     return result;
 }
 

@@ -1,61 +1,12 @@
 #include "mlt/integrators/sample_groups.h"
 
 #include <algorithm>
-#include <cstring>
 
+#include "mlt/core/bytes.h"
 #include "mlt/core/error.h"
 #include "mlt/scene/group_moments.h"
 
 namespace mlt {
-namespace {
-
-constexpr char kMagic[8] = {'M', 'L', 'T', 'G', 'R', 'P', '1', '\n'};
-
-template <typename T>
-void Put(std::string* out, const T& v) {
-    out->append(reinterpret_cast<const char*>(&v), sizeof v);
-}
-
-template <typename T>
-void PutArray(std::string* out, const std::vector<T>& v) {
-    Put(out, uint64_t(v.size()));
-    out->append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-}
-
-/// Reads what Put and PutArray wrote, throwing on a short buffer or a size that
-/// does not fit.
-struct Reader {
-    const std::string& bytes;
-    const std::string& file;
-    size_t at = 0;
-
-    void Need(size_t n) const {
-        if (n > bytes.size() - at)
-            throw InputError(file, "", "truncated sample groups (a damaged shard file?)");
-    }
-    template <typename T>
-    T Get() {
-        Need(sizeof(T));
-        T v;
-        std::memcpy(&v, bytes.data() + at, sizeof v);
-        at += sizeof v;
-        return v;
-    }
-    /// An array of `expected` elements, or (allowEmpty) none.
-    template <typename T>
-    std::vector<T> GetArray(size_t expected, bool allowEmpty = false) {
-        const uint64_t n = Get<uint64_t>();
-        if (n != expected && !(allowEmpty && n == 0))
-            throw InputError(file, "", "sample groups of an unexpected size");
-        Need(size_t(n) * sizeof(T));
-        std::vector<T> v(static_cast<size_t>(n));
-        if (n) std::memcpy(v.data(), bytes.data() + at, size_t(n) * sizeof(T));
-        at += size_t(n) * sizeof(T);
-        return v;
-    }
-};
-
-}  // namespace
 
 SampleGroups::SampleGroups(int width, int height, int spp, int cells)
     : width_(width),
@@ -195,22 +146,19 @@ void SampleGroups::TakeGroups(const SampleGroups& o) {
 }
 
 std::string SampleGroups::Save() const {
-    std::string out(kMagic, sizeof kMagic);
-    for (int v : {width_, height_, groups_, cells_}) Put(&out, int32_t(v));
-    PutArray(&out, sums_);
-    PutArray(&out, counts_);
-    PutArray(&out, splats_);
-    PutArray(&out, probes_);
-    PutArray(&out, first_);
-    PutArray(&out, varied_);
-    return out;
+    ByteWriter w("MLTGRP1\n");
+    for (int v : {width_, height_, groups_, cells_}) w.Put(int32_t(v));
+    w.PutArray(sums_);
+    w.PutArray(counts_);
+    w.PutArray(splats_);
+    w.PutArray(probes_);
+    w.PutArray(first_);
+    w.PutArray(varied_);
+    return w.Take();
 }
 
 SampleGroups SampleGroups::Load(const std::string& bytes, const std::string& file) {
-    if (bytes.size() < sizeof kMagic ||
-        bytes.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0)
-        throw InputError(file, "", "not sample groups of this renderer's version");
-    Reader r{bytes, file, sizeof kMagic};
+    ByteReader r(bytes, file, "MLTGRP1\n", "sample groups");
     SampleGroups s;
     s.width_ = r.Get<int32_t>();
     s.height_ = r.Get<int32_t>();
@@ -227,8 +175,7 @@ SampleGroups SampleGroups::Load(const std::string& bytes, const std::string& fil
     s.probes_ = r.GetArray<float>(s.cells_ ? 3 * pixels : 0);
     s.first_ = r.GetArray<RGB>(s.cells_ ? pixels : 0);
     s.varied_ = r.GetArray<uint8_t>(s.cells_ ? pixels : 0);
-    if (r.at != bytes.size())
-        throw InputError(file, "", "trailing bytes after the sample groups");
+    r.End();
     return s;
 }
 

@@ -19,15 +19,14 @@ namespace mlt {
 /// How a render is steered from outside: cancellation (Ctrl-C), a time limit, and
 /// progress reports. A cancelled or timed-out render still returns a valid image of
 /// the work done. (The scene's render.target_error is the other stop condition.)
-class SampleGroups;
-
 /// Part `index` of `count` of a render (docs/farm.md): the sample groups of the pixel
-/// loop (pt, bdpt) g with g mod count = index. Merged, the parts give the whole
-/// render's image bit for bit (mlt-merge).
+/// loop (pt, bdpt) or the chain groups (mlt) g with g mod count = index. Merged, the
+/// parts give the whole render's image bit for bit (mlt-merge).
 struct Shard {
     int index = 0, count = 1;
+    /// The render is a shard: it fills RenderResult::shardParts.
+    bool active = false;
     bool Owns(int group) const { return group % count == index; }
-    bool Whole() const { return count == 1; }
 };
 
 struct RenderControl {
@@ -77,9 +76,9 @@ struct RenderStats {
 struct RenderResult {
     Image image;
     RenderStats stats;
-    /// pt and bdpt: the sample groups the image was resolved from (what a shard writes
-    /// for mlt-merge); null for mlt.
-    std::shared_ptr<const SampleGroups> groups;
+    /// A shard's state for mlt-merge (shard_file.h): named binary parts and header
+    /// entries; empty unless RenderControl::shard is active.
+    std::map<std::string, std::string> shardParts, shardHeader;
 };
 
 class Integrator {

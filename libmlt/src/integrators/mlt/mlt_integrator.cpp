@@ -17,8 +17,10 @@
 #include "mlt/integrators/mlt/bootstrap.h"
 #include "mlt/integrators/mlt/chain.h"
 #include "mlt/integrators/mlt/chain_groups.h"
+#include "mlt/integrators/mlt/compose.h"
 #include "mlt/integrators/mlt/direct.h"
 #include "mlt/integrators/mlt/medium_emission.h"
+#include "mlt/integrators/shard_file.h"
 #include "mlt/integrators/stop.h"
 #include "mlt/io/metrics.h"
 
@@ -64,10 +66,12 @@ struct ChainJob {
     std::atomic<uint64_t>* done;
     const RenderControl* control;
     bool uncapped;  // chains run until the stop or the target error
+    Shard shard;    // only the chains of its groups run
     /// Called after each whole round has been added (under RunChains' lock); true
     /// ends the render there (the target error is reached).
     std::function<bool()> roundEnd;
     std::atomic<bool> reached{false};  // roundEnd said so: nothing more is added
+    double progressTotal = 0;          // the mutations of the chains that run
 
     bool Stopping() const { return stop() || reached.load(std::memory_order_relaxed); }
 };
@@ -114,7 +118,7 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
         if (i % 256 == 0 && i > slot->done) {
             uint64_t d = job.done->fetch_add(256) + 256;
             if (job.control->progress && !job.uncapped)
-                job.control->progress(double(d) / job.total);
+                job.control->progress(double(d) / job.progressTotal);
             if (job.Stopping()) break;
         }
         slot->chain->Step(out.splats.get());
@@ -127,19 +131,18 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
 }
 
 /// Runs every chain in rounds, as one sequence of tasks t = round * chains + chain, and
-/// adds each task's splats to `total` in task order. The workers claim tasks in order;
-/// a finished task waits until every earlier one has been added, so the sums (hence the
-/// image) never depend on the threads. A task starts only within `window` of the next
-/// one to be added, window <= chains: task t - chains (the same chain's previous round)
-/// has then been added, so its state is ready, and there is no barrier between rounds.
-/// Up to 8 tasks per thread are in flight (a task's buffer is a list of at most 8192
-/// splats, 128 KB), so that a slow segment seldom stalls the others.
-/// Each task's splats also go to its chain's group (chain_groups.h), which does not
-/// change the film.
+/// adds each task's splats to its chain's group in task order. The workers claim tasks in
+/// order; a finished task waits until every earlier one has been added, so the sums
+/// (hence the image) never depend on the threads. A task starts only within `window` of
+/// the next one to be added, window <= chains: task t - chains (the same chain's previous
+/// round) has then been added, so its state is ready, and there is no barrier between
+/// rounds. Up to 8 tasks per thread are in flight (a task's buffer is a list of at most
+/// 8192 splats, 128 KB), so that a slow segment seldom stalls the others.
+/// (chain_groups.h: the image is resolved from the groups.) A shard runs only the
+/// chains of its groups; the others' tasks are empty.
 /// After each whole round, job.roundEnd may end the render: the later tasks are then
 /// not added, so the image holds whole rounds.
-void RunChains(ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* groups,
-               ChainStats* stats) {
+void RunChains(ChainJob& job, ThreadPool& pool, ChainGroups* groups, ChainStats* stats) {
     std::vector<ChainSlot> slots(size_t(job.chains));
     const int64_t rounds =
         job.uncapped ? std::numeric_limits<int64_t>::max() / (2 * job.chains)
@@ -164,7 +167,8 @@ void RunChains(ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* groups
             const int c = int(t % job.chains);
             ChainOutcome o;
             try {
-                if (slots[size_t(c)].done < Share(job, c))
+                if (slots[size_t(c)].done < Share(job, c) &&
+                    job.shard.Owns(groups->GroupOf(c)))
                     o = RunSegment(job, c, &slots[size_t(c)]);
             } catch (...) {
                 std::lock_guard<std::mutex> lock(mutex);
@@ -175,11 +179,9 @@ void RunChains(ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* groups
                 finished.emplace(t, std::move(o));
                 for (auto it = finished.find(merged);
                      it != finished.end() && !job.reached; it = finished.find(merged)) {
-                    if (it->second.splats) {
-                        it->second.splats->AddTo(total);
+                    if (it->second.splats)
                         groups->Add(int(merged % job.chains), *it->second.splats,
                                     it->second.stats.mutations);
-                    }
                     stats->Add(it->second.stats);
                     finished.erase(it);
                     ++merged;
@@ -193,21 +195,6 @@ void RunChains(ChainJob& job, ThreadPool& pool, Film* total, ChainGroups* groups
         }
     });
     if (error) std::rethrow_exception(error);
-}
-
-/// The variance layer of the image: the chains' (`chains`: given b, plus b's own), the
-/// direct image's and the emission image's (when rendered); independent estimates,
-/// so their variances add. Empty when one of them has none.
-std::vector<RGB> AddVariances(std::vector<RGB> chains, const Image& direct,
-                              const Image& emission) {
-    const bool emits = !emission.pixels.empty();
-    if (chains.empty() || !direct.HasVariance() || (emits && !emission.HasVariance()))
-        return {};
-    for (size_t i = 0; i < chains.size(); ++i) {
-        chains[i] += direct.variance[i];
-        if (emits) chains[i] += emission.variance[i];
-    }
-    return chains;
 }
 
 /// "error/method": which estimates the variance layer adds up (docs/accuracy.md).
@@ -299,10 +286,8 @@ void RefineForTarget(const MltContext& ctx, const Bootstrap& bs, ThreadPool& poo
     }
 }
 
-/// What the image is made of: the chains' film and groups, and the images rendered
-/// before them.
+/// What the image is made of: the chains' groups and the images rendered before them.
 struct Parts {
-    const Film& film;
     const ChainGroups& groups;
     const Bootstrap& bs;
     const RenderResult& direct;
@@ -310,36 +295,16 @@ struct Parts {
     bool chainsHadWork;  // b > 0 and mutations asked for: else the chains' image is 0
 };
 
-/// The image after `mutations` mutations, with its variance layer and error figure
-/// (the halves test on the chain replicas, given b).
-std::pair<Image, ErrorFigure> Compose(const Parts& p, uint64_t mutations) {
-    const double pixels = double(p.film.Width()) * p.film.Height();
-    const double scale = mutations ? pixels * p.bs.b / double(mutations) : 0.0;
-    Image image = p.film.Resolve(scale);
-    std::vector<RGB> variance = p.chainsHadWork
-                                    ? p.groups.Variance(image, p.bs.b, p.bs.bVariance)
-                                    : std::vector<RGB>(image.pixels.size());
-    std::vector<RGB> halfA, halfB;
-    if (p.chainsHadWork) {
-        halfA = p.groups.ReplicaVariance(p.bs.b, GroupHalf::Even);
-        halfB = p.groups.ReplicaVariance(p.bs.b, GroupHalf::Odd);
-    }
-    for (size_t i = 0; i < image.pixels.size(); ++i)
-        image.pixels[i] += p.direct.image.pixels[i];
-    for (size_t i = 0; i < p.emission.image.pixels.size(); ++i)
-        image.pixels[i] += p.emission.image.pixels[i];
-    image.variance = AddVariances(std::move(variance), p.direct.image, p.emission.image);
-    ErrorFigure f = AssessError(image.pixels, image.variance, halfA, halfB);
-    // Without chains there is nothing random left to disagree on but the direct image.
-    if (!p.chainsHadWork) f.reliable = f.valid && std::isfinite(f.relRmse);
-    return {std::move(image), f};
+std::pair<Image, ErrorFigure> Compose(const Parts& p) {
+    return ComposeMltImage({p.groups, p.bs.b, p.bs.bVariance, p.direct.image,
+                            p.emission.image, p.chainsHadWork});
 }
 
 /// The round check of RunChains: the figure reported, the progress (uncapped), and
 /// whether the target error is reached.
-bool RoundEnd(const Parts& p, const ChainStats& st, const Stop& stop,
-              const RenderControl& control, double target, bool uncapped) {
-    const ErrorFigure f = Compose(p, st.mutations).second;
+bool RoundEnd(const Parts& p, const Stop& stop, const RenderControl& control,
+              double target, bool uncapped) {
+    const ErrorFigure f = Compose(p).second;
     if (control.error) control.error(f);
     if (control.progress && uncapped)
         control.progress(TargetProgress(f, target, stop.TimeFraction()));
@@ -384,11 +349,10 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     const uint64_t nominal = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
     const uint64_t total = uncapped ? std::numeric_limits<uint64_t>::max() : nominal;
     const int chains = ChainCount(rd, std::max<uint64_t>(1, nominal));
-    Film film(camera.Width(), camera.Height());
     ChainGroups groups(camera.Width(), camera.Height(), chains);
     ChainStats st;
     const bool chainsHadWork = bs.b > 0 && total > 0;
-    const Parts parts{film, groups, bs, direct, emission, chainsHadWork};
+    const Parts parts{groups, bs, direct, emission, chainsHadWork};
     bool reached = false;
     const auto chainStart = Clock::now();
     if (bs.b > 0 && !bs.pool.empty() && total > 0) {
@@ -397,22 +361,36 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
         std::function<bool()> roundEnd;
         if (rd.targetError > 0 || control.error)
             roundEnd = [&] {
-                return RoundEnd(parts, st, stop, control, rd.targetError, uncapped);
+                return RoundEnd(parts, stop, control, rd.targetError, uncapped);
             };
-        ChainJob job{ctx,  mutations, bs,       rd.seed,  total,   chains,
-                     stop, &done,     &control, uncapped, roundEnd};
-        RunChains(job, pool, &film, &groups, &st);
+        ChainJob job{ctx,  mutations, bs,       rd.seed,  total,         chains,
+                     stop, &done,     &control, uncapped, control.shard, roundEnd};
+        int owned = 0;
+        for (int c = 0; c < chains; ++c) owned += control.shard.Owns(groups.GroupOf(c));
+        job.progressTotal = double(total) * owned / chains;
+        RunChains(job, pool, &groups, &st);
         reached = job.reached;
     }
     const double chainSeconds =
         std::chrono::duration<double>(Clock::now() - chainStart).count();
-    auto [image, figure] = Compose(parts, st.mutations);
+    auto [image, figure] = Compose(parts);
     result.image = std::move(image);
     result.image.metadata["error/method"] =
         ErrorMethod(result.image.HasVariance(), chainsHadWork ? groups.Groups() : 0,
                     !emission.image.pixels.empty());
     AddMetadata(bs, chains, st, chainSeconds, direct.stats, &result.image);
     emission.AddMetadata(&result.image);
+    if (control.shard.active) {
+        result.shardParts["chain_groups"] = groups.Save();
+        result.shardParts["direct"] = PackImage(direct.image);
+        result.shardParts["emission"] = PackImage(emission.image);
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.17g", bs.b);
+        result.shardHeader["mlt_b"] = buf;
+        std::snprintf(buf, sizeof buf, "%.17g", bs.bVariance);
+        result.shardHeader["mlt_b_variance"] = buf;
+        result.shardHeader["mlt_chains_had_work"] = chainsHadWork ? "true" : "false";
+    }
 
     RenderStats& rs = result.stats;
     rs.samples = st.mutations;

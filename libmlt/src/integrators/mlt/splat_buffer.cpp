@@ -35,24 +35,13 @@ void SplatBuffer::MakeDense() {
     std::vector<Entry>().swap(list_);
 }
 
-void SplatBuffer::AddTo(Film* film) const {
-    MLT_CHECK(film->Width() == width_ && film->Height() == height_);
-    if (dense_.empty()) {
-        for (const Entry& e : list_)
-            film->AddSplatSum(size_t(e.pixel), double(e.r), double(e.g), double(e.b));
-        return;
-    }
-    for (size_t i = 0; i < dense_.size() / 3; ++i)
-        film->AddSplatSum(i, dense_[3 * i], dense_[3 * i + 1], dense_[3 * i + 2]);
-}
-
-void SplatBuffer::AddTo(float* rgb) const {
+void SplatBuffer::AddTo(double* rgb) const {
     for (const Entry& e : list_) {
-        rgb[3 * size_t(e.pixel)] += e.r;
-        rgb[3 * size_t(e.pixel) + 1] += e.g;
-        rgb[3 * size_t(e.pixel) + 2] += e.b;
+        rgb[3 * size_t(e.pixel)] += double(e.r);
+        rgb[3 * size_t(e.pixel) + 1] += double(e.g);
+        rgb[3 * size_t(e.pixel) + 2] += double(e.b);
     }
-    for (size_t i = 0; i < dense_.size(); ++i) rgb[i] += float(dense_[i]);
+    for (size_t i = 0; i < dense_.size(); ++i) rgb[i] += dense_[i];
 }
 
 size_t SplatBuffer::Bytes() const {

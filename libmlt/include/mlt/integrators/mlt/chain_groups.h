@@ -9,10 +9,14 @@
 /// inversely proportional to M_g: GroupMoments gives Var(C | b). b, common to all
 /// groups, adds Var(b) / b^2 * C^2 (first order in the relative error of b).
 ///
-/// Memory: 12 bytes a pixel per group (float sums). The film and so the image do not
-/// depend on the groups.
+/// The groups are also the chains' image: it is resolved from their sums added in
+/// group order, so that shards (docs/farm.md: shard I runs the chains of the groups g
+/// with g mod N = I) merge to the one-process image bit for bit.
+///
+/// Memory: 24 bytes a pixel per group (double sums: long chains add many splats).
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "mlt/core/image.h"
@@ -26,8 +30,14 @@ public:
     static constexpr int kMaxGroups = 8;
     ChainGroups(int width, int height, int chains);
     int Groups() const { return groups_; }
+    int GroupOf(int chain) const { return chain % groups_; }
     /// A segment's splats and mutations of chain `chain`.
     void Add(int chain, const SplatBuffer& splats, uint64_t mutations);
+    /// M, the mutations of all groups.
+    uint64_t Mutations() const;
+    /// The chains' image pixels * b / M * (the groups' splat sums, added in group
+    /// order); black without mutations.
+    Image Resolve(double b) const;
     /// The variance of each pixel of the chains' image `chains` (pixels * b / M * film),
     /// given b, plus bVariance / b^2 * chains^2; empty when fewer than two groups ran.
     std::vector<RGB> Variance(const Image& chains, double b, double bVariance) const;
@@ -36,10 +46,17 @@ public:
     /// (or, for a half, there are fewer than 8 groups).
     std::vector<RGB> ReplicaVariance(double b, GroupHalf half) const;
 
+    /// Shards: the groups of `other` (same size and count, none of them run here) added.
+    void TakeGroups(const ChainGroups& other);
+    /// The state as bytes and back (as SampleGroups).
+    std::string Save() const;
+    static ChainGroups Load(const std::string& bytes, const std::string& file);
+
 private:
-    int groups_;
-    size_t pixels_;
-    std::vector<float> sums_;          ///< group-major: r, g, b per pixel
+    ChainGroups() = default;
+    int width_ = 0, height_ = 0, groups_ = 0;
+    size_t pixels_ = 0;
+    std::vector<double> sums_;         ///< group-major: r, g, b per pixel
     std::vector<uint64_t> mutations_;  ///< M_g
 };
 

@@ -10,7 +10,6 @@
 
 #include "mlt/core/spectrum.h"
 #include "mlt/core/vec.h"
-#include "mlt/scene/film.h"
 
 namespace mlt {
 
@@ -19,11 +18,9 @@ public:
     SplatBuffer(int width, int height);
     /// Adds `v` at raster point `p` (ignored outside the image), like Film::AddSplat.
     void Add(Vec2 p, const RGB& v);
-    /// Adds every splat to `film` (same size): the list in the order of the splats, or
-    /// the dense sums pixel by pixel.
-    void AddTo(Film* film) const;
-    /// Adds every splat to `rgb`, r, g, b per pixel (a chain group's sums).
-    void AddTo(float* rgb) const;
+    /// Adds every splat to `rgb`, r, g, b per pixel of the image (a chain group's sums):
+    /// the list in the order of the splats, or the dense sums pixel by pixel.
+    void AddTo(double* rgb) const;
     size_t Bytes() const;
     bool Dense() const { return !dense_.empty(); }
 
