@@ -89,7 +89,7 @@ struct Options {
     std::array<std::optional<std::string>, kSceneFlagCount> flags;
     std::vector<std::string> sets;
     std::string shard;  ///< "I/N", empty = the whole render
-    bool quiet = false, force = false;
+    bool quiet = false, force = false, resume = false;
 };
 
 void AddOptions(CLI::App& app, Options& o) {
@@ -104,11 +104,14 @@ void AddOptions(CLI::App& app, Options& o) {
                  "Render frames even when their image exists, is complete and was made "
                  "from the same scene, settings and version");
     app.add_option("--png", o.png, "Also write an sRGB PNG preview here");
-    app.add_option(
-        "--shard", o.shard,
-        "I/N: render part I (0 to N-1) of N of the render (pt, bdpt; N at most "
-        "8) into a shard file (default <scene name>.shard-I-of-N.mlts) for "
-        "mlt-merge (docs/farm.md)");
+    app.add_flag("--resume", o.resume,
+                 "Continue the render that a Ctrl-C or time limit stopped, from the "
+                 "checkpoint beside its output (<output>.ckpt; pt and bdpt): the image "
+                 "is then the uninterrupted render's, bit for bit");
+    app.add_option("--shard", o.shard,
+                   "I/N: render part I (0 to N-1) of N of the render (N at most 8) into "
+                   "a shard file (default <scene name>.shard-I-of-N.mlts) for mlt-merge "
+                   "(docs/farm.md)");
     for (size_t i = 0; i < kSceneFlagCount; ++i)
         app.add_option(kSceneFlags[i].name, o.flags[i], kSceneFlags[i].help);
     app.add_option(
@@ -383,9 +386,65 @@ void WriteShard(const std::string& path, const mlt::Shard& shard,
     h["seconds"] = std::to_string(result.stats.seconds);
     h["interrupted"] = result.stats.interrupted ? "true" : "false";
     for (const auto& [key, value] : result.image.metadata) h["meta/" + key] = value;
-    for (const auto& [key, value] : result.shardHeader) h[key] = value;
-    f.parts = result.shardParts;
+    for (const auto& [key, value] : result.shard.header) h[key] = value;
+    f.parts = result.shard.parts;
     mlt::WriteShardFile(path, f);
+}
+
+/// The checkpoint beside an output (docs/farm.md).
+std::string CheckpointPath(const std::string& output) { return output + ".ckpt"; }
+
+/// Whether the integrator `desc` names can checkpoint its render (pt, bdpt).
+bool Checkpoints(const mlt::SceneDesc& desc) {
+    return desc.render.integrator == "pt" || desc.render.integrator == "bdpt";
+}
+
+/// With --resume, the checkpoint of this render if there is one; InputError naming the
+/// checkpoint when it is of another render.
+std::optional<mlt::RenderState> ReadCheckpoint(const std::string& output,
+                                               const mlt::SceneDesc& desc,
+                                               const std::string& shard) {
+    const std::string path = CheckpointPath(output);
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return std::nullopt;
+    if (!Checkpoints(desc))
+        throw mlt::InputError(desc.file, "--resume",
+                              desc.render.integrator +
+                                  " renders cannot resume yet (pt and "
+                                  "bdpt can)");
+    const mlt::ShardFile f = mlt::ReadShardFile(path);
+    const std::pair<const char*, std::string> expect[] = {
+        {"kind", "checkpoint"},
+        {"version", MLT_VERSION_STRING},
+        {"render_hash", desc.renderHash},
+        {"integrator", desc.render.integrator},
+        {"shard", shard}};
+    for (const auto& [key, value] : expect)
+        if (f.Get(key, path) != value)
+            throw mlt::InputError(path, key,
+                                  "the checkpoint is of another render ('" +
+                                      f.Get(key, path) + "', this render: '" + value +
+                                      "'): nothing was overwritten");
+    mlt::RenderState state;
+    for (const auto& [key, value] : f.header)
+        if (key.rfind("state/", 0) == 0) state.header[key.substr(6)] = value;
+    state.parts = f.parts;
+    return state;
+}
+
+/// Writes `state` (a stopped render's) beside `output`, atomically.
+void WriteCheckpoint(const std::string& output, const mlt::SceneDesc& desc,
+                     const std::string& shard, const mlt::RenderState& state) {
+    mlt::ShardFile f;
+    f.header = {{"kind", "checkpoint"},
+                {"version", MLT_VERSION_STRING},
+                {"render_hash", desc.renderHash},
+                {"integrator", desc.render.integrator},
+                {"shard", shard},
+                {"scene", desc.file}};
+    for (const auto& [key, value] : state.header) f.header["state/" + key] = value;
+    f.parts = state.parts;
+    mlt::WriteShardFile(CheckpointPath(output), f);
 }
 
 /// Renders one job; false when it was skipped (already rendered).
@@ -408,8 +467,11 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     auto integrator =
         mlt::MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
     std::vector<mlt::app::OutputFile> outputs = {{job.exr, "--output"}};
+    if (Checkpoints(desc)) outputs.push_back({CheckpointPath(job.exr), "--output"});
     if (!job.png.empty()) outputs.push_back({job.png, "--png"});
     mlt::app::CheckOutputs(outputs, desc);
+    std::optional<mlt::RenderState> resume;
+    if (o.resume) resume = ReadCheckpoint(job.exr, desc, o.shard);
     mlt::app::SetPhase(mlt::app::Phase::Loading);
     std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
 
@@ -420,6 +482,8 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     control.timeLimit = desc.render.timeLimit;
     control.shard = shard;
     control.shard.active = !o.shard.empty();
+    control.checkpoint = Checkpoints(desc);
+    if (resume) control.resume = &*resume;
     control.progress = [&](double f) { progress.Update(f); };
     control.error = [&](const mlt::ErrorFigure& f) {
         progress.SetError(f.relRmse, f.reliable);
@@ -436,6 +500,13 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
         mlt::WriteExr(job.exr, result.image);
         if (!job.png.empty()) mlt::WritePng(job.png, result.image, desc.film.exposure);
     }
+    // The checkpoint after the image: a crash between the two leaves the old one, which
+    // still resumes to the same image.
+    std::error_code ec;
+    if (!result.checkpoint.Empty())
+        WriteCheckpoint(job.exr, desc, o.shard, result.checkpoint);
+    else if (Checkpoints(desc))
+        std::filesystem::remove(CheckpointPath(job.exr), ec);
     const mlt::RenderStats& st = result.stats;
     std::string used = desc.render.integrator;
     if (auto it = result.image.metadata.find("auto/choice");

@@ -19,6 +19,7 @@
 
 #include "mlt/io/exr.h"
 #include "support/paths.h"
+#include "support/process.h"
 
 namespace mlt {
 namespace {
@@ -26,34 +27,10 @@ namespace {
 namespace fs = std::filesystem;
 
 pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
-    pid_t pid = fork();
-    if (pid == 0) {
-        std::vector<char*> argv;
-        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        if (std::FILE* f = std::freopen(log.c_str(), "w", stderr)) (void)f;
-        execv(MLT_RENDER_EXE, argv.data());
-        _exit(127);
-    }
-    return pid;
+    return test::Spawn(MLT_RENDER_EXE, args, log);
 }
-
-/// Polls `ready` every millisecond for up to 60 s; false if the process ended first.
-bool WaitFor(pid_t pid, const std::function<bool()>& ready) {
-    for (int i = 0; i < 60000; ++i) {
-        if (ready()) return true;
-        int status;
-        if (waitpid(pid, &status, WNOHANG) == pid) return false;
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    return false;
-}
-
-int ExitCode(pid_t pid) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
-}
+using test::ExitCode;
+using test::WaitFor;
 
 /// Whether the process has `file` open (its /proc fd links).
 bool HasOpen(pid_t pid, const std::string& file) {

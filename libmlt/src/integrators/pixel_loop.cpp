@@ -204,31 +204,89 @@ void AddCounters(SampleCounters&& from, SampleCounters* to) {
                            from.splatGroups.end());
 }
 
-/// One pass, samples [s0, s1) of every pixel, in batches of tiles; splats go to the
-/// film in tile order after each batch, whatever thread made them.
-void RenderPass(Loop& loop, ThreadPool& pool, const std::vector<Tile>& tiles, int s0,
-                int s1, const Stop* stop, std::vector<SampleCounters>* tileCounters) {
+/// One pass, samples [s0, s1) of every pixel, from tile `first` on, in batches of
+/// tiles; splats go to the film in tile order after each batch, whatever thread made
+/// them. With `wholeTiles` the stop is checked before each batch only. Returns the end
+/// of the tiles done whole.
+int64_t RenderPass(Loop& loop, ThreadPool& pool, const std::vector<Tile>& tiles, int s0,
+                   int s1, const Stop* stop, int64_t first, bool wholeTiles,
+                   std::vector<SampleCounters>* tileCounters) {
     const int64_t n = int64_t(tiles.size());
-    const int64_t batch = loop.options.tilesPerBatch > 0 ? loop.options.tilesPerBatch : n;
-    for (int64_t b0 = 0; b0 < n && !(stop && stop->Stopped()); b0 += batch) {
+    const int64_t batch = loop.options.tilesPerBatch > 0 ? loop.options.tilesPerBatch
+                          : wholeTiles                   ? 2 * int64_t(pool.Threads())
+                                                         : n;
+    const Stop* tileStop = wholeTiles ? nullptr : stop;
+    int64_t b0 = first;
+    for (; b0 < n; b0 += batch) {
+        if (stop && (wholeTiles ? (*stop)() : stop->Stopped())) break;
         const int64_t b1 = std::min(n, b0 + batch);
         pool.ParallelFor(b1 - b0, [&](int64_t bi) {
             // Counted in the task and added to the tile's at the end: the integrator
             // bumps `rays` on every ray, and neighbouring tiles' counters share a
             // cache line, which two threads would otherwise pass back and forth.
             SampleCounters counters;
-            RenderTile(loop, tiles[size_t(b0 + bi)], s0, s1, stop, counters);
+            RenderTile(loop, tiles[size_t(b0 + bi)], s0, s1, tileStop, counters);
             AddCounters(std::move(counters), &(*tileCounters)[size_t(b0 + bi)]);
         });
         for (int64_t ti = b0; ti < b1; ++ti) {
             SampleCounters& c = (*tileCounters)[size_t(ti)];
-            for (size_t j = 0; j < c.splats.size(); ++j) {
+            for (size_t j = 0; j < c.splats.size(); ++j)
                 loop.groups.AddSplat(c.splatGroups[j], c.splats[j].p, c.splats[j].value);
-            }
             std::vector<Splat>().swap(c.splats);
             std::vector<uint8_t>().swap(c.splatGroups);
         }
+        if (!wholeTiles && stop && stop->Stopped()) return b0;  // b0's batch is partial
     }
+    return std::min(b0, n);
+}
+
+/// Where a render stands: pass `pass`, of which tiles [0, tile) are done, and what
+/// earlier runs of it (before a checkpoint) counted.
+struct Cursor {
+    int pass = 0;
+    int64_t tile = 0;
+    uint64_t rays = 0, bad = 0;
+    double seconds = 0;
+};
+
+/// The cursor and groups of `state` (a checkpoint of this loop); InputError naming
+/// "checkpoint" when it does not fit.
+Cursor ReadCheckpoint(const RenderState& state, size_t tiles, SampleGroups* groups) {
+    auto num = [&](const char* key) {
+        auto it = state.header.find(key);
+        if (it == state.header.end())
+            throw InputError("", "checkpoint", std::string("no ") + key);
+        return std::stod(it->second);
+    };
+    Cursor c;
+    c.pass = int(num("loop_pass"));
+    c.tile = int64_t(num("loop_tile"));
+    c.rays = uint64_t(num("loop_rays"));
+    c.bad = uint64_t(num("loop_bad"));
+    c.seconds = num("loop_seconds");
+    auto it = state.parts.find("groups");
+    if (it == state.parts.end()) throw InputError("", "checkpoint", "no sample groups");
+    SampleGroups g = SampleGroups::Load(it->second, "checkpoint");
+    if (g.Width() != groups->Width() || g.Height() != groups->Height() ||
+        g.Groups() != groups->Groups() || c.pass < 0 || c.tile < 0 ||
+        c.tile > int64_t(tiles))
+        throw InputError("", "checkpoint", "does not fit this render");
+    *groups = std::move(g);
+    return c;
+}
+
+void WriteCheckpoint(const Cursor& c, const SampleGroups& groups, RenderState* state) {
+    char buf[64];
+    auto put = [&](const char* key, double v) {
+        std::snprintf(buf, sizeof buf, "%.17g", v);
+        state->header[key] = buf;
+    };
+    put("loop_pass", c.pass);
+    put("loop_tile", double(c.tile));
+    put("loop_rays", double(c.rays));
+    put("loop_bad", double(c.bad));
+    put("loop_seconds", c.seconds);
+    state->parts["groups"] = groups.Save();
 }
 
 int SamplesPerPixel(const Scene& scene, const PixelLoopOptions& o) {
@@ -267,6 +325,8 @@ PixelLoopOptions ImageOptions(const Scene& scene, const RenderControl& control) 
     o.minSpp = control.minSpp;
     o.minSppTimeLimit = control.minSppTimeLimit;
     o.shard = control.shard;
+    o.checkpoint = control.checkpoint;
+    o.resume = control.resume;
     return o;
 }
 
@@ -283,16 +343,34 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     Loop loop(scene, fn, options, stop, *groups, spp);
     std::vector<Tile> tiles = MakeTiles(width, height);
     std::vector<SampleCounters> tileCounters(tiles.size());
-    bool reached = false;
+    Cursor at;
+    if (options.resume) at = ReadCheckpoint(*options.resume, tiles.size(), groups.get());
+    const Cursor before = at;
+    bool reached = false, stopped = false;
     // Passes below minSpp stop only by `early` (if any), the later ones by `stop`.
     const Stop early = stop.WithLimit(options.minSppTimeLimit);
     const Stop* earlyStop = options.minSppTimeLimit > 0 ? &early : nullptr;
     for (int k = 0, s0 = 0; s0 < spp && !reached; ++k) {
-        const Stop* passStop = s0 >= options.minSpp ? &stop : earlyStop;
-        if (passStop && (*passStop)()) break;
         const int s1 = spp - s0 > PassSize(k) ? s0 + PassSize(k) : spp;
-        RenderPass(loop, pool, tiles, s0, s1, passStop, &tileCounters);
-        if (passStop && passStop->Stopped()) break;
+        if (k < at.pass) {  // done before the checkpoint
+            s0 = s1;
+            continue;
+        }
+        const Stop* passStop = s0 >= options.minSpp ? &stop : earlyStop;
+        if (passStop && (*passStop)()) {
+            stopped = true;
+            break;
+        }
+        const int64_t first = k == at.pass ? at.tile : 0;
+        const int64_t done = RenderPass(loop, pool, tiles, s0, s1, passStop, first,
+                                        options.checkpoint, &tileCounters);
+        at.pass = k;
+        at.tile = done;
+        if (done < int64_t(tiles.size())) {
+            stopped = true;
+            break;
+        }
+        at = {k + 1, 0, at.rays, at.bad, at.seconds};
         reached = TargetReached(loop, *groups, s1);
         s0 = s1;
     }
@@ -302,6 +380,8 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     result.image = groups->Resolve();
     result.image.variance = groups->Variance();
     RenderStats& st = result.stats;
+    st.rays = before.rays;
+    st.badSamples = before.bad;
     for (const SampleCounters& c : tileCounters) {
         st.rays += c.rays;
         st.badSamples += c.bad;
@@ -320,8 +400,15 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
             ? "groups of samples (" + std::to_string(groups->Groups()) + ")"
             : "none (fewer than 2 samples in a pixel)";
     st.seconds =
+        before.seconds +
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.shard.active) result.shardParts["groups"] = groups->Save();
+    if (options.checkpoint && stopped && st.interrupted) {
+        at.rays = st.rays;
+        at.bad = st.badSamples;
+        at.seconds = st.seconds;
+        WriteCheckpoint(at, *groups, &result.checkpoint);
+    }
+    if (options.shard.active) result.shard.parts["groups"] = groups->Save();
     return result;
 }
 

@@ -19,12 +19,19 @@ namespace mlt {
 /// How a render is steered from outside: cancellation (Ctrl-C), a time limit, and
 /// progress reports. A cancelled or timed-out render still returns a valid image of
 /// the work done. (The scene's render.target_error is the other stop condition.)
+/// A render's state as named binary parts and header values (shard_file.h holds them on
+/// disk): what a shard gives mlt-merge, or what a stopped render needs to resume.
+struct RenderState {
+    std::map<std::string, std::string> header, parts;
+    bool Empty() const { return parts.empty(); }
+};
+
 /// Part `index` of `count` of a render (docs/farm.md): the sample groups of the pixel
 /// loop (pt, bdpt) or the chain groups (mlt) g with g mod count = index. Merged, the
 /// parts give the whole render's image bit for bit (mlt-merge).
 struct Shard {
     int index = 0, count = 1;
-    /// The render is a shard: it fills RenderResult::shardParts.
+    /// The render is a shard: it fills RenderResult::shard.
     bool active = false;
     bool Owns(int group) const { return group % count == index; }
 };
@@ -35,8 +42,14 @@ struct RenderControl {
     /// No cap on samples or mutations: the render runs until the time limit, the target
     /// error or cancel (the pilots of `auto`). Needs one of the first two.
     bool uncapped = false;
-    /// Render only this part (pt, bdpt; not with a target error or uncapped).
+    /// Render only this part (not with a target error or uncapped).
     Shard shard;
+    /// pt, bdpt: stop only between batches of whole tiles, and fill
+    /// RenderResult::checkpoint when stopped early, so that `resume` can continue it
+    /// (docs/farm.md).
+    bool checkpoint = false;
+    /// Continue the render whose checkpoint this is (same scene and settings).
+    const RenderState* resume = nullptr;
     /// pt and bdpt: the time limit does not stop the render before every pixel has
     /// this many samples (whole passes), so that it has an error figure (`auto`'s
     /// pilots: 8, for the halves of the groups), unless `minSppTimeLimit` seconds
@@ -76,9 +89,10 @@ struct RenderStats {
 struct RenderResult {
     Image image;
     RenderStats stats;
-    /// A shard's state for mlt-merge (shard_file.h): named binary parts and header
-    /// entries; empty unless RenderControl::shard is active.
-    std::map<std::string, std::string> shardParts, shardHeader;
+    /// A shard's state for mlt-merge; empty unless RenderControl::shard is active.
+    RenderState shard;
+    /// With RenderControl::checkpoint, a render stopped early: what resumes it.
+    RenderState checkpoint;
 };
 
 class Integrator {

@@ -47,6 +47,12 @@ struct PixelLoopOptions {
     /// Only these sample groups (integrator.h); not with probeCells, uncapped or a
     /// target error.
     Shard shard;
+    /// Stop only between batches of whole tiles (2 per thread unless tilesPerBatch), and
+    /// when stopped early put in the result's checkpoint the groups, the pass and the
+    /// tiles of it done, so that `resume` continues it to the same image bit for bit.
+    bool checkpoint = false;
+    /// A checkpoint of this render (same scene, samples, seed and options) to continue.
+    const RenderState* resume = nullptr;
     /// Samples per pixel; 0 = the scene's `spp`.
     int spp = 0;
     /// No cap: passes of 16 samples until the Stop or the target error (not with

@@ -381,15 +381,15 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     AddMetadata(bs, chains, st, chainSeconds, direct.stats, &result.image);
     emission.AddMetadata(&result.image);
     if (control.shard.active) {
-        result.shardParts["chain_groups"] = groups.Save();
-        result.shardParts["direct"] = PackImage(direct.image);
-        result.shardParts["emission"] = PackImage(emission.image);
+        result.shard.parts["chain_groups"] = groups.Save();
+        result.shard.parts["direct"] = PackImage(direct.image);
+        result.shard.parts["emission"] = PackImage(emission.image);
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.17g", bs.b);
-        result.shardHeader["mlt_b"] = buf;
+        result.shard.header["mlt_b"] = buf;
         std::snprintf(buf, sizeof buf, "%.17g", bs.bVariance);
-        result.shardHeader["mlt_b_variance"] = buf;
-        result.shardHeader["mlt_chains_had_work"] = chainsHadWork ? "true" : "false";
+        result.shard.header["mlt_b_variance"] = buf;
+        result.shard.header["mlt_chains_had_work"] = chainsHadWork ? "true" : "false";
     }
 
     RenderStats& rs = result.stats;
