@@ -106,7 +106,7 @@ void AddOptions(CLI::App& app, Options& o) {
     app.add_option("--png", o.png, "Also write an sRGB PNG preview here");
     app.add_flag("--resume", o.resume,
                  "Continue the render that a Ctrl-C or time limit stopped, from the "
-                 "checkpoint beside its output (<output>.ckpt; pt and bdpt): the image "
+                 "checkpoint beside its output (<output>.ckpt; pt, bdpt, mlt): the image "
                  "is then the uninterrupted render's, bit for bit");
     app.add_option("--shard", o.shard,
                    "I/N: render part I (0 to N-1) of N of the render (N at most 8) into "
@@ -394,9 +394,11 @@ void WriteShard(const std::string& path, const mlt::Shard& shard,
 /// The checkpoint beside an output (docs/farm.md).
 std::string CheckpointPath(const std::string& output) { return output + ".ckpt"; }
 
-/// Whether the integrator `desc` names can checkpoint its render (pt, bdpt).
+/// Whether the integrator `desc` names can checkpoint its render (not auto, whose
+/// choice depends on timing).
 bool Checkpoints(const mlt::SceneDesc& desc) {
-    return desc.render.integrator == "pt" || desc.render.integrator == "bdpt";
+    const std::string& i = desc.render.integrator;
+    return i == "pt" || i == "bdpt" || i == "mlt";
 }
 
 /// With --resume, the checkpoint of this render if there is one; InputError naming the

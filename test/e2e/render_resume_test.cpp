@@ -1,5 +1,5 @@
-// Resume (issue 13, docs/farm.md): a pt or bdpt render stopped by Ctrl-C (at a moment
-// drawn at random in the render loop) or by its time limit writes its image and a
+// Resume (issue 13, docs/farm.md): a pt, bdpt or mlt render stopped by Ctrl-C (at a
+// moment drawn at random in the render loop) or by its time limit writes its image and a
 // checkpoint beside it; `--resume` continues it, and the finished image equals the
 // uninterrupted render's bit for bit (pixels and variance layer), whatever the thread
 // counts of the runs. A checkpoint of another render is refused with one line and
@@ -24,13 +24,24 @@ namespace {
 namespace fs = std::filesystem;
 using test::Quote;
 
-/// fog-room at 64 x 48, 48 samples a pixel, with `integrator`.
+/// fog-room at 64 x 48, 48 samples a pixel (mlt: 256 mutations a pixel after a
+/// bootstrap of 6912 samples, which ends within its share of the time limits below),
+/// with `integrator`.
 std::vector<std::string> Args(const std::string& integrator) {
-    return {"mlt-render",   test::SourcePath("scenes/fog-room.json"),
-            "--width",      "64",
-            "--height",     "48",
-            "--spp",        "48",
-            "--integrator", integrator};
+    return {"mlt-render",
+            test::SourcePath("scenes/fog-room.json"),
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--spp",
+            "48",
+            "--mutations-per-pixel",
+            "256",
+            "--bootstrap-samples",
+            "6912",
+            "--integrator",
+            integrator};
 }
 
 test::CommandResult RunRender(const std::vector<std::string>& args,
@@ -49,17 +60,19 @@ void ExpectEqualImages(const std::string& a, const std::string& b,
 }
 
 TEST(RenderResume, AfterATimeLimitEqualsTheUninterruptedRender) {
-    for (const char* integrator : {"pt", "bdpt"}) {
+    for (const char* integrator : {"pt", "bdpt", "mlt"}) {
         const std::string dir = test::TempDir(std::string("resume-limit-") + integrator);
-        const std::vector<std::string> args = Args(integrator);
-        ASSERT_EQ(RunRender(args, "-q -o " + Quote(dir + "/one.exr")).exitCode, 0);
+        std::vector<std::string> args = Args(integrator);
         const std::string out = dir + "/out.exr";
-        // Stopped twice (0.1 s each, on 1 and 2 threads), then finished.
+        // Stopped twice (on 1 and 2 threads), then finished. mlt: 1024 mutations a
+        // pixel, 1.5 s, so that the phases before the chains end within their shares.
+        const bool mlt = std::string(integrator) == "mlt";
+        if (mlt) args[9] = "1024";
         int stops = 0;
         for (const char* threads : {"1", "2"}) {
-            const test::CommandResult r =
-                RunRender(args, std::string("-q --resume --time-limit 0.1 --threads ") +
-                                    threads + " -o " + Quote(out));
+            const test::CommandResult r = RunRender(
+                args, std::string("-q --resume --time-limit ") + (mlt ? "1.5" : "0.1") +
+                          " --threads " + threads + " -o " + Quote(out));
             ASSERT_EQ(r.exitCode, 0) << r.output;
             if (ReadExr(out).metadata.at("mlt/interrupted") == "true") {
                 ++stops;
@@ -67,6 +80,7 @@ TEST(RenderResume, AfterATimeLimitEqualsTheUninterruptedRender) {
             }
         }
         EXPECT_GE(stops, 1) << integrator << ": the time limit never stopped it";
+        ASSERT_EQ(RunRender(args, "-q -o " + Quote(dir + "/one.exr")).exitCode, 0);
         const test::CommandResult r = RunRender(args, "-q --resume -o " + Quote(out));
         ASSERT_EQ(r.exitCode, 0) << r.output;
         ExpectEqualImages(out, dir + "/one.exr", integrator);
@@ -76,10 +90,11 @@ TEST(RenderResume, AfterATimeLimitEqualsTheUninterruptedRender) {
 
 TEST(RenderResume, AfterCtrlCAtARandomMomentEqualsTheUninterruptedRender) {
     std::mt19937 random(uint32_t(std::random_device{}()));
-    for (const char* integrator : {"pt", "bdpt"}) {
+    for (const char* integrator : {"pt", "bdpt", "mlt"}) {
         const std::string dir = test::TempDir(std::string("resume-sigint-") + integrator);
         std::vector<std::string> args = Args(integrator);
         args[7] = "192";  // long enough to be stopped
+        args[9] = "1024";
         ASSERT_EQ(RunRender(args, "-q -o " + Quote(dir + "/one.exr")).exitCode, 0);
         const std::string out = dir + "/out.exr";
         std::vector<std::string> spawn = args;

@@ -29,6 +29,11 @@ public:
         Put(uint64_t(v.size()));
         out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
+    /// A byte string: its length (8 bytes), then its bytes.
+    void PutBytes(const std::string& bytes) {
+        Put(uint64_t(bytes.size()));
+        out_ += bytes;
+    }
     std::string Take() { return std::move(out_); }
 
 private:
@@ -67,6 +72,14 @@ public:
         at_ += size_t(n) * sizeof(T);
         return v;
     }
+    /// What PutBytes wrote.
+    std::string GetBytes() {
+        const uint64_t n = Get<uint64_t>();
+        Need(size_t(n));
+        std::string s = bytes_.substr(at_, size_t(n));
+        at_ += size_t(n);
+        return s;
+    }
     /// Throws unless everything was read.
     void End() const {
         if (at_ != bytes_.size())
@@ -74,7 +87,7 @@ public:
     }
 
 private:
-    void Need(size_t n) const {
+    void Need(uint64_t n) const {
         if (n > bytes_.size() - at_) throw InputError(file_, "", "truncated " + what_);
     }
     const std::string& bytes_;

@@ -51,6 +51,8 @@ public:
     const std::vector<int>& InfiniteLights() const { return infiniteLights_; }
     const LightSampler& GetLightSampler() const { return lightSampler_; }
     const std::vector<Shape>& Shapes() const { return shapes_; }
+    /// The BSDF of each shape (several shapes may share one).
+    const std::vector<BsdfPtr>& ShapeBsdfs() const { return shapeBsdfs_; }
     AABB Bounds() const { return bounds_; }
     /// The participating media; empty when the scene has none (and then costs nothing).
     const MediaSet& Media() const { return media_; }

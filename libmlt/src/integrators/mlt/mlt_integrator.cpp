@@ -20,6 +20,7 @@
 #include "mlt/integrators/mlt/compose.h"
 #include "mlt/integrators/mlt/direct.h"
 #include "mlt/integrators/mlt/medium_emission.h"
+#include "mlt/integrators/mlt/mlt_state.h"
 #include "mlt/integrators/shard_file.h"
 #include "mlt/integrators/stop.h"
 #include "mlt/io/metrics.h"
@@ -72,6 +73,7 @@ struct ChainJob {
     std::function<bool()> roundEnd;
     std::atomic<bool> reached{false};  // roundEnd said so: nothing more is added
     double progressTotal = 0;          // the mutations of the chains that run
+    bool wholeSegments = false;        // a stop waits for the segments running (resume)
 
     bool Stopping() const { return stop() || reached.load(std::memory_order_relaxed); }
 };
@@ -96,6 +98,35 @@ struct ChainSlot {
     bool dead = false;  ///< no start path (cannot happen for a pool sample)
 };
 
+/// The states of `slots` for a checkpoint, and back (mlt_state.h).
+std::vector<ChainState> SlotStates(const std::vector<ChainSlot>& slots) {
+    std::vector<ChainState> states(slots.size());
+    for (size_t c = 0; c < slots.size(); ++c) {
+        states[c].dead = slots[c].dead;
+        states[c].done = slots[c].done;
+        if (slots[c].chain) {
+            states[c].started = true;
+            states[c].path = slots[c].chain->Current();
+            states[c].rng = slots[c].chain->Random();
+        }
+    }
+    return states;
+}
+
+void RestoreSlots(std::vector<ChainState> states, const MltContext& ctx,
+                  const MutationSet& mutations, std::vector<ChainSlot>* slots) {
+    if (states.size() != slots->size())
+        throw InputError("", "checkpoint", "chains of another count");
+    for (size_t c = 0; c < states.size(); ++c) {
+        ChainSlot& s = (*slots)[c];
+        s.dead = states[c].dead;
+        s.done = states[c].done;
+        if (states[c].started)
+            s.chain = std::make_unique<Chain>(ctx, mutations, std::move(states[c].path),
+                                              states[c].rng);
+    }
+}
+
 /// A round of chain c: its next kRoundMutations mutations (fewer at its end or on
 /// a stop), the first round starting it from the pool.
 ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
@@ -113,13 +144,14 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
                 std::make_unique<Chain>(job.ctx, job.mutations, std::move(*start), rng);
     }
     if (slot->dead) return out;
-    const uint64_t end = std::min(Share(job, c), slot->done + kRoundMutations);
-    for (uint64_t i = slot->done; i < end; ++i) {
-        if (i % 256 == 0 && i > slot->done) {
+    const uint64_t begin = slot->done;
+    const uint64_t end = std::min(Share(job, c), begin + kRoundMutations);
+    for (uint64_t i = begin; i < end; ++i) {
+        if (i % 256 == 0 && i > begin) {
             uint64_t d = job.done->fetch_add(256) + 256;
             if (job.control->progress && !job.uncapped)
                 job.control->progress(double(d) / job.progressTotal);
-            if (job.Stopping()) break;
+            if (job.Stopping() && !job.wholeSegments) break;
         }
         slot->chain->Step(out.splats.get());
         ++slot->done;
@@ -142,8 +174,13 @@ ChainOutcome RunSegment(const ChainJob& job, int c, ChainSlot* slot) {
 /// chains of its groups; the others' tasks are empty.
 /// After each whole round, job.roundEnd may end the render: the later tasks are then
 /// not added, so the image holds whole rounds.
-void RunChains(ChainJob& job, ThreadPool& pool, ChainGroups* groups, ChainStats* stats) {
-    std::vector<ChainSlot> slots(size_t(job.chains));
+/// `slots` (one per chain) and `merged` (the tasks added) say where the chains stand:
+/// they start from there (all empty and 0 for a new render) and end where they stop.
+/// With job.wholeSegments, a stop lets the tasks running finish, and all of them are
+/// added: every chain's state is then that after its last task added (a checkpoint).
+void RunChains(ChainJob& job, ThreadPool& pool, ChainGroups* groups, ChainStats* stats,
+               std::vector<ChainSlot>* chainSlots, int64_t* mergedTasks) {
+    std::vector<ChainSlot>& slots = *chainSlots;
     const int64_t rounds =
         job.uncapped ? std::numeric_limits<int64_t>::max() / (2 * job.chains)
                      : int64_t((Share(job, 0) + kRoundMutations - 1) / kRoundMutations);
@@ -151,7 +188,7 @@ void RunChains(ChainJob& job, ThreadPool& pool, ChainGroups* groups, ChainStats*
     const int64_t window = std::min<int64_t>(8 * pool.Threads(), job.chains);
     std::mutex mutex;
     std::condition_variable added;
-    int64_t next = 0, merged = 0;
+    int64_t next = *mergedTasks, merged = *mergedTasks;
     std::map<int64_t, ChainOutcome> finished;
     std::exception_ptr error;
     pool.ParallelFor(pool.Threads(), [&](int64_t) {
@@ -195,6 +232,7 @@ void RunChains(ChainJob& job, ThreadPool& pool, ChainGroups* groups, ChainStats*
         }
     });
     if (error) std::rethrow_exception(error);
+    *mergedTasks = merged;
 }
 
 /// "error/method": which estimates the variance layer adds up (docs/accuracy.md).
@@ -336,14 +374,28 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     // counted from the start (each after its first pass over the image): the directly
     // seen emitters by an eighth, the light of emitting media (medium_emission.h) by a
     // quarter, the bootstrap by a third; the chains have the rest.
-    RenderResult direct =
-        RenderDirect(ctx, rd.seed, DirectSpp(scene), pool, stop.Phase(1.0 / 8));
-    MediumEmission emission = RenderMediumEmission(
-        scene, rd.seed, MediumEmissionSpp(scene), pool, stop.Phase(1.0 / 4));
-
-    Bootstrap bs =
-        RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop.Phase(1.0 / 3));
-    if (rd.targetError > 0) RefineForTarget(ctx, bs, pool, stop, &direct, &emission);
+    // A resumed render takes them, and where its chains stand, from its checkpoint.
+    const RenderState* resume = control.resume;
+    auto part = [&](const char* name) -> const std::string& {
+        auto it = resume->parts.find(name);
+        if (it == resume->parts.end())
+            throw InputError("", "checkpoint", std::string("no part ") + name);
+        return it->second;
+    };
+    RenderResult direct;
+    MediumEmission emission;
+    Bootstrap bs;
+    if (resume) {
+        direct = LoadDirect(part("direct"), "checkpoint");
+        emission = LoadEmission(part("emission"), "checkpoint");
+        bs = LoadBootstrap(part("bootstrap"), "checkpoint");
+    } else {
+        direct = RenderDirect(ctx, rd.seed, DirectSpp(scene), pool, stop.Phase(1.0 / 8));
+        emission = RenderMediumEmission(scene, rd.seed, MediumEmissionSpp(scene), pool,
+                                        stop.Phase(1.0 / 4));
+        bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop.Phase(1.0 / 3));
+        if (rd.targetError > 0) RefineForTarget(ctx, bs, pool, stop, &direct, &emission);
+    }
     // The chain count comes from the mutations asked for (or the default) also when
     // uncapped, so that it does not depend on how the render stops.
     const uint64_t nominal = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
@@ -351,6 +403,14 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     const int chains = ChainCount(rd, std::max<uint64_t>(1, nominal));
     ChainGroups groups(camera.Width(), camera.Height(), chains);
     ChainStats st;
+    double earlierSeconds = 0;
+    if (resume) {
+        groups = ChainGroups::Load(part("chain_groups"), "checkpoint");
+        st = LoadChainStats(part("chain_stats"), "checkpoint");
+        earlierSeconds = std::stod(resume->header.at("mlt_seconds"));
+        if (groups.Groups() != std::clamp(chains, 1, ChainGroups::kMaxGroups))
+            throw InputError("", "checkpoint", "does not fit this render");
+    }
     const bool chainsHadWork = bs.b > 0 && total > 0;
     const Parts parts{groups, bs, direct, emission, chainsHadWork};
     bool reached = false;
@@ -368,8 +428,32 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
         int owned = 0;
         for (int c = 0; c < chains; ++c) owned += control.shard.Owns(groups.GroupOf(c));
         job.progressTotal = double(total) * owned / chains;
-        RunChains(job, pool, &groups, &st);
+        job.wholeSegments = control.checkpoint;
+        std::vector<ChainSlot> slots(static_cast<size_t>(chains));
+        int64_t tasks = 0;
+        if (resume) {
+            tasks = int64_t(std::stoll(resume->header.at("mlt_tasks")));
+            RestoreSlots(LoadChainStates(part("chains"), scene, "checkpoint"), ctx,
+                         mutations, &slots);
+            for (const ChainSlot& c : slots) done += c.done;
+        }
+        RunChains(job, pool, &groups, &st, &slots, &tasks);
         reached = job.reached;
+        // Only once the phases before the chains are whole: a render stopped in them
+        // has little to keep, and a resumed one with a cut bootstrap would not be the
+        // uninterrupted render.
+        const bool phasesWhole = !direct.stats.interrupted && !emission.interrupted &&
+                                 bs.samples >= bootstrapSamples;
+        if (control.checkpoint && stop.Stopped() && !reached && phasesWhole) {
+            RenderState& ck = result.checkpoint;
+            ck.parts["direct"] = SaveDirect(direct);
+            ck.parts["emission"] = SaveEmission(emission);
+            ck.parts["bootstrap"] = SaveBootstrap(bs);
+            ck.parts["chain_groups"] = groups.Save();
+            ck.parts["chain_stats"] = SaveChainStats(st);
+            ck.parts["chains"] = SaveChainStates(SlotStates(slots), scene);
+            ck.header["mlt_tasks"] = std::to_string(tasks);
+        }
     }
     const double chainSeconds =
         std::chrono::duration<double>(Clock::now() - chainStart).count();
@@ -405,7 +489,13 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
                    : !rs.interrupted                        ? StopReason::Done
                    : stop.Reason() == StopReason::Cancelled ? StopReason::Cancelled
                                                             : StopReason::TimeLimit;
-    rs.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    rs.seconds =
+        earlierSeconds + std::chrono::duration<double>(Clock::now() - start).count();
+    if (!result.checkpoint.Empty()) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.17g", rs.seconds);
+        result.checkpoint.header["mlt_seconds"] = buf;
+    }
     return result;
 }
 
