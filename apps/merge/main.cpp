@@ -3,6 +3,7 @@
 // (docs/farm.md). Exit codes: 0 merged, 1 bad input (one line on stderr, no output).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -25,15 +26,6 @@ struct Shard {
     int index = 0;
 };
 
-int Int(const Shard& s, const char* key) {
-    const std::string& v = s.file.Get(key, s.path);
-    try {
-        return std::stoi(v);
-    } catch (const std::exception&) {
-        throw mlt::InputError(s.path, key, "'" + v + "' is not a number");
-    }
-}
-
 double Number(const Shard& s, const char* key) {
     const std::string& v = s.file.Get(key, s.path);
     try {
@@ -41,6 +33,14 @@ double Number(const Shard& s, const char* key) {
     } catch (const std::exception&) {
         throw mlt::InputError(s.path, key, "'" + v + "' is not a number");
     }
+}
+
+int Int(const Shard& s, const char* key) {
+    const double v = Number(s, key);
+    if (v != std::floor(v) || std::abs(v) > 1e9)
+        throw mlt::InputError(s.path, key,
+                              "'" + s.file.Get(key, s.path) + "' is not a whole number");
+    return int(v);
 }
 
 /// Every shard is of the first one's render, and each part appears once.
