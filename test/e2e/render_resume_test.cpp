@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <random>
@@ -63,24 +64,32 @@ TEST(RenderResume, AfterATimeLimitEqualsTheUninterruptedRender) {
     for (const char* integrator : {"pt", "bdpt", "mlt"}) {
         const std::string dir = test::TempDir(std::string("resume-limit-") + integrator);
         std::vector<std::string> args = Args(integrator);
+        if (std::string(integrator) == "mlt") args[9] = "1024";
+        // The uninterrupted render, timed: the limits below are fractions of it, so that
+        // they stop the render on any machine (a sanitizer build is 10 times slower)
+        // and, for mlt, leave the phases before the chains (a few percent of the
+        // render) within their shares of the limit.
+        const auto start = std::chrono::steady_clock::now();
+        ASSERT_EQ(RunRender(args, "-q -o " + Quote(dir + "/one.exr")).exitCode, 0);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                .count();
+        const std::string limit = std::to_string(std::max(0.05, 0.3 * seconds));
         const std::string out = dir + "/out.exr";
-        // Stopped twice (on 1 and 2 threads), then finished. mlt: 1024 mutations a
-        // pixel, 1.5 s, so that the phases before the chains end within their shares.
-        const bool mlt = std::string(integrator) == "mlt";
-        if (mlt) args[9] = "1024";
+        // Stopped twice (on 1 and 2 threads), then finished.
         int stops = 0;
         for (const char* threads : {"1", "2"}) {
-            const test::CommandResult r = RunRender(
-                args, std::string("-q --resume --time-limit ") + (mlt ? "1.5" : "0.1") +
-                          " --threads " + threads + " -o " + Quote(out));
+            const test::CommandResult r =
+                RunRender(args, "-q --resume --time-limit " + limit + " --threads " +
+                                    threads + " -o " + Quote(out));
             ASSERT_EQ(r.exitCode, 0) << r.output;
             if (ReadExr(out).metadata.at("mlt/interrupted") == "true") {
                 ++stops;
-                EXPECT_TRUE(fs::exists(out + ".ckpt")) << integrator;
+                EXPECT_TRUE(fs::exists(out + ".ckpt"))
+                    << integrator << ", limit " << limit;
             }
         }
         EXPECT_GE(stops, 1) << integrator << ": the time limit never stopped it";
-        ASSERT_EQ(RunRender(args, "-q -o " + Quote(dir + "/one.exr")).exitCode, 0);
         const test::CommandResult r = RunRender(args, "-q --resume -o " + Quote(out));
         ASSERT_EQ(r.exitCode, 0) << r.output;
         ExpectEqualImages(out, dir + "/one.exr", integrator);
@@ -93,8 +102,8 @@ TEST(RenderResume, AfterCtrlCAtARandomMomentEqualsTheUninterruptedRender) {
     for (const char* integrator : {"pt", "bdpt", "mlt"}) {
         const std::string dir = test::TempDir(std::string("resume-sigint-") + integrator);
         std::vector<std::string> args = Args(integrator);
-        args[7] = "192";  // long enough to be stopped
-        args[9] = "1024";
+        args[7] = "96";  // long enough to be stopped
+        args[9] = "512";
         ASSERT_EQ(RunRender(args, "-q -o " + Quote(dir + "/one.exr")).exitCode, 0);
         const std::string out = dir + "/out.exr";
         std::vector<std::string> spawn = args;
