@@ -27,7 +27,7 @@ std::string Num(T v) {
 
 std::string Rgb(const mlt::RGB& c) { return Num(c.r) + " " + Num(c.g) + " " + Num(c.b); }
 
-void PrintStats(const std::string& path) {
+void PrintStats(const std::string& path, bool metadata) {
     const mlt::Image img = mlt::ReadImage(path);
     const mlt::ImageStats s = mlt::ComputeStats(img);
     std::cout << "size: " << img.width << " " << img.height << "\n"
@@ -41,6 +41,9 @@ void PrintStats(const std::string& path) {
     if (std::optional<mlt::ErrorEstimate> e = mlt::EstimateError(img))
         std::cout << "est_rel_rmse: " << Num(e->relRmse) << "\n"
                   << "est_rel_mse: " << Num(e->relMse) << "\n";
+    if (metadata)
+        for (const auto& [key, value] : img.metadata)
+            std::cout << "meta " << key << ": " << value << "\n";
 }
 
 void PrintDiff(const std::string& pathA, const std::string& pathB) {
@@ -105,6 +108,7 @@ struct Options {
     mlt::ImageCheckOptions check;
     std::string toneMap = "clamp";
     mlt::PngOptions png;
+    bool metadata = false;
 };
 
 void AddCommands(CLI::App& app, Options& o) {
@@ -113,6 +117,8 @@ void AddCommands(CLI::App& app, Options& o) {
         "Print size, per-channel mean/min/max over finite pixels and the counts "
         "of pixels with a NaN or an infinite channel, one 'key: value' a line.");
     stats->add_option("IMG", o.statsImage, "image (.exr or .png)")->required();
+    stats->add_flag("--metadata", o.metadata,
+                    "also the EXR's metadata, one 'meta key: value' a line");
 
     CLI::App* diff = app.add_subcommand(
         "diff",
@@ -160,7 +166,7 @@ void AddCommands(CLI::App& app, Options& o) {
 }
 
 int Run(CLI::App& app, const Options& o) {
-    if (app.got_subcommand("stats")) PrintStats(o.statsImage);
+    if (app.got_subcommand("stats")) PrintStats(o.statsImage, o.metadata);
     if (app.got_subcommand("diff")) PrintDiff(o.diffA, o.diffB);
     if (app.got_subcommand("check") && !Check(o.checkA, o.checkB, o.check, o.heatmap))
         return 1;

@@ -449,9 +449,11 @@ void WriteCheckpoint(const std::string& output, const mlt::SceneDesc& desc,
     mlt::WriteShardFile(CheckpointPath(output), f);
 }
 
-/// Renders one job; false when it was skipped (already rendered).
+/// Renders one job; false when it was skipped (already rendered). `surfaces`, when
+/// given, are the previous job's shapes and ray caster, shared when this job's shapes
+/// are the same (frames that differ only in media), and become this job's.
 bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& overrides,
-               const Job& job) {
+               const Job& job, std::shared_ptr<const mlt::Surfaces>* surfaces = nullptr) {
     mlt::SceneDesc desc = mlt::ParseSceneFile(job.scene, overrides, job.frame);
     if (!job.frame && !desc.framePlaceholder.empty())
         throw mlt::InputError(desc.file, desc.framePlaceholder,
@@ -475,7 +477,16 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     std::optional<mlt::RenderState> resume;
     if (o.resume) resume = ReadCheckpoint(job.exr, desc, o.shard);
     mlt::app::SetPhase(mlt::app::Phase::Loading);
-    std::unique_ptr<const mlt::Scene> scene = mlt::Scene::Build(desc);
+    // Other shapes: the old ray caster goes before the new one is built.
+    if (surfaces && *surfaces && (*surfaces)->hash != desc.surfaceHash) surfaces->reset();
+    const auto buildStart = std::chrono::steady_clock::now();
+    std::unique_ptr<const mlt::Scene> scene =
+        mlt::Scene::Build(desc, surfaces ? *surfaces : nullptr);
+    const double buildSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart)
+            .count();
+    const bool reused = surfaces && *surfaces == scene->SharedSurfaces();
+    if (surfaces) *surfaces = scene->SharedSurfaces();
 
     mlt::ThreadPool pool(desc.render.threads);
     mlt::app::Progress progress(o.quiet);
@@ -496,6 +507,8 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
 
     mlt::app::SetPhase(mlt::app::Phase::Writing);
     AddMetadata(desc, result.stats, pool.Threads(), result.image);
+    result.image.metadata["mlt/scene_build_time_s"] = std::to_string(buildSeconds);
+    result.image.metadata["mlt/surfaces_reused"] = reused ? "true" : "false";
     if (!o.shard.empty()) {
         WriteShard(job.exr, shard, desc, result);
     } else {
@@ -581,11 +594,11 @@ std::string JobName(const Job& job) {
 /// Runs `job`, reporting its error, if any, in one line; a failure does not stop the
 /// batch.
 BatchRow RunBatchJob(const Options& o, const std::vector<mlt::SceneOverride>& overrides,
-                     const Job& job) {
+                     const Job& job, std::shared_ptr<const mlt::Surfaces>* surfaces) {
     const auto start = std::chrono::steady_clock::now();
     BatchRow row{JobName(job), "failed", 0};
     try {
-        row.status = RenderJob(o, overrides, job) ? "done" : "skipped";
+        row.status = RenderJob(o, overrides, job, surfaces) ? "done" : "skipped";
     } catch (const mlt::InputError& e) {
         std::fprintf(stderr, "mlt-render: %s\n", e.what());
     } catch (const std::exception& e) {
@@ -599,6 +612,7 @@ BatchRow RunBatchJob(const Options& o, const std::vector<mlt::SceneOverride>& ov
 /// Every frame of every scene, then a summary; exit 1 if any failed.
 int RunBatch(const Options& o, const std::vector<mlt::SceneOverride>& overrides) {
     std::vector<BatchRow> rows;
+    std::shared_ptr<const mlt::Surfaces> surfaces;  // the last frame's, for the next
     for (const std::string& scene : o.scenes) {
         std::vector<Job> jobs;
         try {
@@ -609,7 +623,7 @@ int RunBatch(const Options& o, const std::vector<mlt::SceneOverride>& overrides)
         }
         for (const Job& job : jobs) {
             if (mlt::app::CancelFlag()) break;
-            rows.push_back(RunBatchJob(o, overrides, job));
+            rows.push_back(RunBatchJob(o, overrides, job, &surfaces));
         }
     }
     int done = 0, skipped = 0, failed = 0;

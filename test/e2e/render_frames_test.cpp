@@ -125,6 +125,49 @@ TEST(RenderFrames, SeveralScenesInOneCall) {
         << r.output;
 }
 
+/// A sequence with surfaces, the .vdb changing per frame: frames after the first share
+/// the first one's ray caster, and every frame equals the same frame rendered alone.
+/// With the mesh's file changing per frame, nothing is shared but its first frame,
+/// whose shapes are those of fixed.json, rendered just before in the same call.
+TEST(RenderFrames, FramesWithTheSameSurfacesShareTheirRayCaster) {
+    const std::string dir = SequenceDir("frames-surfaces", {1, 2, 3});
+    for (int f = 1; f <= 3; ++f)
+        std::ofstream(dir + "/tri." + std::to_string(f) + ".obj")
+            << "v -2 0 -2\nv 2 0 -2\nv 0 " << f << " -1\nf 1 2 3\n";
+    auto scene = [&](const std::string& name, const std::string& mesh) {
+        std::ofstream(dir + "/" + name) << R"({
+  "camera": { "eye": [0, 1, 4], "look_at": [0, 1, 0], "fov": 40 },
+  "film": { "width": 16, "height": 12 },
+  "render": { "integrator": "pt", "spp": 2, "max_depth": 3, "frames": "1-3" },
+  "materials": { "grey": { "type": "lambert", "albedo": [0.5, 0.5, 0.5] } },
+  "shapes": [ { "type": "quad", "center": [0, 0, 0], "normal": [0, 1, 0],
+                "size": [6, 6], "material": "grey" },
+              { "type": "obj", "file": ")" + mesh +
+                                               R"(", "material": "grey" } ],
+  "lights": [ { "type": "point", "position": [0, 3, 2], "intensity": [20, 20, 20] } ],
+  "media": [ { "type": "vdb", "file": "smoke.{frame:04}.vdb", "density_scale": 4 } ]
+})";
+    };
+    scene("fixed.json", "tri.1.obj");
+    scene("moving.json", "tri.{frame}.obj");
+    test::CommandResult r = RenderIn(dir, "fixed.json moving.json");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    for (int f = 1; f <= 3; ++f) {
+        const std::string n = "000" + std::to_string(f);
+        const Image fixed = ReadExr(dir + "/fixed." + n + ".exr");
+        EXPECT_EQ(fixed.metadata.at("mlt/surfaces_reused"), f > 1 ? "true" : "false");
+        EXPECT_EQ(
+            ReadExr(dir + "/moving." + n + ".exr").metadata.at("mlt/surfaces_reused"),
+            f == 1 ? "true" : "false");
+        r = RenderIn(dir, "fixed.json --frames " + std::to_string(f) + "-" +
+                              std::to_string(f) + " -o alone.{frame}.exr");
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        const Image alone = ReadExr(dir + "/alone." + std::to_string(f) + ".exr");
+        EXPECT_EQ(alone.metadata.at("mlt/surfaces_reused"), "false");
+        EXPECT_EQ(alone.pixels, fixed.pixels) << "frame " << f;
+    }
+}
+
 #endif  // MLT_VDBGEN_EXE
 
 TEST(FramePlaceholders, SubstituteAndRefuseMalformed) {

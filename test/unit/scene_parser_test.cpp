@@ -440,5 +440,28 @@ TEST(MemoryEstimate, CountsFilmPoolAndBuffers) {
     EXPECT_THROW(CheckRenderMemory(d), InputError);
 }
 
+// The shapes' hash (Scene::Build shares a ray caster between equal ones): the same
+// for other media or settings, another for other shapes or a rewritten mesh file.
+TEST(SceneParser, SurfaceHashFollowsTheShapesAndTheirFiles) {
+    const std::string dir = test::TempDir("surface-hash");
+    std::ofstream(dir + "/m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    const std::string shapes =
+        R"("materials": {"m": {"type": "lambert"}},
+           "shapes": [{"type": "obj", "file": "m.obj", "material": "m"}])";
+    auto parse = [&](const std::string& more) {
+        return ParseSceneString("{" + shapes + more + "}", "s.json", dir).surfaceHash;
+    };
+    const std::string base = parse("");
+    EXPECT_EQ(base.size(), 16u);
+    EXPECT_EQ(parse(R"(, "render": {"spp": 3}, "media": [{"type": "homogeneous"}])"),
+              base);
+    EXPECT_NE(ParseSceneString(WithShape(R"({"type": "sphere", "material": "m"})"),
+                               "s.json", dir)
+                  .surfaceHash,
+              base);
+    std::ofstream(dir + "/m.obj") << "v 0 0 0\nv 2 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n";
+    EXPECT_NE(parse(""), base);
+}
+
 }  // namespace
 }  // namespace mlt

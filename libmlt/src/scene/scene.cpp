@@ -3,7 +3,7 @@
 namespace mlt {
 
 std::optional<SurfaceInteraction> Scene::Intersect(const Ray& ray) const {
-    std::optional<SurfaceHit> hit = caster_->Intersect(ray);
+    std::optional<SurfaceHit> hit = surfaces_->caster->Intersect(ray);
     if (!hit) return std::nullopt;
     SurfaceInteraction si;
     si.p = hit->p;
@@ -19,7 +19,7 @@ std::optional<SurfaceInteraction> Scene::Intersect(const Ray& ray) const {
 
 bool Scene::Unoccluded(const Vec3& p0, const Vec3& n0, const Vec3& p1,
                        const Vec3& n1) const {
-    return !caster_->Occluded(SpawnRayTo(p0, n0, p1, n1));
+    return !surfaces_->caster->Occluded(SpawnRayTo(p0, n0, p1, n1));
 }
 
 }  // namespace mlt

@@ -15,7 +15,7 @@ namespace mlt {
 class SceneBuilder {
 public:
     explicit SceneBuilder(const SceneDesc& desc) : desc_(desc) {}
-    std::unique_ptr<const Scene> Build();
+    std::unique_ptr<const Scene> Build(std::shared_ptr<const Surfaces> reuse);
 
 private:
     BsdfPtr MakeMaterial(const MaterialDesc& m) const;
@@ -24,6 +24,7 @@ private:
     PhasePtr MakePhase(const PhaseDesc& p) const;
     MediumPtr MakeMedium(const MediumDesc& m) const;
     MediaSet MakeMedia() const;
+    std::shared_ptr<const Surfaces> MakeSurfaces() const;
 
     const SceneDesc& desc_;
 };
@@ -203,7 +204,24 @@ MediaSet SceneBuilder::MakeMedia() const {
     return MediaSet(std::move(media), ms);
 }
 
-std::unique_ptr<const Scene> SceneBuilder::Build() {
+/// The shapes, in full before the ray caster so that their addresses are stable for
+/// lights and Embree.
+std::shared_ptr<const Surfaces> SceneBuilder::MakeSurfaces() const {
+    auto surfaces = std::make_shared<Surfaces>();
+    surfaces->hash = desc_.surfaceHash;
+    surfaces->shapes.reserve(desc_.shapes.size());
+    for (const ShapeDesc& s : desc_.shapes) {
+        surfaces->shapes.push_back(MakeShape(s));
+        if (surfaces->shapes.back().Area() <= 0)
+            throw InputError(s.loc.file, s.loc.path, "shape has zero area");
+    }
+    std::vector<const Shape*> shapePtrs;
+    for (const Shape& s : surfaces->shapes) shapePtrs.push_back(&s);
+    surfaces->caster = std::make_unique<RayCaster>(shapePtrs);
+    return surfaces;
+}
+
+std::unique_ptr<const Scene> SceneBuilder::Build(std::shared_ptr<const Surfaces> reuse) {
     std::unique_ptr<Scene> scene(new Scene());
     scene->desc_ = desc_;
     const CameraDesc& c = desc_.camera;
@@ -212,34 +230,29 @@ std::unique_ptr<const Scene> SceneBuilder::Build() {
     std::map<std::string, BsdfPtr> materials;
     for (const auto& [name, m] : desc_.materials) materials[name] = MakeMaterial(m);
 
-    // Shapes first, in full, so that their addresses are stable for lights and Embree.
-    scene->shapes_.reserve(desc_.shapes.size());
-    for (const ShapeDesc& s : desc_.shapes) {
-        scene->shapes_.push_back(MakeShape(s));
-        if (scene->shapes_.back().Area() <= 0)
-            throw InputError(s.loc.file, s.loc.path, "shape has zero area");
+    const bool shared = reuse && !desc_.surfaceHash.empty() &&
+                        reuse->hash == desc_.surfaceHash &&
+                        reuse->shapes.size() == desc_.shapes.size();
+    scene->surfaces_ = shared ? std::move(reuse) : MakeSurfaces();
+    const std::vector<Shape>& shapes = scene->surfaces_->shapes;
+    for (size_t i = 0; i < desc_.shapes.size(); ++i) {
+        const ShapeDesc& s = desc_.shapes[i];
         auto it = materials.find(s.material);
         if (it == materials.end())
             throw InputError(s.materialLoc.file, s.materialLoc.path,
                              "no material named '" + s.material + "'");
         scene->shapeBsdfs_.push_back(it->second);
-    }
-    for (size_t i = 0; i < desc_.shapes.size(); ++i) {
-        const ShapeDesc& s = desc_.shapes[i];
         int index = -1;
         if (!s.emission.IsBlack()) {
             index = int(scene->lights_.size());
             scene->lights_.push_back(
-                std::make_unique<AreaLight>(&scene->shapes_[i], s.emission, s.twoSided));
+                std::make_unique<AreaLight>(&shapes[i], s.emission, s.twoSided));
         }
         scene->shapeLights_.push_back(index);
     }
     for (const LightDesc& l : desc_.lights) scene->lights_.push_back(MakeLight(l));
 
-    std::vector<const Shape*> shapePtrs;
-    for (const Shape& s : scene->shapes_) shapePtrs.push_back(&s);
-    scene->caster_ = std::make_unique<RayCaster>(shapePtrs);
-    scene->bounds_ = scene->caster_->Bounds();
+    scene->bounds_ = scene->surfaces_->caster->Bounds();
     AABB lightBounds = scene->bounds_;
     lightBounds.Expand(c.eye);
     for (size_t i = 0; i < scene->lights_.size(); ++i) {
@@ -251,8 +264,9 @@ std::unique_ptr<const Scene> SceneBuilder::Build() {
     return scene;
 }
 
-std::unique_ptr<const Scene> Scene::Build(const SceneDesc& desc) {
-    return SceneBuilder(desc).Build();
+std::unique_ptr<const Scene> Scene::Build(const SceneDesc& desc,
+                                          std::shared_ptr<const Surfaces> reuse) {
+    return SceneBuilder(desc).Build(std::move(reuse));
 }
 
 }  // namespace mlt

@@ -207,14 +207,35 @@ SceneDesc ParseDocument(json::Json& document, const std::string& fileLabel,
 
 namespace {
 
-/// FNV-1a over the document and the renderer's version, as 16 hex digits.
-std::string DocumentHash(const json::Json& document) {
+/// FNV-1a over `parts`, as 16 hex digits.
+std::string HashOf(const std::vector<std::string>& parts) {
     uint64_t h = 0xcbf29ce484222325ULL;
-    for (const std::string& part : {document.dump(), std::string(MLT_VERSION_STRING)})
+    for (const std::string& part : parts)
         for (unsigned char c : part) h = (h ^ c) * 0x100000001b3ULL;
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)h);
     return buf;
+}
+
+/// The hash of the document and the renderer's version.
+std::string DocumentHash(const json::Json& document) {
+    return HashOf({document.dump(), MLT_VERSION_STRING});
+}
+
+/// The hash of the shapes, with each OBJ file's identity: a mesh rewritten between
+/// two frames of a sequence is loaded again.
+std::string SurfaceHash(const json::Json& document, const SceneDesc& scene) {
+    std::vector<std::string> parts = {MLT_VERSION_STRING};
+    if (document.contains("shapes")) parts.push_back(document["shapes"].dump());
+    for (const ShapeDesc& s : scene.shapes) {
+        if (s.type != "obj") continue;
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(s.file, ec);
+        const auto time = std::filesystem::last_write_time(s.file, ec);
+        parts.push_back(s.file + "\n" + std::to_string(size) + "\n" +
+                        std::to_string(time.time_since_epoch().count()));
+    }
+    return HashOf(parts);
 }
 
 }  // namespace
@@ -232,6 +253,7 @@ SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel
         scene.frame = frame;
         scene.framePlaceholder = placeholder;
         scene.hash = DocumentHash(document);
+        scene.surfaceHash = SurfaceHash(document, scene);
         if (document.contains("render") && document["render"].is_object()) {
             document["render"].erase("threads");
             document["render"].erase("time_limit");

@@ -183,6 +183,9 @@ struct SceneDesc {
     /// The same without render.threads and render.time_limit, which do not change what
     /// a sample computes: equal for the shards of one render (docs/farm.md).
     std::string renderHash;
+    /// Hash of the shapes alone (their JSON, and each OBJ file's path, size and time of
+    /// change): scenes with equal ones share their ray caster (Scene::Build).
+    std::string surfaceHash;
     CameraDesc camera;
     FilmDesc film;
     RenderDesc render;
