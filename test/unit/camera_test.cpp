@@ -4,7 +4,6 @@
 
 #include "mlt/core/rng.h"
 #include "mlt/core/sampling.h"
-#include "mlt/scene/film.h"
 
 namespace mlt {
 namespace {
@@ -40,18 +39,6 @@ TEST(Camera, DirectionPdfIntegratesToOne) {
     for (int i = 0; i < n; ++i)
         sum += cam.DirectionPdf(SampleUniformSphere(rng.Uniform2())) / UniformSpherePdf();
     EXPECT_NEAR(sum / n, 1.0, 0.02);
-}
-
-TEST(Film, AveragesSamplesAndAddsSplats) {
-    Film f(2, 1);
-    f.AddSample(0, 0, RGB(1));
-    f.AddSample(0, 0, RGB(3));
-    f.AddSplat({1.5f, 0.5f}, RGB(4));
-    f.AddSplat({-0.5f, 0.5f}, RGB(100));  // outside: dropped
-    Image img = f.Resolve(0.5);
-    EXPECT_EQ(img.at(0, 0), RGB(2));
-    EXPECT_EQ(img.at(1, 0), RGB(2));
-    EXPECT_EQ(f.TotalSamples(), 2u);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // SplatBuffer: the list and the dense form add the same sums to a chain group's double
-// sums as the film does, and splats off the image are dropped, as Film::AddSplat drops
-// them.
+// sums as adding each splat to its pixel in order does, and splats off the image are
+// dropped.
 #include "mlt/integrators/mlt/splat_buffer.h"
 
 #include <gtest/gtest.h>
@@ -9,23 +9,30 @@
 #include <vector>
 
 #include "mlt/core/rng.h"
-#include "mlt/scene/film.h"
 
 namespace mlt {
 namespace {
 
-TEST(SplatBuffer, ListAndDenseAddTheSameSumsAsTheFilm) {
+/// The reference: v added to the double sums of the pixel holding p, if any.
+void AddSplat(std::vector<double>& sums, int w, int h, Vec2 p, const RGB& v) {
+    const int x = int(p.x), y = int(p.y);
+    if (!(p.x >= 0 && p.y >= 0) || x >= w || y >= h) return;
+    for (int c = 0; c < 3; ++c)
+        sums[3 * (size_t(y) * size_t(w) + size_t(x)) + size_t(c)] += v[c];
+}
+
+TEST(SplatBuffer, ListAndDenseAddTheSameSumsAsOneSplatAtATime) {
     const int w = 7, h = 5;
     Rng rng(3);
     SplatBuffer shortList(w, h), longList(w, h);
-    Film direct(w, h), fromShort(w, h);
+    std::vector<double> direct(3 * w * h, 0.0), fromShort(3 * w * h, 0.0);
     for (int i = 0; i < 200; ++i) {
         Vec2 p(rng.Uniform() * (w + 2) - 1, rng.Uniform() * (h + 2) - 1);
         RGB v(rng.Uniform(), rng.Uniform(), 2 * rng.Uniform());
         longList.Add(p, v);
         if (i < 10) shortList.Add(p, v);
-        if (i < 10) fromShort.AddSplat(p, v);  // the short buffer's reference
-        direct.AddSplat(p, v);
+        if (i < 10) AddSplat(fromShort, w, h, p, v);  // the short buffer's reference
+        AddSplat(direct, w, h, p, v);
     }
     EXPECT_FALSE(shortList.Dense());
     EXPECT_TRUE(longList.Dense());  // 200 * 16 bytes > 35 pixels * 24 bytes
@@ -33,12 +40,10 @@ TEST(SplatBuffer, ListAndDenseAddTheSameSumsAsTheFilm) {
     std::vector<double> groupShort(3 * w * h, 0.0), groupLong(3 * w * h, 0.0);
     shortList.AddTo(groupShort.data());
     longList.AddTo(groupLong.data());
-    const Image a = direct.Resolve(1), c = fromShort.Resolve(1);
-    for (size_t i = 0; i < a.pixels.size(); ++i) {
-        EXPECT_NEAR(groupLong[3 * i], a.pixels[i].r, 1e-5);
-        EXPECT_NEAR(groupLong[3 * i + 2], a.pixels[i].b, 1e-5);
-        // A list adds in splat order, as the film does: the same double sums.
-        EXPECT_EQ(float(groupShort[3 * i + 1]), c.pixels[i].g);
+    for (size_t i = 0; i < direct.size(); ++i) {
+        EXPECT_NEAR(groupLong[i], direct[i], 1e-5);
+        // A list adds in splat order: the same double sums.
+        EXPECT_EQ(groupShort[i], fromShort[i]);
     }
 }
 

@@ -13,8 +13,9 @@ namespace mlt {
 namespace {
 
 constexpr uint64_t kMB = 1 << 20;
-constexpr uint64_t kBase = 64 * kMB;          // libraries, scene, stacks
-constexpr uint64_t kFilmBytes = 56;           // Film: 2 x 3 doubles + a count
+constexpr uint64_t kBase = 64 * kMB;  // libraries, scene, stacks
+constexpr uint64_t kFilmBytes =
+    56;  // a pixel's sample and splat sums (2 x 3 doubles) + a count
 constexpr uint64_t kImageBytes = 12;          // float RGB
 constexpr uint64_t kPoolBytes = 12;           // one bootstrap pool entry
 constexpr uint64_t kRoundSplatBytes = 65536;  // 4096 splats of one round, 16 bytes each

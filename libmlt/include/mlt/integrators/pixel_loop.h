@@ -15,7 +15,6 @@
 #include "mlt/core/rng.h"
 #include "mlt/integrators/integrator.h"
 #include "mlt/integrators/stop.h"
-#include "mlt/scene/film.h"
 
 namespace mlt {
 

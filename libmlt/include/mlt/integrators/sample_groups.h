@@ -69,7 +69,8 @@ public:
     }
     /// Whether pixel `pixel`'s samples so far differ (only with cells to probe).
     bool Varied(size_t pixel) const { return varied_[pixel] != 0; }
-    /// A splat of a sample of group `group`, as Film::AddSplat.
+    /// A splat of a sample of group `group`: v added to the pixel holding p (none when
+    /// p is outside the image).
     void AddSplat(int group, Vec2 p, const RGB& v);
     /// The mean of (a - b)^2 / 2 over the probes of pixel `pixel`.
     void SetProbes(size_t pixel, double r, double g, double b);

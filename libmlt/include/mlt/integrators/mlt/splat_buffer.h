@@ -16,7 +16,7 @@ namespace mlt {
 class SplatBuffer {
 public:
     SplatBuffer(int width, int height);
-    /// Adds `v` at raster point `p` (ignored outside the image), like Film::AddSplat.
+    /// Adds `v` at raster point `p` (ignored outside the image).
     void Add(Vec2 p, const RGB& v);
     /// Adds every splat to `rgb`, r, g, b per pixel of the image (a chain group's sums):
     /// the list in the order of the splats, or the dense sums pixel by pixel.
