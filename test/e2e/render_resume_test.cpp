@@ -26,8 +26,7 @@ namespace fs = std::filesystem;
 using test::Quote;
 
 /// fog-room at 64 x 48, 48 samples a pixel (mlt: 256 mutations a pixel after a
-/// bootstrap of 6912 samples, which ends within its share of the time limits below),
-/// with `integrator`.
+/// bootstrap of 6912 samples), with `integrator`.
 std::vector<std::string> Args(const std::string& integrator) {
     return {"mlt-render",
             test::SourcePath("scenes/fog-room.json"),
@@ -66,9 +65,10 @@ TEST(RenderResume, AfterATimeLimitEqualsTheUninterruptedRender) {
         std::vector<std::string> args = Args(integrator);
         if (std::string(integrator) == "mlt") args[9] = "1024";
         // The uninterrupted render, timed: the limits below are fractions of it, so that
-        // they stop the render on any machine (a sanitizer build is 10 times slower)
-        // and, for mlt, leave the phases before the chains (a few percent of the
-        // render) within their shares of the limit.
+        // they stop the render on any machine (a sanitizer build is 10 times slower).
+        // mlt's first run usually ends its direct image at its share of the limit
+        // (mlt.h: MltStartup): its checkpoint then says to run the phases before the
+        // chains in full, which the second run does before its chains are stopped.
         const auto start = std::chrono::steady_clock::now();
         ASSERT_EQ(RunRender(args, "-q -o " + Quote(dir + "/one.exr")).exitCode, 0);
         const double seconds =

@@ -107,6 +107,31 @@ TEST(MltBootstrap, ReplayReproducesThePathValue) {
     }
 }
 
+// A bootstrap whose share of the time limit is over at once still takes its first whole
+// round of the image (so that b stays unbiased) and stops there; when the render itself
+// stops, it takes nothing. Identities, not statistics.
+TEST(MltBootstrap, AStoppedBootstrapKeepsItsFirstWholeRound) {
+    test::MltFixture fx =
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(false), 32, 24, ""));
+    fx.ctx->settings.stratifyBootstrap = true;
+    ThreadPool pool(2);
+    RenderControl over;
+    over.timeLimit = 1e-9;
+    const Stop stopped(over), never;
+    while (!stopped()) {
+    }
+    const uint64_t round = 32 * 24, seed = test::Seed(5);
+    const Bootstrap first = RunBootstrap(*fx.ctx, seed, round, pool, never);
+    const Bootstrap cut =
+        RunBootstrap(*fx.ctx, seed, 4 * round, pool, stopped, round, &never);
+    EXPECT_EQ(cut.samples, round);
+    EXPECT_EQ(cut.b, first.b);
+    EXPECT_EQ(cut.pool, first.pool);
+    EXPECT_EQ(
+        RunBootstrap(*fx.ctx, seed, 4 * round, pool, stopped, round, &stopped).samples,
+        0u);
+}
+
 TEST(MltBootstrap, PowerPlusDirectMatchesBdptImageMean) {
     const std::string scene = test::FogBoxScene(false);
     test::MltFixture fx = test::MakeMltFixture(test::Sized(scene, 32, 24, ""));

@@ -10,6 +10,7 @@
 #include "mlt/core/math.h"
 #include "mlt/core/statistics.h"
 #include "mlt/integrators/integrators.h"
+#include "mlt/integrators/mlt.h"
 
 namespace mlt {
 namespace {
@@ -40,7 +41,8 @@ struct Pilot {
     double missZ = 0;
 
     /// The start-up a render of `budget` seconds would pay (mlt: its bootstrap, cut at
-    /// a third of the budget, grown to the samples asked for when the pilot cut it).
+    /// MltStartup::kBootstrap of the budget, grown to the samples asked for when the
+    /// pilot cut it).
     double startupFull = 0;
 
     /// relRmse^2 x work: about constant as the render runs; infinite without a finite
@@ -56,7 +58,8 @@ struct Pilot {
     }
     /// The predicted relRmse^2 after `budget` seconds.
     double Predicted(double budget) const {
-        const double left = budget - std::min(startupFull, budget / 3);
+        const double left =
+            budget - std::min(startupFull, budget * MltStartup::kBootstrap);
         return Cost() / std::max(left, 1e-9);
     }
 };

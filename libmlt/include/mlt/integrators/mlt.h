@@ -15,9 +15,8 @@
 ///    thread count. The film is scaled by pixels * b / (mutations done).
 /// 4. A time limit or cancellation (one Stop, integrators/stop.h) stops every phase
 ///    (the direct and emission images after two samples a pixel, so that each has a
-///    variance layer); under a time limit the
-///    direct image ends by an eighth of it, the medium emission by a quarter and the
-///    bootstrap by a third (counted from the start), and the scale uses the mutations
+///    variance layer); under a time limit the phases before the chains end at the
+///    shares of MltStartup (counted from the start), and the scale uses the mutations
 ///    done. The implementation: integrators/mlt/mlt_integrator.cpp.
 ///
 /// The media are the cell model of media/cell_media.h (exact densities).
@@ -29,6 +28,17 @@
 #include "mlt/integrators/integrator.h"
 
 namespace mlt {
+
+/// Under a time limit, the start-up takes about a tenth of it: the phases before the
+/// chains end at these fractions of the limit, counted from the start (each after one
+/// whole pass over the image, the bootstrap after one whole round, unless that takes
+/// half the limit); the bootstrap's batches running at its end finish after it.
+struct MltStartup {
+    static constexpr double kDirect = 0.02;     ///< the directly seen emitters
+    static constexpr double kEmission = 0.04;   ///< the light of emitting media
+    static constexpr double kBootstrap = 0.09;  ///< b and the chains' start pool
+    static constexpr double kFirstRound = 0.5;
+};
 
 class Mlt : public Integrator {
 public:

@@ -133,7 +133,8 @@ double PoolWeight(const StrategyResult& r) {
 }
 
 Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
-                       ThreadPool& pool, const Stop& stop) {
+                       ThreadPool& pool, const Stop& stop, uint64_t minSamples,
+                       const Stop* render) {
     constexpr uint64_t kBatch = 256;
     const int64_t batches = int64_t((samples + kBatch - 1) / kBatch);
     struct BatchResult {
@@ -144,7 +145,10 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
     std::vector<BatchResult> results(static_cast<size_t>(batches));
     std::atomic<bool> stopped{false};
     pool.ParallelFor(batches, [&](int64_t bi) {
-        if (stopped || stop()) {
+        // The required batches look at the render's condition only (not at `stopped`,
+        // which a later batch run first may have set).
+        const bool required = uint64_t(bi) * kBatch < minSamples;
+        if (required ? render && (*render)() : stopped || stop()) {
             stopped = true;
             return;
         }

@@ -29,7 +29,14 @@ namespace mlt {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
 constexpr uint64_t kChainTag = 0x6d6c742d63686e73ULL;  // "mlt-chns"
+/// The checkpoint part of a render stopped before its chains ran (Render).
+constexpr const char* kStartupPart = "startup";
 
 MltSettings MakeSettings(const Scene& scene) {
     const RenderDesc& rd = scene.Render();
@@ -370,32 +377,51 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
         ctx.settings.stratifyBootstrap = true;
     }
     RenderResult result;
-    // Under a time limit the phases before the chains end at fixed shares of it,
-    // counted from the start (each after its first pass over the image): the directly
-    // seen emitters by an eighth, the light of emitting media (medium_emission.h) by a
-    // quarter, the bootstrap by a third; the chains have the rest.
-    // A resumed render takes them, and where its chains stand, from its checkpoint.
+    // Under a time limit the phases before the chains end at the shares of MltStartup
+    // (mlt.h), so that the chains have nine tenths of it or more. Each phase first
+    // completes one pass over the image (the bootstrap one round of its stratified
+    // samples, so that b stays unbiased) unless that takes half the limit.
+    // A resumed render takes them, and where its chains stand, from its checkpoint;
+    // one stopped before its chains ran has a checkpoint of kStartupPart alone, and its
+    // resumption runs them in full, as the uninterrupted render does.
     const RenderState* resume = control.resume;
+    const bool rerunStartup = resume && resume->parts.count(kStartupPart);
+    if (rerunStartup) resume = nullptr;
     auto part = [&](const char* name) -> const std::string& {
         auto it = resume->parts.find(name);
         if (it == resume->parts.end())
             throw InputError("", "checkpoint", std::string("no part ") + name);
         return it->second;
     };
+    auto share = [&](double fraction) {
+        return rerunStartup ? stop.Phase(1.0) : stop.Phase(fraction);
+    };
     RenderResult direct;
     MediumEmission emission;
     Bootstrap bs;
+    double bootstrapSeconds = 0;
     if (resume) {
         direct = LoadDirect(part("direct"), "checkpoint");
         emission = LoadEmission(part("emission"), "checkpoint");
         bs = LoadBootstrap(part("bootstrap"), "checkpoint");
     } else {
-        direct = RenderDirect(ctx, rd.seed, DirectSpp(scene), pool, stop.Phase(1.0 / 8));
+        direct = RenderDirect(ctx, rd.seed, DirectSpp(scene), pool,
+                              share(MltStartup::kDirect));
         emission = RenderMediumEmission(scene, rd.seed, MediumEmissionSpp(scene), pool,
-                                        stop.Phase(1.0 / 4));
-        bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool, stop.Phase(1.0 / 3));
+                                        share(MltStartup::kEmission));
+        const auto bootstrapStart = Clock::now();
+        const Stop firstRound = stop.Phase(MltStartup::kFirstRound);
+        bs = RunBootstrap(ctx, rd.seed, bootstrapSamples, pool,
+                          share(MltStartup::kBootstrap),
+                          std::min(bootstrapSamples, pixelCount), &firstRound);
+        bootstrapSeconds = Seconds(bootstrapStart);
         if (rd.targetError > 0) RefineForTarget(ctx, bs, pool, stop, &direct, &emission);
     }
+    const double startupSeconds = Seconds(start);
+    // Only once the phases before the chains are whole does a checkpoint hold them: a
+    // resumed render with a cut phase would not be the uninterrupted render.
+    const bool phasesWhole = !direct.stats.interrupted && !emission.interrupted &&
+                             bs.samples >= bootstrapSamples;
     // The chain count comes from the mutations asked for (or the default) also when
     // uncapped, so that it does not depend on how the render stops.
     const uint64_t nominal = uint64_t(std::llround(rd.mutationsPerPixel * pixels));
@@ -439,11 +465,6 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
         }
         RunChains(job, pool, &groups, &st, &slots, &tasks);
         reached = job.reached;
-        // Only once the phases before the chains are whole: a render stopped in them
-        // has little to keep, and a resumed one with a cut bootstrap would not be the
-        // uninterrupted render.
-        const bool phasesWhole = !direct.stats.interrupted && !emission.interrupted &&
-                                 bs.samples >= bootstrapSamples;
         if (control.checkpoint && stop.Stopped() && !reached && phasesWhole) {
             RenderState& ck = result.checkpoint;
             ck.parts["direct"] = SaveDirect(direct);
@@ -455,6 +476,9 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
             ck.header["mlt_tasks"] = std::to_string(tasks);
         }
     }
+    if (control.checkpoint && !phasesWhole && !reached)
+        result.checkpoint.parts[kStartupPart] =
+            "run the phases before the chains in full";
     const double chainSeconds =
         std::chrono::duration<double>(Clock::now() - chainStart).count();
     auto [image, figure] = Compose(parts);
@@ -463,6 +487,12 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
         ErrorMethod(result.image.HasVariance(), chainsHadWork ? groups.Groups() : 0,
                     !emission.image.pixels.empty());
     AddMetadata(bs, chains, st, chainSeconds, direct.stats, &result.image);
+    if (!resume) {  // a resumed render did its start-up before
+        result.image.metadata["mlt/startup_seconds"] = std::to_string(startupSeconds);
+        result.image.metadata["mlt/bootstrap_seconds"] = std::to_string(bootstrapSeconds);
+        result.image.metadata["mlt/direct_seconds"] =
+            std::to_string(direct.stats.seconds);
+    }
     emission.AddMetadata(&result.image);
     if (control.shard.active) {
         result.shard.parts["chain_groups"] = groups.Save();

@@ -44,12 +44,16 @@ struct Bootstrap {
 };
 
 /// Runs `samples` bootstrap samples in parallel (stops early when `stop` returns true;
-/// b is then the mean over the samples taken). With MltSettings::stratifyBootstrap,
-/// sample i's camera subpath starts in pixel i mod (width * height), which removes the
-/// image's spatial variance from b; `samples` must then be a whole number of rounds
-/// of the image (the integrator rounds it up when it has at least that many).
+/// b is then the mean over the samples taken, cut to whole rounds of the image when
+/// stratified). The first `minSamples` are taken whatever `stop` says, unless `render`
+/// (the render's own condition, of which `stop` is a phase) stops. With
+/// MltSettings::stratifyBootstrap, sample i's camera subpath starts in pixel
+/// i mod (width * height), which removes the image's spatial variance from b; `samples`
+/// must then be a whole number of rounds of the image (the integrator rounds it up when
+/// it has at least that many).
 Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
-                       ThreadPool& pool, const Stop& stop);
+                       ThreadPool& pool, const Stop& stop, uint64_t minSamples = 0,
+                       const Stop* render = nullptr);
 
 /// The contribution of every strategy of bootstrap sample `sample`, in a fixed order.
 struct StrategyResult {
