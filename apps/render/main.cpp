@@ -39,6 +39,10 @@ constexpr SceneFlag kSceneFlags[] = {
     {"--integrator", "/render/integrator",
      "pt, bdpt, mlt, or auto: a short pilot of each, then the best (render.integrator)",
      true},
+    {"--sampler", "/render/sampler",
+     "pt, bdpt: sobol (Owen-scrambled Sobol points, the default) or independent (a "
+     "random stream per sample) (render.sampler)",
+     true},
     {"--spp", "/render/spp", "Samples per pixel (render.spp)", false},
     {"--max-depth", "/render/max_depth", "Maximum scattering events (render.max_depth)",
      false},
@@ -245,6 +249,9 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
     if (desc.frame) m["mlt/frame"] = std::to_string(*desc.frame);
     m["mlt/integrator"] = desc.render.integrator;
     m["mlt/seed"] = std::to_string(desc.render.seed);
+    const auto used = m.find("auto/choice");
+    if ((used == m.end() ? desc.render.integrator : used->second) != "mlt")
+        m["mlt/sampler"] = desc.render.sampler;
     m["mlt/spp"] = std::to_string(desc.render.spp);
     m["mlt/spp_done"] = std::to_string(st.sppDone);
     m["mlt/max_depth"] = std::to_string(desc.render.maxDepth);

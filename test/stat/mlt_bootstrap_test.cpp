@@ -172,7 +172,8 @@ double BdptSampleValue(const Scene& scene, const Propagation& pdfT, int x, int y
     SampleCounters counters;
     const Vec2 u = rng.Uniform2();
     const Vec2 p(float(x) + u.x, float(y) + u.y);
-    double v = Bdpt::SamplePixel(scene, pdfT, p, rng, counters).Luminance();
+    double v = Bdpt::SamplePixel(scene, pdfT, p, PixelSampler::Independent(rng), counters)
+                   .Luminance();
     for (const Splat& sp : counters.splats) v += sp.value.Luminance();
     return std::isfinite(v) ? v : 0.0;
 }

@@ -46,11 +46,11 @@ RGB AllStrategies(const WalkContext& ctx, const std::vector<Vertex>& light,
 
 }  // namespace
 
-RGB Bdpt::SamplePixel(const Scene& scene, const Propagation& media, Vec2 p, Rng& rng,
-                      SampleCounters& counters) {
+RGB Bdpt::SamplePixel(const Scene& scene, const Propagation& media, Vec2 p,
+                      const PixelSampler& sampler, SampleCounters& counters) {
     thread_local std::vector<Vertex> camera, light;
     const int maxDepth = scene.Render().maxDepth;
-    WalkContext ctx{scene, media, rng, counters.rays};
+    WalkContext ctx{scene, media, sampler, counters.rays};
     CameraSubpath(ctx, p, maxDepth + 2, &camera);
     LightSubpath(ctx, maxDepth + 1, &light);
     RGB L(0);
@@ -67,8 +67,8 @@ RenderResult Bdpt::Render(const Scene& scene, ThreadPool& pool,
     options.tilesPerBatch = std::max(16, 4 * pool.Threads());
     return RenderPixels(
         scene, pool, Stop(control),
-        [&](Vec2 p, Rng& rng, SampleCounters& counters) {
-            return SamplePixel(scene, media, p, rng, counters);
+        [&](Vec2 p, const PixelSampler& sampler, SampleCounters& counters) {
+            return SamplePixel(scene, media, p, sampler, counters);
         },
         options);
 }

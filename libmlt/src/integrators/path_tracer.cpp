@@ -111,20 +111,22 @@ float FreeFlightWeight(const MediaSegment& seg, float t, const Vec3& light) {
 /// Next-event estimation: one light chosen by power, one point or direction on it,
 /// MIS-weighted against BSDF or phase sampling unless the light is a delta; at a medium
 /// vertex sampled at distance `t` along `seg`, a point or spot light's share is
-/// weighted against equiangular sampling (EquiangularDirect).
-RGB SampleDirect(const Scene& scene, const ScatterVertex& v, Rng& rng,
-                 SampleCounters& counters, const MediaSegment* seg = nullptr,
+/// weighted against equiangular sampling (EquiangularDirect). The numbers are those of
+/// bounce `depth`.
+RGB SampleDirect(const Scene& scene, const ScatterVertex& v, const PixelSampler& sampler,
+                 int depth, SampleCounters& counters, const MediaSegment* seg = nullptr,
                  float t = 0) {
-    LightSampler::Choice choice = scene.GetLightSampler().Sample(rng.Uniform());
-    Vec2 u = rng.Uniform2();
-    float uc = rng.Uniform();
+    LightSampler::Choice choice = scene.GetLightSampler().Sample(
+        sampler.Get1D(SampleDim(depth, SampleUse::LightChoice)));
+    Vec2 u = sampler.Get2D(SampleDim(depth, SampleUse::LightPoint));
+    float uc = sampler.Get1D(SampleDim(depth, SampleUse::LightSub));
     if (choice.index < 0 || choice.pmf == 0) return RGB(0);
     const Light& light = *scene.Lights()[choice.index];
     std::optional<LightLiSample> ls = light.SampleLi(v.p, u, uc);
     if (!ls || ls->pdf == 0 || ls->L.IsBlack()) return RGB(0);
     RGB f = v.F(scene, ls->wi);
     if (f.IsBlack()) return RGB(0);
-    RGB Tr = ShadowTransmittance(scene, v, *ls, rng, counters);
+    RGB Tr = ShadowTransmittance(scene, v, *ls, sampler.Stream(), counters);
     if (Tr.IsBlack()) return RGB(0);
     float pdfLight = choice.pmf * ls->pdf;
     float w =
@@ -137,12 +139,16 @@ RGB SampleDirect(const Scene& scene, const ScatterVertex& v, Rng& rng,
 /// The light of a point or spot light scattered once towards the camera somewhere on
 /// `seg`, at a distance sampled equiangularly towards the light (Kulla and Fajardo
 /// 2012), MIS-weighted against the free-flight vertex's next-event estimation: beta
-/// times T(0, t) sigma_s f_p Le T(t, light) / (pmf pdf(t)). Other lights: 0.
-RGB EquiangularDirect(const Scene& scene, const MediaSegment& seg, Rng& rng,
-                      SampleCounters& counters) {
-    LightSampler::Choice choice = scene.GetLightSampler().Sample(rng.Uniform());
-    Vec2 u = rng.Uniform2();
-    float uc = rng.Uniform(), ut = rng.Uniform();
+/// times T(0, t) sigma_s f_p Le T(t, light) / (pmf pdf(t)). Other lights: 0. The
+/// numbers are those of bounce `depth`.
+RGB EquiangularDirect(const Scene& scene, const MediaSegment& seg,
+                      const PixelSampler& sampler, int depth, SampleCounters& counters) {
+    LightSampler::Choice choice = scene.GetLightSampler().Sample(
+        sampler.Get1D(SampleDim(depth, SampleUse::EquiangularChoice)));
+    Vec2 u = sampler.Get2D(SampleDim(depth, SampleUse::EquiangularPoint));
+    float uc = sampler.Get1D(SampleDim(depth, SampleUse::EquiangularSub)),
+          ut = sampler.Get1D(SampleDim(depth, SampleUse::EquiangularDistance));
+    Rng& rng = sampler.Stream();
     if (choice.index < 0 || choice.pmf == 0) return RGB(0);
     const Light& light = *scene.Lights()[choice.index];
     const std::optional<Vec3> position = light.DeltaPosition();
@@ -168,8 +174,9 @@ RGB EquiangularDirect(const Scene& scene, const MediaSegment& seg, Rng& rng,
 }
 
 /// Russian roulette (core/roulette.h) on beta, the walk's throughput.
-bool Roulette(int depth, RGB* beta, Rng& rng) {
-    const float factor = RouletteFactor(depth, *beta, rng);
+bool Roulette(int depth, RGB* beta, const PixelSampler& sampler) {
+    const float factor =
+        RouletteFactor(depth, *beta, sampler, SampleDim(depth, SampleUse::Roulette));
     *beta *= factor;
     return factor > 0;
 }
@@ -187,8 +194,9 @@ struct PtSetup {
 };
 
 /// Radiance arriving at the origin of `ray` (unit direction), one sample.
-RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, Rng& rng,
+RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, const PixelSampler& sampler,
        SampleCounters& counters) {
+    Rng& rng = sampler.Stream();  // free flights
     const int maxDepth = scene.Render().maxDepth;
     const MediaSet& media = scene.Media();
     const bool equiangular = setup.equiangular;
@@ -205,7 +213,8 @@ RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, Rng& rng,
             std::optional<MediaSegment> seg;
             if (equiangular && depth < maxDepth) {
                 seg = MakeSegment(scene, cells, ray, si ? si->t : kInfinity);
-                if (seg) L += beta * EquiangularDirect(scene, *seg, rng, counters);
+                if (seg)
+                    L += beta * EquiangularDirect(scene, *seg, sampler, depth, counters);
             }
             FreeFlight ff = media.SampleFreeFlight(ray, si ? si->t : kInfinity, rng);
             beta *= ff.weight;
@@ -215,15 +224,16 @@ RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, Rng& rng,
                 L += beta * ff.point.Le;
                 if (depth >= maxDepth) break;
                 ScatterVertex v{p, Vec3(0), wo, nullptr, &ff.point};
-                L += beta *
-                     SampleDirect(scene, v, rng, counters, seg ? &*seg : nullptr, ff.t);
-                float uc = rng.Uniform();
-                std::optional<MediumScatter> ms =
-                    media.SampleScatter(ff.point, wo, uc, rng.Uniform2());
+                L += beta * SampleDirect(scene, v, sampler, depth, counters,
+                                         seg ? &*seg : nullptr, ff.t);
+                float uc = sampler.Get1D(SampleDim(depth, SampleUse::Lobe));
+                std::optional<MediumScatter> ms = media.SampleScatter(
+                    ff.point, wo, uc,
+                    sampler.Get2D(SampleDim(depth, SampleUse::Direction)));
                 if (!ms) break;
                 beta *= ms->f / ms->pdf;
                 prev = PrevVertex{p, ms->pdf, false};
-                if (!Roulette(depth, &beta, rng)) break;
+                if (!Roulette(depth, &beta, sampler)) break;
                 ray = Ray(p, ms->wi);
                 continue;
             }
@@ -240,16 +250,17 @@ RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, Rng& rng,
         Vec3 woLocal = si->frame.ToLocal(wo);
         if (!si->bsdf->IsSingular()) {
             ScatterVertex v{si->p, si->ng, wo, &*si, nullptr};
-            L += beta * SampleDirect(scene, v, rng, counters);
+            L += beta * SampleDirect(scene, v, sampler, depth, counters);
         }
-        float uLobe = rng.Uniform();
-        std::optional<BsdfSample> bs =
-            si->bsdf->Sample(woLocal, uLobe, rng.Uniform2(), TransportMode::Radiance);
+        float uLobe = sampler.Get1D(SampleDim(depth, SampleUse::Lobe));
+        std::optional<BsdfSample> bs = si->bsdf->Sample(
+            woLocal, uLobe, sampler.Get2D(SampleDim(depth, SampleUse::Direction)),
+            TransportMode::Radiance);
         if (!bs || bs->pdf == 0) break;
         beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
         if (beta.IsBlack() || !beta.IsFinite()) break;
         prev = PrevVertex{si->p, bs->pdf, bs->singular};
-        if (!Roulette(depth, &beta, rng)) break;
+        if (!Roulette(depth, &beta, sampler)) break;
         ray = SpawnRay(si->p, si->ng, Normalize(si->frame.ToWorld(bs->wi)));
     }
     return L;
@@ -264,8 +275,8 @@ RenderResult PathTracer::Render(const Scene& scene, ThreadPool& pool,
     PixelLoopOptions options = ImageOptions(scene, control);
     return RenderPixels(
         scene, pool, Stop(control),
-        [&](Vec2 p, Rng& rng, SampleCounters& counters) {
-            return Li(scene, setup, camera.GenerateRay(p), rng, counters);
+        [&](Vec2 p, const PixelSampler& sampler, SampleCounters& counters) {
+            return Li(scene, setup, camera.GenerateRay(p), sampler, counters);
         },
         options);
 }

@@ -121,8 +121,8 @@ int NextCell(const Loop& loop, int k) {
 }
 
 /// A raster point uniform in cell k of pixel (x, y) (the whole pixel without cells).
-Vec2 RasterPoint(const Loop& loop, int x, int y, int k, Rng& rng) {
-    const Vec2 u = rng.Uniform2();
+Vec2 RasterPoint(const Loop& loop, int x, int y, int k, const PixelSampler& sampler) {
+    const Vec2 u = sampler.GetPixel2D();
     if (loop.cells <= 1) return Vec2(float(x) + u.x, float(y) + u.y);
     const int cy = k / loop.cellsX, cx = k - cy * loop.cellsX;
     const float n = float(loop.cellsX);
@@ -143,7 +143,8 @@ void ProbeCells(const Loop& loop, int x, int y, SampleCounters& counters) {
         RGB v[2];
         for (uint64_t i = 0; i < 2; ++i) {
             Rng rng(HashSeed(base, j, i + 1));
-            v[i] = loop.fn(RasterPoint(loop, x, y, k, rng), rng, scratch);
+            const PixelSampler sampler = PixelSampler::Independent(rng);
+            v[i] = loop.fn(RasterPoint(loop, x, y, k, sampler), sampler, scratch);
             if (!v[i].IsFinite() || v[i].HasNegative()) v[i] = RGB(0);
         }
         for (int c = 0; c < 3; ++c) spread[c] += 0.5 * Sqr(double(v[0][c] - v[1][c]));
@@ -153,23 +154,35 @@ void ProbeCells(const Loop& loop, int x, int y, SampleCounters& counters) {
                           spread[2] / pairs);
 }
 
+/// The numbers of sample s of `pixel` (in `group`) over its stream `rng`: with `sobol`
+/// point s / G of the group's own scrambled sequences (G groups: sample s is the
+/// (s / G)-th of its group), so that each group is an independent randomised
+/// (0,2)-sequence and a shard renders the same numbers as the whole render.
+PixelSampler SampleSampler(const Loop& loop, uint64_t pixel, int s, int group, Rng& rng) {
+    if (loop.options.sampler != SamplerKind::Sobol) return PixelSampler::Independent(rng);
+    const uint32_t index = uint32_t(s / loop.groups.Groups());
+    return PixelSampler::Sobol(PixelSampler::SobolScramble(loop.seed, pixel, group),
+                               index, rng);
+}
+
 /// Samples [s0, s1) of pixel (x, y) into the film and their groups; each sample's
 /// splats are tagged with its group. A stratified pixel's last pass probes its cells.
 void RenderPixel(const Loop& loop, int x, int y, int s0, int s1,
                  SampleCounters& counters) {
     const uint64_t pixel = uint64_t(y) * uint64_t(loop.width) + uint64_t(x);
     for (int s = s0, k = FirstCell(loop, pixel, s0); s < s1; ++s, k = NextCell(loop, k)) {
-        if (!loop.options.shard.Owns(loop.groups.GroupOf(s))) continue;
+        const int group = loop.groups.GroupOf(s);
+        if (!loop.options.shard.Owns(group)) continue;
         Rng rng(HashSeed(loop.seed, pixel, uint64_t(s)));
-        const Vec2 p = RasterPoint(loop, x, y, k, rng);
-        RGB L = loop.fn(p, rng, counters);
+        const PixelSampler sampler = SampleSampler(loop, pixel, s, group, rng);
+        const Vec2 p = RasterPoint(loop, x, y, k, sampler);
+        RGB L = loop.fn(p, sampler, counters);
         if (!L.IsFinite() || L.HasNegative()) {
             ++counters.bad;
             L = RGB(0);
         }
         loop.groups.AddSample(size_t(pixel), s, L);
-        counters.splatGroups.resize(counters.splats.size(),
-                                    uint8_t(loop.groups.GroupOf(s)));
+        counters.splatGroups.resize(counters.splats.size(), uint8_t(group));
     }
     if (loop.probed && s1 == loop.spp && loop.groups.Varied(size_t(pixel)))
         ProbeCells(loop, x, y, counters);
@@ -319,6 +332,7 @@ bool TargetReached(const Loop& loop, const SampleGroups& groups, int end) {
 PixelLoopOptions ImageOptions(const Scene& scene, const RenderControl& control) {
     PixelLoopOptions o;
     o.uncapped = Uncapped(scene.Render(), control, false);
+    o.sampler = ParseSamplerKind(scene.Render().sampler).value_or(SamplerKind::Sobol);
     o.targetError = scene.Render().targetError;
     o.progress = control.progress;
     o.figure = control.error;

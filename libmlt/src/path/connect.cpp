@@ -171,7 +171,7 @@ std::optional<Contribution> ConnectEye(const WalkContext& ctx,
     const Vertex& eye = camera[0];
     Contribution c;
     if (s == 1) {
-        std::optional<SampledLight> sl = SampleLightVertex(ctx, eye);
+        std::optional<SampledLight> sl = SampleLightVertex(ctx, eye, 0);
         if (!sl) return std::nullopt;
         c.sampledLight = sl->vertex;
     }
@@ -205,7 +205,7 @@ std::optional<Contribution> ConnectInner(const WalkContext& ctx,
     if (pt.delta || pt.infinite) return std::nullopt;
     Contribution c;
     if (s == 1) {
-        std::optional<SampledLight> sl = SampleLightVertex(ctx, pt);
+        std::optional<SampledLight> sl = SampleLightVertex(ctx, pt, t - 1);
         if (!sl) return std::nullopt;
         c.sampledLight = sl->vertex;
     }

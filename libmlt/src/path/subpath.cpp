@@ -38,9 +38,13 @@ std::optional<Hop> NextVertex(const WalkContext& ctx, const Vertex& from, const 
 }
 
 std::optional<ScatterSample> SampleScatter(const WalkContext& ctx, Vertex* v,
-                                           const Vec3& wo, TransportMode mode) {
-    float uc = ctx.rng.Uniform();
-    Vec2 u = ctx.rng.Uniform2();
+                                           const Vec3& wo, TransportMode mode,
+                                           int bounce) {
+    const bool camera = mode == TransportMode::Radiance;
+    float uc = ctx.sampler.Get1D(
+        SampleDim(bounce, camera ? SampleUse::Lobe : SampleUse::LightLobe));
+    Vec2 u = ctx.sampler.Get2D(
+        SampleDim(bounce, camera ? SampleUse::Direction : SampleUse::LightDirection));
     ScatterSample out;
     if (v->type == VertexType::Medium) {
         std::optional<MediumScatter> ms =
@@ -82,13 +86,18 @@ void RandomWalk(const WalkContext& ctx, Ray ray, RGB beta, TransportMode mode,
         path->push_back(hop->v);
         LinkDensities(ctx.scene, mode, path);
         if (path->size() >= maxVertices || hop->v.infinite) return;
-        std::optional<ScatterSample> sc = SampleScatter(ctx, &path->back(), -ray.d, mode);
+        std::optional<ScatterSample> sc =
+            SampleScatter(ctx, &path->back(), -ray.d, mode, bounces);
         if (!sc) return;
         beta *= sc->weight;
         throughput *= sc->weight;
         if (beta.IsBlack() || !beta.IsFinite()) return;
         ray = SpawnFrom(path->back(), sc->wi);
-        const float survival = RouletteFactor(bounces, throughput, ctx.rng);
+        const float survival =
+            RouletteFactor(bounces, throughput, ctx.sampler,
+                           SampleDim(bounces, mode == TransportMode::Radiance
+                                                  ? SampleUse::Roulette
+                                                  : SampleUse::LightRoulette));
         if (survival == 0) return;
         throughput *= survival;
         beta *= survival;
@@ -137,9 +146,11 @@ int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
 }
 
 std::optional<LightStart> SampleLightStart(const WalkContext& ctx) {
-    LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(ctx.rng.Uniform());
-    Vec2 uPos = ctx.rng.Uniform2(), uDir = ctx.rng.Uniform2();
-    float uc = ctx.rng.Uniform();
+    LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(
+        ctx.sampler.Get1D(SampleDim(0, SampleUse::EmitChoice)));
+    Vec2 uPos = ctx.sampler.Get2D(SampleDim(0, SampleUse::EmitPoint)),
+         uDir = ctx.sampler.Get2D(SampleDim(0, SampleUse::EmitDirection));
+    float uc = ctx.sampler.Get1D(SampleDim(0, SampleUse::EmitSub));
     if (choice.index < 0 || !(choice.pmf > 0)) return std::nullopt;
     const Light& light = *ctx.scene.Lights()[size_t(choice.index)];
     std::optional<LightLeSample> le = light.SampleLe(uPos, uDir, uc);
@@ -211,10 +222,12 @@ void AccumulateMisSums(bool cameraSubpath, std::vector<Vertex>* path) {
     }
 }
 
-std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref) {
-    LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(ctx.rng.Uniform());
-    Vec2 u = ctx.rng.Uniform2();
-    float uc = ctx.rng.Uniform();
+std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref,
+                                              int bounce) {
+    LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(
+        ctx.sampler.Get1D(SampleDim(bounce, SampleUse::LightChoice)));
+    Vec2 u = ctx.sampler.Get2D(SampleDim(bounce, SampleUse::LightPoint));
+    float uc = ctx.sampler.Get1D(SampleDim(bounce, SampleUse::LightSub));
     if (choice.index < 0 || choice.pmf == 0) return std::nullopt;
     const Light& light = *ctx.scene.Lights()[choice.index];
     std::optional<LightLiSample> ls = light.SampleLi(ref.p, u, uc);

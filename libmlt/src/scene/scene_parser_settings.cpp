@@ -107,6 +107,7 @@ RenderDesc ParseRender(const Value& value) {
     r.marcher.loc = {value.File(), value.ChildPath("marcher")};
     r.integrator =
         o.Choice("integrator", r.integrator, {"pt", "bdpt", "mlt", "auto"}, "integrator");
+    r.sampler = o.Choice("sampler", r.sampler, {"independent", "sobol"}, "sampler");
     if (std::optional<Value> seed = o.Find("seed")) r.seed = seed->UInt64();
     r.spp = o.Int("spp", r.spp, Range::AtLeast(1));
     r.mutationsPerPixel =

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "mlt/core/rng.h"
+#include "mlt/core/sampler.h"
 #include "mlt/core/spectrum.h"
 
 namespace mlt {
@@ -16,12 +17,21 @@ namespace mlt {
 /// A walk that still carries full throughput (albedo-1 media, white walls) is never
 /// killed: a fixed minimum kill rate would weight the survivors of long random walks in
 /// dense media by 1 / 0.95^n.
-inline float RouletteFactor(int bounces, const RGB& throughput, Rng& rng) {
+template <typename Draw>
+float RouletteFactorWith(int bounces, const RGB& throughput, Draw&& uniform) {
     if (bounces < 3) return 1;
     const float q = std::max(0.0f, 1 - throughput.MaxComponent());
     if (q == 0) return 1;
-    if (rng.Uniform() < q) return 0;
+    if (uniform() < q) return 0;
     return 1 / (1 - q);
+}
+inline float RouletteFactor(int bounces, const RGB& throughput, Rng& rng) {
+    return RouletteFactorWith(bounces, throughput, [&] { return rng.Uniform(); });
+}
+/// The same with the number of dimension `dim` of `sampler` (core/sampler.h).
+inline float RouletteFactor(int bounces, const RGB& throughput,
+                            const PixelSampler& sampler, uint32_t dim) {
+    return RouletteFactorWith(bounces, throughput, [&] { return sampler.Get1D(dim); });
 }
 
 }  // namespace mlt

@@ -29,8 +29,9 @@ public:
 
     /// One camera sample through raster point p: returns what goes to p's pixel and
     /// appends the light-tracing splats to `counters.splats`.
-    static RGB SamplePixel(const Scene& scene, const Propagation& media, Vec2 p, Rng& rng,
-                           SampleCounters& counters);
+    /// Its numbers come from `sampler` (core/sampler.h).
+    static RGB SamplePixel(const Scene& scene, const Propagation& media, Vec2 p,
+                           const PixelSampler& sampler, SampleCounters& counters);
 };
 
 }  // namespace mlt

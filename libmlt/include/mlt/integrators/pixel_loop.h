@@ -2,8 +2,10 @@
 /// The one pixel loop of the integrators (pt's and bdpt's images, mlt's direct and
 /// medium-emission images; not mlt's chains): progressive passes of a few samples per
 /// pixel over 16x16 tiles in parallel. The random numbers of sample s of pixel p come
-/// from Rng(HashSeed(seed, p, s)) only, so the image is bit-identical for any thread
-/// count; the loop draws the sample's raster point from the first two. Stops between
+/// from its PixelSampler (core/sampler.h) over Rng(HashSeed(seed, p, s)) only, with
+/// `sobol` point s / G of group s mod G's sequences (G the sample groups,
+/// sample_groups.h), so the image is bit-identical for any thread count and shard; the
+/// loop draws the sample's raster point (GetPixel2D). Stops between
 /// pixels when its Stop says so; pixels keep their own sample counts, so a partial pass
 /// is still a correct average.
 
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "mlt/core/rng.h"
+#include "mlt/core/sampler.h"
 #include "mlt/integrators/integrator.h"
 #include "mlt/integrators/stop.h"
 #include "mlt/scene/film.h"
@@ -69,6 +72,9 @@ struct PixelLoopOptions {
     /// (the pixel's own rotation of a fixed order of the cells, so that each sample is
     /// uniform over the pixel whatever the stop); otherwise uniform over the pixel.
     bool stratify = false;
+    /// Where the samples' numbers come from (core/sampler.h); pt and bdpt take the
+    /// scene's render.sampler.
+    SamplerKind sampler = SamplerKind::Independent;
     /// With `stratify` and a square spp: `fn` is (nearly) a function of the raster point
     /// alone (mlt's direct image), so that the sample groups would overstate the
     /// variance many times over; complete pixels whose samples differ take it from probes
@@ -91,8 +97,9 @@ struct PixelLoopOptions {
 PixelLoopOptions ImageOptions(const Scene& scene, const RenderControl& control);
 
 /// One camera sample through the raster point `p` (in the pixel the loop is at), whose
-/// random numbers come from `rng` (the loop has drawn p from its first two).
-using PixelSampleFn = std::function<RGB(Vec2 p, Rng& rng, SampleCounters& counters)>;
+/// random numbers come from `sampler` (the loop has drawn p from its GetPixel2D).
+using PixelSampleFn =
+    std::function<RGB(Vec2 p, const PixelSampler& sampler, SampleCounters& counters)>;
 
 /// Runs the samples per pixel of `options` of `fn` into a film and returns the resolved
 /// image with stats (interrupted: fewer samples than asked for). Non-finite or negative

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mlt/core/rng.h"
+#include "mlt/core/sampler.h"
 #include "mlt/path/propagation.h"
 #include "mlt/path/vertex.h"
 
@@ -17,10 +18,19 @@ namespace mlt {
 
 /// What the walks of one sample share. Not thread-safe (the Rng).
 struct WalkContext {
+    /// Every number from `rng` (mlt's walks).
+    WalkContext(const Scene& s, const Propagation& m, Rng& r, uint64_t& n)
+        : scene(s), media(m), sampler(PixelSampler::Independent(r)), rng(r), rays(n) {}
+    /// The walks' numbers from `p` (the dimensions of core/sampler.h), the media's from
+    /// its stream (bdpt's samples).
+    WalkContext(const Scene& s, const Propagation& m, const PixelSampler& p, uint64_t& n)
+        : scene(s), media(m), sampler(p), rng(p.Stream()), rays(n) {}
+
     const Scene& scene;
     const Propagation& media;  ///< the propagation model (path/propagation.h)
-    Rng& rng;
-    uint64_t& rays;  ///< ray casts, closest-hit and occlusion
+    PixelSampler sampler;      ///< the scattering, light and roulette numbers
+    Rng& rng;                  ///< the propagation model's numbers (a variable count)
+    uint64_t& rays;            ///< ray casts, closest-hit and occlusion
 };
 
 /// The next vertex of a walk that leaves `from` along `ray` (spawned at from, unit
@@ -49,9 +59,11 @@ struct ScatterSample {
 /// Scattering event at `v` (a surface or medium vertex) for the unit direction `wo`
 /// pointing back along the walk (BSDF or phase-function sampling); sets v's
 /// singular-lobe fields (delta, fDelta, deltaPdf). `mode` is Importance on the light
-/// side. Draws three numbers.
+/// side. Draws three numbers, those of `bounce` (the vertex's index on its subpath,
+/// less one) and its side.
 std::optional<ScatterSample> SampleScatter(const WalkContext& ctx, Vertex* v,
-                                           const Vec3& wo, TransportMode mode);
+                                           const Vec3& wo, TransportMode mode,
+                                           int bounce = 0);
 
 /// A light vertex as light subpaths start: a light chosen in proportion to power, a
 /// point and an emitted direction (Light::SampleLe). Draws six numbers.
@@ -93,7 +105,10 @@ struct SampledLight {
     float distance = 0;  ///< to the light; infinity for infinite lights
     Vec3 wi;             ///< unit, from ref towards the light
 };
-std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref);
+/// Its numbers are those of next-event estimation at bounce `bounce` (bdpt: ref's
+/// index on the camera subpath).
+std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref,
+                                              int bounce = 0);
 
 /// After a vertex is appended to `path`: pdfFwd of the new vertex, and pdfRev of the one
 /// two back (sampled from the middle one coming from the new one), using the edges'

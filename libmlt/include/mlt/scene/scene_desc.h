@@ -55,6 +55,9 @@ struct FrameRange {
 struct RenderDesc {
     SourceLoc loc;
     std::string integrator = "pt";
+    /// pt, bdpt: independent | sobol, where a sample's numbers come from
+    /// (core/sampler.h).
+    std::string sampler = "sobol";
     uint64_t seed = 1;
     int spp = 16;
     double mutationsPerPixel = 500;

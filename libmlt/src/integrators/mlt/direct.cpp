@@ -45,7 +45,7 @@ RenderResult RenderDirect(const MltContext& ctx, uint64_t seed, int spp, ThreadP
     options.minSpp = 2;         // every pixel an estimate with a variance
     return RenderPixels(
         ctx.scene, pool, stop,
-        [&](Vec2 p, Rng&, SampleCounters& counters) {
+        [&](Vec2 p, const PixelSampler&, SampleCounters& counters) {
             return DirectSample(ctx, p, counters.rays);
         },
         options);

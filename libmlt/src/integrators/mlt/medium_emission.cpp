@@ -53,8 +53,8 @@ MediumEmission RenderMediumEmission(const Scene& scene, uint64_t seed, int spp,
     options.minSpp = 2;  // every pixel an estimate with a variance
     RenderResult r = RenderPixels(
         scene, pool, stop,
-        [&](Vec2 p, Rng& rng, SampleCounters& counters) {
-            return EmissionSample(WalkContext{scene, media, rng, counters.rays}, p,
+        [&](Vec2 p, const PixelSampler& sampler, SampleCounters& counters) {
+            return EmissionSample(WalkContext{scene, media, sampler, counters.rays}, p,
                                   maxVertices);
         },
         options);
