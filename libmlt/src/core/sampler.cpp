@@ -7,11 +7,10 @@ constexpr uint64_t kSobolTag = 0x6d6c742d736f626cULL;  // "mlt-sobl"
 constexpr uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
 
 uint32_t ReverseBits(uint32_t v) {
-    v = ((v & 0xaaaaaaaau) >> 1) | ((v & 0x55555555u) << 1);
-    v = ((v & 0xccccccccu) >> 2) | ((v & 0x33333333u) << 2);
+    v = __builtin_bswap32(v);
     v = ((v & 0xf0f0f0f0u) >> 4) | ((v & 0x0f0f0f0fu) << 4);
-    v = ((v & 0xff00ff00u) >> 8) | ((v & 0x00ff00ffu) << 8);
-    return (v >> 16) | (v << 16);
+    v = ((v & 0xccccccccu) >> 2) | ((v & 0x33333333u) << 2);
+    return ((v & 0xaaaaaaaau) >> 1) | ((v & 0x55555555u) << 1);
 }
 
 /// Base-2 Owen scrambling of a bit-reversed value: bit i of the result is bit i of v
@@ -28,28 +27,18 @@ uint32_t ReversedBitOwen(uint32_t v, uint32_t seed) {
     return v;
 }
 
-/// Nested uniform (Owen) scrambling of v as a fraction v / 2^32 (Burley 2020, sec. 3).
-uint32_t OwenScramble(uint32_t v, uint32_t seed) {
-    return ReverseBits(ReversedBitOwen(ReverseBits(v), seed));
-}
-
-/// The columns of the second Sobol dimension's generator matrix, the upper-triangular
-/// Pascal matrix mod 2: column k is binomial(k, i) mod 2 in bit 31 - i (Burley 2020,
-/// sec. 2; column 0 is 1/2, column k = column k-1 xor itself shifted by one).
-struct PascalColumns {
-    uint32_t v[32];
-    constexpr PascalColumns() : v() {
-        v[0] = 1u << 31;
-        for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
-    }
-};
-constexpr PascalColumns kPascal;
-
-/// The second Sobol dimension of point i: the xor of the columns of i's set bits.
-uint32_t SobolSecond(uint32_t i) {
-    uint32_t y = 0;
-    for (; i != 0; i &= i - 1) y ^= kPascal.v[__builtin_ctz(i)];
-    return y;
+/// The second Sobol dimension of point i, bit-reversed (bit r = the digit of 2^-(r+1)).
+/// Its generator matrix is the upper-triangular Pascal matrix mod 2 (Burley 2020, sec.
+/// 2): by Lucas' theorem binomial(c, r) is odd iff the bits of r are a subset of c's,
+/// so digit r is the parity of i's bits c over the supersets c of r, the GF(2) superset
+/// sum over the 5 bits of a position, 5 masked shifts (no table, no loop over bits).
+uint32_t SobolSecondReversed(uint32_t i) {
+    i ^= (i >> 1) & 0x55555555u;
+    i ^= (i >> 2) & 0x33333333u;
+    i ^= (i >> 4) & 0x0f0f0f0fu;
+    i ^= (i >> 8) & 0x00ff00ffu;
+    i ^= (i >> 16) & 0x0000ffffu;
+    return i;
 }
 
 /// A 32-bit integer hash (Wellons' lowbias32), for the second coordinate's seed.
@@ -66,18 +55,23 @@ uint32_t Hash32(uint32_t x) {
 /// across the boundary of an elementary interval, never 1).
 float ToFloat(uint32_t u) { return float(u >> 8) * 0x1p-24f; }
 
-/// The shuffled index: a nested uniform scramble of the point index (Burley 2020,
-/// sec. 4), so that each dimension pair sees the group's points in its own order. The
-/// indices [0, 2^k) map onto an aligned block of 2^k points of the sequence, itself a
-/// (0,k,2)-net.
-uint32_t ShuffledIndex(uint32_t index, uint64_t dimSeed) {
-    return OwenScramble(index, uint32_t(dimSeed));
+/// The shuffled index, given the point index bit-reversed: a nested uniform scramble of
+/// the index (Burley 2020, sec. 4), so that each dimension pair sees the group's points
+/// in its own order. The indices [0, 2^k) map onto an aligned block of 2^k points of
+/// the sequence, itself a (0,k,2)-net.
+uint32_t ShuffledIndex(uint32_t reversedIndex, uint64_t dimSeed) {
+    return ReverseBits(ReversedBitOwen(reversedIndex, uint32_t(dimSeed)));
 }
 
-/// The first (van der Corput) coordinate of shuffled point i, Owen-scrambled: its
-/// value is ReverseBits(i), so the scramble works on i directly.
-uint32_t FirstCoordinate(uint32_t i, uint64_t dimSeed) {
-    return ReverseBits(ReversedBitOwen(i, uint32_t(dimSeed >> 32)));
+/// An Owen-scrambled coordinate from its digits bit-reversed: the scramble works on
+/// them directly, one reversal back to a fraction.
+uint32_t Scrambled(uint32_t reversedDigits, uint32_t seed) {
+    return ReverseBits(ReversedBitOwen(reversedDigits, seed));
+}
+
+/// The second coordinate's seed, from the first's (Wellons' lowbias32 hash).
+uint32_t SecondSeed(uint64_t dimSeed) {
+    return Hash32(uint32_t(dimSeed >> 32) ^ 0x5bd1e995u);
 }
 
 }  // namespace
@@ -92,14 +86,16 @@ std::optional<SamplerKind> ParseSamplerKind(const std::string& name) {
     return std::nullopt;
 }
 
+// The first coordinate's digits bit-reversed are the shuffled index itself (van der
+// Corput), the second's its Pascal-matrix product.
 uint32_t ScrambledSobol1D(uint32_t index, uint64_t dimSeed) {
-    return FirstCoordinate(ShuffledIndex(index, dimSeed), dimSeed);
+    return Scrambled(ShuffledIndex(ReverseBits(index), dimSeed), uint32_t(dimSeed >> 32));
 }
 
 SobolPoint ScrambledSobol(uint32_t index, uint64_t dimSeed) {
-    const uint32_t i = ShuffledIndex(index, dimSeed);
-    const uint32_t ySeed = Hash32(uint32_t(dimSeed >> 32) ^ 0x5bd1e995u);
-    return {FirstCoordinate(i, dimSeed), OwenScramble(SobolSecond(i), ySeed)};
+    const uint32_t i = ShuffledIndex(ReverseBits(index), dimSeed);
+    return {Scrambled(i, uint32_t(dimSeed >> 32)),
+            Scrambled(SobolSecondReversed(i), SecondSeed(dimSeed))};
 }
 
 uint64_t PixelSampler::SobolScramble(uint64_t seed, uint64_t pixel, int group) {
