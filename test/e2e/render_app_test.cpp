@@ -133,11 +133,36 @@ TEST(RenderApp, FlagsCreateMissingBlocks) {
     EXPECT_EQ(img.metadata.at("mlt/seed"), "3");
 }
 
+// --sampler reaches the integrator and the metadata: sobol by default, independent
+// when asked, and their images differ (other random numbers); mlt records none.
+TEST(RenderApp, SamplerIsRecordedAndChangesTheNumbers) {
+    const std::string dir = test::TempDir("sampler");
+    auto render = [&](const std::string& name, const std::string& flags) {
+        auto r = test::RunCommand(Render() + Cornell() +
+                                  " -q --width 16 --height 16 --spp 16 " + flags +
+                                  " -o " + dir + "/" + name + ".exr");
+        EXPECT_EQ(r.exitCode, 0) << r.output;
+        return ReadExr(dir + "/" + name + ".exr");
+    };
+    Image sobol = render("sobol", "");
+    Image independent = render("independent", "--sampler independent");
+    Image bdpt = render("bdpt", "--integrator bdpt --sampler independent");
+    EXPECT_EQ(sobol.metadata["mlt/sampler"], "sobol");
+    EXPECT_EQ(independent.metadata["mlt/sampler"], "independent");
+    EXPECT_EQ(bdpt.metadata["mlt/sampler"], "independent");
+    EXPECT_NE(sobol.pixels, independent.pixels);
+    Image mlt = render("mlt",
+                       "--integrator mlt --mutations-per-pixel 4 "
+                       "--bootstrap-samples 1000");
+    EXPECT_EQ(mlt.metadata.count("mlt/sampler"), 0u);
+}
+
 TEST(RenderApp, HelpDocumentsEveryFlag) {
     auto r = test::RunCommand(Render() + "--help");
     EXPECT_EQ(r.exitCode, 0);
-    for (const char* flag : {"--output", "--png", "--integrator", "--spp", "--time-limit",
-                             "--threads", "--seed", "--width", "--height", "--quiet"})
+    for (const char* flag :
+         {"--output", "--png", "--integrator", "--sampler", "--spp", "--time-limit",
+          "--threads", "--seed", "--width", "--height", "--quiet"})
         EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
 }
 

@@ -311,6 +311,20 @@ TEST(SceneParser, DefaultsApply) {
     EXPECT_EQ(s.lights[0].falloffAngle, 10);  // the default 25 clipped to the cone
 }
 
+TEST(SceneParser, SamplerIsSobolUnlessNamed) {
+    EXPECT_EQ(ParseSceneString("{}", "x.json", "").render.sampler, "sobol");
+    for (const char* name : {"independent", "sobol"})
+        EXPECT_EQ(
+            ParseSceneString(std::string(R"({"render": {"sampler": ")") + name + "\"}}",
+                             "x.json", "")
+                .render.sampler,
+            name);
+    ExpectInputError(R"({"render": {"sampler": "halton"}})", "/render/sampler",
+                     "unknown sampler 'halton' (known: independent, sobol)");
+    ExpectInputError(R"({"render": {"sampler": 1}})", "/render/sampler",
+                     "expected a string");
+}
+
 TEST(SceneParser, ColoursAreTriplesOrOneGreyNumber) {
     SceneDesc s = ParseSceneString(
         WithMaterial(R"({"type": "ward", "diffuse": 0.25, "specular": [0.1, 0.2, 0.3]})"),
