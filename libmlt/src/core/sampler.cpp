@@ -69,9 +69,23 @@ uint32_t Scrambled(uint32_t reversedDigits, uint32_t seed) {
     return ReverseBits(ReversedBitOwen(reversedDigits, seed));
 }
 
+/// The first coordinate of shuffled point i: its digits bit-reversed are i itself
+/// (van der Corput).
+uint32_t FirstCoordinate(uint32_t i, uint64_t dimSeed) {
+    return Scrambled(i, uint32_t(dimSeed >> 32));
+}
+
 /// The second coordinate's seed, from the first's (Wellons' lowbias32 hash).
 uint32_t SecondSeed(uint64_t dimSeed) {
     return Hash32(uint32_t(dimSeed >> 32) ^ 0x5bd1e995u);
+}
+
+/// Both coordinates of the point whose index, bit-reversed, is `reversedIndex`; the
+/// second's digits bit-reversed are the shuffled index's Pascal-matrix product.
+SobolPoint ReversedIndexPoint(uint32_t reversedIndex, uint64_t dimSeed) {
+    const uint32_t i = ShuffledIndex(reversedIndex, dimSeed);
+    return {FirstCoordinate(i, dimSeed),
+            Scrambled(SobolSecondReversed(i), SecondSeed(dimSeed))};
 }
 
 }  // namespace
@@ -86,16 +100,16 @@ std::optional<SamplerKind> ParseSamplerKind(const std::string& name) {
     return std::nullopt;
 }
 
-// The first coordinate's digits bit-reversed are the shuffled index itself (van der
-// Corput), the second's its Pascal-matrix product.
 uint32_t ScrambledSobol1D(uint32_t index, uint64_t dimSeed) {
-    return Scrambled(ShuffledIndex(ReverseBits(index), dimSeed), uint32_t(dimSeed >> 32));
+    return FirstCoordinate(ShuffledIndex(ReverseBits(index), dimSeed), dimSeed);
 }
 
 SobolPoint ScrambledSobol(uint32_t index, uint64_t dimSeed) {
-    const uint32_t i = ShuffledIndex(ReverseBits(index), dimSeed);
-    return {Scrambled(i, uint32_t(dimSeed >> 32)),
-            Scrambled(SobolSecondReversed(i), SecondSeed(dimSeed))};
+    return ReversedIndexPoint(ReverseBits(index), dimSeed);
+}
+
+PixelSampler PixelSampler::Sobol(uint64_t scramble, uint32_t index, Rng& stream) {
+    return PixelSampler(&stream, scramble, ReverseBits(index), true);
 }
 
 uint64_t PixelSampler::SobolScramble(uint64_t seed, uint64_t pixel, int group) {
@@ -103,11 +117,13 @@ uint64_t PixelSampler::SobolScramble(uint64_t seed, uint64_t pixel, int group) {
 }
 
 float PixelSampler::Sobol1D(uint32_t dim) const {
-    return ToFloat(ScrambledSobol1D(index_, MixBits(scramble_ + (dim + 1) * kGolden)));
+    const uint64_t dimSeed = MixBits(scramble_ + (dim + 1) * kGolden);
+    return ToFloat(FirstCoordinate(ShuffledIndex(reversedIndex_, dimSeed), dimSeed));
 }
 
 Vec2 PixelSampler::Sobol2D(uint32_t dim) const {
-    const SobolPoint p = ScrambledSobol(index_, MixBits(scramble_ + (dim + 1) * kGolden));
+    const SobolPoint p =
+        ReversedIndexPoint(reversedIndex_, MixBits(scramble_ + (dim + 1) * kGolden));
     return {ToFloat(p.x), ToFloat(p.y)};
 }
 

@@ -83,9 +83,7 @@ public:
     static PixelSampler Independent(Rng& rng) { return PixelSampler(&rng, 0, 0, false); }
     /// Point `index` of the sequences scrambled by `scramble` (SobolScramble of the
     /// sample's pixel and group); `stream` for Stream().
-    static PixelSampler Sobol(uint64_t scramble, uint32_t index, Rng& stream) {
-        return PixelSampler(&stream, scramble, index, true);
-    }
+    static PixelSampler Sobol(uint64_t scramble, uint32_t index, Rng& stream);
     /// The scramble of sample group `group` of pixel `pixel` in a render of `seed`.
     static uint64_t SobolScramble(uint64_t seed, uint64_t pixel, int group);
 
@@ -102,20 +100,20 @@ public:
     bool IsSobol() const { return sobol_; }
 
 private:
-    PixelSampler(Rng* rng, uint64_t scramble, uint32_t index, bool sobol)
-        : rng_(rng), scramble_(scramble), index_(index), sobol_(sobol) {}
+    PixelSampler(Rng* rng, uint64_t scramble, uint32_t reversedIndex, bool sobol)
+        : rng_(rng), scramble_(scramble), reversedIndex_(reversedIndex), sobol_(sobol) {}
     float Sobol1D(uint32_t dim) const;
     Vec2 Sobol2D(uint32_t dim) const;
 
     Rng* rng_;
     uint64_t scramble_;
-    uint32_t index_;
+    uint32_t reversedIndex_;  ///< the point index, bit-reversed (what the shuffle takes)
     bool sobol_;
 
     friend std::ostream& operator<<(std::ostream& os, const PixelSampler& s) {
         if (!s.sobol_) return os << "PixelSampler{independent " << *s.rng_ << "}";
         return os << "PixelSampler{sobol scramble=" << s.scramble_
-                  << " index=" << s.index_ << "}";
+                  << " reversed index=" << s.reversedIndex_ << "}";
     }
 };
 
