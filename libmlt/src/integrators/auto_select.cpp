@@ -138,7 +138,9 @@ Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
         const double rate = MetaNumber(r.image, "mlt/mutations_per_second");
         p.work = rate > 0 ? double(r.stats.samples) / rate : 0;
         p.startup = std::max(0.0, p.seconds - p.work);
-        const double asked = scene.Render().bootstrapSamples;
+        const Camera& c = scene.GetCamera();
+        const double asked = double(MltBootstrapSamples(
+            scene.Render(), uint64_t(c.Width()) * uint64_t(c.Height())));
         const double taken = MetaNumber(r.image, "mlt/bootstrap_samples");
         p.startupFull =
             taken > 0 && taken < asked ? p.startup * asked / taken : p.startup;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "mlt/core/error.h"
+#include "mlt/integrators/mlt.h"
 
 namespace mlt {
 namespace {
@@ -73,7 +74,7 @@ MemoryEstimate EstimateRenderMemory(const SceneDesc& desc) {
     add("variance estimate", pixels * VarianceBytes(r.integrator), film);
     if (r.integrator == "mlt") {
         add("direct and emission images", pixels * (kFilmBytes + kImageBytes), film);
-        add("bootstrap pool", uint64_t(r.bootstrapSamples) * kPoolBytes,
+        add("bootstrap pool", MltBootstrapSamples(r, pixels) * kPoolBytes,
             render + "/bootstrap_samples");
         const uint64_t threads = r.threads > 0
                                      ? uint64_t(r.threads)

@@ -25,7 +25,10 @@
 /// The statistics of the run (b, chains, mutations per second, acceptance per mutation
 /// type, rejected NaN/Inf contributions) go into the image metadata under "mlt/".
 
+#include <cstdint>
+
 #include "mlt/integrators/integrator.h"
+#include "mlt/scene/scene_desc.h"
 
 namespace mlt {
 
@@ -39,6 +42,12 @@ struct MltStartup {
     static constexpr double kBootstrap = 0.09;  ///< b and the chains' start pool
     static constexpr double kFirstRound = 0.5;
 };
+
+/// The bootstrap samples of a render of `pixels` pixels: `bootstrap_samples` when
+/// given, else mutations / 200 within [4096, 100000] (a bootstrap sample costs 5 to 25
+/// mutations on the shipped scenes, so this is 2.5% to 12% of the chains' time); when
+/// at least one a pixel, rounded up to whole rounds of the image (stratified).
+uint64_t MltBootstrapSamples(const RenderDesc& rd, uint64_t pixels);
 
 class Mlt : public Integrator {
 public:

@@ -72,8 +72,9 @@ struct RenderDesc {
     int threads = 0;  ///< 0 = all hardware threads
     double maxMemoryMB =
         0;  ///< refuse renders estimated to need more; 0 = what is available
-    int bootstrapSamples =
-        100000;  ///< mlt: BDPT paths drawn to estimate b and seed chains
+    /// mlt: BDPT paths drawn to estimate b and seed the chains; 0 = from the mutations
+    /// (MltBootstrapSamples, mlt.h)
+    int bootstrapSamples = 0;
     int chains =
         0;  ///< mlt: independent Markov chains; 0 = chosen from the mutation count
     MutationWeights mutationWeights =

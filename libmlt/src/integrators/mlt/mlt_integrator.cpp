@@ -358,6 +358,17 @@ bool RoundEnd(const Parts& p, const Stop& stop, const RenderControl& control,
 
 }  // namespace
 
+uint64_t MltBootstrapSamples(const RenderDesc& rd, uint64_t pixels) {
+    uint64_t n = uint64_t(rd.bootstrapSamples);
+    if (n == 0) {
+        const double mutations = rd.mutationsPerPixel * double(pixels);
+        n = uint64_t(std::clamp(mutations / 200, 4096.0, 100000.0));
+    }
+    // Whole rounds of the image: stratified bootstrap samples.
+    if (pixels > 0 && n >= pixels) n = (n + pixels - 1) / pixels * pixels;
+    return n;
+}
+
 RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
                          const RenderControl& control) {
     const auto start = Clock::now();
@@ -369,13 +380,9 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
 
     CellMedia media(scene.Media(), rd.marcher.step);
     MltContext ctx{scene, media, MakeSettings(scene)};
-    // Whole rounds of the image: stratified bootstrap samples.
-    uint64_t bootstrapSamples = uint64_t(rd.bootstrapSamples);
     const uint64_t pixelCount = uint64_t(pixels);
-    if (bootstrapSamples >= pixelCount) {
-        bootstrapSamples = (bootstrapSamples + pixelCount - 1) / pixelCount * pixelCount;
-        ctx.settings.stratifyBootstrap = true;
-    }
+    const uint64_t bootstrapSamples = MltBootstrapSamples(rd, pixelCount);
+    ctx.settings.stratifyBootstrap = bootstrapSamples >= pixelCount;
     RenderResult result;
     // Under a time limit the phases before the chains end at the shares of MltStartup
     // (mlt.h), so that the chains have nine tenths of it or more. Each phase first
