@@ -5,7 +5,8 @@ file(GLOB_RECURSE MLT_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/incl
 
 add_library(mlt STATIC ${MLT_SOURCES} ${MLT_HEADERS})
 target_include_directories(mlt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(mlt PUBLIC MLT_VERSION_STRING="${PROJECT_VERSION}")
+set_source_files_properties(src/core/version.cpp
+  PROPERTIES COMPILE_DEFINITIONS MLT_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(mlt
   PUBLIC Threads::Threads
   PRIVATE

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mlt/core/error.h"
+#include "mlt/core/version.h"
 #include "mlt/integrators/error_figure.h"
 #include "mlt/integrators/mlt/chain_groups.h"
 #include "mlt/integrators/mlt/compose.h"
@@ -47,11 +48,11 @@ int Int(const Shard& s, const char* key) {
 void CheckShards(const std::vector<Shard>& shards) {
     const Shard& a = shards.front();
     for (const Shard& b : shards) {
-        if (b.file.Get("version", b.path) != MLT_VERSION_STRING)
+        if (b.file.Get("version", b.path) != mlt::Version())
             throw mlt::InputError(b.path, "version",
                                   "made by renderer version " +
                                       b.file.Get("version", b.path) + ", this is " +
-                                      MLT_VERSION_STRING);
+                                      mlt::Version());
         for (const char* key : {"seed", "integrator", "shard_count", "render_hash"})
             if (b.file.Get(key, b.path) != a.file.Get(key, a.path))
                 throw mlt::InputError(

@@ -13,6 +13,7 @@
 
 #include "interrupt.h"
 #include "mlt/core/error.h"
+#include "mlt/core/version.h"
 #include "mlt/integrators/integrators.h"
 #include "mlt/integrators/memory_estimate.h"
 #include "mlt/integrators/sample_groups.h"
@@ -243,7 +244,7 @@ void AddMetadata(const mlt::SceneDesc& desc, const mlt::RenderStats& st, int thr
                  mlt::Image& img) {
     AddErrorMetadata(st, desc.render.targetError, img);
     auto& m = img.metadata;
-    m["mlt/version"] = MLT_VERSION_STRING;
+    m["mlt/version"] = mlt::Version();
     m["mlt/scene"] = desc.file;
     m["mlt/input_hash"] = desc.hash;
     if (desc.frame) m["mlt/frame"] = std::to_string(*desc.frame);
@@ -380,7 +381,7 @@ void WriteShard(const std::string& path, const mlt::Shard& shard,
                 const mlt::SceneDesc& desc, const mlt::RenderResult& result) {
     mlt::ShardFile f;
     auto& h = f.header;
-    h["version"] = MLT_VERSION_STRING;
+    h["version"] = mlt::Version();
     h["render_hash"] = desc.renderHash;
     h["scene"] = desc.file;
     h["integrator"] = desc.render.integrator;
@@ -424,7 +425,7 @@ std::optional<mlt::RenderState> ReadCheckpoint(const std::string& output,
     const mlt::ShardFile f = mlt::ReadShardFile(path);
     const std::pair<const char*, std::string> expect[] = {
         {"kind", "checkpoint"},
-        {"version", MLT_VERSION_STRING},
+        {"version", mlt::Version()},
         {"render_hash", desc.renderHash},
         {"integrator", desc.render.integrator},
         {"shard", shard}};
@@ -446,7 +447,7 @@ void WriteCheckpoint(const std::string& output, const mlt::SceneDesc& desc,
                      const std::string& shard, const mlt::RenderState& state) {
     mlt::ShardFile f;
     f.header = {{"kind", "checkpoint"},
-                {"version", MLT_VERSION_STRING},
+                {"version", mlt::Version()},
                 {"render_hash", desc.renderHash},
                 {"integrator", desc.render.integrator},
                 {"shard", shard},

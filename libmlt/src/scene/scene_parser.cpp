@@ -10,6 +10,7 @@
 
 #include "json_scene.h"
 #include "mlt/core/error.h"
+#include "mlt/core/version.h"
 #include "mlt/io/input_file.h"
 
 namespace mlt {
@@ -219,13 +220,13 @@ std::string HashOf(const std::vector<std::string>& parts) {
 
 /// The hash of the document and the renderer's version.
 std::string DocumentHash(const json::Json& document) {
-    return HashOf({document.dump(), MLT_VERSION_STRING});
+    return HashOf({document.dump(), Version()});
 }
 
 /// The hash of the shapes, with each OBJ file's identity: a mesh rewritten between
 /// two frames of a sequence is loaded again.
 std::string SurfaceHash(const json::Json& document, const SceneDesc& scene) {
-    std::vector<std::string> parts = {MLT_VERSION_STRING};
+    std::vector<std::string> parts = {Version()};
     if (document.contains("shapes")) parts.push_back(document["shapes"].dump());
     for (const ShapeDesc& s : scene.shapes) {
         if (s.type != "obj") continue;

@@ -1,0 +1,7 @@
+#include "mlt/core/version.h"
+
+namespace mlt {
+
+const char* Version() { return MLT_VERSION_STRING; }
+
+}  // namespace mlt
