@@ -5,11 +5,14 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "mlt/io/exr.h"
 #include "mlt/io/metrics.h"
 #include "support/paths.h"
+#include "support/process.h"
 #include "support/render.h"
 
 namespace mlt {
@@ -32,23 +35,23 @@ TEST(RenderApp, TimeLimitStopsAndWritesAValidImage) {
     EXPECT_LT(std::stod(img.metadata["mlt/render_time_s"]), 5.0);
 }
 
+// Ctrl-C once the render loop has begun (its first progress line; a fixed delay could
+// fall in the scene's loading under a sanitizer on a loaded machine, which writes
+// nothing, as RenderInterrupt.WhileLoadingExitsAtOnceWritingNothing checks).
 TEST(RenderApp, InterruptWritesTheWorkDone) {
     std::string dir = test::TempDir("sigint");
     std::string out = dir + "/i.exr";
-    pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-        execl(MLT_RENDER_EXE, MLT_RENDER_EXE, Cornell().c_str(), "--width", "64",
-              "--height", "64", "--spp", "100000", "-q", "-o", out.c_str(),
-              (char*)nullptr);
-        _exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    const pid_t pid = test::Spawn(MLT_RENDER_EXE,
+                                  {MLT_RENDER_EXE, Cornell(), "--width", "64", "--height",
+                                   "64", "--spp", "100000", "-o", out},
+                                  dir + "/log");
+    ASSERT_TRUE(test::WaitFor(pid, [&] {
+        std::ifstream log(dir + "/log");
+        std::string text((std::istreambuf_iterator<char>(log)), {});
+        return text.find("progress:") != std::string::npos;
+    }));
     kill(pid, SIGINT);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_EQ(test::ExitCode(pid), 130);
     Image img = ReadExr(out);
     EXPECT_EQ(img.metadata["mlt/interrupted"], "true");
     EXPECT_GT(ComputeStats(img).mean.Luminance(), 0.0f);
