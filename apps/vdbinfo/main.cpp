@@ -33,6 +33,7 @@ void PrintGrid(const mlt::VdbGridInfo& g) {
     if (g.valueRange)
         std::cout << "value_range: " << (*g.valueRange)[0] << " " << (*g.valueRange)[1]
                   << "\n";
+    std::cout << "role: " << (g.role.empty() ? "none" : g.role) << "\n";
 }
 
 }  // namespace
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
         "value_type, transform (affine or frustum), voxel_size (world units along "
         "the index axes), active_voxels, index_bbox (min xyz, max xyz, inclusive), "
         "world_bbox (min xyz, max xyz, of the voxel centres), value_range (min max of "
-        "the active values, scalar grids only).\n"
+        "the active values, scalar grids only), role (the role a vdb medium that names "
+        "no grid gives it by its name: density, temperature, flame or none).\n"
         "Errors print one line 'mlt-vdbinfo: <file>: <message>' on stderr and exit "
         "with code 1 (2 for an internal error).");
     app.name("mlt-vdbinfo");

@@ -2,7 +2,8 @@
 // - a medium furnace: a closed box of black walls emitting Le, filled with a
 //   non-absorbing medium of any density, shows Le in every pixel;
 // - an absorbing slab in front of a uniform emitter shows Le exp(-tau);
-// - an emitting, absorbing slab shows Le_V (1 - exp(-sigma_a d)) / sigma_a (pt and mlt).
+// - an emitting, absorbing slab shows Le_V (1 - exp(-sigma_a d)) / sigma_a (pt and mlt),
+//   also as a vdb medium whose Le is the blackbody of a constant temperature grid.
 // Each check is a t-test of the pixel mean, pixels being independent samples (pt's have
 // their own streams; mlt's medium emission is pt-like, see below), at pixels - 1 dof,
 // that also asserts the budget resolves 1% of the answer (support/furnace_scenes.h).
@@ -12,6 +13,9 @@
 
 #include <cmath>
 
+#include "mlt/core/blackbody.h"
+#include "mlt/core/transform.h"
+#include "mlt/media/vdb_generate.h"
 #include "support/furnace_scenes.h"
 #include "support/paths.h"
 #include "support/render.h"
@@ -110,6 +114,43 @@ TEST(EmittingSlab, MltShowsItsIntegratedEmission) {
     test::Family family(1);
     test::ExpectClosedForm(family, test::PixelSample(r.image), expected, 0.01,
                            "mlt emitting slab", 0.002 * expected);
+}
+
+// The emitting slab as a vdb medium: a constant density grid (voxel 0.125) clipped to
+// the slab, and a constant temperature grid of another voxel size and placement (0.3)
+// at 1500 K: Le = intensity * BlackbodyRadiance(1500), the closed form as above in
+// each channel (luminance and red checked; 1500 K has almost no blue).
+TEST(EmittingSlab, VdbTemperatureShowsPlanckColourTimesItsIntegral) {
+    const std::string dir = test::TempDir("vdb-blackbody-slab");
+    VdbGridSpec density{"density", [](int, int, int) { return 1.0f; }};
+    density.indexToWorld =
+        Transform::Translate(Vec3(-1, -1, 0.5f)) * Transform::Scale(Vec3(0.125f));
+    density.dims = std::array<int, 3>{17, 17, 17};
+    VdbGridSpec temperature{"temperature", [](int, int, int) { return 1.0f; }};
+    temperature.indexToWorld =
+        Transform::Translate(Vec3(-1.5f, -1.5f, 0)) * Transform::Scale(Vec3(0.3f));
+    temperature.dims = std::array<int, 3>{11, 11, 11};
+    WriteVdbFromFunctions(dir + "/slab.vdb", {1, 1, 1}, Transform(),
+                          {density, temperature});
+    test::SlabSetup s;
+    s.size = 32;
+    std::string json = test::SlabScene(s);
+    json = json.substr(0, json.find(R"("media": [)")) + R"("media": [ { "type": "vdb",
+      "file": ")" +
+           dir + R"(/slab.vdb", "density_scale": 0.7, "sigma_a": 1,
+      "sigma_s": 0, "temperature_scale": 1500, "blackbody_intensity": 0.6,
+      "bounds": { "min": [-0.9, -0.9, 1], "max": [0.9, 0.9, 2] } } ]
+})";
+    RenderResult r = test::RenderSceneJson(json);
+    EXPECT_EQ(r.stats.badSamples, 0u);
+    const RGB Le = BlackbodyRadiance(1500) * 0.6f;
+    const double integral = (1 - std::exp(-0.7 * test::kSlabPath)) / 0.7;
+    test::Family family(2);
+    test::ExpectClosedForm(family, test::PixelSample(r.image), Le.Luminance() * integral,
+                           0.01, "blackbody slab, luminance",
+                           0.002 * Le.Luminance() * integral);
+    test::ExpectClosedForm(family, test::PixelSample(r.image, 0), Le.r * integral, 0.01,
+                           "blackbody slab, red", 0.002 * Le.r * integral);
 }
 
 }  // namespace

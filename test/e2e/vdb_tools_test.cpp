@@ -42,6 +42,7 @@ TEST(VdbTools, GeneratedFileIsDescribed) {
         EXPECT_EQ(Value(info.out, "value_type"), "float") << info.out;
         EXPECT_GT(std::stoll(Value(info.out, "active_voxels")), 0) << info.out;
         EXPECT_NE(Value(info.out, "world_bbox"), "<missing>") << info.out;
+        EXPECT_EQ(Value(info.out, "role"), "density") << info.out;
     }
 }
 

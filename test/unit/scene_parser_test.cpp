@@ -463,5 +463,63 @@ TEST(SceneParser, SurfaceHashFollowsTheShapesAndTheirFiles) {
     EXPECT_NE(parse(""), base);
 }
 
+// ------------------------------------------------------------------ vdb grids by role
+
+/// A scene with one vdb medium of the given keys (after "file").
+std::string WithVdb(const std::string& keys) {
+    return R"({"media": [{"type": "vdb", "file": "f.vdb")" + keys + "}]}";
+}
+
+TEST(SceneParserVdbGrids, RolesTheirKeysAndDefaults) {
+    SceneDesc d = ParseSceneString(WithVdb(""), "scene.json", "/scenes");
+    const VdbMediumDesc* v = d.media.at(0).Vdb();
+    ASSERT_NE(v, nullptr);
+    EXPECT_FALSE(v->density.name);  // found by name when loading
+    EXPECT_FALSE(v->temperature.name);
+    EXPECT_FALSE(v->flame.name);
+    EXPECT_EQ(v->temperatureScale, 1);
+    EXPECT_EQ(v->temperatureOffset, 0);
+    EXPECT_EQ(v->blackbodyIntensity, 1);
+    d = ParseSceneString(
+        WithVdb(R"(, "grids": {"density": "rho", "temperature": "T", "flame": ""},
+                   "temperature_scale": 1500, "temperature_offset": 300,
+                   "blackbody_intensity": 0.5)"),
+        "scene.json", "/scenes");
+    v = d.media.at(0).Vdb();
+    EXPECT_EQ(*v->density.name, "rho");
+    EXPECT_EQ(v->density.key, "/grids/density");
+    EXPECT_EQ(*v->temperature.name, "T");
+    EXPECT_EQ(v->temperature.key, "/grids/temperature");
+    EXPECT_EQ(*v->flame.name, "");
+    EXPECT_EQ(v->temperatureScale, 1500);
+    EXPECT_EQ(v->temperatureOffset, 300);
+    EXPECT_EQ(v->blackbodyIntensity, 0.5f);
+    d = ParseSceneString(WithVdb(R"(, "grid": "rho", "emission_grid": "fire")"),
+                         "scene.json", "/scenes");
+    v = d.media.at(0).Vdb();
+    EXPECT_EQ(*v->density.name, "rho");
+    EXPECT_EQ(v->density.key, "/grid");
+    EXPECT_EQ(*v->flame.name, "fire");
+    EXPECT_EQ(v->flame.key, "/emission_grid");
+}
+
+TEST(SceneParserVdbGrids, BadRoleKeys) {
+    ExpectInputError(WithVdb(R"(, "grid": "a", "grids": {"density": "b"})"),
+                     "/media/0/grids/density", "give either 'grid' or 'grids/density'");
+    ExpectInputError(WithVdb(R"(, "emission_grid": "a", "grids": {"flame": "b"})"),
+                     "/media/0/grids/flame",
+                     "give either 'emission_grid' or 'grids/flame'");
+    ExpectInputError(WithVdb(R"(, "grids": {"temprature": "T"})"),
+                     "/media/0/grids/temprature", "did you mean 'temperature'?");
+    ExpectInputError(WithVdb(R"(, "grids": {"density": ""})"), "/media/0/grids/density",
+                     "must name the density grid");
+    ExpectInputError(WithVdb(R"(, "grids": {"flame": 3})"), "/media/0/grids/flame",
+                     "expected a string");
+    ExpectInputError(WithVdb(R"(, "temperature_scale": -1)"),
+                     "/media/0/temperature_scale", "must be >= 0");
+    ExpectInputError(WithVdb(R"(, "blackbody_intensity": -1)"),
+                     "/media/0/blackbody_intensity", "must be");
+}
+
 }  // namespace
 }  // namespace mlt

@@ -254,7 +254,7 @@ TEST(VdbHostile, EmissionProblemsAreCalledEmission) {
         {{"density", [](int, int, int) { return 1.0f; }},
          {"temperature", [](int i, int, int) { return i == 3 ? std::nanf("") : 1.0f; }}});
     VdbMediumParams p = VdbParams(path);
-    p.emissionGrid = "temperature";
+    p.flame = {"temperature", "/emission_grid"};
     const InputError e = VdbLoadError(p);
     EXPECT_EQ(e.field(), "/media/0/emission_grid");
     EXPECT_EQ(e.message(),

@@ -7,11 +7,14 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <thread>
 
+#include "mlt/core/blackbody.h"
 #include "mlt/core/error.h"
 #include "mlt/core/rng.h"
+#include "mlt/media/vdb_file.h"
 #include "mlt/media/vdb_generate.h"
 #include "support/media.h"
 #include "support/paths.h"
@@ -247,14 +250,16 @@ TEST(VdbMedium, MajorantGridIsLeafAligned) {
     EXPECT_LE(m->MacroCellCount(), 8u * 8u * 8u);
 }
 
-TEST(VdbMedium, EmissionGridGivesLeAndSpansWhereDensityIsZero) {
+// Emission is counted only where sigma_t > 0, so the spans (and the bounds) follow
+// the density alone; At still gives the flame's Le everywhere.
+TEST(VdbMedium, FlameGridGivesLeAndSpansFollowTheDensity) {
     const std::string path = test::TempDir("vdb_emission") + "/grid.vdb";
     const std::array<int, 3> dims{40, 20, 20};
     WriteVdbFromFunctions(path, dims, Transform::Scale(Vec3(0.1f)),
                           {{"density", [](int i, int, int) { return i < 20 ? 1.0f : 0; }},
                            {"heat", [](int i, int, int) { return i >= 10 ? 2.0f : 0; }}});
     VdbMediumParams p = VdbParams(path);
-    p.emissionGrid = "heat";
+    p.flame = {"heat", "/emission_grid"};
     p.emissionScale = 3;
     p.emissionColor = RGB(1, 0.5f, 0.25f);
     const auto m = VdbMedium::Load(p);
@@ -267,8 +272,16 @@ TEST(VdbMedium, EmissionGridGivesLeAndSpansWhereDensityIsZero) {
     m->AppendSpans(Ray(Vec3(-1, 1, 1), Vec3(1, 0, 0)), 0, 10, &spans);
     ASSERT_FALSE(spans.empty());
     EXPECT_LE(spans.front().t0, 1.0f);
-    EXPECT_GE(spans.back().t1, 4.9f);  // the emission reaches index 40
-    EXPECT_FALSE(VdbMedium::Load(VdbParams(path))->Emits());
+    // The density reaches index 19, its support index 20: world x = 2, t = 3.
+    EXPECT_NEAR(spans.back().t1, 3.0f, 1e-4f);
+    EXPECT_NEAR(m->Bounds().hi.x, 2.0f, 1e-5f);
+    // Found by its name without "emission_grid"; "" names none.
+    const auto found = VdbMedium::Load(VdbParams(path));
+    EXPECT_EQ(found->FlameGrid(), "heat");
+    EXPECT_TRUE(found->Emits());
+    VdbMediumParams none = VdbParams(path);
+    none.flame.name = "";
+    EXPECT_FALSE(VdbMedium::Load(none)->Emits());
     // A zero scale emits nothing, so nothing is paid for emission. (A grid of zeros
     // is refused when it loads.)
     p.emissionScale = 0;
@@ -295,10 +308,16 @@ TEST(VdbMediumErrors, NotAVdbFile) {
 
 TEST(VdbMediumErrors, MissingGridListsTheGrids) {
     TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 1.0f; }};
-    const InputError e =
-        VdbLoadError(VdbParams(WriteGrid(g, "vdb_missing_grid", "smoke")));
+    VdbMediumParams p = VdbParams(WriteGrid(g, "vdb_missing_grid", "smoke"));
+    InputError e = VdbLoadError(p);
     EXPECT_EQ(e.field(), "/media/0/grid");
-    EXPECT_NE(e.message().find("'density'"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("no density grid"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("'smoke' (float, fog volume)"), std::string::npos)
+        << e.what();
+    p.density.name = "densty";
+    e = VdbLoadError(p);
+    EXPECT_EQ(e.field(), "/media/0/grid");
+    EXPECT_NE(e.message().find("no grid named 'densty'"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("'smoke' (float, fog volume)"), std::string::npos)
         << e.what();
 }
@@ -349,7 +368,7 @@ TEST(VdbMediumErrors, EmptyGrid) {
 TEST(VdbMediumErrors, MissingEmissionGrid) {
     TestGrid g{{8, 8, 8}, Transform(), [](int, int, int) { return 1.0f; }};
     VdbMediumParams p = VdbParams(WriteGrid(g, "vdb_no_emission"));
-    p.emissionGrid = "temperature";
+    p.flame = {"temperature", "/emission_grid"};
     EXPECT_EQ(VdbLoadError(p).field(), "/media/0/emission_grid");
 }
 
@@ -420,6 +439,177 @@ TEST(VdbMedium, ToStringNamesFileAndGrid) {
     EXPECT_NE(s.find("grid=density"), std::string::npos) << s;
     EXPECT_NE(s.find("active_voxels=512"), std::string::npos) << s;
     EXPECT_NE(s.find("value_range=[0.5, 0.5]"), std::string::npos) << s;
+}
+
+//////////////////////////////////////// Grids by role
+
+/// Three grids of one file, each with its own voxel size, extent and transform.
+struct RoleFile {
+    TestGrid density{{24, 20, 22},
+                     Transform::Translate(Vec3(-1.2f, -1, -1.1f)) *
+                         Transform::Scale(Vec3(0.1f, 0.1f, 0.1f)),
+                     [](int i, int j, int k) {
+                         return 0.5f + 0.4f * std::sin(0.4f * i + 0.3f * j - 0.2f * k);
+                     }};
+    TestGrid temperature{
+        {9, 11, 10},
+        Transform::Translate(Vec3(-0.9f, -1.2f, -1)) * Transform::RotateAxis(2, 30) *
+            Transform::Scale(Vec3(0.23f, 0.2f, 0.21f)),
+        [](int i, int j, int k) { return 1 + 0.1f * i + 0.05f * (j + k); }};
+    TestGrid flame{
+        {30, 26, 28},
+        Transform::Translate(Vec3(-1, -1.05f, -0.95f)) * Transform::RotateAxis(0, -20) *
+            Transform::Scale(Vec3(0.07f)),
+        [](int i, int j, int k) { return float((i + 2 * j + 3 * k) % 7) / 3; }};
+
+    std::string Write(const std::string& dirName, const std::string& densityName,
+                      const std::string& temperatureName,
+                      const std::string& flameName) const {
+        const std::string path = test::TempDir(dirName) + "/roles.vdb";
+        auto spec = [](const std::string& name, const TestGrid& g) {
+            VdbGridSpec s{name, g.value};
+            s.indexToWorld = g.gridTransform;
+            s.dims = g.dims;
+            return s;
+        };
+        WriteVdbFromFunctions(
+            path, density.dims, density.gridTransform,
+            {spec("velocity", flame), spec(flameName, flame),
+             spec(temperatureName, temperature), spec(densityName, density)});
+        return path;
+    }
+};
+
+TEST(VdbMediumRoles, EachGridIsSampledThroughItsOwnTransform) {
+    const RoleFile f;
+    VdbMediumParams p =
+        VdbParams(f.Write("vdb_roles", "density", "temperature", "flame"));
+    p.sceneTransform = Transform::Translate(Vec3(0.2f, 0.1f, -0.3f)) *
+                       Transform::RotateAxis(1, 25) * Transform::Scale(Vec3(1.3f));
+    p.densityScale = 2;
+    p.sigmaAMul = RGB(0.25f);
+    p.sigmaSMul = RGB(0.75f);
+    p.emissionScale = 3;
+    p.emissionColor = RGB(1, 0.5f, 0.25f);
+    p.temperatureScale = 1000;
+    p.temperatureOffset = 200;
+    p.blackbodyIntensity = 0.5f;
+    const auto m = VdbMedium::Load(p);
+    EXPECT_EQ(m->DensityGrid(), "density");
+    EXPECT_EQ(m->TemperatureGrid(), "temperature");
+    EXPECT_EQ(m->FlameGrid(), "flame");
+    EXPECT_TRUE(m->Emits());
+    Rng rng(test::Seed(11));
+    int inAll = 0;
+    for (int n = 0; n < 4000; ++n) {
+        const Vec3 x = RandomPoint(rng, Grown(m->Bounds(), 0.05f));
+        const float d =
+            ReferenceDensity(f.density, p.sceneTransform * f.density.gridTransform, x);
+        const float t = ReferenceDensity(
+            f.temperature, p.sceneTransform * f.temperature.gridTransform, x);
+        const float e =
+            ReferenceDensity(f.flame, p.sceneTransform * f.flame.gridTransform, x);
+        const MediumCoefficients c = m->At(x);
+        ASSERT_NEAR(c.sigma_s.g, 1.5f * d, 1e-4f * (1 + d)) << x;
+        // kelvin is 200 K outside the temperature grid (its background 0).
+        const RGB le =
+            RGB(1, 0.5f, 0.25f) * (3 * e) + 0.5f * BlackbodyRadiance(1000 * t + 200);
+        for (int ch = 0; ch < 3; ++ch)
+            ASSERT_NEAR(c.Le[ch], le[ch], 2e-3f * (1e-3f + le[ch])) << x << " " << ch;
+        inAll += d > 0 && t > 0 && e > 0;
+    }
+    EXPECT_GT(inAll, 300);  // the test looked where all three grids are
+}
+
+TEST(VdbMediumRoles, FoundByCommonNamesCaseInsensitively) {
+    const RoleFile f;
+    const std::string path = f.Write("vdb_roles_names", "Density", "TEMP", "Fuel");
+    const auto m = VdbMedium::Load(VdbParams(path));
+    EXPECT_EQ(m->DensityGrid(), "Density");
+    EXPECT_EQ(m->TemperatureGrid(), "TEMP");
+    EXPECT_EQ(m->FlameGrid(), "Fuel");
+    // mlt-vdbinfo's roles.
+    std::map<std::string, std::string> roles;
+    for (const VdbGridInfo& g : DescribeVdbFile(path)) roles[g.name] = g.role;
+    EXPECT_EQ(roles["Density"], "density");
+    EXPECT_EQ(roles["TEMP"], "temperature");
+    EXPECT_EQ(roles["Fuel"], "flame");
+    EXPECT_EQ(roles["velocity"], "");
+    // A grid named for one role is not found by name for another, and "" is none.
+    VdbMediumParams p = VdbParams(path);
+    p.flame = {"TEMP", "/grids/flame"};
+    p.temperature.name = "";
+    const auto n = VdbMedium::Load(p);
+    EXPECT_EQ(n->FlameGrid(), "TEMP");
+    EXPECT_EQ(n->TemperatureGrid(), "");
+}
+
+TEST(VdbMediumRoles, ConstantTemperatureGivesPlanckColourTimesIntensity) {
+    const std::string path = test::TempDir("vdb_roles_constant") + "/t.vdb";
+    WriteVdbFromFunctions(path, {8, 8, 8}, Transform::Scale(Vec3(0.25f)),
+                          {{"density", [](int, int, int) { return 1.0f; }},
+                           {"temperature", [](int, int, int) { return 1.0f; }}});
+    VdbMediumParams p = VdbParams(path);
+    p.temperatureScale = 1800;
+    p.blackbodyIntensity = 2;
+    const RGB le = VdbMedium::Load(p)->At(Vec3(1, 1, 1)).Le;
+    const RGB expected = BlackbodyRadiance(1800) * 2;
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(le[ch], expected[ch], 1e-5f * expected.r);
+    EXPECT_GT(le.r, le.g);  // 1800 K is orange
+    p.blackbodyIntensity = 0;
+    EXPECT_FALSE(VdbMedium::Load(p)->Emits());
+}
+
+/// The error's field, and that its message is one line holding `text`.
+void ExpectRoleError(const VdbMediumParams& p, const std::string& field,
+                     const std::string& text) {
+    const InputError e = VdbLoadError(p);
+    EXPECT_EQ(e.file(), "scene.json");
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(e.message().find(text), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+}
+
+TEST(VdbMediumRolesErrors, Vec3GridAsDensity) {
+    const std::string path = test::TempDir("vdb_roles_vec3") + "/v.vdb";
+    VdbGridSpec v{"vel", [](int, int, int) { return 1.0f; }};
+    v.asVec3 = true;
+    WriteVdbFromFunctions(path, {8, 8, 8}, Transform(),
+                          {v, {"density", [](int, int, int) { return 1.0f; }}});
+    VdbMediumParams p = VdbParams(path);
+    p.density = {"vel", "/grids/density"};
+    ExpectRoleError(p, "/media/0/grids/density", "holds vec3s values; only float grids");
+}
+
+TEST(VdbMediumRolesErrors, NegativeKelvinIsRefusedWithItsCount) {
+    const std::string path = test::TempDir("vdb_roles_kelvin") + "/k.vdb";
+    WriteVdbFromFunctions(
+        path, {8, 8, 8}, Transform(),
+        {{"density", [](int, int, int) { return 1.0f; }},
+         {"temperature", [](int i, int, int) { return i < 2 ? -1.0f : 3.0f; }}});
+    VdbMediumParams p = VdbParams(path);
+    p.temperatureScale = 100;
+    ExpectRoleError(p, "/media/0/grids/temperature",
+                    "temperature grid 'temperature' gives negative kelvin at 128 voxels "
+                    "(down to -100 K");
+    // An offset that lifts every value to >= 0 K makes it valid; one below 0 refuses
+    // all space (the background).
+    p.temperatureOffset = 100;
+    EXPECT_TRUE(VdbMedium::Load(p)->Emits());
+    p.temperatureOffset = -1;
+    p.temperatureScale = 0;
+    ExpectRoleError(p, "/media/0/grids/temperature", "gives negative kelvin");
+}
+
+TEST(VdbMediumRolesErrors, NameThatMatchesNoGrid) {
+    const RoleFile f;
+    VdbMediumParams p =
+        VdbParams(f.Write("vdb_roles_missing", "density", "temperature", "flame"));
+    p.temperature = {"tmp", "/grids/temperature"};
+    ExpectRoleError(p, "/media/0/grids/temperature",
+                    "no grid named 'tmp' in '" + p.file + "'; the file has the grids");
+    p = VdbParams(f.Write("vdb_roles_nodensity", "smoke", "temperature", "flame"));
+    ExpectRoleError(p, "/media/0/grid", "no density grid in");
 }
 
 }  // namespace

@@ -98,7 +98,7 @@ TEST(VdbRealAssets, SmokeLoadsWithFiniteValuesAndValidSpans) {
 TEST(VdbRealAssets, SphereIsALevelSetAndConvertsBehindTheOption) {
     MLT_REQUIRE_SHARED("assets/sphere.vdb");
     VdbMediumParams p = Params("assets/sphere.vdb");
-    p.grid = "ls_sphere";
+    p.density.name = "ls_sphere";
     try {
         VdbMedium::Load(p);
         ADD_FAILURE() << "a level set loaded as a density";

@@ -30,7 +30,7 @@ void PushSpan(std::vector<MediumSpan>* spans, size_t first, float t0, float t1,
 
 }  // namespace
 
-MajorantGrid::MajorantGrid(const IndexBox& support, bool withEmission) {
+MajorantGrid::MajorantGrid(const IndexBox& support) {
     while (true) {
         const int64_t s = int64_t(1) << shift_;
         for (int a = 0; a < 3; ++a) {
@@ -41,10 +41,9 @@ MajorantGrid::MajorantGrid(const IndexBox& support, bool withEmission) {
         ++shift_;
     }
     maxDensity_.assign(CellCount(), 0.0f);
-    if (withEmission) emissive_.assign(CellCount(), 0);
 }
 
-void MajorantGrid::Splat(const IndexBox& voxels, float v, bool emission) {
+void MajorantGrid::Splat(const IndexBox& voxels, float v) {
     const int64_t s = int64_t(1) << shift_;
     int c0[3], c1[3];
     for (int a = 0; a < 3; ++a) {
@@ -57,10 +56,7 @@ void MajorantGrid::Splat(const IndexBox& voxels, float v, bool emission) {
         for (int y = c0[1]; y <= c1[1]; ++y)
             for (int x = c0[0]; x <= c1[0]; ++x) {
                 const size_t i = Index(x, y, z);
-                if (emission)
-                    emissive_[i] = 1;
-                else
-                    maxDensity_[i] = std::max(maxDensity_[i], v);
+                maxDensity_[i] = std::max(maxDensity_[i], v);
             }
 }
 
@@ -84,7 +80,7 @@ void MajorantGrid::March(const double o[3], const double d[3], double t0, double
                 return false;
             }
             const size_t i = Index(int(c[0]), int(c[1]), int(c[2]));
-            if (!Empty(i))
+            if (maxDensity_[i] != 0)
                 PushSpan(spans, first, float(a), float(b), maxDensity_[i] * scale);
             return true;
         });

@@ -24,18 +24,16 @@ struct IndexBox {
 class MajorantGrid {
 public:
     MajorantGrid() = default;
-    /// Cells covering `support`, all zero (and not emissive). At most 2^24 cells,
-    /// whatever the extent: cells grow until they fit (voxels 2^31 apart once asked
-    /// for 8.6e9 cells, and std::bad_alloc). `withEmission` keeps an emissive flag per
-    /// cell.
-    MajorantGrid(const IndexBox& support, bool withEmission);
+    /// Cells covering `support`, all zero. At most 2^24 cells, whatever the extent:
+    /// cells grow until they fit (voxels 2^31 apart once asked for 8.6e9 cells, and
+    /// std::bad_alloc).
+    explicit MajorantGrid(const IndexBox& support);
 
     size_t CellCount() const { return size_t(dims_[0]) * dims_[1] * dims_[2]; }
     int CellVoxels() const { return 1 << shift_; }
 
-    /// Raises the cells influenced by the voxels `voxels` to `v` (density) or marks
-    /// them emissive.
-    void Splat(const IndexBox& voxels, float v, bool emission);
+    /// Raises the cells influenced by the voxels `voxels` to `v`.
+    void Splat(const IndexBox& voxels, float v);
 
     /// Spans of the index-space ray o + t d, t in [t0, t1] (inside the grid's support),
     /// with majorant = scale * cell value, appended to `spans`; neighbouring cells with
@@ -47,15 +45,11 @@ private:
     size_t Index(int x, int y, int z) const {
         return (size_t(z) * dims_[1] + y) * dims_[0] + x;
     }
-    bool Empty(size_t i) const {
-        return maxDensity_[i] == 0 && (emissive_.empty() || !emissive_[i]);
-    }
 
     int shift_ = 3;
     int lo_[3] = {0, 0, 0};    ///< cell coordinates of cell (0, 0, 0)
     int dims_[3] = {0, 0, 0};  ///< cells along x, y, z
     std::vector<float> maxDensity_;
-    std::vector<uint8_t> emissive_;
 };
 
 }  // namespace mlt

@@ -6,6 +6,7 @@
 #include <openvdb/tools/Count.h>
 
 #include "mlt/core/error.h"
+#include "mlt/media/vdb_medium.h"
 #include "vdb_check.h"
 #include "vdb_io.h"
 
@@ -71,6 +72,20 @@ std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path) {
         vdb::CheckedFile file(path, /*needGrids=*/true);
         for (const openvdb::GridBase::Ptr& grid : file.ReadAllGrids())
             infos.push_back(Describe(*grid));
+        // The roles as VdbMedium::Load finds them by name: density, then temperature,
+        // then flame, each among the grids not taken yet.
+        std::vector<std::string> names, taken;
+        for (const VdbGridInfo& info : infos) names.push_back(info.name);
+        for (VdbRole role : {VdbRole::Density, VdbRole::Temperature, VdbRole::Flame}) {
+            const int i = FindVdbRoleGrid(names, role, taken);
+            if (i < 0) continue;
+            taken.push_back(names[size_t(i)]);
+            for (VdbGridInfo& info : infos)
+                if (info.name == names[size_t(i)] && info.role.empty()) {
+                    info.role = ToString(role);
+                    break;
+                }
+        }
     } catch (const vdb::ReadError& e) {
         if (e.kind == vdb::ReadError::Kind::OpenVdb)
             throw InputError(path, "",

@@ -226,6 +226,22 @@ FloatGrid::Ptr GridFromFunction(const std::array<int, 3>& dims,
     return grid;
 }
 
+openvdb::Vec3SGrid::Ptr Vec3GridFromFunction(const std::array<int, 3>& dims,
+                                             const openvdb::math::Transform::Ptr& xform,
+                                             const VdbGridSpec& spec) {
+    openvdb::Vec3SGrid::Ptr grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(0));
+    auto acc = grid->getAccessor();
+    for (int k = 0; k < dims[2]; ++k)
+        for (int j = 0; j < dims[1]; ++j)
+            for (int i = 0; i < dims[0]; ++i) {
+                const float v = spec.value(i, j, k);
+                if (v != 0) acc.setValueOn(openvdb::Coord(i, j, k), openvdb::Vec3s(v));
+            }
+    grid->setTransform(xform->copy());
+    grid->setName(spec.name);
+    return grid;
+}
+
 }  // namespace
 
 void WriteProceduralVolume(ProceduralVolume kind, int resolution,
@@ -261,10 +277,16 @@ void WriteProceduralVolume(ProceduralVolume kind, int resolution,
 void WriteVdbFromFunctions(const std::string& path, const std::array<int, 3>& dims,
                            const Transform& indexToWorld,
                            const std::vector<VdbGridSpec>& grids) {
-    const openvdb::math::Transform::Ptr xform = ToVdbTransform(indexToWorld);
     openvdb::GridPtrVec vdbGrids;
-    for (const VdbGridSpec& spec : grids)
-        vdbGrids.push_back(GridFromFunction(dims, xform, spec));
+    for (const VdbGridSpec& spec : grids) {
+        const openvdb::math::Transform::Ptr xform =
+            ToVdbTransform(spec.indexToWorld ? *spec.indexToWorld : indexToWorld);
+        const std::array<int, 3>& n = spec.dims ? *spec.dims : dims;
+        if (spec.asVec3)
+            vdbGrids.push_back(Vec3GridFromFunction(n, xform, spec));
+        else
+            vdbGrids.push_back(GridFromFunction(n, xform, spec));
+    }
     WriteGrids(path, vdbGrids);
 }
 

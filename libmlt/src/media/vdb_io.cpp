@@ -4,6 +4,8 @@
 
 #include <openvdb/io/GridDescriptor.h>
 
+#include <algorithm>
+
 namespace mlt::vdb {
 namespace {
 
@@ -71,6 +73,16 @@ void CheckedFile::CheckData(size_t i) {
                                                            : ReadError::Kind::Unsupported,
                         problem);
     checked_[i] = true;
+}
+
+std::vector<std::string> CheckedFile::GridNames() const {
+    std::vector<std::string> names;
+    for (const GridRecord& g : grids_) {
+        const std::string name = openvdb::io::GridDescriptor::stripSuffix(g.uniqueName);
+        if (std::find(names.begin(), names.end(), name) == names.end())
+            names.push_back(name);
+    }
+    return names;
 }
 
 std::string CheckedFile::ListGrids() {

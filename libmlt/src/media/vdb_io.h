@@ -45,6 +45,8 @@ public:
 
     const std::string& Path() const { return path_; }
     bool HasGrid(const std::string& name) const { return file_.hasGrid(name); }
+    /// The grids' names in file order, each once (duplicates' suffixes stripped).
+    std::vector<std::string> GridNames() const;
 
     /// "the grids 'a' (float, fog volume), 'b' (vec3s, unknown class)" or "no grids":
     /// the file's grids, for messages. Throws what OpenVDB throws.

@@ -1,5 +1,6 @@
-// VdbMedium: the density (and emission) grid's checks, its geometry in world space, and
-// the Medium interface over vdb_sampler.h's look-ups and majorant_grid.h's spans.
+// VdbMedium: the grids of its roles (density, flame, temperature), their checks, their
+// geometry in world space, and the Medium interface over vdb_sampler.h's look-ups and
+// majorant_grid.h's spans.
 // OpenVDB stays in this folder (docs/design.md, "Third-party libraries"); the file is
 // read through vdb_io.h.
 
@@ -8,12 +9,15 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetUtil.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "majorant_grid.h"
+#include "mlt/core/blackbody.h"
 #include "mlt/core/error.h"
 #include "mlt/core/math.h"
 #include "vdb_io.h"
@@ -211,47 +215,139 @@ FloatGrid::Ptr ReadFloatGrid(vdb::CheckedFile& file, const std::string& name,
 
 //////////////////////////////////////// VdbMedium::Impl
 
+/// One role's grid, sampled through its own index-from-world map.
+struct RoleGrid {
+    std::string name;  ///< "" = none
+    std::optional<GridSampler> sampler;
+    Affine indexFromWorld;
+    float Sample(const Vec3& p) const { return sampler->Sample(indexFromWorld.Point(p)); }
+};
+
 struct VdbMedium::Impl {
     VdbMediumParams params;
-    std::optional<GridSampler> density, emission;
-    Affine worldFromIndex, indexFromWorld;
-    RGB sigmaAPerDensity, sigmaSPerDensity, LePerEmission;
+    RoleGrid density, flame, temperature;
+    Affine worldFromIndex, indexFromWorld;  ///< the density's
+    RGB sigmaAPerDensity, sigmaSPerDensity, LePerFlame;
     float majorantPerDensity = 0;
-    Vec3d supportLo, supportHi;  ///< index space, continuous: non-zero bbox +- 1 voxel
+    Vec3d supportLo, supportHi;  ///< density index space: non-zero bbox +- 1 voxel
     AABB worldBounds;
     float voxelSize = 0;
     MajorantGrid majorants;
     GridScan densityScan;
-    bool emits = false;
+    bool flameEmits = false, blackbodyEmits = false;
 };
 
 namespace {
 
-/// The emission grid must share the density grid's index space (one DDA serves both).
-FloatGrid::Ptr ReadEmissionGrid(vdb::CheckedFile& file, const VdbMediumParams& p,
-                                const FloatGrid& density, GridScan* scan) {
-    const ErrorSite site{p.sceneFile, p.jsonPath + "/emission_grid"};
-    FloatGrid::Ptr grid = ReadFloatGrid(file, p.emissionGrid, false, site);
-    const std::string what = "emission grid " + Quoted(p.emissionGrid);
-    if (grid->transform() != density.transform())
-        site.Fail(what + " has a different transform from density grid " +
-                  Quoted(p.grid) + "; both must share one index space");
-    *scan = ScanTree(grid->tree());
-    CheckValues(*scan, grid->tree(), what, "an emission", site);
+/// worldFromIndex of a grid: the scene's transform after the grid's own.
+Transform WorldFromIndex(const VdbMediumParams& p, const FloatGrid& grid) {
+    return p.sceneTransform * GridWorldFromIndex(grid.transform());
+}
+
+/// Lower-case ASCII, for the common names.
+std::string Lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+/// The grid names of the three roles: the scene's, or found by common names among the
+/// grids that no role names (density first, then temperature, then flame).
+struct RoleNames {
+    std::string density, temperature, flame;
+    std::string densityKey, temperatureKey, flameKey;
+};
+
+RoleNames ResolveRoles(const vdb::CheckedFile& file, const VdbMediumParams& p) {
+    const std::vector<std::string> names = file.GridNames();
+    std::vector<std::string> taken;
+    for (const VdbGridRef* r : {&p.density, &p.temperature, &p.flame})
+        if (r->name && !r->name->empty()) taken.push_back(*r->name);
+    auto resolve = [&](const VdbGridRef& r, VdbRole role) -> std::string {
+        if (r.name) return *r.name;
+        const int i = FindVdbRoleGrid(names, role, taken);
+        if (i < 0) return "";
+        taken.push_back(names[size_t(i)]);
+        return names[size_t(i)];
+    };
+    RoleNames n;
+    n.density = resolve(p.density, VdbRole::Density);
+    n.temperature = resolve(p.temperature, VdbRole::Temperature);
+    n.flame = resolve(p.flame, VdbRole::Flame);
+    n.densityKey = p.density.key;
+    n.temperatureKey = p.temperature.key;
+    n.flameKey = p.flame.key;
+    return n;
+}
+
+/// The flame grid: checked as a density is (finite, >= 0, background 0, not empty).
+FloatGrid::Ptr ReadFlameGrid(vdb::CheckedFile& file, const std::string& name,
+                             const ErrorSite& site) {
+    FloatGrid::Ptr grid = ReadFloatGrid(file, name, false, site);
+    const GridScan scan = ScanTree(grid->tree());
+    CheckValues(scan, grid->tree(), "emission grid " + Quoted(name), "an emission", site);
     return grid;
+}
+
+/// The temperature grid: finite values (and background) whose kelvin, scale * value +
+/// offset, are >= 0 everywhere. Returns the largest kelvin reached.
+FloatGrid::Ptr ReadTemperatureGrid(vdb::CheckedFile& file, const std::string& name,
+                                   const VdbMediumParams& p, const ErrorSite& site,
+                                   double* maxKelvin) {
+    FloatGrid::Ptr grid = ReadFloatGrid(file, name, false, site);
+    const std::string what = "temperature grid " + Quoted(name);
+    const FloatTree& tree = grid->tree();
+    auto kelvin = [&](float v) {
+        return double(p.temperatureScale) * v + p.temperatureOffset;
+    };
+    if (!std::isfinite(tree.background()))
+        site.Fail(what + " has background value " + std::to_string(tree.background()) +
+                  "; a temperature must be finite");
+    uint64_t nonFinite = 0, negative = 0;
+    double lowest = kelvin(tree.background());
+    *maxKelvin = lowest;
+    if (lowest < 0) negative = 1;  // the background fills all space
+    for (auto it = tree.cbeginValueAll(); it; ++it) {
+        if (!std::isfinite(*it)) {
+            nonFinite += it.getVoxelCount();
+            continue;
+        }
+        const double k = kelvin(*it);
+        *maxKelvin = std::max(*maxKelvin, k);
+        if (k < 0) {
+            negative += it.getVoxelCount();
+            lowest = std::min(lowest, k);
+        }
+    }
+    if (nonFinite > 0)
+        site.Fail(what + " has " + std::to_string(nonFinite) +
+                  " NaN or infinite voxel values; a temperature must be finite");
+    if (negative > 0) {
+        std::ostringstream os;
+        os << what << " gives negative kelvin at " << negative << " voxels (down to "
+           << lowest << " K, background included)"
+           << ": temperature_scale * value + temperature_offset must be >= 0";
+        site.Fail(os.str());
+    }
+    return grid;
+}
+
+void SetRole(const VdbMediumParams& p, FloatGrid::Ptr grid, const std::string& name,
+             RoleGrid* role) {
+    role->name = name;
+    role->indexFromWorld = Affine::From(WorldFromIndex(p, *grid).Inverse());
+    role->sampler.emplace(std::move(grid));
 }
 
 /// Transforms, coefficients, support and world bounds from the validated grids.
 void SetGeometry(VdbMedium::Impl* m, const CoordBBox& support) {
     const VdbMediumParams& p = m->params;
-    const Transform worldFromIndex =
-        p.sceneTransform * GridWorldFromIndex(m->density->Grid().transform());
+    const Transform worldFromIndex = WorldFromIndex(p, m->density.sampler->Grid());
     m->worldFromIndex = Affine::From(worldFromIndex);
-    m->indexFromWorld = Affine::From(worldFromIndex.Inverse());
+    m->indexFromWorld = m->density.indexFromWorld;
     m->voxelSize = float(std::cbrt(std::abs(m->worldFromIndex.Determinant())));
     m->sigmaAPerDensity = p.sigmaAMul * p.densityScale;
     m->sigmaSPerDensity = p.sigmaSMul * p.densityScale;
-    m->LePerEmission = p.emissionColor * p.emissionScale;
+    m->LePerFlame = p.emissionColor * p.emissionScale;
     // Slack of 1e-5 against float rounding in trilinear interpolation and products.
     m->majorantPerDensity =
         p.densityScale * (p.sigmaAMul + p.sigmaSMul).MaxComponent() * (1 + 1e-5f);
@@ -278,10 +374,10 @@ IndexBox ToIndexBox(const CoordBBox& b) {
 }
 
 /// Raises the majorants over every positive value of `tree` (voxels and tiles, active
-/// or not), or marks their cells emissive.
-void SplatTree(const FloatTree& tree, bool emission, MajorantGrid* majorants) {
+/// or not).
+void SplatTree(const FloatTree& tree, MajorantGrid* majorants) {
     for (auto it = tree.cbeginValueAll(); it; ++it)
-        if (*it > 0) majorants->Splat(ToIndexBox(it.getBoundingBox()), *it, emission);
+        if (*it > 0) majorants->Splat(ToIndexBox(it.getBoundingBox()), *it);
 }
 
 /// Fails unless the medium's world box is within kMaxWorldCoordinate (a voxel size or
@@ -302,6 +398,42 @@ void CheckWorldExtent(const AABB& b, const ErrorSite& site) {
 
 }  // namespace
 
+//////////////////////////////////////// Roles
+
+const char* ToString(VdbRole role) {
+    switch (role) {
+        case VdbRole::Density:
+            return "density";
+        case VdbRole::Temperature:
+            return "temperature";
+        default:
+            return "flame";
+    }
+}
+
+const std::vector<std::string>& VdbRoleNames(VdbRole role) {
+    static const std::vector<std::string> kDensity{"density", "density_grid"},
+        kTemperature{"temperature", "temp"}, kFlame{"flame", "heat", "fuel"};
+    switch (role) {
+        case VdbRole::Density:
+            return kDensity;
+        case VdbRole::Temperature:
+            return kTemperature;
+        default:
+            return kFlame;
+    }
+}
+
+int FindVdbRoleGrid(const std::vector<std::string>& names, VdbRole role,
+                    const std::vector<std::string>& taken) {
+    for (const std::string& common : VdbRoleNames(role))
+        for (size_t i = 0; i < names.size(); ++i)
+            if (Lower(names[i]) == common &&
+                std::find(taken.begin(), taken.end(), names[i]) == taken.end())
+                return int(i);
+    return -1;
+}
+
 //////////////////////////////////////// VdbMedium
 
 std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
@@ -310,32 +442,46 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     m->params = params;
     std::unique_ptr<vdb::CheckedFile> file =
         OpenVdbFile(params.file, {params.sceneFile, params.jsonPath + "/file"});
-    const ErrorSite gridSite{params.sceneFile, params.jsonPath + "/grid"};
+    const RoleNames roles = ResolveRoles(*file, params);
+    const ErrorSite gridSite{params.sceneFile, params.jsonPath + roles.densityKey};
+    if (roles.density.empty())
+        gridSite.Fail("no density grid in " + Quoted(file->Path()) +
+                      " (none is named density or density_grid); name it with \"grid\" "
+                      "or \"grids\": {\"density\": ...}; the file has " +
+                      file->ListGrids());
+    // Only the grids of the roles are read (io::File::readGrid by name).
     FloatGrid::Ptr density =
-        ReadFloatGrid(*file, params.grid, params.levelSetToFog, gridSite);
+        ReadFloatGrid(*file, roles.density, params.levelSetToFog, gridSite);
     m->densityScan = ScanTree(density->tree());
-    CheckValues(m->densityScan, density->tree(), "grid " + Quoted(params.grid),
+    CheckValues(m->densityScan, density->tree(), "grid " + Quoted(roles.density),
                 "a density", gridSite);
-    CoordBBox support = m->densityScan.support;
-    FloatGrid::Ptr emission;
-    if (!params.emissionGrid.empty()) {
-        GridScan emissionScan;
-        emission = ReadEmissionGrid(*file, params, *density, &emissionScan);
-        support.expand(emissionScan.support);
-    }
+    FloatGrid::Ptr flame, temperature;
+    double maxKelvin = 0;
+    if (!roles.flame.empty())
+        flame = ReadFlameGrid(*file, roles.flame,
+                              {params.sceneFile, params.jsonPath + roles.flameKey});
+    if (!roles.temperature.empty())
+        temperature = ReadTemperatureGrid(
+            *file, roles.temperature, params,
+            {params.sceneFile, params.jsonPath + roles.temperatureKey}, &maxKelvin);
     file.reset();  // closes it
 
-    m->density.emplace(density);
+    const CoordBBox support = m->densityScan.support;
+    SetRole(params, density, roles.density, &m->density);
     SetGeometry(m.get(), support);
     CheckWorldExtent(m->worldBounds, gridSite);
-    // A zero emission scale or colour emits nothing: integrators then skip the work
-    // emission needs (mlt's emission pass, for one). (A grid of zeros is refused.)
-    m->emits = emission && !m->LePerEmission.IsBlack();
-    m->majorants = MajorantGrid(ToIndexBox(support), emission != nullptr);
-    SplatTree(density->tree(), false, &m->majorants);
-    if (emission) {
-        m->emission.emplace(emission);
-        SplatTree(emission->tree(), true, &m->majorants);
+    m->majorants = MajorantGrid(ToIndexBox(support));
+    SplatTree(density->tree(), &m->majorants);
+    // A zero emission scale, colour or intensity emits nothing: integrators then skip
+    // the work emission needs (mlt's emission pass, for one). (A flame grid of zeros
+    // is refused; a temperature grid may be all 0 K.)
+    if (flame) {
+        SetRole(params, flame, roles.flame, &m->flame);
+        m->flameEmits = !m->LePerFlame.IsBlack();
+    }
+    if (temperature) {
+        SetRole(params, temperature, roles.temperature, &m->temperature);
+        m->blackbodyEmits = params.blackbodyIntensity > 0 && maxKelvin > 0;
     }
     return std::unique_ptr<VdbMedium>(new VdbMedium(std::move(m)));
 }
@@ -348,12 +494,16 @@ AABB VdbMedium::Bounds() const { return impl_->worldBounds; }
 MediumCoefficients VdbMedium::At(const Vec3& p) const {
     const Impl& m = *impl_;
     if (m.params.clipBounds && !m.params.clipBounds->Contains(p)) return {};
-    const Vec3d x = m.indexFromWorld.Point(p);
-    const float d = m.density->Sample(x);
+    const float d = m.density.Sample(p);
     MediumCoefficients c;
     c.sigma_a = m.sigmaAPerDensity * d;
     c.sigma_s = m.sigmaSPerDensity * d;
-    if (m.emission) c.Le = m.LePerEmission * m.emission->Sample(x);
+    if (m.flameEmits) c.Le = m.LePerFlame * m.flame.Sample(p);
+    if (m.blackbodyEmits) {
+        const float kelvin = m.params.temperatureScale * m.temperature.Sample(p) +
+                             m.params.temperatureOffset;
+        c.Le += BlackbodyRadiance(kelvin) * m.params.blackbodyIntensity;
+    }
     return c;
 }
 
@@ -382,7 +532,11 @@ const PhaseFunction& VdbMedium::Phase() const { return *impl_->params.phase; }
 
 float VdbMedium::VoxelSize() const { return impl_->voxelSize; }
 
-bool VdbMedium::Emits() const { return impl_->emits; }
+bool VdbMedium::Emits() const { return impl_->flameEmits || impl_->blackbodyEmits; }
+
+const std::string& VdbMedium::DensityGrid() const { return impl_->density.name; }
+const std::string& VdbMedium::FlameGrid() const { return impl_->flame.name; }
+const std::string& VdbMedium::TemperatureGrid() const { return impl_->temperature.name; }
 
 int VdbMedium::MacroCellVoxels() const { return impl_->majorants.CellVoxels(); }
 
@@ -391,15 +545,21 @@ size_t VdbMedium::MacroCellCount() const { return impl_->majorants.CellCount(); 
 std::string VdbMedium::ToString() const {
     const Impl& m = *impl_;
     std::ostringstream os;
-    os << "VdbMedium{file=" << m.params.file << " grid=" << m.params.grid
+    os << "VdbMedium{file=" << m.params.file << " grid=" << m.density.name
        << " voxel_size=" << m.voxelSize
-       << " active_voxels=" << m.density->Grid().activeVoxelCount() << " value_range=["
-       << m.densityScan.activeMin << ", " << m.densityScan.activeMax << "]"
+       << " active_voxels=" << m.density.sampler->Grid().activeVoxelCount()
+       << " value_range=[" << m.densityScan.activeMin << ", " << m.densityScan.activeMax
+       << "]"
        << " density_scale=" << m.params.densityScale
        << " sigma_a_mul=" << m.params.sigmaAMul << " sigma_s_mul=" << m.params.sigmaSMul;
-    if (m.emission)
-        os << " emission_grid=" << m.params.emissionGrid
+    if (!m.flame.name.empty())
+        os << " flame_grid=" << m.flame.name
            << " emission_scale=" << m.params.emissionScale;
+    if (!m.temperature.name.empty())
+        os << " temperature_grid=" << m.temperature.name
+           << " temperature_scale=" << m.params.temperatureScale
+           << " temperature_offset=" << m.params.temperatureOffset
+           << " blackbody_intensity=" << m.params.blackbodyIntensity;
     os << " bounds=" << m.worldBounds << " phase=" << m.params.phase->ToString() << "}";
     return os.str();
 }

@@ -88,6 +88,46 @@ HomogeneousMediumDesc ParseHomogeneous(Object& o) {
     return h;
 }
 
+/// The grids of the roles: `grids` {density, temperature, flame}, and the older keys
+/// `grid` (density) and `emission_grid` (flame); one form per role.
+void ParseGrids(Object& o, VdbMediumDesc* vdb) {
+    struct Legacy {
+        const char* key;
+        VdbGridDesc* role;
+    };
+    const Legacy legacy[] = {{"grid", &vdb->density}, {"emission_grid", &vdb->flame}};
+    auto name = [&](const Value& g, VdbGridDesc* role) {
+        role->name = g.String();
+        if (role == &vdb->density && role->name->empty())
+            g.Fail(
+                "must name the density grid (\"\" means none, and the density is "
+                "needed)");
+    };
+    for (const Legacy& l : legacy)
+        if (std::optional<Value> g = o.Find(l.key)) {
+            name(*g, l.role);
+            l.role->key = std::string("/") + l.key;
+        }
+    std::optional<Value> grids = o.Find("grids");
+    if (!grids) return;
+    Object go(*grids);
+    const std::pair<const char*, VdbGridDesc*> roles[] = {
+        {"density", &vdb->density},
+        {"temperature", &vdb->temperature},
+        {"flame", &vdb->flame}};
+    for (const auto& [key, role] : roles) {
+        std::optional<Value> g = go.Find(key);
+        if (!g) continue;
+        for (const Legacy& l : legacy)
+            if (role == l.role && role->name)
+                g->Fail(std::string("give either '") + l.key + "' or 'grids/" + key +
+                        "', not both: they name the same role");
+        name(*g, role);
+        role->key = std::string("/grids/") + key;
+    }
+    go.RejectUnknownKeys();
+}
+
 VdbMediumDesc ParseVdb(Object& o, const Value& self, const std::string& directory) {
     VdbMediumDesc vdb;
     Value file = o.Require("file");
@@ -95,7 +135,7 @@ VdbMediumDesc ParseVdb(Object& o, const Value& self, const std::string& director
     std::filesystem::path path(file.String());
     vdb.file = path.is_absolute() || directory.empty() ? path.string()
                                                        : (directory / path).string();
-    if (std::optional<Value> g = o.Find("grid")) vdb.grid = g->String();
+    ParseGrids(o, &vdb);
     vdb.densityScale = float(o.Number("density_scale", 1, kNonNegative));
     std::optional<Value> albedo = o.Find("albedo"), sa = o.Find("sigma_a"),
                          ss = o.Find("sigma_s");
@@ -109,10 +149,11 @@ VdbMediumDesc ParseVdb(Object& o, const Value& self, const std::string& director
         vdb.sigma_s = a;
         vdb.sigma_a = RGB(1) - a;
     }
-    if (std::optional<Value> eg = o.Find("emission_grid"))
-        vdb.emissionGrid = eg->String();
     vdb.emissionScale = float(o.Number("emission_scale", 1, EmissionRange()));
     vdb.emission = o.Colour("emission", RGB(1), EmissionRange());
+    vdb.temperatureScale = float(o.Number("temperature_scale", 1, kNonNegative));
+    vdb.temperatureOffset = float(o.Number("temperature_offset", 0, Range::Coordinate()));
+    vdb.blackbodyIntensity = float(o.Number("blackbody_intensity", 1, EmissionRange()));
     vdb.levelSetToFog = o.Bool("level_set_to_fog", false);
     return vdb;
 }

@@ -34,6 +34,9 @@ struct VdbGridInfo {
     /// active values.
     std::optional<std::array<double, 2>> valueRange;
     bool affine = true;  ///< false for a frustum transform
+    /// The role a vdb medium that names no grid gives it by its name (VdbRoleNames):
+    /// "density", "temperature", "flame", or "" for none.
+    std::string role;
 };
 
 /// Reads every grid of `path` (trees included: counts and ranges need them), each

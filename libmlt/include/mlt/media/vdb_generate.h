@@ -5,6 +5,7 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,12 @@ struct VdbGridSpec {
     /// The values are signed distances in world units: only those within 3 voxels of
     /// zero are stored, the inside is flood-filled and the class is level set.
     bool asLevelSet = false;
+    /// The grid's own index-to-world map and voxel counts, instead of those given to
+    /// WriteVdbFromFunctions (grids of one file may differ in both).
+    std::optional<Transform> indexToWorld = std::nullopt;
+    std::optional<std::array<int, 3>> dims = std::nullopt;
+    /// Written as a Vec3SGrid of (v, v, v) (for tests of the loaders' type checks).
+    bool asVec3 = false;
 };
 
 /// Writes one FloatGrid per spec, each with voxels (i, j, k) in [0, dims) set to

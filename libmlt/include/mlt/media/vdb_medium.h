@@ -1,18 +1,22 @@
 #pragma once
 /// VdbMedium: a heterogeneous medium whose density is an OpenVDB FloatGrid, sampled
-/// trilinearly in world space, with a grid of majorants for empty-space skipping.
+/// trilinearly in world space, with a grid of majorants for empty-space skipping, and
+/// optional emission from a flame grid and a temperature grid (blackbody). Each grid
+/// has its own voxel size and transform and is sampled through its own map.
 /// OpenVDB itself stays in libmlt/src/media/vdb_*.cpp: no OpenVDB type appears here.
 ///
-/// Spaces: *index* space is the grid's voxel lattice (voxel centres at integer
-/// coordinates); *world* space is the scene's. worldFromIndex = sceneTransform *
-/// (the grid's own index-to-world map), which must be affine.
+/// Spaces: *index* space is a grid's voxel lattice (voxel centres at integer
+/// coordinates); *world* space is the scene's. A grid's worldFromIndex = sceneTransform
+/// * (the grid's own index-to-world map), which must be affine.
 ///
 /// Units: sigma_a = densityScale * density * sigmaAMul and sigma_s likewise, per world
-/// unit; Le = emissionScale * emission * emissionColor, radiance per world unit length.
+/// unit; Le = emissionScale * flame * emissionColor + blackbodyIntensity *
+/// Blackbody(kelvin), radiance per world unit length (counted only where sigma_t > 0).
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mlt/core/aabb.h"
 #include "mlt/core/spectrum.h"
@@ -21,20 +25,49 @@
 
 namespace mlt {
 
+/// The roles of a vdb medium's grids, and the names that find a grid for a role when
+/// the scene names none (compared case-insensitively, in this order of preference):
+/// density: density, density_grid; temperature: temperature, temp; flame: flame, heat,
+/// fuel.
+enum class VdbRole { Density, Temperature, Flame };
+const char* ToString(VdbRole role);
+const std::vector<std::string>& VdbRoleNames(VdbRole role);
+/// Index in `names` of the grid that takes `role` by its common names, skipping the
+/// names in `taken` (grids named for other roles); -1 when none does.
+int FindVdbRoleGrid(const std::vector<std::string>& names, VdbRole role,
+                    const std::vector<std::string>& taken);
+
+/// One role's grid: its name in the file and the JSON key that names it (errors about
+/// the grid are reported there).
+struct VdbGridRef {
+    /// nullopt: found by its role's common names (VdbRoleNames), case-insensitively,
+    /// among the grids not named for another role; "": none (not for the density).
+    std::optional<std::string> name;
+    std::string key;  ///< e.g. "/grid", "/grids/temperature", "/emission_grid"
+};
+
 /// What the scene says about a `vdb` medium, with paths already resolved.
 struct VdbMediumParams {
-    std::string file;              ///< path of the .vdb file
-    std::string grid = "density";  ///< name of the density FloatGrid
+    std::string file;  ///< path of the .vdb file
+    /// The density FloatGrid (role "density"; by name: density, density_grid).
+    VdbGridRef density{std::nullopt, "/grid"};
     float densityScale = 1;
     /// Per-channel multipliers of the scaled density. The scene's `albedo` form is
     /// sigmaSMul = albedo, sigmaAMul = 1 - albedo (the caller converts).
     RGB sigmaAMul{0}, sigmaSMul{1};
-    std::string emissionGrid;  ///< FloatGrid of emission in the same file; empty = none
+    /// The flame FloatGrid (role "flame"; by name: flame, heat, fuel): emission
+    /// Le = emissionScale * value * emissionColor.
+    VdbGridRef flame{std::nullopt, "/grids/flame"};
     float emissionScale = 1;
     RGB emissionColor{1};
-    Transform sceneTransform;         ///< world from the grid's own world space
+    /// The temperature FloatGrid (role "temperature"; by name: temperature, temp):
+    /// kelvin = temperatureScale * value + temperatureOffset, emission
+    /// Le = blackbodyIntensity * Blackbody(kelvin) (core/blackbody.h).
+    VdbGridRef temperature{std::nullopt, "/grids/temperature"};
+    float temperatureScale = 1, temperatureOffset = 0, blackbodyIntensity = 1;
+    Transform sceneTransform;         ///< world from the grids' own world space
     std::optional<AABB> clipBounds;   ///< world box; the medium is zero outside it
-    bool levelSetToFog = false;       ///< convert a level set with sdfToFogVolume
+    bool levelSetToFog = false;       ///< convert a level-set density with sdfToFogVolume
     PhasePtr phase;                   ///< must not be null
     std::string sceneFile, jsonPath;  ///< for error messages: file and JSON path
 };
@@ -50,21 +83,25 @@ struct VdbMediumParams {
 /// (coarser, 16^3, 32^3..., only when a grid's bounding box would need more than 2^24
 /// cells; never more, whatever the grid's extent), covering the support; a cell holds the
 /// largest voxel value that trilinear interpolation can reach anywhere in the cell
-/// dilated by one voxel. Memory: 4 bytes per cell (plus 1 with an emission grid), e.g. 26
-/// KB for a 111 x 222 x 112 grid.
+/// dilated by one voxel. Memory: 4 bytes per cell, e.g. 26 KB for a 111 x 222 x 112
+/// grid. Emission does not change sigma_t, and is counted only where sigma_t > 0, so
+/// the majorants and the bounds follow the density alone.
 class VdbMedium : public Medium {
 public:
-    /// Reads and validates the grid(s) and builds the majorant grid.
+    /// Reads and validates the grids of the roles (and no other grid of the file) and
+    /// builds the majorant grid over the density.
     /// Throws InputError(params.sceneFile, params.jsonPath + "/<field>", ...) for a
     /// missing, unreadable or damaged file ("/file"); a missing, damaged (its data is
-    /// checked before OpenVDB reads it), non-float, level-set, non-affine, empty grid,
-    /// or one with NaN, infinite or negative values ("/grid", or "/emission_grid" for
-    /// the emission grid). Thread-safe.
+    /// checked before OpenVDB reads it), non-float, level-set, non-affine or empty
+    /// density or flame grid, or one with NaN, infinite or negative values; a
+    /// temperature grid with NaN or infinite values or one giving negative kelvin (at
+    /// the role's VdbGridRef::key). Thread-safe.
     static std::unique_ptr<VdbMedium> Load(const VdbMediumParams& params);
     ~VdbMedium() override;
 
-    /// World box of the support: the index bounding box of the non-zero voxels dilated
-    /// by one voxel, transformed to world, intersected with the clip bounds.
+    /// World box of the support: the index bounding box of the density's non-zero
+    /// voxels dilated by one voxel, transformed to world, intersected with the clip
+    /// bounds.
     AABB Bounds() const override;
     /// Trilinear (OpenVDB BoxSampler) coefficients at the world point `p`.
     MediumCoefficients At(const Vec3& p) const override;
@@ -78,13 +115,18 @@ public:
     float VoxelSize() const override;
     bool IsHomogeneous() const override { return false; }
     bool Emits() const override;
-    /// File, grid, voxel size, active voxels, value range.
+    /// File, grids, voxel size, active voxels, value range.
     std::string ToString() const override;
 
     /// Edge of a macro cell in voxels (8 unless the grid is very large).
     int MacroCellVoxels() const;
     /// Number of macro cells (the majorant array's length).
     size_t MacroCellCount() const;
+
+    /// Names of the grids that took the roles ("" for none).
+    const std::string& DensityGrid() const;
+    const std::string& FlameGrid() const;
+    const std::string& TemperatureGrid() const;
 
     struct Impl;
 

@@ -144,16 +144,26 @@ struct HomogeneousMediumDesc {
 };
 
 /// A `vdb` medium: a density grid of a .vdb file (media/vdb_medium.h).
+/// One role's grid of a vdb medium: its name (nullopt: found by the role's common
+/// names when loading; "": none) and the key that named it, relative to the medium.
+struct VdbGridDesc {
+    std::optional<std::string> name;
+    std::string key;
+};
+
 struct VdbMediumDesc {
     std::string file;  ///< resolved against the scene file's folder
     SourceLoc fileLoc;
-    std::string grid = "density";
+    VdbGridDesc density{std::nullopt, "/grid"};  ///< `grid` or `grids.density`
     float densityScale = 1;
     /// Multipliers of density_scale * density (derived from `albedo` when that is given).
     RGB sigma_a{0}, sigma_s{1};
-    std::string emissionGrid;  ///< empty: no emission
+    VdbGridDesc flame{std::nullopt, "/grids/flame"};  ///< `emission_grid`, `grids.flame`
     float emissionScale = 1;
-    RGB emission{1};  ///< colour of the emission grid
+    RGB emission{1};  ///< colour of the flame grid
+    VdbGridDesc temperature{std::nullopt, "/grids/temperature"};
+    float temperatureScale = 1, temperatureOffset = 0;  ///< kelvin = scale * v + offset
+    float blackbodyIntensity = 1;
     bool levelSetToFog = false;
 };
 
