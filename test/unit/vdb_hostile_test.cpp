@@ -107,6 +107,26 @@ TEST(VdbHostile, GridsThatContradictTheirStatisticsAreDamaged) {
         << e.message();
 }
 
+// Only the grids of the roles are read: a damaged grid that no role takes (its
+// statistics contradict its voxels) stops mlt-vdbinfo, which reads every grid, but
+// not the medium.
+TEST(VdbHostile, GridsOfNoRoleAreNotRead) {
+    const std::string path = test::TempDir("vdb_hostile_unread") + "/two.vdb";
+    WriteVdbFromFunctions(path, {8, 8, 8}, Transform(),
+                          {{"junk", [](int, int, int) { return 1.0f; }},
+                           {"density", [](int, int, int) { return 1.0f; }}});
+    std::string bytes = ReadBytes(path);
+    Patch(&bytes, std::string("file_voxel_count\x05\0\0\0int64\x08\0\0\0", 29),
+          int64_t(511));  // the first grid's: junk
+    WriteBytes(path, bytes);
+    EXPECT_EQ(DescribeError(path).message(),
+              "damaged: grid 'junk' has 512 active voxels where the file says 511");
+    EXPECT_EQ(VdbMedium::Load(VdbParams(path))->DensityGrid(), "density");
+    VdbMediumParams p = VdbParams(path);
+    p.flame = {"junk", "/grids/flame"};
+    EXPECT_EQ(VdbLoadError(p).field(), "/media/0/grids/flame");
+}
+
 // Issue 11's fuzz finding: 8 bytes of box.vdb overwritten by 0xff made a leaf's block
 // say it held 4294967216 raw bytes; OpenVDB read them into the leaf's 1024-byte buffer
 // and crashed. Its grid data is now parsed before OpenVDB reads it.

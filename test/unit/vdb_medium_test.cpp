@@ -406,15 +406,15 @@ TEST(VdbMedium, ManyMediaAndThreadsAgree) {
     const std::string pathA = WriteGrid(a, "vdb_threads_a"),
                       pathB = WriteGrid(b, "vdb_threads_b");
     auto check = [&](uint64_t seed) {
-        // More media than a thread's accessor cache has slots, created and destroyed
-        // while the thread runs.
+        // More media than a thread's accessor cache has slots (8), created and
+        // destroyed while the thread runs.
         for (int round = 0; round < 3; ++round) {
             std::vector<std::unique_ptr<VdbMedium>> media;
-            for (int n = 0; n < 6; ++n)
+            for (int n = 0; n < 12; ++n)
                 media.push_back(VdbMedium::Load(VdbParams(n % 2 ? pathB : pathA)));
             Rng rng(seed, round);
             for (int n = 0; n < 2000; ++n) {
-                const int which = int(rng.UniformInt(6));
+                const int which = int(rng.UniformInt(12));
                 const Vec3 x = RandomPoint(rng, AABB(Vec3(0.05f), Vec3(1.85f)));
                 const float ref = ReferenceDensity(which % 2 ? b : a, b.gridTransform, x);
                 const float got = media[which]->At(x).sigma_s.r;

@@ -220,7 +220,16 @@ struct RoleGrid {
     std::string name;  ///< "" = none
     std::optional<GridSampler> sampler;
     Affine indexFromWorld;
-    float Sample(const Vec3& p) const { return sampler->Sample(indexFromWorld.Point(p)); }
+    /// The trilinear value at the world point p; the background where p maps beyond
+    /// int coordinates (a grid of tiny voxels far from the density's box).
+    float Sample(const Vec3& p) const {
+        const Vec3d x = indexFromWorld.Point(p);
+        constexpr double kMaxIndex = 2e9;
+        if (!(std::abs(x[0]) < kMaxIndex && std::abs(x[1]) < kMaxIndex &&
+              std::abs(x[2]) < kMaxIndex))
+            return sampler->Grid().background();
+        return sampler->Sample(x);
+    }
 };
 
 struct VdbMedium::Impl {

@@ -17,7 +17,7 @@ using FloatAccessor =
 /// A few accessors per thread, keyed by grid id (ids are never reused, so an entry of
 /// a destroyed grid is never matched again; it is dropped when its slot is reused).
 struct AccessorCache {
-    static constexpr int kSlots = 4;
+    static constexpr int kSlots = 8;  // a medium has up to 3 grids (its roles)
     uint64_t ids[kSlots] = {};
     std::optional<FloatAccessor> accessors[kSlots];
     int next = 0;
