@@ -486,8 +486,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
     if (control.checkpoint && !phasesWhole && !reached)
         result.checkpoint.parts[kStartupPart] =
             "run the phases before the chains in full";
-    const double chainSeconds =
-        std::chrono::duration<double>(Clock::now() - chainStart).count();
+    const double chainSeconds = Seconds(chainStart);
     auto [image, figure] = Compose(parts);
     result.image = std::move(image);
     result.image.metadata["error/method"] =
@@ -526,8 +525,7 @@ RenderResult Mlt::Render(const Scene& scene, ThreadPool& pool,
                    : !rs.interrupted                        ? StopReason::Done
                    : stop.Reason() == StopReason::Cancelled ? StopReason::Cancelled
                                                             : StopReason::TimeLimit;
-    rs.seconds =
-        earlierSeconds + std::chrono::duration<double>(Clock::now() - start).count();
+    rs.seconds = earlierSeconds + Seconds(start);
     if (!result.checkpoint.Empty()) {
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.17g", rs.seconds);
