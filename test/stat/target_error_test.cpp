@@ -99,27 +99,26 @@ SceneDesc SmallUncapped(const char* name, int size, uint64_t seed) {
     return d;
 }
 
-// cloud-box of the calibration (error_estimate_test.cpp) at 24 x 24, with bdpt (pt
-// needs 2400 samples a pixel there). No reference is rendered: K renders A_k stopped by
-// the rule, with independent seeds, have E[Sum_k (A_k - mean_k A)^2] = (K - 1) var A,
-// so the root of the pixels' mean of Sum_k (A_k - mean_k A)^2 / (K - 1), over the image
-// mean, is the root mean square of their actual relative RMSEs, and must be at most
-// 0.065. At 24 x 24 a few pixels (the lamp's edge) carry much of the error.
-// False-alarm rate: over 5 seed sets (MLT_TEST_SEED=0..4) of 2 renders the root mean
-// squares lay at 0.74 to 1.20 x the target, log mean -0.10, sd 0.19; with K = 8 the sd
-// is about 0.095, and 1.3 x is 3.8 sd away: about 7e-5.
-// Left out, measured (docs/accuracy.md): cornell at 24 x 24, where the figure of one
-// render spreads by +-25% around the actual error (the light seen in the glass), so
-// that renders stopped by the rule have a mean actual error of 0.93 to 1.02 x the
-// target (8 renders against a reference of 8192 samples; 8 in this test's form) and
-// single renders up to 1.15 x: within 1.3 x, but not at a rate this suite can assert;
-// and volume-caustic, where the rule waits for the halves test to accept the caustic's
-// heavy tail, 600 to 18000 samples (4 to 64 s a pair; the pairs at 0.79 to 0.91 x).
-TEST(TargetError, BdptMeetsTheTargetOnCloudBox) {
+// cloud-box of the calibration (error_estimate_test.cpp) and cornell, each at 24 x 24,
+// with bdpt (pt needs 2400 samples a pixel on cloud-box). No reference is rendered: K
+// renders A_k stopped by the rule, with independent seeds, have E[Sum_k (A_k - mean_k
+// A)^2] = (K - 1) var A, so the root of the pixels' mean of Sum_k (A_k - mean_k A)^2 /
+// (K - 1), over the image mean, is the root mean square of their actual relative
+// RMSEs, and must be at most 0.065. At 24 x 24 a few pixels (cloud-box: the lamp's
+// edge; cornell: the light seen in the glass) carry much of the error.
+// False-alarm rate, measured over seed sets (MLT_TEST_SEED): cloud-box, 5 sets of 2
+// renders at 0.74 to 1.20 x the target, log mean -0.10, sd 0.19, so with K = 8 a log
+// sd of about 0.095 and 1.3 x 3.8 sd away: about 7e-5; cornell (Sobol sampler), 25
+// sets of K = 8 at 0.84 to 1.06 x, log mean -0.076, sd 0.069, 1.3 x 4.9 sd away (t
+// with 24 degrees of freedom: 3e-5). About 1e-4 for the test.
+// Left out, measured (docs/accuracy.md): volume-caustic, where the rule waits for the
+// halves test to accept the caustic's heavy tail, 600 to 18000 samples (4 to 64 s a
+// pair; the pairs at 0.79 to 0.91 x).
+TEST(TargetError, BdptMeetsTheTargetOnCloudBoxAndCornell) {
     const struct {
         const char* name;
         int renders;
-    } scenes[] = {{"cloud-box", 8}};
+    } scenes[] = {{"cloud-box", 8}, {"cornell", 8}};
     for (const auto& sc : scenes) {
         const auto start = std::chrono::steady_clock::now();
         std::vector<RenderResult> r;
