@@ -18,9 +18,11 @@
 #include "mlt/integrators/memory_estimate.h"
 #include "mlt/integrators/sample_groups.h"
 #include "mlt/integrators/shard_file.h"
+#include "mlt/io/atomic_file.h"
 #include "mlt/io/exr.h"
 #include "mlt/io/metrics.h"
 #include "mlt/io/png.h"
+#include "mlt/scene/look_scene.h"
 #include "mlt/scene/scene_parser.h"
 #include "outputs.h"
 #include "progress.h"
@@ -93,14 +95,21 @@ struct Options {
     std::string exr, png;
     std::array<std::optional<std::string>, kSceneFlagCount> flags;
     std::vector<std::string> sets;
-    std::string shard;  ///< "I/N", empty = the whole render
+    std::string shard;             ///< "I/N", empty = the whole render
+    std::string look, printScene;  ///< --look FILE.vdb, --print-scene FILE.json
     bool quiet = false, force = false, resume = false;
 };
 
 void AddOptions(CLI::App& app, Options& o) {
     app.add_option("scene", o.scenes,
-                   "Scene files (JSON, see docs/scene-format.md); several are a batch")
-        ->required();
+                   "Scene files (JSON, see docs/scene-format.md); several are a batch");
+    app.add_option("--look", o.look,
+                   "FILE.vdb: render a .vdb with no scene file: camera framed on its "
+                   "grids, sun, sky and ground, density scaled from its values "
+                   "(README.md); 30 s at 480 x 320 unless --spp or --time-limit");
+    app.add_option("--print-scene", o.printScene,
+                   "With --look: also write the scene it renders here (JSON, to edit and "
+                   "render again)");
     app.add_option(
         "-o,--output", o.exr,
         "Output EXR (default: <scene name>.exr, or <scene name>.{frame:04}.exr "
@@ -309,10 +318,31 @@ void PrintAutoPilots(const mlt::Image& img) {
 
 /// One image to make: a scene file, maybe a frame of it, and where it goes.
 struct Job {
-    std::string scene;
+    std::string scene;  ///< its file, or the label of `text`
     std::optional<int> frame;
     std::string exr, png;
+    std::string text = {};        ///< the scene's JSON when it is not read from a file
+    std::string printScene = {};  ///< where to write the scene as rendered (--look)
 };
+
+/// The scene of `job`, from its file or its text.
+mlt::SceneDesc ParseJob(const Job& job,
+                        const std::vector<mlt::SceneOverride>& overrides) {
+    if (job.text.empty()) return mlt::ParseSceneFile(job.scene, overrides, job.frame);
+    return mlt::ParseSceneString(job.text, job.scene, "", overrides, job.frame);
+}
+
+/// Writes the scene of `job` with the overrides applied to job.printScene, atomically.
+void PrintScene(const Job& job, const std::vector<mlt::SceneOverride>& overrides) {
+    const std::string text = mlt::ApplySceneOverrides(job.text, job.scene, overrides);
+    mlt::WriteFileAtomically(job.printScene, [&](const std::string& tmp) {
+        std::FILE* f = std::fopen(tmp.c_str(), "wb");
+        const bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+        if ((f && std::fclose(f) != 0) || !ok)
+            throw mlt::InputError(job.printScene, "--print-scene",
+                                  "cannot write the scene");
+    });
+}
 
 /// Whether `exr` is a complete image (or `shard` file) of the scene `desc` describes
 /// (same hash, not interrupted), so that a batch rerun may skip it.
@@ -462,7 +492,7 @@ void WriteCheckpoint(const std::string& output, const mlt::SceneDesc& desc,
 /// are the same (frames that differ only in media), and become this job's.
 bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& overrides,
                const Job& job, std::shared_ptr<const mlt::Surfaces>* surfaces = nullptr) {
-    mlt::SceneDesc desc = mlt::ParseSceneFile(job.scene, overrides, job.frame);
+    mlt::SceneDesc desc = ParseJob(job, overrides);
     if (!job.frame && !desc.framePlaceholder.empty())
         throw mlt::InputError(desc.file, desc.framePlaceholder,
                               "holds a frame placeholder: give the frames to render "
@@ -481,6 +511,7 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
     std::vector<mlt::app::OutputFile> outputs = {{job.exr, "--output"}};
     if (Checkpoints(desc)) outputs.push_back({CheckpointPath(job.exr), "--output"});
     if (!job.png.empty()) outputs.push_back({job.png, "--png"});
+    if (!job.printScene.empty()) outputs.push_back({job.printScene, "--print-scene"});
     mlt::app::CheckOutputs(outputs, desc);
     std::optional<mlt::RenderState> resume;
     if (o.resume) resume = ReadCheckpoint(job.exr, desc, o.shard);
@@ -494,6 +525,7 @@ bool RenderJob(const Options& o, const std::vector<mlt::SceneOverride>& override
         std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart)
             .count();
     const bool reused = surfaces && *surfaces == scene->SharedSurfaces();
+    if (!job.printScene.empty()) PrintScene(job, overrides);
     if (surfaces) *surfaces = scene->SharedSurfaces();
 
     mlt::ThreadPool pool(desc.render.threads);
@@ -646,8 +678,60 @@ int RunBatch(const Options& o, const std::vector<mlt::SceneOverride>& overrides)
     return interrupted ? interrupted : failed ? 1 : 0;
 }
 
+/// The flag `name`'s value when it was given.
+const std::optional<std::string>& Flag(const Options& o, const std::string& name) {
+    for (size_t i = 0; i < kSceneFlagCount; ++i)
+        if (kSceneFlags[i].name == name) return o.flags[i];
+    static const std::optional<std::string> none;
+    return none;
+}
+
+/// --look: the scene of a .vdb (look_scene.h), rendered as one job. The summary goes
+/// to stdout, notes (a level set) to stderr.
+int RunLook(const Options& o, const std::vector<mlt::SceneOverride>& overrides) {
+    for (const char* flag : {"--frames"})
+        if (Flag(o, flag))
+            throw mlt::InputError("", flag, "a --look render is one image (see --help)");
+    mlt::LookOptions options;
+    if (const auto& w = Flag(o, "--width"); w && std::atoi(w->c_str()) > 0) {
+        options.width = std::atoi(w->c_str());
+        options.height = std::max(1, int(std::lround(options.width * 2.0 / 3)));
+    }
+    for (const char* budget :
+         {"--spp", "--time-limit", "--target-error", "--mutations-per-pixel"})
+        if (Flag(o, budget)) options.timeLimit = 0;
+    const mlt::LookScene look =
+        mlt::MakeLookScene(o.look, mlt::ReadLookGrids(o.look), options);
+    for (const std::string& note : look.notes)
+        std::fprintf(stderr, "mlt-render: note: %s\n", note.c_str());
+    std::printf("%s\n", look.summary.c_str());
+    std::fflush(stdout);
+    std::string exr = o.exr;
+    if (exr.empty()) {
+        exr = std::filesystem::path(o.look).stem().string();
+        const mlt::Shard shard = ParseShard(o.shard);
+        exr += o.shard.empty() ? ".exr"
+                               : ".shard-" + std::to_string(shard.index) + "-of-" +
+                                     std::to_string(shard.count) + ".mlts";
+    }
+    RenderJob(o, overrides,
+              {"--look " + o.look, std::nullopt, exr, o.png, look.json, o.printScene});
+    return mlt::app::InterruptExitCode();
+}
+
 int Run(const Options& o) {
     const std::vector<mlt::SceneOverride> overrides = Overrides(o);
+    if (!o.look.empty() && !o.scenes.empty())
+        throw mlt::InputError(
+            "", "--look", "give a scene file or --look FILE.vdb, not both (see --help)");
+    if (!o.printScene.empty() && o.look.empty())
+        throw mlt::InputError(
+            "", "--print-scene",
+            "writes the scene of --look FILE.vdb; give --look (see --help)");
+    if (!o.look.empty()) return RunLook(o, overrides);
+    if (o.scenes.empty())
+        throw mlt::InputError("", "scene",
+                              "give a scene file (or --look FILE.vdb) (see --help)");
     if (o.scenes.size() > 1 && (!o.exr.empty() || !o.png.empty()))
         throw mlt::InputError("", o.exr.empty() ? "--png" : "--output",
                               "names one file, but several scenes are given (each "

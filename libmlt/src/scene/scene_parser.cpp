@@ -266,6 +266,13 @@ SceneDesc ParseSceneString(const std::string& text, const std::string& fileLabel
     }
 }
 
+std::string ApplySceneOverrides(const std::string& text, const std::string& fileLabel,
+                                const std::vector<SceneOverride>& overrides) {
+    json::Json document = json::ParseText(text, fileLabel);
+    for (const SceneOverride& o : overrides) ApplyOverride(document, o);
+    return document.dump(2) + "\n";
+}
+
 namespace json {
 
 Vec3 UnitVector(const Value& value) {

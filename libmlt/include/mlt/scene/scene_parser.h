@@ -58,6 +58,13 @@ SceneDesc ParseSceneString(const std::string& json, const std::string& fileLabel
                            const std::vector<SceneOverride>& overrides = {},
                            std::optional<int> frame = std::nullopt);
 
+/// The scene text `json` with `overrides` applied as ParseSceneString applies them,
+/// pretty-printed: the document a render of `json` with those overrides reads (for
+/// writing out a generated scene). Throws InputError as ParseSceneString does for bad
+/// JSON or a bad override; the values themselves are not checked.
+std::string ApplySceneOverrides(const std::string& json, const std::string& fileLabel,
+                                const std::vector<SceneOverride>& overrides);
+
 /// `text` with "{frame}" replaced by the frame number and "{frame:0N}" (N from 1 to
 /// 9) by the number zero-padded to N digits; empty when a placeholder is malformed.
 std::optional<std::string> SubstituteFrame(const std::string& text, int frame);
