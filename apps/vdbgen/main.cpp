@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mlt/core/error.h"
+#include "mlt/media/vdb_fire.h"
 #include "mlt/media/vdb_generate.h"
 
 namespace {
@@ -30,9 +31,14 @@ void AddOptions(CLI::App& app, Options& o) {
                    "[-0.5,0.5] x [0,2] x [-0.5,0.5]; smoke: billowing, leaning, "
                    "turbulent smoke column, world box [-0.6,0.6] x [0,1.8] x "
                    "[-0.6,0.6]; box: density 1 in the cube [-0.5,0.5]^3; slab: density "
-                   "rising linearly with y from 0 to 1 in the same cube")
+                   "rising linearly with y from 0 to 1 in the same cube; fire: a "
+                   "campfire, world box "
+                   "[-0.5,0.5] x [0,2] x [-0.5,0.5], with the grids density (voxel "
+                   "2/resolution), temperature (thousands of kelvin, voxel 4/resolution, "
+                   "a quarter voxel off), flame (voxel 1/resolution) and Cd (vec3s smoke "
+                   "colour, voxel 4/resolution)")
         ->required()
-        ->check(CLI::IsMember({"cloud", "plume", "smoke", "box", "slab"}));
+        ->check(CLI::IsMember({"cloud", "plume", "smoke", "box", "slab", "fire"}));
     app.add_option("--resolution", o.resolution,
                    "voxels along the longest side of the world box (default 64; the "
                    "voxel size is that side / resolution)")
@@ -47,7 +53,8 @@ void AddOptions(CLI::App& app, Options& o) {
 int main(int argc, char** argv) {
     CLI::App app(
         "mlt-vdbgen: write a procedural fog volume: one FloatGrid 'density' (class fog "
-        "volume, values in [0, 1], background 0), saved as half floats. The same "
+        "volume, values in [0, 1], background 0; fire: four grids, see KIND), saved as "
+        "half floats. The same "
         "arguments always give the same values.\n"
         "Errors print one line 'mlt-vdbgen: <message>' on stderr and exit with code 1 "
         "(2 for an internal error).");
@@ -63,8 +70,15 @@ int main(int argc, char** argv) {
         return 1;
     }
     try {
-        mlt::WriteProceduralVolume(kKinds.at(options.kind), options.resolution,
-                                   options.output);
+        if (options.kind == "fire") {
+            if (options.resolution < 8)
+                throw mlt::InputError("", "--resolution",
+                                      "fire needs a resolution of at least 8");
+            mlt::WriteFireVolume(options.resolution, options.output);
+        } else {
+            mlt::WriteProceduralVolume(kKinds.at(options.kind), options.resolution,
+                                       options.output);
+        }
         return 0;
     } catch (const mlt::InputError& e) {
         std::cerr << "mlt-vdbgen: " << e.what() << "\n";

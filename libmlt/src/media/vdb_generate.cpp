@@ -244,6 +244,10 @@ openvdb::Vec3SGrid::Ptr Vec3GridFromFunction(const std::array<int, 3>& dims,
 
 }  // namespace
 
+double FractalNoise(const std::array<double, 3>& p, int octaves, uint32_t seed) {
+    return Fbm(Vec3d(p[0], p[1], p[2]), octaves, seed);
+}
+
 void WriteProceduralVolume(ProceduralVolume kind, int resolution,
                            const std::string& path) {
     if (resolution < 2 || resolution > 1024)

@@ -4,6 +4,7 @@
 /// implementation is in libmlt/src/media/vdb_generate.cpp.
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -31,6 +32,12 @@ enum class ProceduralVolume { Cloud, Plume, Smoke, Box, Slab };
 /// `path` when it cannot be written. Thread-safe for distinct paths.
 void WriteProceduralVolume(ProceduralVolume kind, int resolution,
                            const std::string& path);
+
+/// Fractal value noise in [-1, 1] at the point p (octaves of lacunarity 2.03 and gain
+/// 0.5, quintic interpolation of hashed lattice values): the noise of the procedural
+/// volumes, for other generators (vdb_fire.h). The same arguments always give the
+/// same value. Thread-safe.
+double FractalNoise(const std::array<double, 3>& p, int octaves, uint32_t seed);
 
 /// One grid for WriteVdbFromFunctions.
 struct VdbGridSpec {

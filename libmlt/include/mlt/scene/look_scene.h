@@ -34,9 +34,9 @@ namespace mlt {
 /// Optical depth across the volume at its mean active value.
 constexpr double kLookOpticalDepth = 3;
 /// Radiance (luminance) of an emission line across the hottest part of a fire.
-constexpr double kLookGlow = 1.5;
+constexpr double kLookGlow = 3;
 /// The fraction of the sun and sky left when the file holds a fire.
-constexpr double kLookFireDim = 0.04;
+constexpr double kLookFireDim = 0.1;
 
 struct LookOptions {
     int width = 480, height = 320;
