@@ -689,9 +689,9 @@ const std::optional<std::string>& Flag(const Options& o, const std::string& name
 /// --look: the scene of a .vdb (look_scene.h), rendered as one job. The summary goes
 /// to stdout, notes (a level set) to stderr.
 int RunLook(const Options& o, const std::vector<mlt::SceneOverride>& overrides) {
-    for (const char* flag : {"--frames"})
-        if (Flag(o, flag))
-            throw mlt::InputError("", flag, "a --look render is one image (see --help)");
+    if (Flag(o, "--frames"))
+        throw mlt::InputError("", "--frames",
+                              "a --look render is one image (see --help)");
     mlt::LookOptions options;
     if (const auto& w = Flag(o, "--width"); w && std::atoi(w->c_str()) > 0) {
         options.width = std::atoi(w->c_str());
