@@ -114,6 +114,12 @@ void AddLights(bool fire, Json& scene) {
                      {{"type", "environment"}, {"radiance", Vector(kSky * float(dim))}}});
 }
 
+/// The factor that makes `glow` (luminance per unit of the factor) `share` of
+/// kLookGlow, within the scene format's limit of 1e30; 0 when nothing glows.
+double GlowScale(double share, double glow) {
+    return glow > 0 ? Round(std::min(share * kLookGlow / glow, 1e30)) : 0;
+}
+
 /// temperature_scale, temperature_offset and blackbody_intensity (look_scene.h).
 void AddTemperature(const VdbGridInfo& g, const VdbValueStats& s, double share,
                     Json& medium) {
@@ -124,7 +130,7 @@ void AddTemperature(const VdbGridInfo& g, const VdbValueStats& s, double share,
     medium["temperature_scale"] = scale;
     if (offset > 0) medium["temperature_offset"] = Round(offset);
     const double glow = std::pow(hottest, 4) * MeanExtent(Reach(g));
-    medium["blackbody_intensity"] = glow > 0 ? Round(share * kLookGlow / glow) : 0;
+    medium["blackbody_intensity"] = GlowScale(share, glow);
 }
 
 /// emission_scale and an orange emission for a flame grid.
@@ -134,7 +140,7 @@ void AddFlame(const VdbGridInfo& g, const VdbValueStats& s, double share, Json& 
     medium["emission"] = Vector(colour);
     const double luminance = 0.2126 * colour.x + 0.7152 * colour.y + 0.0722 * colour.z;
     const double glow = s.max * MeanExtent(Reach(g)) * luminance;
-    medium["emission_scale"] = glow > 0 ? Round(share * kLookGlow / glow) : 0;
+    medium["emission_scale"] = GlowScale(share, glow);
 }
 
 /// The fraction of its box that a grid's active voxels fill.
@@ -162,7 +168,8 @@ Json Medium(const std::string& file, const LookGrids& grids) {
     m["density_scale"] = DensityScale(grids);
     m["albedo"] = 0.9;
     m["phase"] = {{"type", "hg"}, {"g", 0.3}};
-    const double share = 1.0 / double(grids.temperature.size() + grids.flame.size());
+    const size_t glowing = grids.temperature.size() + grids.flame.size();
+    const double share = glowing ? 1.0 / double(glowing) : 0;
     for (const auto& [info, stats] : grids.temperature)
         AddTemperature(info, stats, share, m);
     for (const auto& [info, stats] : grids.flame) AddFlame(info, stats, share, m);
