@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -69,6 +70,7 @@ TEST(RenderLook, EveryAssetRendersAndItsSceneRendersTheSame) {
         const ImageStats s = ComputeStats(first);
         EXPECT_EQ(s.nanCount + s.infCount, 0u);
         const double mean = DisplayMean(first);
+        std::printf("%s: display mean luminance %.4f\n", vdb.c_str(), mean);
         EXPECT_GT(mean, 0.01);
         EXPECT_LT(mean, 0.99);
         EXPECT_TRUE(fs::exists(dir + "/a.png"));
