@@ -81,6 +81,19 @@ TEST(Equiangular, DensityIntegratesToOneAndDegenerateCasesHaveNone) {
     EquiangularSegment empty = s;
     empty.b = empty.a;
     EXPECT_FALSE(SampleEquiangular(empty, 0.3f));
+    EXPECT_EQ(EquiangularSpan(onLine), 0.0);
+    EXPECT_EQ(EquiangularSpan(empty), 0.0);
+}
+
+// The span is the angle the interval subtends at the light.
+TEST(Equiangular, SpanIsTheAngleSubtendedAtTheLight) {
+    const Ray ray(Vec3(0, 0, 0), Vec3(1, 0, 0));
+    // Light 1 above the middle of [0, 2]: atan(1) on either side.
+    EXPECT_NEAR(EquiangularSpan({ray, 0.0f, 2.0f, Vec3(1, 1, 0)}), 0.5 * kPi, 1e-6);
+    // Far from a short interval: about its length over the distance.
+    EXPECT_NEAR(EquiangularSpan({ray, 0.0f, 0.1f, Vec3(0.05f, 100, 0)}), 1e-3, 1e-7);
+    // An infinite interval starting beside the light: a right angle.
+    EXPECT_NEAR(EquiangularSpan({ray, 3.0f, INFINITY, Vec3(3, 0, 2)}), 0.5 * kPi, 1e-6);
 }
 
 }  // namespace

@@ -46,4 +46,9 @@ double EquiangularPdf(const EquiangularSegment& s, float t) {
     return f->D / ((f->thetaB - f->thetaA) * (f->D * f->D + x * x));
 }
 
+double EquiangularSpan(const EquiangularSegment& s) {
+    std::optional<Frame1D> f = Setup(s);
+    return f ? f->thetaB - f->thetaA : 0.0;
+}
+
 }  // namespace mlt

@@ -10,11 +10,50 @@
 namespace mlt {
 namespace {
 
+/// The part of a camera-path ray inside the media, for MIS between free-flight and
+/// equiangular distance sampling of the light scattered along it.
+struct MediaSegment {
+    Ray ray;
+    float a = 0, b = 0;  ///< the media's extent along the ray, before the surface
+    const CellMedia* cells = nullptr;
+};
+
+/// Where a free-flight vertex lies on its segment, for the equiangular strategy's
+/// share of the light reached from it.
+struct SegmentPoint {
+    MediaSegment seg;
+    float t = 0;
+};
+
 /// How the previous vertex chose the current direction, for MIS on emitters hit.
 struct PrevVertex {
     Vec3 p;
     float pdf = 0;         // solid-angle density of the BSDF or phase sample
     bool singular = true;  // camera ray or a delta lobe: no light sampling competed
+    std::optional<SegmentPoint> onSegment = std::nullopt;  // a medium vertex, with eq
+};
+
+/// The light sampler's choice, a point y on the light and a medium vertex x at
+/// distance t of a segment can come from three strategies: free flight to x, then the
+/// light sampled at y; free flight, then the phase function towards y; y sampled, then
+/// t equiangularly towards y (Kulla and Fajardo 2012, sec. 4.2 for area lights).
+/// Over the common factor (the choice's pmf times y's area density) their densities
+/// are pf, pf ph / pL and pe, with pf the free-flight density at t, ph the phase
+/// density and pL the light's solid-angle density (both at x towards y) and pe the
+/// equiangular density of t given y. Power heuristic, all three times pL:
+struct StrategyDensities {
+    double lightSampled = 0, phaseSampled = 0, equiangular = 0;
+
+    /// Without the equiangular strategy (pe = 0) pf is a common factor, left out: it
+    /// may have underflowed to 0 in a dense medium.
+    StrategyDensities(double pf, double ph, double pL, double pe)
+        : lightSampled((pe > 0 ? pf : 1) * pL),
+          phaseSampled((pe > 0 ? pf : 1) * ph),
+          equiangular(pe * pL) {}
+    float Weight(double q) const {
+        const double sum = Sqr(lightSampled) + Sqr(phaseSampled) + Sqr(equiangular);
+        return sum > 0 ? float(Sqr(q) / sum) : 0.0f;
+    }
 };
 
 /// A scattering vertex for next-event estimation: on a surface (si) or in a medium (mp).
@@ -37,23 +76,89 @@ struct ScatterVertex {
     }
 };
 
-/// Emission reached by a sampled direction, MIS-weighted against light sampling.
-RGB WeightedEmission(const Scene& scene, const RGB& Le, int lightIndex,
-                     const PrevVertex& prev, const Vec3& wi, const Vec3& pLight,
-                     const Vec3& nLight) {
+/// A light that equiangular sampling aims at, in a scene with media: a point or spot
+/// light, or an area light whose bounds' half-diagonal is at most a quarter of the
+/// scene's. Towards a large light (a ceiling panel, a furnace's walls) the 1/r^2 of a
+/// sampled point y varies little along a segment for most y, and a third strategy only
+/// adds noise to what light and phase sampling do well (measured: a furnace's standard
+/// error up to 17 x).
+bool IsEquiangularTarget(const Scene& scene, const Light& light) {
+    if (!scene.HasMedia() || light.IsInfinite()) return false;
+    const AABB world = scene.Bounds(), own = light.Bounds();
+    if (world.IsEmpty() || own.IsEmpty()) return !own.IsEmpty();
+    return Length(own.Extent()) <= 0.25f * Length(world.Extent());
+}
+
+/// What every sample of a render shares: the lights equiangular sampling aims at, and
+/// the cell model its MIS weights use.
+struct PtSetup {
+    explicit PtSetup(const Scene& scene)
+        : cells(scene.Media(), scene.Render().marcher.step) {
+        for (const auto& l : scene.Lights()) {
+            targets.push_back(IsEquiangularTarget(scene, *l));
+            equiangular = equiangular || targets.back();
+        }
+    }
+    bool IsTarget(int lightIndex) const { return targets[size_t(lightIndex)] != 0; }
+
+    std::vector<char> targets;  ///< per light
+    bool equiangular = false;   ///< any target
+    CellMedia cells;
+};
+
+/// The weights' stand-in for the free-flight density at t: avg(sigma_t T) in the cell
+/// model of the media (exact for homogeneous media). Any positive function serves, if
+/// all strategies' weights use the same one: they then sum to one.
+double FreeFlightWeightDensity(const MediaSegment& seg, float t) {
+    const RGB T = Exp(seg.cells->OpticalDepth(seg.ray, t) * -1.0f);
+    return double((seg.cells->At(seg.ray(t)).sigma_t * T).Average());
+}
+
+/// The smallest angle a segment must subtend at a light point for equiangular sampling
+/// towards it (EquiangularSpan): below it free flight does as well, without the extra
+/// shadow ray (measured on fog-room at 64 spp: spans of 0, pi/8, pi/4 and pi/3 give
+/// relative errors of 0.075 to 0.085, against 0.147 without equiangular sampling; the
+/// larger spans cost less time). A strategy may be switched off anywhere, if its
+/// weights and those of its competitors agree on where: they all test the span of the
+/// same (segment, light point).
+constexpr double kMinEquiangularSpan = 0.25 * kPi;
+
+/// The equiangular strategy towards the point y of light `lightIndex` on `seg`, or
+/// nothing where it does not sample (not a target, too small a span).
+std::optional<EquiangularSegment> EquiangularTowards(const PtSetup& setup,
+                                                     const MediaSegment& seg,
+                                                     int lightIndex, const Vec3& y) {
+    if (!setup.IsTarget(lightIndex)) return std::nullopt;
+    const EquiangularSegment es{seg.ray, seg.a, seg.b, y};
+    if (EquiangularSpan(es) < kMinEquiangularSpan) return std::nullopt;
+    return es;
+}
+
+/// Emission reached by a sampled direction, MIS-weighted against light sampling (and,
+/// from a medium vertex, against equiangular sampling towards pLight).
+RGB WeightedEmission(const Scene& scene, const PtSetup& setup, const RGB& Le,
+                     int lightIndex, const PrevVertex& prev, const Vec3& wi,
+                     const Vec3& pLight, const Vec3& nLight) {
     if (Le.IsBlack()) return RGB(0);
     if (prev.singular) return Le;
     const Light& light = *scene.Lights()[lightIndex];
     float pdfLight =
         scene.GetLightSampler().Pmf(lightIndex) * light.PdfLi(prev.p, wi, pLight, nLight);
-    return Le * PowerHeuristic(1, prev.pdf, 1, pdfLight);
+    const SegmentPoint* sp = prev.onSegment ? &*prev.onSegment : nullptr;
+    const std::optional<EquiangularSegment> es =
+        sp ? EquiangularTowards(setup, sp->seg, lightIndex, pLight) : std::nullopt;
+    if (!es) return Le * PowerHeuristic(1, prev.pdf, 1, pdfLight);
+    const StrategyDensities q(FreeFlightWeightDensity(sp->seg, sp->t), prev.pdf, pdfLight,
+                              EquiangularPdf(*es, sp->t));
+    return Le * q.Weight(q.phaseSampled);
 }
 
-RGB EscapedRadiance(const Scene& scene, const Ray& ray, const PrevVertex& prev) {
+RGB EscapedRadiance(const Scene& scene, const PtSetup& setup, const Ray& ray,
+                    const PrevVertex& prev) {
     RGB L(0);
     for (int i : scene.InfiniteLights()) {
         RGB Le = scene.Lights()[i]->Le(ray.d);
-        L += WeightedEmission(scene, Le, i, prev, ray.d, Vec3(0), Vec3(0));
+        L += WeightedEmission(scene, setup, Le, i, prev, ray.d, Vec3(0), Vec3(0));
     }
     return L;
 }
@@ -70,20 +175,6 @@ RGB ShadowTransmittance(const Scene& scene, const ScatterVertex& v,
     return scene.Media().Transmittance(Ray(v.p, ls.wi), ls.distance, rng);
 }
 
-/// A point or spot light: a position, the 1/r^2 singularity equiangular sampling
-/// removes.
-bool IsDeltaPosition(const Light& light) {
-    return light.IsDelta() && !light.IsInfinite();
-}
-
-/// The part of a camera ray inside the media, for MIS between free-flight and
-/// equiangular distance sampling of the light scattered towards the camera along it.
-struct MediaSegment {
-    Ray ray;
-    float a = 0, b = 0;  ///< the media's extent along the ray, before the surface
-    const CellMedia* cells = nullptr;
-};
-
 /// The media's extent along `ray` before tMax; empty outside every medium.
 std::optional<MediaSegment> MakeSegment(const Scene& scene, const CellMedia& cells,
                                         const Ray& ray, float tMax) {
@@ -93,29 +184,13 @@ std::optional<MediaSegment> MakeSegment(const Scene& scene, const CellMedia& cel
     return MediaSegment{ray, spans.front().t0, spans.back().t1, &cells};
 }
 
-/// The weights' stand-in for the free-flight density at t: avg(sigma_t T) in the cell
-/// model of the media (exact for homogeneous media). Any positive function serves, if
-/// both strategies' weights use the same one: they then sum to one.
-double FreeFlightWeightDensity(const MediaSegment& seg, float t) {
-    const RGB T = Exp(seg.cells->OpticalDepth(seg.ray, t) * -1.0f);
-    return double((seg.cells->At(seg.ray(t)).sigma_t * T).Average());
-}
-
-/// Power-heuristic weight of free-flight sampling at distance t against equiangular
-/// sampling towards `light`.
-float FreeFlightWeight(const MediaSegment& seg, float t, const Vec3& light) {
-    const double pe = EquiangularPdf({seg.ray, seg.a, seg.b, light}, t);
-    return PowerHeuristic(1, float(FreeFlightWeightDensity(seg, t)), 1, float(pe));
-}
-
 /// Next-event estimation: one light chosen by power, one point or direction on it,
-/// MIS-weighted against BSDF or phase sampling unless the light is a delta; at a medium
-/// vertex sampled at distance `t` along `seg`, a point or spot light's share is
-/// weighted against equiangular sampling (EquiangularDirect). The numbers are those of
-/// bounce `depth`.
-RGB SampleDirect(const Scene& scene, const ScatterVertex& v, const PixelSampler& sampler,
-                 int depth, SampleCounters& counters, const MediaSegment* seg = nullptr,
-                 float t = 0) {
+/// MIS-weighted against BSDF or phase sampling unless the light is a delta, and at a
+/// medium vertex on a segment `sp` against equiangular sampling towards the same light
+/// point (EquiangularDirect). The numbers are those of bounce `depth`.
+RGB SampleDirect(const Scene& scene, const PtSetup& setup, const ScatterVertex& v,
+                 const PixelSampler& sampler, int depth, SampleCounters& counters,
+                 const SegmentPoint* sp = nullptr) {
     LightSampler::Choice choice = scene.GetLightSampler().Sample(
         sampler.Get1D(SampleDim(depth, SampleUse::LightChoice)));
     Vec2 u = sampler.Get2D(SampleDim(depth, SampleUse::LightPoint));
@@ -128,20 +203,26 @@ RGB SampleDirect(const Scene& scene, const ScatterVertex& v, const PixelSampler&
     if (f.IsBlack()) return RGB(0);
     RGB Tr = ShadowTransmittance(scene, v, *ls, sampler.Stream(), counters);
     if (Tr.IsBlack()) return RGB(0);
-    float pdfLight = choice.pmf * ls->pdf;
-    float w =
-        light.IsDelta() ? 1.0f : PowerHeuristic(1, pdfLight, 1, v.Pdf(scene, ls->wi));
-    if (seg && IsDeltaPosition(light))
-        w = FreeFlightWeight(*seg, t, *light.DeltaPosition());
+    const float pdfLight = choice.pmf * ls->pdf;
+    const float pdfScatter = light.IsDelta() ? 0.0f : v.Pdf(scene, ls->wi);
+    float w = light.IsDelta() ? 1.0f : PowerHeuristic(1, pdfLight, 1, pdfScatter);
+    const std::optional<EquiangularSegment> es =
+        sp ? EquiangularTowards(setup, sp->seg, choice.index, ls->pLight) : std::nullopt;
+    if (es) {
+        const StrategyDensities q(FreeFlightWeightDensity(sp->seg, sp->t), pdfScatter,
+                                  pdfLight, EquiangularPdf(*es, sp->t));
+        w = q.Weight(q.lightSampled);
+    }
     return f * Tr * ls->L * (w / pdfLight);
 }
 
-/// The light of a point or spot light scattered once towards the camera somewhere on
-/// `seg`, at a distance sampled equiangularly towards the light (Kulla and Fajardo
-/// 2012), MIS-weighted against the free-flight vertex's next-event estimation: beta
-/// times T(0, t) sigma_s f_p Le T(t, light) / (pmf pdf(t)). Other lights: 0. The
-/// numbers are those of bounce `depth`.
-RGB EquiangularDirect(const Scene& scene, const MediaSegment& seg,
+/// The light scattered once towards the camera somewhere on `seg`: a light and a
+/// point y on it sampled as SampleDirect does, then a distance sampled equiangularly
+/// towards y (Kulla and Fajardo 2012), MIS-weighted against the free-flight vertex's
+/// next-event estimation and phase sampling: beta times T(0, t) sigma_s f_p Le G
+/// T(t, y) / (pmf p_A(y) pdf(t)). Lights that are not targets: 0. The numbers are those
+/// of bounce `depth`.
+RGB EquiangularDirect(const Scene& scene, const PtSetup& setup, const MediaSegment& seg,
                       const PixelSampler& sampler, int depth, SampleCounters& counters) {
     LightSampler::Choice choice = scene.GetLightSampler().Sample(
         sampler.Get1D(SampleDim(depth, SampleUse::EquiangularChoice)));
@@ -149,17 +230,21 @@ RGB EquiangularDirect(const Scene& scene, const MediaSegment& seg,
     float uc = sampler.Get1D(SampleDim(depth, SampleUse::EquiangularSub)),
           ut = sampler.Get1D(SampleDim(depth, SampleUse::EquiangularDistance));
     Rng& rng = sampler.Stream();
-    if (choice.index < 0 || choice.pmf == 0) return RGB(0);
+    if (choice.index < 0 || choice.pmf == 0 || !setup.IsTarget(choice.index))
+        return RGB(0);
     const Light& light = *scene.Lights()[choice.index];
-    const std::optional<Vec3> position = light.DeltaPosition();
-    if (!position) return RGB(0);
-    const EquiangularSegment es{seg.ray, seg.a, seg.b, *position};
+    const std::optional<Vec3> y = light.SamplePoint(u, uc);
+    if (!y) return RGB(0);
+    const std::optional<EquiangularSegment> towards =
+        EquiangularTowards(setup, seg, choice.index, *y);
+    if (!towards) return RGB(0);
+    const EquiangularSegment& es = *towards;
     std::optional<float> t = SampleEquiangular(es, ut);
     if (!t) return RGB(0);
     const Vec3 x = seg.ray(*t);
     const MediumPoint mp = scene.Media().At(x);
-    std::optional<LightLiSample> ls = light.SampleLi(x, u, uc);
-    if (mp.count == 0 || !ls || ls->L.IsBlack()) return RGB(0);
+    std::optional<LightLiSample> ls = light.SampleLi(x, u, uc);  // reaches y
+    if (mp.count == 0 || !ls || ls->pdf == 0 || ls->L.IsBlack()) return RGB(0);
     const ScatterVertex v{x, Vec3(0), -seg.ray.d, nullptr, &mp};
     const RGB f = v.F(scene, ls->wi);
     if (f.IsBlack()) return RGB(0);
@@ -168,9 +253,11 @@ RGB EquiangularDirect(const Scene& scene, const MediaSegment& seg,
     const RGB Tr = ShadowTransmittance(scene, v, *ls, rng, counters);
     if (Tr.IsBlack()) return RGB(0);
     const double pdf = EquiangularPdf(es, *t);
-    const float w =
-        PowerHeuristic(1, float(pdf), 1, float(FreeFlightWeightDensity(seg, *t)));
-    return T0 * f * Tr * ls->L * float(w / (double(choice.pmf) * ls->pdf * pdf));
+    const double pdfLight = double(choice.pmf) * ls->pdf;
+    const StrategyDensities q(FreeFlightWeightDensity(seg, *t),
+                              light.IsDelta() ? 0.0 : v.Pdf(scene, ls->wi), pdfLight,
+                              pdf);
+    return T0 * f * Tr * ls->L * float(q.Weight(q.equiangular) / (pdfLight * pdf));
 }
 
 /// Russian roulette (core/roulette.h) on beta, the walk's throughput.
@@ -180,18 +267,6 @@ bool Roulette(int depth, RGB* beta, const PixelSampler& sampler) {
     *beta *= factor;
     return factor > 0;
 }
-
-/// What every sample of a render shares: whether equiangular sampling can pay (media
-/// and a point or spot light), and the cell model its MIS weights use.
-struct PtSetup {
-    explicit PtSetup(const Scene& scene)
-        : cells(scene.Media(), scene.Render().marcher.step) {
-        for (const auto& l : scene.Lights())
-            equiangular = equiangular || (scene.HasMedia() && IsDeltaPosition(*l));
-    }
-    bool equiangular = false;
-    CellMedia cells;
-};
 
 /// Radiance arriving at the origin of `ray` (unit direction), one sample.
 RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, const PixelSampler& sampler,
@@ -214,7 +289,8 @@ RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, const PixelSampler& sa
             if (equiangular && depth < maxDepth) {
                 seg = MakeSegment(scene, cells, ray, si ? si->t : kInfinity);
                 if (seg)
-                    L += beta * EquiangularDirect(scene, *seg, sampler, depth, counters);
+                    L += beta *
+                         EquiangularDirect(scene, setup, *seg, sampler, depth, counters);
             }
             FreeFlight ff = media.SampleFreeFlight(ray, si ? si->t : kInfinity, rng);
             beta *= ff.weight;
@@ -224,33 +300,35 @@ RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, const PixelSampler& sa
                 L += beta * ff.point.Le;
                 if (depth >= maxDepth) break;
                 ScatterVertex v{p, Vec3(0), wo, nullptr, &ff.point};
-                L += beta * SampleDirect(scene, v, sampler, depth, counters,
-                                         seg ? &*seg : nullptr, ff.t);
+                std::optional<SegmentPoint> sp;
+                if (seg) sp = SegmentPoint{*seg, ff.t};
+                L += beta * SampleDirect(scene, setup, v, sampler, depth, counters,
+                                         sp ? &*sp : nullptr);
                 float uc = sampler.Get1D(SampleDim(depth, SampleUse::Lobe));
                 std::optional<MediumScatter> ms = media.SampleScatter(
                     ff.point, wo, uc,
                     sampler.Get2D(SampleDim(depth, SampleUse::Direction)));
                 if (!ms) break;
                 beta *= ms->f / ms->pdf;
-                prev = PrevVertex{p, ms->pdf, false};
+                prev = PrevVertex{p, ms->pdf, false, sp};
                 if (!Roulette(depth, &beta, sampler)) break;
                 ray = Ray(p, ms->wi);
                 continue;
             }
         }
         if (!si) {
-            L += beta * EscapedRadiance(scene, ray, prev);
+            L += beta * EscapedRadiance(scene, setup, ray, prev);
             break;
         }
         if (si->light)
-            L += beta * WeightedEmission(scene, si->light->L(si->ng, wo), si->lightIndex,
-                                         prev, ray.d, si->p, si->ng);
+            L += beta * WeightedEmission(scene, setup, si->light->L(si->ng, wo),
+                                         si->lightIndex, prev, ray.d, si->p, si->ng);
         if (depth >= maxDepth) break;
 
         Vec3 woLocal = si->frame.ToLocal(wo);
         if (!si->bsdf->IsSingular()) {
             ScatterVertex v{si->p, si->ng, wo, &*si, nullptr};
-            L += beta * SampleDirect(scene, v, sampler, depth, counters);
+            L += beta * SampleDirect(scene, setup, v, sampler, depth, counters);
         }
         float uLobe = sampler.Get1D(SampleDim(depth, SampleUse::Lobe));
         std::optional<BsdfSample> bs = si->bsdf->Sample(

@@ -25,5 +25,9 @@ struct EquiangularSegment {
 std::optional<float> SampleEquiangular(const EquiangularSegment& s, float u);
 /// Its density at t (0 outside [a, b] or when degenerate).
 double EquiangularPdf(const EquiangularSegment& s, float t);
+/// theta_b - theta_a: the angle the interval subtends at the light, in (0, pi]; 0 when
+/// degenerate. Small when the light is far from the interval for its length: 1/r^2 =
+/// cos^2(theta) / D^2 then hardly varies along it.
+double EquiangularSpan(const EquiangularSegment& s);
 
 }  // namespace mlt

@@ -23,6 +23,10 @@ public:
     RGB Emission(const Vec3& n, const Vec3& w) const override { return L(n, w); }
     RGB Power() const override;
     bool IsDelta() const override { return false; }
+    AABB Bounds() const override { return shape_->Bounds(); }
+    std::optional<Vec3> SamplePoint(Vec2 u, float uc) const override {
+        return shape_->SampleArea(u, uc).p;
+    }
     std::string ToString() const override;
     const Shape& GetShape() const { return *shape_; }
 

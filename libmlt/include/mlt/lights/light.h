@@ -98,6 +98,21 @@ public:
     /// The position of a light that is a point (point, spot), whatever it emits
     /// towards a given point; empty for other lights.
     virtual std::optional<Vec3> DeltaPosition() const { return std::nullopt; }
+    /// The light's extent in world space: its shape's bounds (area lights), a point
+    /// (point, spot); empty for infinite lights.
+    virtual AABB Bounds() const {
+        const std::optional<Vec3> p = DeltaPosition();
+        return p ? AABB(*p, *p) : AABB();
+    }
+    /// The point of the light that SampleLi(ref, u, uc) reaches from every ref whose
+    /// sample exists: the position of a point or spot light, the area-sampled point of
+    /// an area light; empty for infinite lights, whose samples depend on ref. Equiangular
+    /// sampling aims at it (integrators/equiangular.h).
+    virtual std::optional<Vec3> SamplePoint(Vec2 u, float uc) const {
+        (void)u;
+        (void)uc;
+        return DeltaPosition();
+    }
     virtual std::string ToString() const = 0;
 };
 
