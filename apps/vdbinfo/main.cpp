@@ -33,7 +33,8 @@ void PrintGrid(const mlt::VdbGridInfo& g) {
     if (g.valueRange)
         std::cout << "value_range: " << (*g.valueRange)[0] << " " << (*g.valueRange)[1]
                   << "\n";
-    std::cout << "role: " << (g.role.empty() ? "none" : g.role) << "\n";
+    const std::string role = g.role == "velocity" ? "velocity (not used)" : g.role;
+    std::cout << "role: " << (role.empty() ? "none" : role) << "\n";
 }
 
 }  // namespace
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
         "the index axes), active_voxels, index_bbox (min xyz, max xyz, inclusive), "
         "world_bbox (min xyz, max xyz, of the voxel centres), value_range (min max of "
         "the active values, scalar grids only), role (the role a vdb medium that names "
-        "no grid gives it by its name: density, temperature, flame or none).\n"
+        "no grid gives it by its name: density, temperature, flame, color, velocity (not "
+        "used: a vec3 grid named vel, velocity or v is reported, not read) or none).\n"
         "Errors print one line 'mlt-vdbinfo: <file>: <message>' on stderr and exit "
         "with code 1 (2 for an internal error).");
     app.name("mlt-vdbinfo");

@@ -264,10 +264,13 @@ TEST(VdbMedium, FlameGridGivesLeAndSpansFollowTheDensity) {
     p.emissionColor = RGB(1, 0.5f, 0.25f);
     const auto m = VdbMedium::Load(p);
     EXPECT_TRUE(m->Emits());
-    const MediumCoefficients c = m->At(Vec3(3.0f, 1, 1));  // index (30, 10, 10)
+    const MediumCoefficients c = m->At(Vec3(1.5f, 1, 1));  // index (15, 10, 10)
     EXPECT_NEAR(c.Le.r, 6, 1e-5);
     EXPECT_NEAR(c.Le.b, 1.5f, 1e-5);
-    EXPECT_EQ(c.SigmaT().MaxComponent(), 0);
+    // Where the density is 0 the medium emits nothing (index (30, 10, 10)).
+    const MediumCoefficients outside = m->At(Vec3(3.0f, 1, 1));
+    EXPECT_EQ(outside.SigmaT().MaxComponent(), 0);
+    EXPECT_EQ(outside.Le, RGB(0));
     std::vector<MediumSpan> spans;
     m->AppendSpans(Ray(Vec3(-1, 1, 1), Vec3(1, 0, 0)), 0, 10, &spans);
     ASSERT_FALSE(spans.empty());
@@ -511,9 +514,11 @@ TEST(VdbMediumRoles, EachGridIsSampledThroughItsOwnTransform) {
             ReferenceDensity(f.flame, p.sceneTransform * f.flame.gridTransform, x);
         const MediumCoefficients c = m->At(x);
         ASSERT_NEAR(c.sigma_s.g, 1.5f * d, 1e-4f * (1 + d)) << x;
-        // kelvin is 200 K outside the temperature grid (its background 0).
-        const RGB le =
-            RGB(1, 0.5f, 0.25f) * (3 * e) + 0.5f * BlackbodyRadiance(1000 * t + 200);
+        // kelvin is 200 K outside the temperature grid (its background 0); nothing
+        // emits where the density is 0.
+        const RGB le = d == 0 ? RGB(0)
+                              : RGB(1, 0.5f, 0.25f) * (3 * e) +
+                                    0.5f * BlackbodyRadiance(1000 * t + 200);
         for (int ch = 0; ch < 3; ++ch)
             ASSERT_NEAR(c.Le[ch], le[ch], 2e-3f * (1e-3f + le[ch])) << x << " " << ch;
         inAll += d > 0 && t > 0 && e > 0;

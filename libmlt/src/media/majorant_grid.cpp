@@ -30,14 +30,15 @@ void PushSpan(std::vector<MediumSpan>* spans, size_t first, float t0, float t1,
 
 }  // namespace
 
-MajorantGrid::MajorantGrid(const IndexBox& support) {
+MajorantGrid::MajorantGrid(const IndexBox& support, size_t maxCells) {
+    maxCells = std::min(std::max<size_t>(maxCells, 1), size_t(1) << 24);
     while (true) {
         const int64_t s = int64_t(1) << shift_;
         for (int a = 0; a < 3; ++a) {
             lo_[a] = int(CeilDiv(int64_t(support.lo[a]) - s - 1, s));
             dims_[a] = int(FloorDiv(int64_t(support.hi[a]) + 1, s) - lo_[a] + 1);
         }
-        if (CellCount() <= (size_t(1) << 24)) break;
+        if (CellCount() <= maxCells || shift_ >= 30) break;
         ++shift_;
     }
     maxDensity_.assign(CellCount(), 0.0f);

@@ -24,10 +24,10 @@ struct IndexBox {
 class MajorantGrid {
 public:
     MajorantGrid() = default;
-    /// Cells covering `support`, all zero. At most 2^24 cells, whatever the extent:
-    /// cells grow until they fit (voxels 2^31 apart once asked for 8.6e9 cells, and
-    /// std::bad_alloc).
-    explicit MajorantGrid(const IndexBox& support);
+    /// Cells covering `support`, all zero. At most `maxCells` (<= 2^24) cells, whatever
+    /// the extent: cells grow until they fit (voxels 2^31 apart once asked for 8.6e9
+    /// cells, and std::bad_alloc).
+    explicit MajorantGrid(const IndexBox& support, size_t maxCells = size_t(1) << 24);
 
     size_t CellCount() const { return size_t(dims_[0]) * dims_[1] * dims_[2]; }
     int CellVoxels() const { return 1 << shift_; }

@@ -73,15 +73,22 @@ std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path) {
         for (const openvdb::GridBase::Ptr& grid : file.ReadAllGrids())
             infos.push_back(Describe(*grid));
         // The roles as VdbMedium::Load finds them by name: density, then temperature,
-        // then flame, each among the grids not taken yet.
-        std::vector<std::string> names, taken;
-        for (const VdbGridInfo& info : infos) names.push_back(info.name);
-        for (VdbRole role : {VdbRole::Density, VdbRole::Temperature, VdbRole::Flame}) {
-            const int i = FindVdbRoleGrid(names, role, taken);
+        // flame and color, each among the grids not taken yet, and velocity among the
+        // vec3 grids.
+        std::vector<std::string> names, vec3, taken;
+        for (const VdbGridInfo& info : infos) {
+            names.push_back(info.name);
+            if (info.valueType.rfind("vec3", 0) == 0) vec3.push_back(info.name);
+        }
+        for (VdbRole role : {VdbRole::Density, VdbRole::Temperature, VdbRole::Flame,
+                             VdbRole::Color, VdbRole::Velocity}) {
+            const std::vector<std::string>& among =
+                role == VdbRole::Velocity ? vec3 : names;
+            const int i = FindVdbRoleGrid(among, role, taken);
             if (i < 0) continue;
-            taken.push_back(names[size_t(i)]);
+            taken.push_back(among[size_t(i)]);
             for (VdbGridInfo& info : infos)
-                if (info.name == names[size_t(i)] && info.role.empty()) {
+                if (info.name == among[size_t(i)] && info.role.empty()) {
                     info.role = ToString(role);
                     break;
                 }

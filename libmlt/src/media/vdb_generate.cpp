@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 #include "mlt/core/error.h"
@@ -209,36 +210,67 @@ FloatGrid::Ptr GridFromFunction(const std::array<int, 3>& dims,
                                 const VdbGridSpec& spec) {
     const float band =
         spec.asLevelSet ? float(3 * std::cbrt(xform->voxelVolume())) : 0.0f;
-    FloatGrid::Ptr grid = FloatGrid::create(band);
+    FloatGrid::Ptr grid = FloatGrid::create(spec.asLevelSet ? band : spec.background);
     auto acc = grid->getAccessor();
-    for (int k = 0; k < dims[2]; ++k)
+    for (int k = 0; k < dims[2] && spec.value; ++k)
         for (int j = 0; j < dims[1]; ++j)
             for (int i = 0; i < dims[0]; ++i) {
                 const float v = spec.value(i, j, k);
-                const bool keep = spec.asLevelSet ? std::abs(v) < band : v != 0;
+                const bool keep =
+                    spec.asLevelSet ? std::abs(v) < band : !(v == spec.background);
                 if (keep) acc.setValueOn(openvdb::Coord(i, j, k), v);
             }
     if (spec.asLevelSet) openvdb::tools::signedFloodFill(grid->tree());
-    grid->setTransform(xform->copy());
-    grid->setName(spec.name);
+    for (const VdbTile& t : spec.tiles)
+        grid->tree().addTile(openvdb::Index(t.level),
+                             openvdb::Coord(t.ijk[0], t.ijk[1], t.ijk[2]), t.value, true);
     grid->setGridClass(spec.asLevelSet ? openvdb::GRID_LEVEL_SET
                                        : openvdb::GRID_FOG_VOLUME);
     return grid;
 }
 
 openvdb::Vec3SGrid::Ptr Vec3GridFromFunction(const std::array<int, 3>& dims,
-                                             const openvdb::math::Transform::Ptr& xform,
                                              const VdbGridSpec& spec) {
-    openvdb::Vec3SGrid::Ptr grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(0));
+    using openvdb::Vec3s;
+    const Vec3s background =
+        spec.vec3Background ? Vec3s((*spec.vec3Background)[0], (*spec.vec3Background)[1],
+                                    (*spec.vec3Background)[2])
+                            : Vec3s(spec.background);
+    auto value = [&](int i, int j, int k) {
+        if (spec.vec3Value) {
+            const std::array<float, 3> v = spec.vec3Value(i, j, k);
+            return Vec3s(v[0], v[1], v[2]);
+        }
+        return spec.value ? Vec3s(spec.value(i, j, k)) : background;
+    };
+    openvdb::Vec3SGrid::Ptr grid = openvdb::Vec3SGrid::create(background);
     auto acc = grid->getAccessor();
     for (int k = 0; k < dims[2]; ++k)
         for (int j = 0; j < dims[1]; ++j)
             for (int i = 0; i < dims[0]; ++i) {
-                const float v = spec.value(i, j, k);
-                if (v != 0) acc.setValueOn(openvdb::Coord(i, j, k), openvdb::Vec3s(v));
+                const Vec3s v = value(i, j, k);
+                // Bitwise: NaN values are kept (for tests of the loaders' checks).
+                if (std::memcmp(&v, &background, sizeof v) != 0)
+                    acc.setValueOn(openvdb::Coord(i, j, k), v);
             }
+    for (const VdbTile& t : spec.tiles)
+        grid->tree().addTile(openvdb::Index(t.level),
+                             openvdb::Coord(t.ijk[0], t.ijk[1], t.ijk[2]), Vec3s(t.value),
+                             true);
+    return grid;
+}
+
+openvdb::GridBase::Ptr GridOfSpec(const std::array<int, 3>& dims,
+                                  const openvdb::math::Transform::Ptr& xform,
+                                  const VdbGridSpec& spec) {
+    openvdb::GridBase::Ptr grid;
+    if (spec.asVec3 || spec.vec3Value)
+        grid = Vec3GridFromFunction(dims, spec);
+    else
+        grid = GridFromFunction(dims, xform, spec);
     grid->setTransform(xform->copy());
     grid->setName(spec.name);
+    grid->setSaveFloatAsHalf(spec.half);
     return grid;
 }
 
@@ -281,11 +313,7 @@ void WriteVdbFromFunctions(const std::string& path, const std::array<int, 3>& di
     for (const VdbGridSpec& spec : grids) {
         const openvdb::math::Transform::Ptr xform =
             ToVdbTransform(spec.indexToWorld ? *spec.indexToWorld : indexToWorld);
-        const std::array<int, 3>& n = spec.dims ? *spec.dims : dims;
-        if (spec.asVec3)
-            vdbGrids.push_back(Vec3GridFromFunction(n, xform, spec));
-        else
-            vdbGrids.push_back(GridFromFunction(n, xform, spec));
+        vdbGrids.push_back(GridOfSpec(spec.dims ? *spec.dims : dims, xform, spec));
     }
     WriteGrids(path, vdbGrids);
 }

@@ -85,6 +85,12 @@ std::vector<std::string> CheckedFile::GridNames() const {
     return names;
 }
 
+std::string CheckedFile::TreeType(const std::string& name) const {
+    for (const GridRecord& g : grids_)
+        if (MayBeRead(g, name)) return g.type;
+    return "";
+}
+
 std::string CheckedFile::ListGrids() {
     std::string list;
     const openvdb::GridPtrVecPtr grids = file_.readAllGridMetadata();

@@ -45,6 +45,9 @@ public:
 
     const std::string& Path() const { return path_; }
     bool HasGrid(const std::string& name) const { return file_.hasGrid(name); }
+    /// The tree type of grid `name` as its header says ("Tree_vec3s_5_4_3"), "" when
+    /// the file has no such grid. Reads no grid.
+    std::string TreeType(const std::string& name) const;
     /// The grids' names in file order, each once (duplicates' suffixes stripped).
     std::vector<std::string> GridNames() const;
 

@@ -13,6 +13,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -20,6 +21,7 @@
 #include "mlt/core/blackbody.h"
 #include "mlt/core/error.h"
 #include "mlt/core/math.h"
+#include "vdb_grid_read.h"
 #include "vdb_io.h"
 #include "vdb_sampler.h"
 
@@ -30,7 +32,9 @@ using openvdb::CoordBBox;
 using openvdb::FloatGrid;
 using openvdb::FloatTree;
 using openvdb::Vec3d;
+using vdb::ErrorSite;
 using vdb::GridSampler;
+using vdb::Quoted;
 
 //////////////////////////////////////// Affine maps in double
 
@@ -126,16 +130,6 @@ GridScan ScanTree(const FloatTree& tree) {
     return s;
 }
 
-/// Where errors about one grid go: the scene file and the JSON field.
-struct ErrorSite {
-    std::string file, field;
-    [[noreturn]] void Fail(const std::string& message) const {
-        throw InputError(file, field, message);
-    }
-};
-
-std::string Quoted(const std::string& s) { return "'" + s + "'"; }
-
 /// `quantity` names what the values are ("a density", "an emission") in messages. The
 /// background comes first: a NaN background would be counted as billions of NaN voxels
 /// (every inactive tile holds it).
@@ -165,41 +159,15 @@ void CheckValues(const GridScan& s, const FloatTree& tree, const std::string& wh
 
 //////////////////////////////////////// Reading a grid
 
-/// The file of `path`, open. Throws InputError.
-std::unique_ptr<vdb::CheckedFile> OpenVdbFile(const std::string& path,
-                                              const ErrorSite& site) {
-    try {
-        return std::make_unique<vdb::CheckedFile>(path, /*needGrids=*/false);
-    } catch (const vdb::ReadError& e) {
-        if (e.kind == vdb::ReadError::Kind::NoSuchFile)
-            site.Fail("cannot open VDB file " + Quoted(path) + ": " + e.what());
-        site.Fail("cannot read VDB file " + Quoted(path) + ": " + e.what());
-    }
-}
-
 /// Reads the FloatGrid `name`, converting a level set when asked. Throws InputError.
 FloatGrid::Ptr ReadFloatGrid(vdb::CheckedFile& file, const std::string& name,
                              bool levelSetToFog, const ErrorSite& site) {
     const std::string what = "grid " + Quoted(name) + " of " + Quoted(file.Path());
-    if (!file.HasGrid(name))
-        site.Fail("no grid named " + Quoted(name) + " in " + Quoted(file.Path()) +
-                  "; the file has " + file.ListGrids());
-    openvdb::GridBase::Ptr base;
-    try {
-        base = file.ReadGrid(name);
-    } catch (const vdb::ReadError& e) {
-        if (e.kind == vdb::ReadError::Kind::Damaged)
-            site.Fail(Quoted(file.Path()) + " is " + e.what());
-        site.Fail("cannot read " + what + ": " + e.what());
-    }
+    const openvdb::GridBase::Ptr base = vdb::ReadAffineGrid(file, name, what, site);
     FloatGrid::Ptr grid = openvdb::gridPtrCast<FloatGrid>(base);
     if (!grid)
         site.Fail(what + " holds " + base->valueType() +
                   " values; only float grids are supported");
-    if (!grid->transform().isLinear())
-        site.Fail(what +
-                  " has a frustum (non-affine) transform; only affine "
-                  "index-to-world maps are supported");
     if (grid->getGridClass() == openvdb::GRID_LEVEL_SET) {
         if (!levelSetToFog)
             site.Fail(what +
@@ -216,13 +184,14 @@ FloatGrid::Ptr ReadFloatGrid(vdb::CheckedFile& file, const std::string& name,
 //////////////////////////////////////// VdbMedium::Impl
 
 /// One role's grid, sampled through its own index-from-world map.
-struct RoleGrid {
+template <typename Sampler>
+struct RoleGridT {
     std::string name;  ///< "" = none
-    std::optional<GridSampler> sampler;
+    std::optional<Sampler> sampler;
     Affine indexFromWorld;
     /// The trilinear value at the world point p; the background where p maps beyond
     /// int coordinates (a grid of tiny voxels far from the density's box).
-    float Sample(const Vec3& p) const {
+    typename Sampler::Value Sample(const Vec3& p) const {
         const Vec3d x = indexFromWorld.Point(p);
         constexpr double kMaxIndex = 2e9;
         if (!(std::abs(x[0]) < kMaxIndex && std::abs(x[1]) < kMaxIndex &&
@@ -232,9 +201,14 @@ struct RoleGrid {
     }
 };
 
+using RoleGrid = RoleGridT<GridSampler>;
+
 struct VdbMedium::Impl {
     VdbMediumParams params;
     RoleGrid density, flame, temperature;
+    RoleGridT<vdb::Vec3GridSampler> color;
+    std::string velocity;  ///< found by name, not read
+    std::vector<std::string> notes;
     Affine worldFromIndex, indexFromWorld;  ///< the density's
     RGB sigmaAPerDensity, sigmaSPerDensity, LePerFlame;
     float majorantPerDensity = 0;
@@ -249,7 +223,7 @@ struct VdbMedium::Impl {
 namespace {
 
 /// worldFromIndex of a grid: the scene's transform after the grid's own.
-Transform WorldFromIndex(const VdbMediumParams& p, const FloatGrid& grid) {
+Transform WorldFromIndex(const VdbMediumParams& p, const openvdb::GridBase& grid) {
     return p.sceneTransform * GridWorldFromIndex(grid.transform());
 }
 
@@ -259,17 +233,28 @@ std::string Lower(std::string s) {
     return s;
 }
 
-/// The grid names of the three roles: the scene's, or found by common names among the
-/// grids that no role names (density first, then temperature, then flame).
+/// The grid names of the roles: the scene's, or found by common names among the grids
+/// that no role names (density first, then temperature, flame, color, and velocity
+/// among the vec3 grids).
 struct RoleNames {
-    std::string density, temperature, flame;
-    std::string densityKey, temperatureKey, flameKey;
+    std::string density, temperature, flame, color, velocity;
+    std::string densityKey, temperatureKey, flameKey, colorKey;
 };
+
+/// The velocity grid by its common names among the vec3 grids not taken, or "".
+std::string FindVelocity(const vdb::CheckedFile& file,
+                         const std::vector<std::string>& taken) {
+    std::vector<std::string> vec3;
+    for (const std::string& name : file.GridNames())
+        if (file.TreeType(name).rfind("Tree_vec3", 0) == 0) vec3.push_back(name);
+    const int i = FindVdbRoleGrid(vec3, VdbRole::Velocity, taken);
+    return i < 0 ? "" : vec3[size_t(i)];
+}
 
 RoleNames ResolveRoles(const vdb::CheckedFile& file, const VdbMediumParams& p) {
     const std::vector<std::string> names = file.GridNames();
     std::vector<std::string> taken;
-    for (const VdbGridRef* r : {&p.density, &p.temperature, &p.flame})
+    for (const VdbGridRef* r : {&p.density, &p.temperature, &p.flame, &p.color})
         if (r->name && !r->name->empty()) taken.push_back(*r->name);
     auto resolve = [&](const VdbGridRef& r, VdbRole role) -> std::string {
         if (r.name) return *r.name;
@@ -282,9 +267,12 @@ RoleNames ResolveRoles(const vdb::CheckedFile& file, const VdbMediumParams& p) {
     n.density = resolve(p.density, VdbRole::Density);
     n.temperature = resolve(p.temperature, VdbRole::Temperature);
     n.flame = resolve(p.flame, VdbRole::Flame);
+    n.color = resolve(p.color, VdbRole::Color);
+    n.velocity = FindVelocity(file, taken);
     n.densityKey = p.density.key;
     n.temperatureKey = p.temperature.key;
     n.flameKey = p.flame.key;
+    n.colorKey = p.color.key;
     return n;
 }
 
@@ -340,8 +328,9 @@ FloatGrid::Ptr ReadTemperatureGrid(vdb::CheckedFile& file, const std::string& na
     return grid;
 }
 
-void SetRole(const VdbMediumParams& p, FloatGrid::Ptr grid, const std::string& name,
-             RoleGrid* role) {
+template <typename GridPtr, typename Role>
+void SetRole(const VdbMediumParams& p, GridPtr grid, const std::string& name,
+             Role* role) {
     role->name = name;
     role->indexFromWorld = Affine::From(WorldFromIndex(p, *grid).Inverse());
     role->sampler.emplace(std::move(grid));
@@ -405,6 +394,74 @@ void CheckWorldExtent(const AABB& b, const ErrorSite& site) {
     }
 }
 
+/// The grids of the roles other than the density, read and checked.
+struct OtherGrids {
+    FloatGrid::Ptr flame, temperature;
+    double maxKelvin = 0;
+    vdb::ColorGrid color;
+};
+
+OtherGrids ReadOtherRoles(vdb::CheckedFile& file, const RoleNames& roles,
+                          const VdbMediumParams& p) {
+    OtherGrids g;
+    if (!roles.flame.empty())
+        g.flame =
+            ReadFlameGrid(file, roles.flame, {p.sceneFile, p.jsonPath + roles.flameKey});
+    if (!roles.temperature.empty())
+        g.temperature = ReadTemperatureGrid(
+            file, roles.temperature, p, {p.sceneFile, p.jsonPath + roles.temperatureKey},
+            &g.maxKelvin);
+    if (!roles.color.empty())
+        g.color = vdb::ReadColorGrid(file, roles.color,
+                                     {p.sceneFile, p.jsonPath + roles.colorKey});
+    return g;
+}
+
+/// One load note: kept, and given to params.note (stderr when it has none).
+void Note(VdbMedium::Impl* m, const std::string& field, const std::string& text) {
+    const std::string line =
+        m->params.sceneFile + ": " + m->params.jsonPath + field + ": " + text;
+    m->notes.push_back(line);
+    if (m->params.note)
+        m->params.note(line);
+    else
+        std::fprintf(stderr, "%s\n", line.c_str());
+}
+
+/// The flame, temperature and colour grids as roles of `m`, and the load's notes.
+void AttachOtherRoles(VdbMedium::Impl* m, const RoleNames& roles, const OtherGrids& g) {
+    const VdbMediumParams& p = m->params;
+    // A zero emission scale, colour or intensity emits nothing: integrators then skip
+    // the work emission needs (mlt's emission pass, for one). (A flame grid of zeros
+    // is refused; a temperature grid may be all 0 K.)
+    if (g.flame) {
+        SetRole(p, g.flame, roles.flame, &m->flame);
+        m->flameEmits = !m->LePerFlame.IsBlack();
+    }
+    if (g.temperature) {
+        SetRole(p, g.temperature, roles.temperature, &m->temperature);
+        m->blackbodyEmits = p.blackbodyIntensity > 0 && g.maxKelvin > 0;
+    }
+    if (g.color.grid) {
+        SetRole(p, g.color.grid, roles.color, &m->color);
+        const std::string clamped = vdb::ClampNote(g.color, roles.color);
+        if (!clamped.empty()) Note(m, roles.colorKey, clamped);
+    }
+    m->velocity = roles.velocity;
+    if (!roles.velocity.empty())
+        Note(m, "",
+             "velocity grid " + Quoted(roles.velocity) +
+                 " is not used (motion blur is not implemented); it was not read");
+}
+
+/// The majorant grid's largest cell count for a density of `leaves` leaf nodes: 2^24,
+/// or fewer for few leaves, since inside a tile one cell is as tight as many (a
+/// density that is one huge tile gets 2^18 cells, 1 MB, not 64 MB).
+size_t MajorantCellBudget(size_t leaves) {
+    return std::min<size_t>(size_t(1) << 24,
+                            std::max<size_t>(size_t(1) << 18, 512 * leaves));
+}
+
 }  // namespace
 
 //////////////////////////////////////// Roles
@@ -415,21 +472,30 @@ const char* ToString(VdbRole role) {
             return "density";
         case VdbRole::Temperature:
             return "temperature";
-        default:
+        case VdbRole::Flame:
             return "flame";
+        case VdbRole::Color:
+            return "color";
+        default:
+            return "velocity";
     }
 }
 
 const std::vector<std::string>& VdbRoleNames(VdbRole role) {
     static const std::vector<std::string> kDensity{"density", "density_grid"},
-        kTemperature{"temperature", "temp"}, kFlame{"flame", "heat", "fuel"};
+        kTemperature{"temperature", "temp"}, kFlame{"flame", "heat", "fuel"},
+        kColor{"cd", "color", "colour"}, kVelocity{"vel", "velocity", "v"};
     switch (role) {
         case VdbRole::Density:
             return kDensity;
         case VdbRole::Temperature:
             return kTemperature;
-        default:
+        case VdbRole::Flame:
             return kFlame;
+        case VdbRole::Color:
+            return kColor;
+        default:
+            return kVelocity;
     }
 }
 
@@ -450,7 +516,7 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     auto m = std::make_unique<Impl>();
     m->params = params;
     std::unique_ptr<vdb::CheckedFile> file =
-        OpenVdbFile(params.file, {params.sceneFile, params.jsonPath + "/file"});
+        vdb::OpenVdbFile(params.file, {params.sceneFile, params.jsonPath + "/file"});
     const RoleNames roles = ResolveRoles(*file, params);
     const ErrorSite gridSite{params.sceneFile, params.jsonPath + roles.densityKey};
     if (roles.density.empty())
@@ -464,34 +530,17 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     m->densityScan = ScanTree(density->tree());
     CheckValues(m->densityScan, density->tree(), "grid " + Quoted(roles.density),
                 "a density", gridSite);
-    FloatGrid::Ptr flame, temperature;
-    double maxKelvin = 0;
-    if (!roles.flame.empty())
-        flame = ReadFlameGrid(*file, roles.flame,
-                              {params.sceneFile, params.jsonPath + roles.flameKey});
-    if (!roles.temperature.empty())
-        temperature = ReadTemperatureGrid(
-            *file, roles.temperature, params,
-            {params.sceneFile, params.jsonPath + roles.temperatureKey}, &maxKelvin);
+    const OtherGrids others = ReadOtherRoles(*file, roles, params);
     file.reset();  // closes it
 
     const CoordBBox support = m->densityScan.support;
     SetRole(params, density, roles.density, &m->density);
     SetGeometry(m.get(), support);
     CheckWorldExtent(m->worldBounds, gridSite);
-    m->majorants = MajorantGrid(ToIndexBox(support));
+    m->majorants = MajorantGrid(ToIndexBox(support),
+                                MajorantCellBudget(density->tree().leafCount()));
     SplatTree(density->tree(), &m->majorants);
-    // A zero emission scale, colour or intensity emits nothing: integrators then skip
-    // the work emission needs (mlt's emission pass, for one). (A flame grid of zeros
-    // is refused; a temperature grid may be all 0 K.)
-    if (flame) {
-        SetRole(params, flame, roles.flame, &m->flame);
-        m->flameEmits = !m->LePerFlame.IsBlack();
-    }
-    if (temperature) {
-        SetRole(params, temperature, roles.temperature, &m->temperature);
-        m->blackbodyEmits = params.blackbodyIntensity > 0 && maxKelvin > 0;
-    }
+    AttachOtherRoles(m.get(), roles, others);
     return std::unique_ptr<VdbMedium>(new VdbMedium(std::move(m)));
 }
 
@@ -507,6 +556,16 @@ MediumCoefficients VdbMedium::At(const Vec3& p) const {
     MediumCoefficients c;
     c.sigma_a = m.sigmaAPerDensity * d;
     c.sigma_s = m.sigmaSPerDensity * d;
+    // A medium emits where its own density is > 0 only: an ambient temperature (a
+    // temperature background) does not light up space, nor other media there.
+    if (d == 0) return c;
+    if (m.color.sampler) {
+        // The colour moves (1 - color) of sigma_s into sigma_a: sigma_t is unchanged.
+        const openvdb::Vec3s col = m.color.Sample(p);
+        const RGB tint(col[0], col[1], col[2]);
+        c.sigma_a += c.sigma_s * (RGB(1) - tint);
+        c.sigma_s *= tint;
+    }
     if (m.flameEmits) c.Le = m.LePerFlame * m.flame.Sample(p);
     if (m.blackbodyEmits) {
         const float kelvin = m.params.temperatureScale * m.temperature.Sample(p) +
@@ -546,6 +605,9 @@ bool VdbMedium::Emits() const { return impl_->flameEmits || impl_->blackbodyEmit
 const std::string& VdbMedium::DensityGrid() const { return impl_->density.name; }
 const std::string& VdbMedium::FlameGrid() const { return impl_->flame.name; }
 const std::string& VdbMedium::TemperatureGrid() const { return impl_->temperature.name; }
+const std::string& VdbMedium::ColorGrid() const { return impl_->color.name; }
+const std::string& VdbMedium::VelocityGrid() const { return impl_->velocity; }
+const std::vector<std::string>& VdbMedium::Notes() const { return impl_->notes; }
 
 int VdbMedium::MacroCellVoxels() const { return impl_->majorants.CellVoxels(); }
 
@@ -569,6 +631,8 @@ std::string VdbMedium::ToString() const {
            << " temperature_scale=" << m.params.temperatureScale
            << " temperature_offset=" << m.params.temperatureOffset
            << " blackbody_intensity=" << m.params.blackbodyIntensity;
+    if (!m.color.name.empty()) os << " color_grid=" << m.color.name;
+    if (!m.velocity.empty()) os << " velocity_grid=" << m.velocity << " (not used)";
     os << " bounds=" << m.worldBounds << " phase=" << m.params.phase->ToString() << "}";
     return os.str();
 }

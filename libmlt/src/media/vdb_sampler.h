@@ -1,8 +1,8 @@
 #pragma once
-/// Internal to libmlt/src/media: trilinear look-ups in an OpenVDB FloatGrid from any
-/// number of threads, each with its own cached ValueAccessor (vdb_sampler.cpp keeps
-/// the per-thread cache, with internal linkage so that its use compiles to an inline
-/// guard check).
+/// Internal to libmlt/src/media: trilinear look-ups in an OpenVDB float or Vec3s grid
+/// from any number of threads, each with its own cached ValueAccessor (vdb_sampler.cpp
+/// keeps the per-thread caches, with internal linkage so that their use compiles to an
+/// inline guard check).
 
 #include <openvdb/openvdb.h>
 
@@ -10,18 +10,27 @@
 
 namespace mlt::vdb {
 
-/// Trilinear sampling of one float grid in index space. Thread-safe.
-class GridSampler {
+/// Trilinear sampling of one grid in index space. Thread-safe. Instantiated for
+/// openvdb::FloatGrid and openvdb::Vec3SGrid (vdb_sampler.cpp).
+template <typename GridT>
+class GridSamplerT {
 public:
-    explicit GridSampler(openvdb::FloatGrid::ConstPtr grid);
+    using Value = typename GridT::ValueType;
+    explicit GridSamplerT(typename GridT::ConstPtr grid);
     /// Trilinear value at the index-space point `x`: OpenVDB's BoxSampler, with a fast
     /// path (same arithmetic) when the eight voxels lie in one leaf node.
-    float Sample(const openvdb::Vec3d& x) const;
-    const openvdb::FloatGrid& Grid() const { return *grid_; }
+    Value Sample(const openvdb::Vec3d& x) const;
+    const GridT& Grid() const { return *grid_; }
 
 private:
-    openvdb::FloatGrid::ConstPtr grid_;
+    typename GridT::ConstPtr grid_;
     uint64_t id_;  ///< never reused: keys this grid's accessors in every thread's cache
 };
+
+using GridSampler = GridSamplerT<openvdb::FloatGrid>;
+using Vec3GridSampler = GridSamplerT<openvdb::Vec3SGrid>;
+
+extern template class GridSamplerT<openvdb::FloatGrid>;
+extern template class GridSamplerT<openvdb::Vec3SGrid>;
 
 }  // namespace mlt::vdb

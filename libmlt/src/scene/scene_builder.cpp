@@ -172,6 +172,7 @@ MediumPtr SceneBuilder::MakeMedium(const MediumDesc& m) const {
     v.temperatureScale = d.temperatureScale;
     v.temperatureOffset = d.temperatureOffset;
     v.blackbodyIntensity = d.blackbodyIntensity;
+    v.color = {d.color.name, d.color.key};
     v.sceneTransform = m.transform;
     v.clipBounds = box;
     v.levelSetToFog = d.levelSetToFog;

@@ -88,8 +88,8 @@ HomogeneousMediumDesc ParseHomogeneous(Object& o) {
     return h;
 }
 
-/// The grids of the roles: `grids` {density, temperature, flame}, and the older keys
-/// `grid` (density) and `emission_grid` (flame); one form per role.
+/// The grids of the roles: `grids` {density, temperature, flame, color}, and the older
+/// keys `grid` (density) and `emission_grid` (flame); one form per role.
 void ParseGrids(Object& o, VdbMediumDesc* vdb) {
     struct Legacy {
         const char* key;
@@ -114,7 +114,8 @@ void ParseGrids(Object& o, VdbMediumDesc* vdb) {
     const std::pair<const char*, VdbGridDesc*> roles[] = {
         {"density", &vdb->density},
         {"temperature", &vdb->temperature},
-        {"flame", &vdb->flame}};
+        {"flame", &vdb->flame},
+        {"color", &vdb->color}};
     for (const auto& [key, role] : roles) {
         std::optional<Value> g = go.Find(key);
         if (!g) continue;

@@ -35,7 +35,8 @@ struct VdbGridInfo {
     std::optional<std::array<double, 2>> valueRange;
     bool affine = true;  ///< false for a frustum transform
     /// The role a vdb medium that names no grid gives it by its name (VdbRoleNames):
-    /// "density", "temperature", "flame", or "" for none.
+    /// "density", "temperature", "flame", "color", "velocity" (vec3 grids only; read
+    /// as metadata and not used), or "" for none.
     std::string role;
 };
 

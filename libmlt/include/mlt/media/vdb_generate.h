@@ -32,6 +32,14 @@ enum class ProceduralVolume { Cloud, Plume, Smoke, Box, Slab };
 void WriteProceduralVolume(ProceduralVolume kind, int resolution,
                            const std::string& path);
 
+/// A tile of a VdbGridSpec: the node of tree level `level` (1: 8^3 voxels, 2: 128^3,
+/// 3: 4096^3, a root tile) holding voxel `ijk`, set active to `value` (tree().addTile).
+struct VdbTile {
+    int level;
+    std::array<int, 3> ijk;
+    float value;
+};
+
 /// One grid for WriteVdbFromFunctions.
 struct VdbGridSpec {
     std::string name;
@@ -45,11 +53,22 @@ struct VdbGridSpec {
     std::optional<std::array<int, 3>> dims = std::nullopt;
     /// Written as a Vec3SGrid of (v, v, v) (for tests of the loaders' type checks).
     bool asVec3 = false;
+    /// When set, the grid is a Vec3SGrid of these values (`value` and asVec3 unused).
+    std::function<std::array<float, 3>(int i, int j, int k)> vec3Value = nullptr;
+    /// Saved as half floats (setSaveFloatAsHalf), float and vec3 grids alike.
+    bool half = false;
+    /// The background (vec3 grids: (b, b, b) unless vec3Background is set); voxels
+    /// whose value equals it are left out. Not for level sets.
+    float background = 0;
+    std::optional<std::array<float, 3>> vec3Background = std::nullopt;
+    /// Active tiles added after the voxels (float grids: value; vec3: (v, v, v)).
+    std::vector<VdbTile> tiles = {};
 };
 
-/// Writes one FloatGrid per spec, each with voxels (i, j, k) in [0, dims) set to
-/// value(i, j, k) (zero values left out, so that the tree stays sparse), saved in full
-/// float precision with the affine index-to-world map `indexToWorld` (its last row
+/// Writes one FloatGrid (or Vec3SGrid) per spec, each with voxels (i, j, k) in
+/// [0, dims) set to value(i, j, k) (values equal to the background left out, so that
+/// the tree stays sparse), then its tiles, saved in full float precision unless the
+/// spec asks for half, with the affine index-to-world map `indexToWorld` (its last row
 /// must be 0 0 0 1; std::invalid_argument otherwise). NaN and negative values are
 /// written as they are (for tests of the loaders' checks). Throws InputError naming
 /// `path` when it cannot be written. Thread-safe for distinct paths.

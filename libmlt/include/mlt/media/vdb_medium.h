@@ -9,10 +9,14 @@
 /// coordinates); *world* space is the scene's. A grid's worldFromIndex = sceneTransform
 /// * (the grid's own index-to-world map), which must be affine.
 ///
-/// Units: sigma_a = densityScale * density * sigmaAMul and sigma_s likewise, per world
-/// unit; Le = emissionScale * flame * emissionColor + blackbodyIntensity *
-/// Blackbody(kelvin), radiance per world unit length (counted only where sigma_t > 0).
+/// Units: sigma_t = densityScale * density * (sigmaAMul + sigmaSMul), per world unit;
+/// without a colour grid sigma_a = densityScale * density * sigmaAMul and sigma_s
+/// likewise. A colour grid (RGB in [0, 1]) tints the albedo and keeps sigma_t:
+/// sigma_s = densityScale * density * sigmaSMul * color, sigma_a = sigma_t - sigma_s.
+/// Le = emissionScale * flame * emissionColor + blackbodyIntensity * Blackbody(kelvin),
+/// radiance per world unit length (counted only where sigma_t > 0).
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,8 +32,9 @@ namespace mlt {
 /// The roles of a vdb medium's grids, and the names that find a grid for a role when
 /// the scene names none (compared case-insensitively, in this order of preference):
 /// density: density, density_grid; temperature: temperature, temp; flame: flame, heat,
-/// fuel.
-enum class VdbRole { Density, Temperature, Flame };
+/// fuel; color: cd, color, colour; velocity: vel, velocity, v (a vec3 grid, reported
+/// and not used: motion blur is not implemented).
+enum class VdbRole { Density, Temperature, Flame, Color, Velocity };
 const char* ToString(VdbRole role);
 const std::vector<std::string>& VdbRoleNames(VdbRole role);
 /// Index in `names` of the grid that takes `role` by its common names, skipping the
@@ -65,6 +70,13 @@ struct VdbMediumParams {
     /// Le = blackbodyIntensity * Blackbody(kelvin) (core/blackbody.h).
     VdbGridRef temperature{std::nullopt, "/grids/temperature"};
     float temperatureScale = 1, temperatureOffset = 0, blackbodyIntensity = 1;
+    /// The colour Vec3SGrid (role "color"; by name: Cd, color, colour): multiplies the
+    /// albedo per channel, its values clamped to [0, 1]; its background is the colour
+    /// where it has no voxels.
+    VdbGridRef color{std::nullopt, "/grids/color"};
+    /// Receives each load note (a clamped colour grid, an unused velocity grid) as one
+    /// line "<sceneFile>: <field>: <text>"; when empty, the line goes to stderr.
+    std::function<void(const std::string&)> note;
     Transform sceneTransform;         ///< world from the grids' own world space
     std::optional<AABB> clipBounds;   ///< world box; the medium is zero outside it
     bool levelSetToFog = false;       ///< convert a level-set density with sdfToFogVolume
@@ -80,12 +92,14 @@ struct VdbMediumParams {
 /// medium destroyed while threads still run leaves no entry that could be matched.
 ///
 /// Majorants: a dense array of macro cells of 8^3 voxels aligned to the VDB leaf nodes
-/// (coarser, 16^3, 32^3..., only when a grid's bounding box would need more than 2^24
-/// cells; never more, whatever the grid's extent), covering the support; a cell holds the
-/// largest voxel value that trilinear interpolation can reach anywhere in the cell
-/// dilated by one voxel. Memory: 4 bytes per cell, e.g. 26 KB for a 111 x 222 x 112
-/// grid. Emission does not change sigma_t, and is counted only where sigma_t > 0, so
-/// the majorants and the bounds follow the density alone.
+/// (coarser, 16^3, 32^3..., only when a grid's bounding box would need more cells than
+/// the budget: 2^24, or max(2^18, 512 per leaf node) when less, so that a density made
+/// of big tiles stays small; never more, whatever the grid's extent), covering the
+/// support; a cell holds the largest voxel value that trilinear interpolation can reach
+/// anywhere in the cell dilated by one voxel. Memory: 4 bytes per cell, e.g. 26 KB for
+/// a 111 x 222 x 112 grid. Neither emission nor colour changes sigma_t (emission is
+/// counted only where sigma_t > 0; colour moves part of sigma_t from sigma_s to
+/// sigma_a), so the majorants and the bounds follow the density alone.
 class VdbMedium : public Medium {
 public:
     /// Reads and validates the grids of the roles (and no other grid of the file) and
@@ -93,9 +107,10 @@ public:
     /// Throws InputError(params.sceneFile, params.jsonPath + "/<field>", ...) for a
     /// missing, unreadable or damaged file ("/file"); a missing, damaged (its data is
     /// checked before OpenVDB reads it), non-float, level-set, non-affine or empty
-    /// density or flame grid, or one with NaN, infinite or negative values; a
-    /// temperature grid with NaN or infinite values or one giving negative kelvin (at
-    /// the role's VdbGridRef::key). Thread-safe.
+    /// density or flame grid, or one with NaN, infinite or negative values or a
+    /// non-zero background; a temperature grid with NaN or infinite values or one
+    /// giving negative kelvin; a colour grid that is not a Vec3SGrid or has NaN or
+    /// infinite values (at the role's VdbGridRef::key). Thread-safe.
     static std::unique_ptr<VdbMedium> Load(const VdbMediumParams& params);
     ~VdbMedium() override;
 
@@ -127,6 +142,11 @@ public:
     const std::string& DensityGrid() const;
     const std::string& FlameGrid() const;
     const std::string& TemperatureGrid() const;
+    const std::string& ColorGrid() const;
+    /// The velocity grid found by name (read as metadata only, not used), or "".
+    const std::string& VelocityGrid() const;
+    /// The notes of the load, as given to VdbMediumParams::note.
+    const std::vector<std::string>& Notes() const;
 
     struct Impl;
 

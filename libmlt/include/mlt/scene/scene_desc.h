@@ -168,6 +168,7 @@ struct VdbMediumDesc {
     VdbGridDesc temperature{std::nullopt, "/grids/temperature"};
     float temperatureScale = 1, temperatureOffset = 0;  ///< kelvin = scale * v + offset
     float blackbodyIntensity = 1;
+    VdbGridDesc color{std::nullopt, "/grids/color"};  ///< `grids.color`: tints the albedo
     bool levelSetToFog = false;
 };
 
