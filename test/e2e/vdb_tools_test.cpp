@@ -46,6 +46,26 @@ TEST(VdbTools, GeneratedFileIsDescribed) {
     }
 }
 
+TEST(VdbTools, ColourAndVelocityRolesArePrinted) {
+    const std::string dir = test::TempDir("vdb_tools_roles");
+    const std::string file = dir + "/roles.vdb";
+    VdbGridSpec cd{"Cd", nullptr}, vel{"vel", nullptr};
+    cd.vec3Value = [](int, int, int) { return std::array<float, 3>{1, 0.5f, 0.25f}; };
+    vel.vec3Value = [](int, int, int) { return std::array<float, 3>{0, 1, 0}; };
+    vel.half = true;
+    WriteVdbFromFunctions(file, {8, 8, 8}, Transform(),
+                          {{"density", [](int, int, int) { return 1.0f; }}, cd, vel});
+    const RunResult info = RunTool(MLT_VDBINFO_EXE, dir, Quote(file));
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    EXPECT_NE(info.out.find("name: Cd\nclass: unknown\nvalue_type: vec3s\n"),
+              std::string::npos)
+        << info.out;
+    EXPECT_NE(info.out.find("role: color\n"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("name: vel\n"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("role: velocity (not used)\n"), std::string::npos)
+        << info.out;
+}
+
 TEST(VdbTools, BoxHasEveryVoxelAtOne) {
     const std::string dir = test::TempDir("vdb_tools_box");
     const std::string file = dir + "/box.vdb";

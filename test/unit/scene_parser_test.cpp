@@ -517,6 +517,21 @@ TEST(SceneParserVdbGrids, RolesTheirKeysAndDefaults) {
     EXPECT_EQ(v->flame.key, "/emission_grid");
 }
 
+TEST(SceneParserVdbGrids, ColorRole) {
+    SceneDesc d = ParseSceneString(WithVdb(""), "scene.json", "/scenes");
+    EXPECT_FALSE(d.media.at(0).Vdb()->color.name);  // found by name when loading
+    d = ParseSceneString(WithVdb(R"(, "grids": {"color": "Cd"})"), "scene.json", "/s");
+    const VdbMediumDesc* v = d.media.at(0).Vdb();
+    EXPECT_EQ(*v->color.name, "Cd");
+    EXPECT_EQ(v->color.key, "/grids/color");
+    d = ParseSceneString(WithVdb(R"(, "grids": {"color": ""})"), "scene.json", "/s");
+    EXPECT_EQ(*d.media.at(0).Vdb()->color.name, "");  // none
+    ExpectInputError(WithVdb(R"(, "grids": {"colour": "Cd"})"), "/media/0/grids/colour",
+                     "did you mean 'color'?");
+    ExpectInputError(WithVdb(R"(, "grids": {"velocity": "vel"})"),
+                     "/media/0/grids/velocity", "unknown key 'velocity'");
+}
+
 TEST(SceneParserVdbGrids, BadRoleKeys) {
     ExpectInputError(WithVdb(R"(, "grid": "a", "grids": {"density": "b"})"),
                      "/media/0/grids/density", "give either 'grid' or 'grids/density'");
