@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <thread>
 
 #include "mlt/core/blackbody.h"
 #include "mlt/core/error.h"
@@ -148,6 +149,29 @@ TEST(VdbColor, KeepsSigmaTAndTheMajorants) {
                 ASSERT_LE(tinted->At(ray(t)).SigmaT().MaxComponent(), a[i].majorant);
         }
     }
+}
+
+// Each thread has its own vec3 accessors: threads sampling two tinted media at once
+// see what one thread sees.
+TEST(VdbColor, ThreadsAgreeWithOneThread) {
+    const ColorFile f;
+    const auto a = VdbMedium::Load(VdbParams(f.Write("vdb_color_threads_a", "Cd")));
+    const auto b = VdbMedium::Load(VdbParams(f.Write("vdb_color_threads_b", "Cd", true)));
+    Rng rng(test::Seed(146));
+    std::vector<Vec3> points(4000);
+    for (Vec3& x : points) x = RandomPoint(rng, a->Bounds());
+    std::vector<RGB> expected;
+    for (const Vec3& x : points) expected.push_back(a->At(x).sigma_s + b->At(x).sigma_s);
+    std::vector<int> mismatches(4, 0);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            for (size_t i = size_t(t); i < points.size(); i += 2)
+                mismatches[size_t(t)] +=
+                    !(a->At(points[i]).sigma_s + b->At(points[i]).sigma_s == expected[i]);
+        });
+    for (std::thread& t : threads) t.join();
+    EXPECT_EQ(mismatches, std::vector<int>(4, 0));
 }
 
 // With constant values chosen exact in float (density 1, albedo 0.75, colour 0.5, so

@@ -537,6 +537,8 @@ std::unique_ptr<VdbMedium> VdbMedium::Load(const VdbMediumParams& params) {
     SetRole(params, density, roles.density, &m->density);
     SetGeometry(m.get(), support);
     CheckWorldExtent(m->worldBounds, gridSite);
+    // Only the density changes sigma_t (the colour splits it between sigma_a and
+    // sigma_s; emission adds none), so its majorants bound every role's sigma_t.
     m->majorants = MajorantGrid(ToIndexBox(support),
                                 MajorantCellBudget(density->tree().leafCount()));
     SplatTree(density->tree(), &m->majorants);

@@ -110,7 +110,9 @@ public:
     /// density or flame grid, or one with NaN, infinite or negative values or a
     /// non-zero background; a temperature grid with NaN or infinite values or one
     /// giving negative kelvin; a colour grid that is not a Vec3SGrid or has NaN or
-    /// infinite values (at the role's VdbGridRef::key). Thread-safe.
+    /// infinite values (at the role's VdbGridRef::key). Each load note (clamped colour
+    /// values, an unused velocity grid) goes once to params.note, or stderr. Thread-safe
+    /// (params.note is called from the loading thread).
     static std::unique_ptr<VdbMedium> Load(const VdbMediumParams& params);
     ~VdbMedium() override;
 
