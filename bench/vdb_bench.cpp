@@ -1,8 +1,9 @@
-// VdbMedium throughput: random and coherent trilinear look-ups, the cost of an empty
-// macro cell in the DDA, and look-ups on the shipped vdb_assets/smoke.vdb (sparse,
-// half floats). Prints figures; asserts nothing. Measured earlier for comparison: bare
-// OpenVDB trilinear ~2.3 M random look-ups/s on a 256^3 grid, ~10.5 M on 128^3; a bare
-// march ~8.6 M steps/s.
+// VdbMedium throughput: random and coherent trilinear look-ups (with and without a
+// Cd colour grid), the cost of an empty macro cell in the DDA, and look-ups on the
+// shipped vdb_assets/smoke.vdb (sparse, half floats). Prints figures; asserts nothing.
+// Measured earlier for comparison: bare OpenVDB trilinear ~2.3 M random look-ups/s on a
+// 256^3 grid, ~10.5 M on 128^3; a bare march ~8.6 M steps/s.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -88,6 +89,23 @@ int main() {
             return float(1 + std::sin(0.1 * i) * std::cos(0.13 * j) * std::sin(0.07 * k));
         });
     Lookups(*Load(path), "dense 128^3 grid");
+    // The same density with a Cd grid of another transform: the cost of the colour.
+    std::string colored = dir + "/wave_cd.vdb";
+    mlt::VdbGridSpec density{
+        "density", [](int i, int j, int k) {
+            return float(1 + std::sin(0.1 * i) * std::cos(0.13 * j) * std::sin(0.07 * k));
+        }};
+    mlt::VdbGridSpec cd{"Cd", nullptr};
+    cd.vec3Value = [](int i, int j, int) {
+        return std::array<float, 3>{float(i) / 96, float(j) / 96, 0.5f};
+    };
+    cd.dims = std::array<int, 3>{96, 96, 96};
+    cd.indexToWorld = mlt::Transform::Scale(mlt::Vec3(1.0f / 96));
+    cd.half = true;
+    mlt::WriteVdbFromFunctions(colored, {128, 128, 128},
+                               mlt::Transform::Scale(mlt::Vec3(1.0f / 128)),
+                               {density, cd});
+    Lookups(*Load(colored), "dense 128^3 grid + Cd 96^3");
     Lookups(*Load(std::string(MLT_SOURCE_DIR) + "/vdb_assets/smoke.vdb"),
             "vdb_assets/smoke.vdb (sparse, half floats)");
     EmptyDda(dir);
