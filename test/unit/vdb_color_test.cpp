@@ -493,5 +493,29 @@ TEST(VdbTile, HugeTileDensityLoadsSparse) {
     EXPECT_GE(covered, 1.0f);  // the tile's length along x
 }
 
+// A level-2 tile (128^3 voxels) beside leaves: the tile's interior is exact, its
+// majorant is its value, and the macro cells stay the leaves' 8^3.
+TEST(VdbTile, LevelTwoTileBesideVoxels) {
+    const std::string path = test::TempDir("vdb_tile_level2") + "/tile.vdb";
+    VdbGridSpec d{"density", [](int i, int, int) { return i < 4 ? 3.0f : 0.0f; }};
+    d.dims = std::array<int, 3>{8, 8, 8};
+    d.tiles = {{2, {128, 0, 0}, 0.25f}};  // voxels [128, 255] x [0, 127]^2
+    WriteVdbFromFunctions(path, {8, 8, 8}, Transform(), {d});
+    const auto m = VdbMedium::Load(VdbParams(path));
+    EXPECT_EQ(m->Bounds().lo, Vec3(-1));
+    EXPECT_EQ(m->Bounds().hi, Vec3(256, 128, 128));
+    EXPECT_EQ(m->MacroCellVoxels(), 8);
+    EXPECT_EQ(m->At(Vec3(200.3f, 60.7f, 3.1f)).sigma_s, RGB(0.25f));
+    EXPECT_EQ(m->At(Vec3(1.5f, 2, 3)).sigma_s, RGB(3));
+    EXPECT_EQ(m->At(Vec3(60, 60, 60)).sigma_s, RGB(0));
+    std::vector<MediumSpan> spans;
+    m->AppendSpans(Ray(Vec3(-5, 50, 50), Vec3(1, 0, 0)), 0, 400, &spans);
+    ASSERT_FALSE(spans.empty());
+    // From the macro cell [120, 128) (it reaches voxel 128) to the support's end, 256.
+    EXPECT_NEAR(spans.front().t0, 5 + 120, 1e-3);
+    EXPECT_NEAR(spans.back().t1, 5 + 256, 1e-3);
+    for (const MediumSpan& s : spans) EXPECT_NEAR(s.majorant, 0.25f, 1e-5f);
+}
+
 }  // namespace
 }  // namespace mlt
