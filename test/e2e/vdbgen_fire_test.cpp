@@ -34,7 +34,7 @@ TEST(VdbgenFire, FourGridsOfThreeVoxelSizes) {
     } grids[] = {{"density", "0.0625 0.0625 0.0625", "density", "float"},
                  {"temperature", "0.125 0.125 0.125", "temperature", "float"},
                  {"flame", "0.03125 0.03125 0.03125", "flame", "float"},
-                 {"Cd", "0.125 0.125 0.125", "none", "vec3s"}};
+                 {"Cd", "0.125 0.125 0.125", "color", "vec3s"}};
     for (const auto& g : grids) {
         const std::string block = Block(info.out, g.name);
         ASSERT_NE(block, "") << g.name << "\n" << info.out;
