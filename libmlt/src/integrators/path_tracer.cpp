@@ -10,12 +10,68 @@
 namespace mlt {
 namespace {
 
-/// The part of a camera-path ray inside the media, for MIS between free-flight and
-/// equiangular distance sampling of the light scattered along it.
-struct MediaSegment {
+/// The majorants' optical depth at which an equiangular segment ends: beyond it the
+/// transmittance from the segment's start is below e^-4 = 1.8%, and free flights
+/// sample the rest well. In a dense cloud this keeps the segment to the cloud's skin,
+/// which subtends a small angle at a light outside it (no equiangular sample, no
+/// extra shadow ray); thin fog is never cut.
+constexpr float kEquiangularDepth = 4;
+
+/// A camera-path ray through the media, for MIS between free-flight and equiangular
+/// distance sampling of the light scattered along it. Its segment [a, b] (the media's
+/// extent before the surface, up to kEquiangularDepth) takes a DDA over the media's
+/// spans, found only when a strategy needs it; the ray's overlap [a0, b0] with the
+/// media's bounds holds it and costs a slab test.
+class MediaSegment {
+public:
+    MediaSegment(const MediaSet& media, const CellMedia& cells, const AABB& bounds,
+                 const Ray& ray, float tMax)
+        : ray(ray), cells(&cells), media_(&media), tMax_(tMax) {
+        Ray clipped = ray;
+        clipped.tMax = tMax;
+        inBounds_ = bounds.Intersect(clipped, &a0_, &b0_);
+    }
+    /// The segment's extent; empty when the ray meets no medium.
+    const std::optional<std::pair<float, float>>& Extent() const {
+        if (!found_) {
+            found_ = true;
+            if (inBounds_) extent_ = FindExtent();
+        }
+        return extent_;
+    }
+    /// An interval that holds the segment (empty: none).
+    bool Bound(float* a, float* b) const {
+        *a = a0_;
+        *b = b0_;
+        return inBounds_;
+    }
+
     Ray ray;
-    float a = 0, b = 0;  ///< the media's extent along the ray, before the surface
-    const CellMedia* cells = nullptr;
+    const CellMedia* cells;
+
+private:
+    std::optional<std::pair<float, float>> FindExtent() const {
+        thread_local std::vector<MediaSet::Span> spans;
+        media_->CollectSpans(ray, tMax_, &spans);
+        if (spans.empty()) return std::nullopt;
+        float depth = 0, b = spans.back().t1;
+        for (const MediaSet::Span& sp : spans) {
+            const float d = sp.majorant > 0 ? sp.majorant * (sp.t1 - sp.t0) : 0.0f;
+            if (depth + d >= kEquiangularDepth) {
+                b = sp.t0 + (kEquiangularDepth - depth) / sp.majorant;
+                break;
+            }
+            depth += d;
+        }
+        return std::make_pair(spans.front().t0, b);
+    }
+
+    const MediaSet* media_;
+    float tMax_;
+    float a0_ = 0, b0_ = 0;
+    bool inBounds_ = false;
+    mutable bool found_ = false;
+    mutable std::optional<std::pair<float, float>> extent_;
 };
 
 /// Where a free-flight vertex lies on its segment, for the equiangular strategy's
@@ -98,12 +154,14 @@ struct PtSetup {
             targets.push_back(IsEquiangularTarget(scene, *l));
             equiangular = equiangular || targets.back();
         }
+        for (const MediumPtr& m : scene.Media().Media()) mediaBounds.Expand(m->Bounds());
     }
     bool IsTarget(int lightIndex) const { return targets[size_t(lightIndex)] != 0; }
 
     std::vector<char> targets;  ///< per light
     bool equiangular = false;   ///< any target
     CellMedia cells;
+    AABB mediaBounds;  ///< of every medium
 };
 
 /// The weights' stand-in for the free-flight density at t: avg(sigma_t T) in the cell
@@ -124,12 +182,18 @@ double FreeFlightWeightDensity(const MediaSegment& seg, float t) {
 constexpr double kMinEquiangularSpan = 0.25 * kPi;
 
 /// The equiangular strategy towards the point y of light `lightIndex` on `seg`, or
-/// nothing where it does not sample (not a target, too small a span).
+/// nothing where it does not sample (not a target, too small a span). The span of the
+/// bound is tested first: it is at least the segment's, and needs no DDA.
 std::optional<EquiangularSegment> EquiangularTowards(const PtSetup& setup,
                                                      const MediaSegment& seg,
                                                      int lightIndex, const Vec3& y) {
-    if (!setup.IsTarget(lightIndex)) return std::nullopt;
-    const EquiangularSegment es{seg.ray, seg.a, seg.b, y};
+    float a0, b0;
+    if (!setup.IsTarget(lightIndex) || !seg.Bound(&a0, &b0) ||
+        EquiangularSpan({seg.ray, a0, b0, y}) < kMinEquiangularSpan)
+        return std::nullopt;
+    const std::optional<std::pair<float, float>>& extent = seg.Extent();
+    if (!extent) return std::nullopt;
+    const EquiangularSegment es{seg.ray, extent->first, extent->second, y};
     if (EquiangularSpan(es) < kMinEquiangularSpan) return std::nullopt;
     return es;
 }
@@ -173,15 +237,6 @@ RGB ShadowTransmittance(const Scene& scene, const ScatterVertex& v,
     if (!visible) return RGB(0);
     if (!scene.HasMedia() || FaultActive(Fault::PtTransmittance)) return RGB(1);
     return scene.Media().Transmittance(Ray(v.p, ls.wi), ls.distance, rng);
-}
-
-/// The media's extent along `ray` before tMax; empty outside every medium.
-std::optional<MediaSegment> MakeSegment(const Scene& scene, const CellMedia& cells,
-                                        const Ray& ray, float tMax) {
-    thread_local std::vector<MediaSet::Span> spans;
-    scene.Media().CollectSpans(ray, tMax, &spans);
-    if (spans.empty()) return std::nullopt;
-    return MediaSegment{ray, spans.front().t0, spans.back().t1, &cells};
 }
 
 /// Next-event estimation: one light chosen by power, one point or direction on it,
@@ -287,10 +342,9 @@ RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, const PixelSampler& sa
         if (scene.HasMedia()) {
             std::optional<MediaSegment> seg;
             if (equiangular && depth < maxDepth) {
-                seg = MakeSegment(scene, cells, ray, si ? si->t : kInfinity);
-                if (seg)
-                    L += beta *
-                         EquiangularDirect(scene, setup, *seg, sampler, depth, counters);
+                seg.emplace(media, cells, setup.mediaBounds, ray, si ? si->t : kInfinity);
+                L += beta *
+                     EquiangularDirect(scene, setup, *seg, sampler, depth, counters);
             }
             FreeFlight ff = media.SampleFreeFlight(ray, si ? si->t : kInfinity, rng);
             beta *= ff.weight;
