@@ -93,13 +93,8 @@ std::vector<VdbGridInfo> DescribeVdbFile(const std::string& path) {
                     break;
                 }
         }
-    } catch (const vdb::ReadError& e) {
-        if (e.kind == vdb::ReadError::Kind::OpenVdb)
-            throw InputError(path, "",
-                             std::string("not a readable VDB file: ") + e.what());
-        throw InputError(path, "", e.what());
-    } catch (const std::exception& e) {
-        throw InputError(path, "", "not a readable VDB file: " + vdb::ReadFailure(e));
+    } catch (...) {
+        vdb::RethrowAsInputError(path);
     }
     return infos;
 }

@@ -11,9 +11,8 @@
 #include <functional>
 #include <stdexcept>
 
-#include "mlt/core/error.h"
-#include "mlt/io/atomic_file.h"
 #include "mlt/media/vdb_generate.h"
+#include "vdb_write.h"
 
 namespace mlt {
 namespace {
@@ -171,17 +170,7 @@ void WriteFireVolume(int resolution, const std::string& path) {
         g->insertMeta("mlt_kind", openvdb::StringMetadata("fire"));
         g->insertMeta("mlt_resolution", openvdb::Int32Metadata(resolution));
     }
-    openvdb::MetaMap fileMeta;
-    fileMeta.insertMeta("creator", openvdb::StringMetadata("mlt"));
-    WriteFileAtomically(path, [&](const std::string& tmpPath) {
-        try {
-            openvdb::io::File file(tmpPath);
-            file.write(grids, fileMeta);
-            file.close();
-        } catch (const openvdb::Exception& e) {
-            throw InputError(path, "", std::string("cannot write VDB file: ") + e.what());
-        }
-    });
+    WriteVdbGrids(path, grids);
 }
 
 }  // namespace mlt

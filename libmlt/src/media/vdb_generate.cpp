@@ -15,6 +15,7 @@
 
 #include "mlt/core/error.h"
 #include "mlt/io/atomic_file.h"
+#include "vdb_write.h"
 
 namespace mlt {
 namespace {
@@ -180,22 +181,6 @@ const char* KindName(ProceduralVolume kind) {
 
 //////////////////////////////////////// Writing
 
-/// Writes `grids` to `path` atomically; OpenVDB errors become InputError naming `path`.
-void WriteGrids(const std::string& path, const openvdb::GridPtrVec& grids) {
-    openvdb::initialize();
-    openvdb::MetaMap fileMeta;
-    fileMeta.insertMeta("creator", openvdb::StringMetadata("mlt"));
-    WriteFileAtomically(path, [&](const std::string& tmpPath) {
-        try {
-            openvdb::io::File file(tmpPath);
-            file.write(grids, fileMeta);
-            file.close();
-        } catch (const openvdb::Exception& e) {
-            throw InputError(path, "", std::string("cannot write VDB file: ") + e.what());
-        }
-    });
-}
-
 openvdb::math::Transform::Ptr ToVdbTransform(const Transform& t) {
     if (t.m(3, 0) != 0 || t.m(3, 1) != 0 || t.m(3, 2) != 0 || t.m(3, 3) != 1)
         throw std::invalid_argument("WriteVdbFromFunction: the transform is not affine");
@@ -276,6 +261,22 @@ openvdb::GridBase::Ptr GridOfSpec(const std::array<int, 3>& dims,
 
 }  // namespace
 
+/// Writes `grids` to `path` atomically; OpenVDB errors become InputError naming `path`.
+void WriteVdbGrids(const std::string& path, const openvdb::GridPtrVec& grids) {
+    openvdb::initialize();
+    openvdb::MetaMap fileMeta;
+    fileMeta.insertMeta("creator", openvdb::StringMetadata("mlt"));
+    WriteFileAtomically(path, [&](const std::string& tmpPath) {
+        try {
+            openvdb::io::File file(tmpPath);
+            file.write(grids, fileMeta);
+            file.close();
+        } catch (const openvdb::Exception& e) {
+            throw InputError(path, "", std::string("cannot write VDB file: ") + e.what());
+        }
+    });
+}
+
 double FractalNoise(const std::array<double, 3>& p, int octaves, uint32_t seed) {
     return Fbm(Vec3d(p[0], p[1], p[2]), octaves, seed);
 }
@@ -307,7 +308,7 @@ void WriteProceduralVolume(ProceduralVolume kind, int resolution,
     grid->setSaveFloatAsHalf(true);
     grid->insertMeta("mlt_kind", openvdb::StringMetadata(KindName(kind)));
     grid->insertMeta("mlt_resolution", openvdb::Int32Metadata(resolution));
-    WriteGrids(path, {grid});
+    WriteVdbGrids(path, {grid});
 }
 
 void WriteVdbFromFunctions(const std::string& path, const std::array<int, 3>& dims,
@@ -319,7 +320,7 @@ void WriteVdbFromFunctions(const std::string& path, const std::array<int, 3>& di
             ToVdbTransform(spec.indexToWorld ? *spec.indexToWorld : indexToWorld);
         vdbGrids.push_back(GridOfSpec(spec.dims ? *spec.dims : dims, xform, spec));
     }
-    WriteGrids(path, vdbGrids);
+    WriteVdbGrids(path, vdbGrids);
 }
 
 void WriteVdbFromFunction(const std::string& path, const std::string& gridName,
@@ -338,7 +339,7 @@ void WriteVdbVoxels(const std::string& path, const std::string& gridName,
         acc.setValueOn(openvdb::Coord(v.ijk[0], v.ijk[1], v.ijk[2]), v.value);
     grid->setName(gridName);
     grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-    WriteGrids(path, {grid});
+    WriteVdbGrids(path, {grid});
 }
 
 }  // namespace mlt

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include "mlt/core/error.h"
+
 namespace mlt::vdb {
 namespace {
 
@@ -133,5 +135,20 @@ openvdb::GridPtrVec CheckedFile::ReadAllGrids() {
 VdbGridClass ClassOf(const openvdb::GridBase& grid) { return RowOf(grid).gridClass; }
 
 std::string ClassName(const openvdb::GridBase& grid) { return RowOf(grid).name; }
+
+void RethrowAsInputError(const std::string& path) {
+    try {
+        throw;
+    } catch (const InputError&) {
+        throw;
+    } catch (const ReadError& e) {
+        if (e.kind == ReadError::Kind::OpenVdb)
+            throw InputError(path, "",
+                             std::string("not a readable VDB file: ") + e.what());
+        throw InputError(path, "", e.what());
+    } catch (const std::exception& e) {
+        throw InputError(path, "", "not a readable VDB file: " + ReadFailure(e));
+    }
+}
 
 }  // namespace mlt::vdb

@@ -73,6 +73,11 @@ private:
     openvdb::io::File file_;
 };
 
+/// For the whole-file readers (DescribeVdbFile, ReadVdbValueStats), called in a catch
+/// block: rethrows the exception being handled as an InputError naming `path` ("not a
+/// readable VDB file: ..." for what OpenVDB threw); an InputError passes unchanged.
+[[noreturn]] void RethrowAsInputError(const std::string& path);
+
 /// The grid's class (OpenVDB's staggered and unknown classes are both Unknown) and its
 /// name in messages: "level set", "fog volume", "staggered" or "unknown class".
 VdbGridClass ClassOf(const openvdb::GridBase& grid);

@@ -69,15 +69,8 @@ VdbValueStats ReadVdbValueStats(const std::string& path, const std::string& grid
             throw InputError(path, "",
                              "grid '" + gridName + "' holds " + grid->valueType() +
                                  " values, not float or double");
-    } catch (const InputError&) {
-        throw;
-    } catch (const vdb::ReadError& e) {
-        if (e.kind == vdb::ReadError::Kind::OpenVdb)
-            throw InputError(path, "",
-                             std::string("not a readable VDB file: ") + e.what());
-        throw InputError(path, "", e.what());
-    } catch (const std::exception& e) {
-        throw InputError(path, "", "not a readable VDB file: " + vdb::ReadFailure(e));
+    } catch (...) {
+        vdb::RethrowAsInputError(path);
     }
     return stats;
 }
