@@ -1,5 +1,7 @@
 #include "support/media.h"
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 
 #include "mlt/media/vdb_generate.h"
@@ -53,6 +55,15 @@ VdbMediumParams VdbParams(const std::string& file) {
 
 InputError VdbLoadError(const VdbMediumParams& p) {
     return InputErrorOf([&] { VdbMedium::Load(p); });
+}
+
+void ExpectVdbLoadError(const VdbMediumParams& p, const std::string& field,
+                        const std::string& text) {
+    const InputError e = VdbLoadError(p);
+    EXPECT_EQ(e.file(), "scene.json");
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(e.message().find(text), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
 }
 
 MediaSet SetOf(MediumPtr medium, const MarchSettings& march) {

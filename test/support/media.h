@@ -32,4 +32,9 @@ VdbMediumParams VdbParams(const std::string& file);
 /// The InputError that VdbMedium::Load(p) throws (a test failure if none).
 InputError VdbLoadError(const VdbMediumParams& p);
 
+/// That VdbMedium::Load(p) fails for scene.json at `field` with a one-line message
+/// holding `text`.
+void ExpectVdbLoadError(const VdbMediumParams& p, const std::string& field,
+                        const std::string& text);
+
 }  // namespace mlt::test

@@ -22,6 +22,7 @@
 namespace mlt {
 namespace {
 
+using test::ExpectVdbLoadError;
 using test::VdbLoadError;
 using test::VdbParams;
 using Rgb3 = std::array<float, 3>;
@@ -310,16 +311,6 @@ TEST(VdbColor, BackgroundIsTheColourWhereTheGridHasNoVoxels) {
         << notes[0];
 }
 
-/// The error's field, and that its message is one line holding `text`.
-void ExpectError(const VdbMediumParams& p, const std::string& field,
-                 const std::string& text) {
-    const InputError e = VdbLoadError(p);
-    EXPECT_EQ(e.file(), "scene.json");
-    EXPECT_EQ(e.field(), field) << e.what();
-    EXPECT_NE(e.message().find(text), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-}
-
 TEST(VdbColorErrors, FloatGridAsColourAndVec3GridAsDensity) {
     const std::string path = test::TempDir("vdb_color_types") + "/t.vdb";
     WriteVdbFromFunctions(
@@ -328,15 +319,17 @@ TEST(VdbColorErrors, FloatGridAsColourAndVec3GridAsDensity) {
              return Rgb3{1, 1, 1};
          })});
     VdbMediumParams p = VdbParams(path);
-    ExpectError(p, "/media/0/grids/color",
-                "colour grid 'color' of '" + path +
-                    "' holds float values; a colour grid must hold vec3s (RGB) values");
+    ExpectVdbLoadError(
+        p, "/media/0/grids/color",
+        "colour grid 'color' of '" + path +
+            "' holds float values; a colour grid must hold vec3s (RGB) values");
     p.color = {"tint", "/grids/color"};
     EXPECT_EQ(VdbMedium::Load(p)->ColorGrid(), "tint");
     p.density = {"tint", "/grids/density"};
     p.color = {"", "/grids/color"};
-    ExpectError(p, "/media/0/grids/density",
-                "grid 'tint' of '" + path + "' holds vec3s values; only float grids");
+    ExpectVdbLoadError(
+        p, "/media/0/grids/density",
+        "grid 'tint' of '" + path + "' holds vec3s values; only float grids");
 }
 
 TEST(VdbColorErrors, NonFiniteColourIsRefused) {
@@ -345,9 +338,10 @@ TEST(VdbColorErrors, NonFiniteColourIsRefused) {
                           {{"density", kOnes}, ColorSpec("Cd", [](int i, int, int) {
                                return Rgb3{i == 3 ? NAN : 0.5f, 0.5f, 0.5f};
                            })});
-    ExpectError(VdbParams(path), "/media/0/grids/color",
-                "has 64 NaN or infinite values (background included); a colour must be "
-                "finite");
+    ExpectVdbLoadError(
+        VdbParams(path), "/media/0/grids/color",
+        "has 64 NaN or infinite values (background included); a colour must be "
+        "finite");
 }
 
 TEST(VdbColor, GridsOfNoRoleAreIgnored) {
@@ -433,9 +427,10 @@ TEST(VdbBackground, NonZeroDensityBackgroundIsRefusedWithTheReason) {
     VdbGridSpec d{"density", kOnes};
     d.background = 0.5f;
     WriteVdbFromFunctions(path, {8, 8, 8}, Transform(), {d});
-    ExpectError(VdbParams(path), "/media/0/grid",
-                "grid 'density' has background value 0.5, not 0, so it would fill all "
-                "space");
+    ExpectVdbLoadError(
+        VdbParams(path), "/media/0/grid",
+        "grid 'density' has background value 0.5, not 0, so it would fill all "
+        "space");
 }
 
 // An ambient temperature (a background of 300 K) glows only where there is density.

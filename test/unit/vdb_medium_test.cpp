@@ -293,6 +293,7 @@ TEST(VdbMedium, FlameGridGivesLeAndSpansFollowTheDensity) {
 
 //////////////////////////////////////// Errors
 
+using test::ExpectVdbLoadError;
 using test::VdbLoadError;
 
 TEST(VdbMediumErrors, MissingFile) {
@@ -565,16 +566,6 @@ TEST(VdbMediumRoles, ConstantTemperatureGivesPlanckColourTimesIntensity) {
     EXPECT_FALSE(VdbMedium::Load(p)->Emits());
 }
 
-/// The error's field, and that its message is one line holding `text`.
-void ExpectRoleError(const VdbMediumParams& p, const std::string& field,
-                     const std::string& text) {
-    const InputError e = VdbLoadError(p);
-    EXPECT_EQ(e.file(), "scene.json");
-    EXPECT_EQ(e.field(), field) << e.what();
-    EXPECT_NE(e.message().find(text), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-}
-
 TEST(VdbMediumRolesErrors, Vec3GridAsDensity) {
     const std::string path = test::TempDir("vdb_roles_vec3") + "/v.vdb";
     VdbGridSpec v{"vel", [](int, int, int) { return 1.0f; }};
@@ -583,7 +574,8 @@ TEST(VdbMediumRolesErrors, Vec3GridAsDensity) {
                           {v, {"density", [](int, int, int) { return 1.0f; }}});
     VdbMediumParams p = VdbParams(path);
     p.density = {"vel", "/grids/density"};
-    ExpectRoleError(p, "/media/0/grids/density", "holds vec3s values; only float grids");
+    ExpectVdbLoadError(p, "/media/0/grids/density",
+                       "holds vec3s values; only float grids");
 }
 
 TEST(VdbMediumRolesErrors, NegativeKelvinIsRefusedWithItsCount) {
@@ -594,16 +586,17 @@ TEST(VdbMediumRolesErrors, NegativeKelvinIsRefusedWithItsCount) {
          {"temperature", [](int i, int, int) { return i < 2 ? -1.0f : 3.0f; }}});
     VdbMediumParams p = VdbParams(path);
     p.temperatureScale = 100;
-    ExpectRoleError(p, "/media/0/grids/temperature",
-                    "temperature grid 'temperature' gives negative kelvin at 128 voxels "
-                    "(down to -100 K");
+    ExpectVdbLoadError(
+        p, "/media/0/grids/temperature",
+        "temperature grid 'temperature' gives negative kelvin at 128 voxels "
+        "(down to -100 K");
     // An offset that lifts every value to >= 0 K makes it valid; one below 0 refuses
     // all space (the background).
     p.temperatureOffset = 100;
     EXPECT_TRUE(VdbMedium::Load(p)->Emits());
     p.temperatureOffset = -1;
     p.temperatureScale = 0;
-    ExpectRoleError(p, "/media/0/grids/temperature", "gives negative kelvin");
+    ExpectVdbLoadError(p, "/media/0/grids/temperature", "gives negative kelvin");
 }
 
 TEST(VdbMediumRolesErrors, NameThatMatchesNoGrid) {
@@ -611,10 +604,10 @@ TEST(VdbMediumRolesErrors, NameThatMatchesNoGrid) {
     VdbMediumParams p =
         VdbParams(f.Write("vdb_roles_missing", "density", "temperature", "flame"));
     p.temperature = {"tmp", "/grids/temperature"};
-    ExpectRoleError(p, "/media/0/grids/temperature",
-                    "no grid named 'tmp' in '" + p.file + "'; the file has the grids");
+    ExpectVdbLoadError(p, "/media/0/grids/temperature",
+                       "no grid named 'tmp' in '" + p.file + "'; the file has the grids");
     p = VdbParams(f.Write("vdb_roles_nodensity", "smoke", "temperature", "flame"));
-    ExpectRoleError(p, "/media/0/grid", "no density grid in");
+    ExpectVdbLoadError(p, "/media/0/grid", "no density grid in");
 }
 
 }  // namespace
