@@ -77,8 +77,15 @@ private:
 /// Where a free-flight vertex lies on its segment, for the equiangular strategy's
 /// share of the light reached from it.
 struct SegmentPoint {
+    SegmentPoint(const MediaSegment& seg, float t) : seg(seg), t(t) {}
     MediaSegment seg;
-    float t = 0;
+    float t;
+    /// FreeFlightWeightDensity(seg, t), found once for the vertex's light sample and
+    /// its phase sample.
+    double FreeFlight() const;
+
+private:
+    mutable std::optional<double> freeFlight_;
 };
 
 /// How the previous vertex chose the current direction, for MIS on emitters hit.
@@ -172,6 +179,11 @@ double FreeFlightWeightDensity(const MediaSegment& seg, float t) {
     return double((seg.cells->At(seg.ray(t)).sigma_t * T).Average());
 }
 
+double SegmentPoint::FreeFlight() const {
+    if (!freeFlight_) freeFlight_ = FreeFlightWeightDensity(seg, t);
+    return *freeFlight_;
+}
+
 /// The smallest angle a segment must subtend at a light point for equiangular sampling
 /// towards it (EquiangularSpan): below it free flight does as well, without the extra
 /// shadow ray (measured on fog-room at 64 spp: spans of 0, pi/8, pi/4 and pi/3 give
@@ -212,7 +224,7 @@ RGB WeightedEmission(const Scene& scene, const PtSetup& setup, const RGB& Le,
     const std::optional<EquiangularSegment> es =
         sp ? EquiangularTowards(setup, sp->seg, lightIndex, pLight) : std::nullopt;
     if (!es) return Le * PowerHeuristic(1, prev.pdf, 1, pdfLight);
-    const StrategyDensities q(FreeFlightWeightDensity(sp->seg, sp->t), prev.pdf, pdfLight,
+    const StrategyDensities q(sp->FreeFlight(), prev.pdf, pdfLight,
                               EquiangularPdf(*es, sp->t));
     return Le * q.Weight(q.phaseSampled);
 }
@@ -264,8 +276,8 @@ RGB SampleDirect(const Scene& scene, const PtSetup& setup, const ScatterVertex& 
     const std::optional<EquiangularSegment> es =
         sp ? EquiangularTowards(setup, sp->seg, choice.index, ls->pLight) : std::nullopt;
     if (es) {
-        const StrategyDensities q(FreeFlightWeightDensity(sp->seg, sp->t), pdfScatter,
-                                  pdfLight, EquiangularPdf(*es, sp->t));
+        const StrategyDensities q(sp->FreeFlight(), pdfScatter, pdfLight,
+                                  EquiangularPdf(*es, sp->t));
         w = q.Weight(q.lightSampled);
     }
     return f * Tr * ls->L * (w / pdfLight);
@@ -355,7 +367,7 @@ RGB Li(const Scene& scene, const PtSetup& setup, Ray ray, const PixelSampler& sa
                 if (depth >= maxDepth) break;
                 ScatterVertex v{p, Vec3(0), wo, nullptr, &ff.point};
                 std::optional<SegmentPoint> sp;
-                if (seg) sp = SegmentPoint{*seg, ff.t};
+                if (seg) sp.emplace(*seg, ff.t);
                 L += beta * SampleDirect(scene, setup, v, sampler, depth, counters,
                                          sp ? &*sp : nullptr);
                 float uc = sampler.Get1D(SampleDim(depth, SampleUse::Lobe));
