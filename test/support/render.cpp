@@ -11,13 +11,17 @@ namespace mlt::test {
 
 RenderResult RenderSceneJson(const std::string& json, int threads,
                              const std::string& directory) {
+    return RenderSceneJsonWith(json, RenderControl(), threads, directory);
+}
+
+RenderResult RenderSceneJsonWith(const std::string& json, const RenderControl& control,
+                                 int threads, const std::string& directory) {
     SceneDesc desc = ParseSceneString(json, "test.json", directory);
     desc.render.threads = threads;
     std::unique_ptr<const Scene> scene = Scene::Build(desc);
     auto integrator =
         MakeIntegrator(desc.render.integrator, desc.file, "/render/integrator");
     ThreadPool pool(threads);
-    RenderControl control;
     return integrator->Render(*scene, pool, control);
 }
 

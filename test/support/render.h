@@ -12,6 +12,10 @@ namespace mlt::test {
 RenderResult RenderSceneJson(const std::string& json, int threads = 0,
                              const std::string& directory = ".");
 
+/// The same with `control` (a time limit, a pixel subset...).
+RenderResult RenderSceneJsonWith(const std::string& json, const RenderControl& control,
+                                 int threads = 0, const std::string& directory = ".");
+
 /// Mean and standard error of one channel (-1 = luminance) over the pixels of `img`,
 /// treating pixels as independent samples (true for pt: each has its own random stream).
 struct PixelMean {

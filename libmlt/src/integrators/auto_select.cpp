@@ -17,25 +17,40 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The pilot's share of a time limit, and its length without one (per integrator).
-constexpr double kPilotShare = 0.1;
-constexpr double kPilotSecondsEach = 0.5;
-constexpr const char* kCandidates[] = {"pt", "bdpt", "mlt"};
+/// The pilots' share of a time limit, and their length without one, split between the
+/// candidates by weight: mlt's pilot pays a start-up (direct image, bootstrap, chains'
+/// set-up) before its first mutation, and pt's and bdpt's fit any scene by rendering a
+/// subset of the pixels.
+constexpr double kPilotShare = 0.075;
+constexpr double kPilotSeconds = 1.5;
+constexpr const char* kCandidates[] = {"mlt", "pt", "bdpt"};
+constexpr double kCandidateWeights[] = {0.5, 0.25, 0.25};
 constexpr int kCandidateCount = 3;
 /// pt's and bdpt's pilots take at least this many samples a pixel, whatever the time,
 /// so that their figures have halves to test (error_figure.h).
 constexpr int kPilotMinSpp = 8;
 /// ... unless that takes more than this many times the pilot's share.
 constexpr double kPilotMaxStretch = 3;
+/// pt's and bdpt's pilots render a subset of the pixels (PilotSubset): its 8 samples a
+/// pixel take this share of the time left after the probes, the second probe this share
+/// of the pilot's time.
+constexpr double kPilotFit = 0.5;
+constexpr double kProbeShare = 0.1;
+constexpr double kMinProbePixels = 256;
+constexpr uint64_t kMinPilotPixels = 256;
 
 /// A pilot's figure and how its time split: `startup` before the error starts to fall
 /// as 1/time (mlt's direct image and bootstrap; 0 for pt and bdpt), `work` after.
 struct Pilot {
     const char* name = "";
     ErrorFigure figure;
+    /// `work`: the seconds the pilot's figure stands for, as if of the whole image.
     double seconds = 0, startup = 0, work = 0;
-    /// The image's mean over pixels and channels, and the variance of that mean.
-    double mean = 0, meanVariance = 0;
+    /// The pixels it rendered (pt, bdpt), its image, and (mlt) b's relative standard
+    /// error.
+    PixelSubset subset;
+    Image image;
+    double bRelStdErr = 0;
     /// Another pilot's image is brighter beyond the noise: this one misses light.
     const char* missesLightOf = nullptr;
     double missZ = 0;
@@ -64,14 +79,19 @@ struct Pilot {
     }
 };
 
+/// ", one pixel in k" for a subset, else "".
+std::string Pixels(const PixelSubset& s) {
+    return s.Active() ? ", one pixel in " + std::to_string(s.stride) : "";
+}
+
 std::string Describe(const Pilot& p, double budget) {
     char buf[300];
     const int n = std::snprintf(
         buf, sizeof buf,
-        "rel_rmse %.4g in %.3f s (start-up %.3f s), reliable %s; predicted rel_rmse "
+        "rel_rmse %.4g in %.3f s (start-up %.3f s%s), reliable %s; predicted rel_rmse "
         "%.4g at %.3g s",
-        p.figure.relRmse, p.seconds, p.startup, p.figure.reliable ? "yes" : "no",
-        std::sqrt(p.Predicted(budget)), budget);
+        p.figure.relRmse, p.seconds, p.startup, Pixels(p.subset).c_str(),
+        p.figure.reliable ? "yes" : "no", std::sqrt(p.Predicted(budget)), budget);
     if (p.missesLightOf && n > 0 && size_t(n) < sizeof buf)
         std::snprintf(buf + n, sizeof buf - size_t(n),
                       "; misses light: its mean is below %s's by %.1f standard errors",
@@ -79,34 +99,45 @@ std::string Describe(const Pilot& p, double budget) {
     return buf;
 }
 
-/// The mean of `img` over pixels and channels and the variance of that mean: the
-/// pixels' variances summed as if independent, and for mlt no less than b's share
-/// (common to every pixel).
-void MeasureMean(const Image& img, double bRelStdErr, Pilot* p) {
-    double sum = 0, var = 0;
-    for (size_t i = 0; i < img.pixels.size(); ++i)
+/// The mean of p's image over the pixels of `over` and channels, and the variance of
+/// that mean: the pixels' variances summed as if independent, and for mlt no less than
+/// b's share (common to every pixel).
+struct Mean {
+    double mean = 0, variance = 0;
+};
+Mean MeanOver(const Pilot& p, const PixelSubset& over) {
+    const Image& img = p.image;
+    double sum = 0, var = 0, n = 0;
+    for (size_t i = 0; i < img.pixels.size(); ++i) {
+        if (!over.Contains(i)) continue;
+        n += 3;
         for (int c = 0; c < 3; ++c) {
             sum += img.pixels[i][c];
             if (img.HasVariance()) var += img.variance[i][c];
         }
-    const double n = 3.0 * double(img.pixels.size());
-    p->mean = n > 0 ? sum / n : 0;
-    p->meanVariance = n > 0 ? var / (n * n) : 0;
-    p->meanVariance = std::max(p->meanVariance, Sqr(bRelStdErr * p->mean));
+    }
+    Mean m;
+    m.mean = n > 0 ? sum / n : 0;
+    m.variance = std::max(n > 0 ? var / (n * n) : 0, Sqr(p.bRelStdErr * m.mean));
+    return m;
 }
 
 /// Tails a pilot never sampled (a caustic pt cannot find) leave its image too dark
 /// while its own figure looks fine; every integrator is unbiased, so a pilot whose
 /// image mean lies below another's by more than the two-sided critical value (Sidak
-/// over the pairs, alpha 1e-3) misses light and is not chosen.
+/// over the pairs, alpha 1e-3) misses light and is not chosen. Two pilots are compared
+/// on the pixels both rendered (the smaller subset: subsets nest).
 void MarkMissingLight(Pilot (&pilots)[kCandidateCount]) {
     const double z = NormalTwoSidedCritical(
         SidakLevel(1e-3, kCandidateCount * (kCandidateCount - 1) / 2));
     for (Pilot& low : pilots)
         for (const Pilot& high : pilots) {
             if (&low == &high || !low.figure.valid || !high.figure.valid) continue;
-            const double se = std::sqrt(low.meanVariance + high.meanVariance);
-            const double d = se > 0 ? (high.mean - low.mean) / se : 0;
+            const PixelSubset& both =
+                low.subset.stride > high.subset.stride ? low.subset : high.subset;
+            const Mean a = MeanOver(low, both), b = MeanOver(high, both);
+            const double se = std::sqrt(a.variance + b.variance);
+            const double d = se > 0 ? (b.mean - a.mean) / se : 0;
             if (d > z && d > low.missZ) {
                 low.missesLightOf = high.name;
                 low.missZ = d;
@@ -119,32 +150,92 @@ double MetaNumber(const Image& img, const char* key) {
     return it == img.metadata.end() ? 0 : std::atof(it->second.c_str());
 }
 
+/// One sample in each pixel of `subset`: its time (the pixel loop's) and samples.
+struct Probe {
+    double seconds = 0;
+    uint64_t samples = 0;
+};
+Probe RunProbe(const char* name, const Scene& scene, ThreadPool& pool,
+               const RenderControl& control, PixelSubset subset, double seconds) {
+    RenderControl probe;
+    probe.cancel = control.cancel;
+    probe.timeLimit = 1e-9;  // stop after the first pass, which runs whole
+    probe.uncapped = true;
+    probe.minSpp = 1;
+    probe.minSppTimeLimit = seconds;
+    probe.subset = subset;
+    const RenderResult r = MakeIntegrator(name, "", "")->Render(scene, pool, probe);
+    return {r.stats.seconds, r.stats.samples};
+}
+
+/// The pixels a pt or bdpt pilot of `seconds` renders: the subset whose kPilotMinSpp
+/// samples take kPilotFit of the time left after the probes (the whole image when it
+/// fits, at least kMinPilotPixels pixels). The time of a sample comes from two probes of
+/// one sample a pixel: the first, on kMinProbePixels pixels, pays the set-up of the
+/// first renders on fresh threads (measured: about 15 ms, several times its samples'
+/// time on cloud-box) and sizes the second to kProbeShare of `seconds`, which gives the
+/// time. Their time goes to `spent`.
+PixelSubset PilotSubset(const char* name, const Scene& scene, ThreadPool& pool,
+                        const RenderControl& control, double seconds, double* spent) {
+    const Camera& c = scene.GetCamera();
+    const uint64_t pixels = uint64_t(c.Width()) * uint64_t(c.Height());
+    auto stride = [&](double n) {
+        return PixelSubset{int(std::clamp(double(pixels) / n, 1.0, double(pixels)))};
+    };
+    const Probe first =
+        RunProbe(name, scene, pool, control, stride(kMinProbePixels), seconds);
+    *spent += first.seconds;
+    if (first.samples == 0) return {};
+    Probe last = first;
+    const PixelSubset second =
+        stride(kProbeShare * seconds * double(first.samples) / first.seconds);
+    if (second.stride < stride(double(first.samples)).stride) {
+        last = RunProbe(name, scene, pool, control, second, seconds);
+        *spent += last.seconds;
+    }
+    if (last.samples == 0) return {};
+    const double perSample = last.seconds / double(last.samples);
+    const double left = std::max(seconds - *spent, 1e-3);
+    const double k =
+        std::ceil(kPilotMinSpp * perSample * double(pixels) / (kPilotFit * left));
+    const double maxStride = std::max(1.0, double(pixels / kMinPilotPixels));
+    return PixelSubset{int(std::clamp(k, 1.0, maxStride))};
+}
+
 Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
                const RenderControl& control, double seconds) {
+    const bool isMlt = std::string(name) == "mlt";
+    double probeSeconds = 0;
     RenderControl pilot;
+    if (!isMlt)
+        pilot.subset = PilotSubset(name, scene, pool, control, seconds, &probeSeconds);
     pilot.cancel = control.cancel;
-    pilot.timeLimit = seconds;
+    pilot.timeLimit = std::max(seconds - probeSeconds, 1e-3);
     pilot.uncapped = true;
     pilot.minSpp = kPilotMinSpp;
-    pilot.minSppTimeLimit = kPilotMaxStretch * seconds;
-    const RenderResult r = MakeIntegrator(name, "", "")->Render(scene, pool, pilot);
+    pilot.minSppTimeLimit = kPilotMaxStretch * pilot.timeLimit;
+    RenderResult r = MakeIntegrator(name, "", "")->Render(scene, pool, pilot);
     Pilot p;
     p.name = name;
+    p.subset = pilot.subset;
     p.figure = r.stats.error;
-    p.seconds = r.stats.seconds;
-    p.work = p.seconds;
-    MeasureMean(r.image, MetaNumber(r.image, "mlt/b_rel_stderr"), &p);
-    if (std::string(name) == "mlt") {
+    p.seconds = probeSeconds + r.stats.seconds;
+    const Camera& c = scene.GetCamera();
+    const uint64_t pixels = uint64_t(c.Width()) * uint64_t(c.Height());
+    p.work = r.stats.seconds * double(pixels) /
+             double(std::max<uint64_t>(1, p.subset.Count(pixels)));
+    p.bRelStdErr = MetaNumber(r.image, "mlt/b_rel_stderr");
+    if (isMlt) {
         const double rate = MetaNumber(r.image, "mlt/mutations_per_second");
         p.work = rate > 0 ? double(r.stats.samples) / rate : 0;
         p.startup = std::max(0.0, p.seconds - p.work);
-        const Camera& c = scene.GetCamera();
         const double asked = double(MltBootstrapSamples(
             scene.Render(), uint64_t(c.Width()) * uint64_t(c.Height())));
         const double taken = MetaNumber(r.image, "mlt/bootstrap_samples");
         p.startupFull =
             taken > 0 && taken < asked ? p.startup * asked / taken : p.startup;
     }
+    p.image = std::move(r.image);
     return p;
 }
 
@@ -162,7 +253,7 @@ const Pilot& Winner(const Pilot (&pilots)[kCandidateCount], double budget) {
         }
         if (best) return *best;
     }
-    return pilots[1];  // bdpt: every strategy, no start-up
+    return pilots[2];  // bdpt: every strategy, no start-up
 }
 
 }  // namespace
@@ -170,17 +261,17 @@ const Pilot& Winner(const Pilot (&pilots)[kCandidateCount], double budget) {
 RenderResult AutoIntegrator::Render(const Scene& scene, ThreadPool& pool,
                                     const RenderControl& control) {
     const auto start = Clock::now();
-    const double each = control.timeLimit > 0
-                            ? kPilotShare * control.timeLimit / kCandidateCount
-                            : kPilotSecondsEach;
+    const double total =
+        control.timeLimit > 0 ? kPilotShare * control.timeLimit : kPilotSeconds;
     Pilot pilots[kCandidateCount];
     for (int i = 0; i < kCandidateCount; ++i)
-        pilots[i] = RunPilot(kCandidates[i], scene, pool, control, each);
+        pilots[i] =
+            RunPilot(kCandidates[i], scene, pool, control, total * kCandidateWeights[i]);
     // The budget the choice is for: the time limit, else the time the best pilot
     // predicts for the target error, else (a sample cap only) 20 times the pilot.
     double budget = control.timeLimit;
     if (!(budget > 0)) {
-        budget = kCandidateCount * each * 20;
+        budget = total * 20;
         const double target = scene.Render().targetError;
         if (target > 0)
             for (const Pilot& p : pilots)

@@ -67,6 +67,12 @@ int ProbedCells(const PixelLoopOptions& o, int spp) {
 /// the cells an edge crosses (about sqrt(n) of n) grow with the resolution.
 int ProbePairs(int cells) { return std::max(2, cells / 4); }
 
+/// The pixels the loop renders: the subset's, or all.
+double RenderedPixels(const PixelLoopOptions& o, const SampleGroups& g) {
+    const uint64_t pixels = uint64_t(g.Width()) * uint64_t(g.Height());
+    return double(o.subset.Active() ? o.subset.Count(pixels) : pixels);
+}
+
 /// The samples a pixel of a complete render takes in `shard`'s groups.
 double OwnedSamples(const Shard& shard, const SampleGroups& g, int spp) {
     const int groups = g.Groups();
@@ -91,7 +97,7 @@ struct Loop {
           cells(cellsX * cellsX),
           stride(CellStride(cells)),
           probed(ProbedCells(o, spp) > 0),
-          totalSamples(double(g.Width()) * g.Height() * OwnedSamples(o.shard, g, spp)) {}
+          totalSamples(RenderedPixels(o, g) * OwnedSamples(o.shard, g, spp)) {}
 
     const PixelSampleFn& fn;
     const PixelLoopOptions& options;
@@ -170,6 +176,7 @@ PixelSampler SampleSampler(const Loop& loop, uint64_t pixel, int s, int group, R
 void RenderPixel(const Loop& loop, int x, int y, int s0, int s1,
                  SampleCounters& counters) {
     const uint64_t pixel = uint64_t(y) * uint64_t(loop.width) + uint64_t(x);
+    if (!loop.options.subset.Contains(pixel)) return;
     for (int s = s0, k = FirstCell(loop, pixel, s0); s < s1; ++s, k = NextCell(loop, k)) {
         const int group = loop.groups.GroupOf(s);
         if (!loop.options.shard.Owns(group)) continue;
@@ -197,7 +204,13 @@ void RenderTile(Loop& loop, const Tile& t, int s0, int s1, const Stop* stop,
             RenderPixel(loop, x, y, s0, s1, counters);
         // The row's pixel samples counted at once (one atomic add per row, not per
         // pixel); progress after each whole row.
-        const uint64_t rowSamples = uint64_t(x - t.x0) * uint64_t(s1 - s0);
+        uint64_t rowPixels = uint64_t(x - t.x0);
+        if (loop.options.subset.Active()) {
+            rowPixels = 0;
+            for (int i = t.x0; i < x; ++i)
+                rowPixels += loop.options.subset.Contains(uint64_t(y) * loop.width + i);
+        }
+        const uint64_t rowSamples = rowPixels * uint64_t(s1 - s0);
         const uint64_t done = loop.samplesDone.fetch_add(rowSamples) + rowSamples;
         if (loop.options.progress && !loop.options.uncapped && x == t.x1)
             loop.options.progress(double(done) / loop.totalSamples);
@@ -307,10 +320,27 @@ int SamplesPerPixel(const Scene& scene, const PixelLoopOptions& o) {
     return o.uncapped ? kUncappedSpp : o.spp > 0 ? o.spp : scene.Render().spp;
 }
 
-/// The error figure of the groups' image (error_figure.h).
+/// `v`'s values at the pixels of `subset` (all of them when it is not active).
+std::vector<RGB> InSubset(std::vector<RGB> v, const PixelSubset& subset) {
+    if (!subset.Active()) return v;
+    size_t n = 0;
+    for (size_t i = 0; i < v.size(); ++i)
+        if (subset.Contains(i)) v[n++] = v[i];
+    v.resize(n);
+    return v;
+}
+
+/// The error figure of the groups' image (error_figure.h); confined to a subset, that
+/// of its pixels in a whole render (SampleGroups::Confine).
 ErrorFigure Figure(const Image& image, const SampleGroups& groups) {
-    return AssessError(image.pixels, image.variance, groups.Variance(GroupHalf::Even),
-                       groups.Variance(GroupHalf::Odd));
+    const PixelSubset& s = groups.Subset();
+    if (!s.Active())
+        return AssessError(image.pixels, image.variance, groups.Variance(GroupHalf::Even),
+                           groups.Variance(GroupHalf::Odd));
+    return AssessError(InSubset(image.pixels, s),
+                       InSubset(groups.Variance(GroupHalf::All, true), s),
+                       InSubset(groups.Variance(GroupHalf::Even, true), s),
+                       InSubset(groups.Variance(GroupHalf::Odd, true), s));
 }
 
 /// After a whole pass ending at sample `end`: whether the target error is reached
@@ -339,6 +369,7 @@ PixelLoopOptions ImageOptions(const Scene& scene, const RenderControl& control) 
     o.minSpp = control.minSpp;
     o.minSppTimeLimit = control.minSppTimeLimit;
     o.shard = control.shard;
+    o.subset = control.subset;
     o.checkpoint = control.checkpoint;
     o.resume = control.resume;
     return o;
@@ -351,6 +382,10 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     const int spp = SamplesPerPixel(scene, options);
     auto groups =
         std::make_unique<SampleGroups>(width, height, spp, ProbedCells(options, spp));
+    MLT_CHECK(!options.subset.Active() ||
+              (options.shard.count == 1 && !options.checkpoint && !options.resume &&
+               !options.probeCells));
+    if (options.subset.Active()) groups->Confine(options.subset);
     MLT_CHECK(options.shard.count <= groups->Groups() &&
               (options.shard.count == 1 ||
                (!options.probeCells && !options.uncapped && !options.targetError)));
@@ -401,7 +436,7 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
         st.badSamples += c.bad;
     }
     st.samples = taken;
-    st.sppDone = double(st.samples) / (double(width) * height);
+    st.sppDone = double(st.samples) / RenderedPixels(options, *groups);
     st.interrupted = !reached && (options.uncapped || double(taken) < loop.totalSamples);
     st.stoppedBy = reached ? StopReason::TargetError
                    : st.interrupted
@@ -411,7 +446,10 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     st.error = Figure(result.image, *groups);
     result.image.metadata["error/method"] =
         result.image.HasVariance()
-            ? "groups of samples (" + std::to_string(groups->Groups()) + ")"
+            ? "groups of samples (" + std::to_string(groups->Groups()) + ")" +
+                  (options.subset.Active()
+                       ? ", one pixel in " + std::to_string(options.subset.stride)
+                       : "")
             : "none (fewer than 2 samples in a pixel)";
     st.seconds =
         before.seconds +

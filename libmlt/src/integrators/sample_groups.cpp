@@ -19,6 +19,13 @@ SampleGroups::SampleGroups(int width, int height, int spp, int cells)
       first_(cells_ ? size_t(width) * size_t(height) : 0),
       varied_(first_.size(), 0) {}
 
+void SampleGroups::Confine(const PixelSubset& subset) {
+    MLT_CHECK(TotalSamples() == 0 && cells_ == 0);
+    subset_ = subset;
+    const uint64_t pixels = uint64_t(width_) * uint64_t(height_);
+    subsetShare_ = pixels ? double(subset.Count(pixels)) / double(pixels) : 1;
+}
+
 void SampleGroups::AddSplat(int group, Vec2 p, const RGB& v) {
     const int x = int(p.x), y = int(p.y);
     if (!(p.x >= 0 && p.y >= 0) || x >= width_ || y >= height_) return;
@@ -63,6 +70,7 @@ Image SampleGroups::Resolve() const {
     img.height = height_;
     img.pixels.resize(pixels);
     for (size_t i = 0; i < pixels; ++i) {
+        if (!subset_.Contains(i)) continue;  // 0 outside the subset
         double sum[3] = {0, 0, 0}, splat[3] = {0, 0, 0};
         const size_t k0 = 3 * i * size_t(groups_);
         for (size_t k = 0; k < 3 * size_t(groups_); ++k) {
@@ -82,9 +90,12 @@ RGB SampleGroups::ProbeVariance(size_t i) const {
 }
 
 RGB SampleGroups::GroupVariance(size_t i, const std::vector<uint64_t>& taken,
-                                GroupHalf half) const {
+                                GroupHalf half, bool asWhole) const {
     const double pixels = double(width_) * double(height_);
-    GroupMoments m;
+    // As a whole render: the samples' own means (m) and their splats (s) apart
+    // (sample_groups.h).
+    const bool apart = asWhole && subset_.Active() && !splats_.empty();
+    GroupMoments m, s;
     uint64_t n = 0;
     for (int g = 0; g < groups_; ++g) {
         const size_t k = i * size_t(groups_) + size_t(g);
@@ -92,22 +103,28 @@ RGB SampleGroups::GroupVariance(size_t i, const std::vector<uint64_t>& taken,
         n += ng;
         if (ng == 0 || !InHalf(half, g)) continue;
         const double scale = pixels / double(taken[size_t(g)]);
-        double x[3];
-        for (size_t c = 0; c < 3; ++c)
-            x[c] = sums_[3 * k + c] / double(ng) +
-                   (splats_.empty() ? 0.0 : scale * splats_[3 * k + c]);
+        double x[3], y[3] = {0, 0, 0};
+        for (size_t c = 0; c < 3; ++c) {
+            x[c] = sums_[3 * k + c] / double(ng);
+            if (!splats_.empty()) (apart ? y[c] : x[c]) += scale * splats_[3 * k + c];
+        }
         m.Add(x[0], x[1], x[2], double(ng));
+        if (apart) s.Add(y[0], y[1], y[2], double(ng));
     }
-    return m.VarianceOfMean(double(n));
+    if (!apart) return m.VarianceOfMean(double(n));
+    const RGB vm = m.VarianceOfMean(double(n)), vs = s.VarianceOfMean(double(n));
+    const float share = float(subsetShare_);
+    return RGB(vm.r + share * vs.r, vm.g + share * vs.g, vm.b + share * vs.b);
 }
 
-std::vector<RGB> SampleGroups::Variance(GroupHalf half) const {
+std::vector<RGB> SampleGroups::Variance(GroupHalf half, bool asWhole) const {
     const size_t pixels = size_t(width_) * size_t(height_);
     if (half != GroupHalf::All && groups_ < kMaxGroups) return {};
     // All: two groups with samples in every pixel (one sample each, with samples taken
     // in order, in one process; a shard may hold a single group); a half: all 8.
     const int need = half == GroupHalf::All ? 2 : groups_;
     for (size_t i = 0; i < pixels; ++i) {
+        if (!subset_.Contains(i)) continue;
         int with = 0;
         for (int g = 0; g < groups_; ++g)
             with += counts_[i * size_t(groups_) + size_t(g)] > 0 ? 1 : 0;
@@ -116,9 +133,10 @@ std::vector<RGB> SampleGroups::Variance(GroupHalf half) const {
     const std::vector<uint64_t> taken = Taken();
     std::vector<RGB> v(pixels);
     for (size_t i = 0; i < pixels; ++i)
-        v[i] = half == GroupHalf::All && cells_ && Samples(i) == uint64_t(cells_)
+        v[i] = !subset_.Contains(i) ? RGB(0)
+               : half == GroupHalf::All && cells_ && Samples(i) == uint64_t(cells_)
                    ? ProbeVariance(i)
-                   : GroupVariance(i, taken, half);
+                   : GroupVariance(i, taken, half, asWhole);
     return v;
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mlt/core/image.h"
+#include "mlt/core/rng.h"
 #include "mlt/integrators/error_figure.h"
 #include "mlt/parallel/parallel.h"
 #include "mlt/scene/scene.h"
@@ -36,6 +37,27 @@ struct Shard {
     bool Owns(int group) const { return group % count == index; }
 };
 
+/// About one pixel in `stride`, chosen by a hash of the pixel's index (y * width + x;
+/// the same for every seed and scene), to which a pt or bdpt render may be confined:
+/// `auto`'s pilots measure an integrator's error on a scene too slow for a whole image
+/// in their share of the time (auto_select.h). A pixel is in when its hash, as a number
+/// u in [0, 1), is below 1 / stride, so that a subset holds every larger stride's.
+struct PixelSubset {
+    int stride = 1;
+    bool Active() const { return stride > 1; }
+    bool Contains(uint64_t pixel) const {
+        constexpr uint64_t kOne = uint64_t(1) << 53;
+        return stride <= 1 ||
+               (HashSeed(0x6d6c742d73756273ULL, pixel) >> 11) < kOne / uint64_t(stride);
+    }
+    /// The pixels of an image of `pixels` pixels in the subset.
+    uint64_t Count(uint64_t pixels) const {
+        uint64_t n = 0;
+        for (uint64_t i = 0; i < pixels; ++i) n += Contains(i) ? 1 : 0;
+        return n;
+    }
+};
+
 struct RenderControl {
     const std::atomic<bool>* cancel = nullptr;  ///< render stops soon after it turns true
     double timeLimit = 0;                       ///< seconds, 0 = none
@@ -56,6 +78,11 @@ struct RenderControl {
     /// (0 = none) have passed; cancel stops it in any case.
     int minSpp = 0;
     double minSppTimeLimit = 0;
+    /// pt and bdpt: render only these pixels (not with a shard, a checkpoint or resume).
+    /// The image and its variance layer are 0 elsewhere; the error figure is that of
+    /// the subset's pixels in a whole render at the same samples a pixel (the splats'
+    /// variance counted at the density a whole render would give them).
+    PixelSubset subset;
     /// Called with the fraction of the work done, from any thread (must be thread-safe).
     std::function<void(double)> progress;
     /// Called with the error figure of the image so far after each whole-image round

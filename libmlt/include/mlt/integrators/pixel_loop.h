@@ -71,6 +71,9 @@ struct PixelLoopOptions {
     /// (the pixel's own rotation of a fixed order of the cells, so that each sample is
     /// uniform over the pixel whatever the stop); otherwise uniform over the pixel.
     bool stratify = false;
+    /// Only these pixels (integrator.h); not with a shard, checkpoint, resume or
+    /// probeCells.
+    PixelSubset subset;
     /// Where the samples' numbers come from (core/sampler.h); pt and bdpt take the
     /// scene's render.sampler.
     SamplerKind sampler = SamplerKind::Independent;

@@ -30,6 +30,13 @@
 /// groups g with g mod N = I) merged group by group give the same image, bit for bit,
 /// as one process (docs/farm.md). Sums are in double: long renders add many samples.
 ///
+/// Confined to a subset of the pixels (integrator.h: `auto`'s pilots), the image is 0
+/// and the variance 0 outside it. A whole render at the same samples a pixel would
+/// spread (pixels / subset's pixels) times as many splats: its variance (Variance's
+/// `asWhole`) counts the splats' groups' variance at the subset's share of it, the
+/// samples' own at all of it (their covariance, from the few splats a sample puts in
+/// its own pixel, is left out).
+///
 /// Memory: 24 bytes a pixel per group for the sample sums and 4 for their count, and 24
 /// again for the splat sums once there is a splat; 12 more for the probes, 13 for each
 /// pixel's first sample and whether another differed.
@@ -43,6 +50,7 @@
 #include "mlt/core/spectrum.h"
 #include "mlt/core/vec.h"
 #include "mlt/integrators/error_figure.h"
+#include "mlt/integrators/integrator.h"
 
 namespace mlt {
 
@@ -55,6 +63,9 @@ public:
     int Height() const { return height_; }
     int Groups() const { return groups_; }
     int GroupOf(int sample) const { return sample % groups_; }
+    /// Confines the image and its variance to `subset` (before any sample; not saved).
+    void Confine(const PixelSubset& subset);
+    const PixelSubset& Subset() const { return subset_; }
     /// Sample `sample` of pixel `pixel` (y * width + x).
     void AddSample(size_t pixel, int sample, const RGB& L) {
         const size_t k = pixel * size_t(groups_) + size_t(GroupOf(sample));
@@ -84,7 +95,10 @@ public:
     /// samples. A `half` of the groups (error_figure.h) gives its own estimate of the
     /// same, from the groups alone (no probes); empty unless all 8 groups have samples
     /// in every pixel.
-    std::vector<RGB> Variance(GroupHalf half = GroupHalf::All) const;
+    /// `asWhole`, confined to a subset: the variance of a whole render instead (the
+    /// splats' at the subset's share; Confine).
+    std::vector<RGB> Variance(GroupHalf half = GroupHalf::All,
+                              bool asWhole = false) const;
 
     /// Shards (docs/farm.md): whether group g has any sample, and the groups of `other`
     /// (same size and groups, none of them in this) added to this one.
@@ -100,11 +114,14 @@ private:
     /// The variance of a complete stratified pixel from its probes, or of pixel i from
     /// its groups (`taken`: samples per group).
     RGB ProbeVariance(size_t i) const;
-    RGB GroupVariance(size_t i, const std::vector<uint64_t>& taken, GroupHalf half) const;
+    RGB GroupVariance(size_t i, const std::vector<uint64_t>& taken, GroupHalf half,
+                      bool asWhole) const;
     /// Samples per group over the image.
     std::vector<uint64_t> Taken() const;
 
     int width_ = 0, height_ = 0, groups_ = 0, cells_ = 0;
+    PixelSubset subset_;
+    double subsetShare_ = 1;        ///< the subset's share of the pixels
     std::vector<double> sums_;      ///< pixel-major: per pixel, per group, r g b
     std::vector<uint32_t> counts_;  ///< per pixel, per group
     std::vector<double> splats_;    ///< as sums_, allocated at the first splat
