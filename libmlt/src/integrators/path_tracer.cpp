@@ -158,6 +158,7 @@ struct PtSetup {
     explicit PtSetup(const Scene& scene)
         : cells(scene.Media(), scene.Render().marcher.step) {
         for (const auto& l : scene.Lights()) {
+            lights.push_back(l.get());
             targets.push_back(IsEquiangularTarget(scene, *l));
             equiangular = equiangular || targets.back();
         }
@@ -165,6 +166,7 @@ struct PtSetup {
     }
     bool IsTarget(int lightIndex) const { return targets[size_t(lightIndex)] != 0; }
 
+    std::vector<const Light*> lights;
     std::vector<char> targets;  ///< per light
     bool equiangular = false;   ///< any target
     CellMedia cells;
@@ -194,8 +196,13 @@ double SegmentPoint::FreeFlight() const {
 constexpr double kMinEquiangularSpan = 0.25 * kPi;
 
 /// The equiangular strategy towards the point y of light `lightIndex` on `seg`, or
-/// nothing where it does not sample (not a target, too small a span). The span of the
-/// bound is tested first: it is at least the segment's, and needs no DDA.
+/// nothing where it does not sample (not a target, too small a span, nothing of the
+/// segment lit). The span of the bound is tested first: it is at least the segment's,
+/// and needs no DDA. Then the segment is cut to the part the light can light (a spot's
+/// cone: Light::LitInterval; Kulla and Fajardo 2012, sec. 4.1): free flight seldom
+/// lands in the short chord of a narrow cone near its apex, where the light is
+/// brightest. (The span is the whole segment's: a chord of a cone of half-angle alpha
+/// subtends at most about 2 alpha, which would switch narrow spots off.)
 std::optional<EquiangularSegment> EquiangularTowards(const PtSetup& setup,
                                                      const MediaSegment& seg,
                                                      int lightIndex, const Vec3& y) {
@@ -205,8 +212,10 @@ std::optional<EquiangularSegment> EquiangularTowards(const PtSetup& setup,
         return std::nullopt;
     const std::optional<std::pair<float, float>>& extent = seg.Extent();
     if (!extent) return std::nullopt;
-    const EquiangularSegment es{seg.ray, extent->first, extent->second, y};
-    if (EquiangularSpan(es) < kMinEquiangularSpan) return std::nullopt;
+    EquiangularSegment es{seg.ray, extent->first, extent->second, y};
+    if (EquiangularSpan(es) < kMinEquiangularSpan ||
+        !setup.lights[size_t(lightIndex)]->LitInterval(seg.ray, &es.a, &es.b))
+        return std::nullopt;
     return es;
 }
 

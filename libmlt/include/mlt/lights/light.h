@@ -113,6 +113,16 @@ public:
         (void)uc;
         return DeltaPosition();
     }
+    /// Narrows [t0, t1] of `ray` (unit direction) to a part outside which this light
+    /// lights nothing of it, directly: a spot light's cone (the ray's interval inside
+    /// it); others leave it whole. False when nothing of it is lit. Equiangular
+    /// sampling aims only there.
+    virtual bool LitInterval(const Ray& ray, float* t0, float* t1) const {
+        (void)ray;
+        (void)t0;
+        (void)t1;
+        return true;
+    }
     virtual std::string ToString() const = 0;
 };
 

@@ -24,6 +24,9 @@ public:
     RGB Power() const override;
     bool IsDelta() const override { return true; }
     std::optional<Vec3> DeltaPosition() const override { return p_; }
+    /// The cone is convex (half-angle below 90 degrees): the ray's part inside it is
+    /// one interval. A cone of 84 degrees or more leaves the interval whole.
+    bool LitInterval(const Ray& ray, float* t0, float* t1) const override;
     std::string ToString() const override;
     /// Intensity towards the unit world direction `w` (leaving the light).
     RGB Intensity(const Vec3& w) const;
