@@ -12,14 +12,17 @@
 // 5. Time to target: the time pt, bdpt, mlt and auto need to reach --target-error
 //    0.05 on each scene (at most 4 x the equal-time budget), with the actual error
 //    (less the reference's own, from its variance layer).
-// Section 1 also runs `auto` and prints its RMSE over the best fixed integrator's.
+// Section 1 renders each with seeds 1 to 3 (a single render's RMSE on these scenes
+// moves by 10-20% between seeds) and also runs `auto`: its RMSE over the best fixed
+// integrator's.
 // 4. Memory: the resident set after the scene is built and the peak during an mlt
 //    render of door-slit at two sizes; the difference less the films and images the
 //    integrator must hold is what the chains, the pool and the workers cost.
 //
 // Usage: mlt_bench [seconds per render, default 8] [reference seconds, default 60]
 //                  [width, default 128] [sections, default 1234]
-//                  [equal-time scenes, comma-separated, default all five]
+//                  [equal-time scenes, comma-separated, or all (the default)]
+//                  [seeds of each equal-time render, default 3]
 #include <malloc.h>
 #include <sys/resource.h>
 
@@ -127,55 +130,81 @@ mlt::Image DeltaReference(const std::string& name, std::vector<mlt::SceneOverrid
     return Reference(name, size, seconds);
 }
 
+/// One integrator's equal-time renders of a scene over the seeds: RMSE as the root of
+/// the mean MSE, the range of the seeds' RMSE, mean relative MSE and samples.
+struct SeedRuns {
+    double mse = 0, relMse = 0, spp = 0, lo = 1e30, hi = 0;
+    uint64_t bad = 0;
+    std::vector<std::string> choices;  ///< auto's, per seed
+    mlt::Image first;                  ///< the first seed's image (metadata)
+    double Rmse() const { return std::sqrt(mse); }
+};
+
 void EqualTime(const std::vector<std::string>& scenes, double seconds, double refSeconds,
-               int width) {
+               int width, int seeds) {
     std::printf(
         "\n== Equal time (%.0f s each, 2 threads), error against a %.0f s bdpt "
-        "reference with delta tracking, %d pixels wide ==\n",
-        seconds, refSeconds, width);
-    std::printf("%-15s %-5s %11s %11s %12s %10s\n", "scene", "int.", "rmse", "rel.mse",
-                "samples/px", "bad");
+        "reference with delta tracking, %d pixels wide, %d seeds (rmse: the root of the "
+        "mean MSE, and the seeds' range) ==\n",
+        seconds, refSeconds, width, seeds);
+    std::printf("%-15s %-5s %11s %19s %11s %12s %6s\n", "scene", "int.", "rmse", "range",
+                "rel.mse", "samples/px", "bad");
     for (const std::string& name : scenes) {
         const int height = HeightFor(name, width);
         const std::vector<mlt::SceneOverride> o = Size(width, height);
         const mlt::Image reference = DeltaReference(name, o, refSeconds);
         std::map<std::string, double> rmse;
         for (const char* in : {"pt", "bdpt", "mlt", "auto"}) {
-            std::vector<mlt::SceneOverride> oi = o;
-            oi.push_back({"/render/spp", "1000000"});
-            oi.push_back({"/render/mutations_per_pixel", "1000000"});
-            oi.push_back({"/render/chains", "64"});
-            // Two bootstrap samples per pixel: a small part of the time (in the dense
-            // cloud a bootstrap sample costs as much as a bdpt sample).
-            oi.push_back(
-                {"/render/bootstrap_samples", std::to_string(2 * width * height)});
-            Run r = Render(name, in, oi, seconds, 0);
-            mlt::ImageDiff d = mlt::CompareImages(r.image, reference);
-            rmse[in] = d.rmse;
-            std::printf("%-15s %-5s %11.5f %11.5f %12.1f %10llu", name.c_str(), in,
-                        d.rmse, d.relMse, r.stats.sppDone,
-                        (unsigned long long)r.stats.badSamples);
+            SeedRuns runs;
+            for (int k = 0; k < seeds; ++k) {
+                std::vector<mlt::SceneOverride> oi = o;
+                oi.push_back({"/render/spp", "1000000"});
+                oi.push_back({"/render/mutations_per_pixel", "1000000"});
+                oi.push_back({"/render/chains", "64"});
+                oi.push_back({"/render/seed", std::to_string(k + 1)});
+                // Two bootstrap samples per pixel: a small part of the time (in the dense
+                // cloud a bootstrap sample costs as much as a bdpt sample).
+                oi.push_back(
+                    {"/render/bootstrap_samples", std::to_string(2 * width * height)});
+                Run r = Render(name, in, oi, seconds, 0);
+                mlt::ImageDiff d = mlt::CompareImages(r.image, reference);
+                runs.mse += d.rmse * d.rmse / seeds;
+                runs.relMse += d.relMse / seeds;
+                runs.spp += r.stats.sppDone / seeds;
+                runs.bad += r.stats.badSamples;
+                runs.lo = std::min(runs.lo, d.rmse);
+                runs.hi = std::max(runs.hi, d.rmse);
+                runs.choices.push_back(r.image.metadata["auto/choice"]);
+                if (k == 0) runs.first = std::move(r.image);
+            }
+            rmse[in] = runs.Rmse();
+            std::printf("%-15s %-5s %11.5f  (%7.5f - %7.5f) %11.5f %12.1f %6llu",
+                        name.c_str(), in, runs.Rmse(), runs.lo, runs.hi, runs.relMse,
+                        runs.spp, (unsigned long long)runs.bad);
+            mlt::Image& img = runs.first;
             if (std::string(in) == "auto") {
                 const double best = std::min({rmse["pt"], rmse["bdpt"], rmse["mlt"]});
                 const double worst = std::max({rmse["pt"], rmse["bdpt"], rmse["mlt"]});
-                std::printf("  chose %s: %.2f x the best%s",
-                            r.image.metadata["auto/choice"].c_str(), d.rmse / best,
-                            d.rmse >= worst ? ", the worst" : "");
+                std::string chose;
+                for (const std::string& c : runs.choices)
+                    chose += (chose.empty() ? "" : ",") + c;
+                std::printf("  chose %s: %.2f x the best%s", chose.c_str(),
+                            runs.Rmse() / best,
+                            runs.Rmse() >= worst ? ", the worst" : "");
                 for (const char* p : {"pt", "bdpt", "mlt"})
                     std::printf("\n%-15s       pilot %-4s %s", "", p,
-                                r.image.metadata[std::string("auto/pilot/") + p].c_str());
+                                img.metadata[std::string("auto/pilot/") + p].c_str());
             }
             std::printf("\n");
             if (std::string(in) == "mlt")
                 std::printf(
                     "%-15s       acceptance: bidirectional %s, sensor %s, light %s, "
                     "propagation %s; b %s, %s mutations/s\n",
-                    "", Meta(r.image, "acceptance/bidirectional").c_str(),
-                    Meta(r.image, "acceptance/sensor").c_str(),
-                    Meta(r.image, "acceptance/light").c_str(),
-                    Meta(r.image, "acceptance/propagation").c_str(),
-                    Meta(r.image, "b").c_str(),
-                    Meta(r.image, "mutations_per_second").c_str());
+                    "", Meta(img, "acceptance/bidirectional").c_str(),
+                    Meta(img, "acceptance/sensor").c_str(),
+                    Meta(img, "acceptance/light").c_str(),
+                    Meta(img, "acceptance/propagation").c_str(), Meta(img, "b").c_str(),
+                    Meta(img, "mutations_per_second").c_str());
         }
         std::fflush(stdout);
     }
@@ -317,7 +346,8 @@ int main(int argc, char** argv) {
     const std::string sections = argc > 4 ? argv[4] : "1234";
     std::vector<std::string> scenes = {"cloud-box", "fog-room", "volume-caustic",
                                        "glass-in-fog", "door-slit"};
-    if (argc > 5) {
+    const int seeds = argc > 6 ? std::max(1, std::atoi(argv[6])) : 3;
+    if (argc > 5 && std::string(argv[5]) != "all") {
         scenes.clear();
         std::istringstream list(argv[5]);
         for (std::string name; std::getline(list, name, ',');) scenes.push_back(name);
@@ -327,7 +357,7 @@ int main(int argc, char** argv) {
         // Memory first: the resident set of a fresh process is the cleanest baseline.
         if (sections.find('4') != std::string::npos) Memory();
         if (sections.find('1') != std::string::npos)
-            EqualTime(scenes, seconds, refSeconds, width);
+            EqualTime(scenes, seconds, refSeconds, width, seeds);
         if (sections.find('2') != std::string::npos) ThreadScaling(width);
         if (sections.find('3') != std::string::npos) ManyLights(width);
         if (sections.find('5') != std::string::npos)
