@@ -268,7 +268,7 @@ RenderResult AutoIntegrator::Render(const Scene& scene, ThreadPool& pool,
         pilots[i] =
             RunPilot(kCandidates[i], scene, pool, control, total * kCandidateWeights[i]);
     // The budget the choice is for: the time limit, else the time the best pilot
-    // predicts for the target error, else (a sample cap only) 20 times the pilot.
+    // predicts for the target error, else (a sample cap only) 20 times the pilots.
     double budget = control.timeLimit;
     if (!(budget > 0)) {
         budget = total * 20;
