@@ -16,8 +16,9 @@ float Exponential(Rng& rng) { return -std::log1p(-rng.Uniform()); }
 }  // namespace
 
 // Walks the marching segments [a, b] of all spans in order, with each segment's sample
-// point x and sigma_t there, until `visit(a, b, x, sigma_t)` returns false. Constant
-// spans are one exact segment. The lattice starts where the ray enters the media.
+// point x and sigma_t there, until `visit(a, b, x, sigma_t, mask, marched)` returns
+// false. Constant spans are one exact segment (marched false). The lattice starts
+// where the ray enters the media.
 template <typename SigmaT, typename Visit>
 static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& spans,
                            float step, MarchMethod method, Rng& rng,
@@ -28,7 +29,7 @@ static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& sp
         const MediaSet::Span& s = spans[k];
         if (s.constant) {
             float x = 0.5f * (s.t0 + s.t1);
-            if (!visit(s.t0, s.t1, x, sigmaAt(ray(x), s.mask), s.mask)) return;
+            if (!visit(s.t0, s.t1, x, sigmaAt(ray(x), s.mask), s.mask, false)) return;
             continue;
         }
         // Marching needs no majorants: touching spans of the same media are one run, so
@@ -44,7 +45,7 @@ static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& sp
             if (b <= a) continue;
             float u = method == MarchMethod::Stratified ? rng.Uniform() : offset;
             float x = a + u * (b - a);
-            if (!visit(a, b, x, sigmaAt(ray(x), s.mask), s.mask)) return;
+            if (!visit(a, b, x, sigmaAt(ray(x), s.mask), s.mask, true)) return;
         }
     }
 }
@@ -58,22 +59,23 @@ FreeFlight MediaSet::MarchFreeFlight(const Ray& ray, const std::vector<Span>& sp
     FreeFlight ff;
     RGB tau(0);
     auto sigmaAt = [this](const Vec3& p, uint32_t mask) { return SigmaT(p, mask); };
-    ForEachSegment(ray, spans, StepLength(ray), settings_.method, rng, sigmaAt,
-                   [&](float a, float b, float x, const RGB& sigma_t, uint32_t mask) {
-                       float sc = sigma_t[c];
-                       if (sc > 0 && tau[c] + sc * (b - a) >= threshold) {
-                           float t = Clamp(a + (threshold - tau[c]) / sc, a, b);
-                           ff.scattered = true;
-                           ff.t = t;
-                           ff.T = ExpNeg(tau + Depth(sigma_t, t - a));
-                           ff.pdf = (sigma_t * ff.T).Average();
-                           // The segment's coefficients, from its sample point.
-                           ff.point = Evaluate(ray(x), mask);
-                           return false;
-                       }
-                       tau += Depth(sigma_t, b - a);
-                       return true;
-                   });
+    ForEachSegment(
+        ray, spans, StepLength(ray), settings_.method, rng, sigmaAt,
+        [&](float a, float b, float x, const RGB& sigma_t, uint32_t mask, bool) {
+            float sc = sigma_t[c];
+            if (sc > 0 && tau[c] + sc * (b - a) >= threshold) {
+                float t = Clamp(a + (threshold - tau[c]) / sc, a, b);
+                ff.scattered = true;
+                ff.t = t;
+                ff.T = ExpNeg(tau + Depth(sigma_t, t - a));
+                ff.pdf = (sigma_t * ff.T).Average();
+                // The segment's coefficients, from its sample point.
+                ff.point = Evaluate(ray(x), mask);
+                return false;
+            }
+            tau += Depth(sigma_t, b - a);
+            return true;
+        });
     if (ff.scattered) {
         ff.weight = ff.pdf > 0 ? ff.T / ff.pdf : RGB(0);
         return ff;
@@ -85,16 +87,37 @@ FreeFlight MediaSet::MarchFreeFlight(const Ray& ray, const std::vector<Span>& sp
     return ff;
 }
 
+// Russian roulette on the marched transmittance (not on a homogeneous span's exact
+// one): once w exp(-min tau) is below kTransmittanceRoulette, the walk goes on with
+// probability p = w exp(-min tau) / kTransmittanceRoulette and w /= p, else returns 0;
+// E[w exp(-tau)] is unchanged. On cloud-box 45% of a shadow ray's steps came after
+// exp(-tau) < 0.05, where a step's light is at most a twentieth of an open one's.
 RGB MediaSet::MarchTransmittance(const Ray& ray, const std::vector<Span>& spans,
                                  Rng& rng) const {
+    // tau less ln w: the estimate is exp(-(tau - ln w)), w the roulette's weight, in
+    // logs so that w cannot overflow.
     RGB tau(0);
+    float logW = 0;
+    bool killed = false;
     auto sigmaAt = [this](const Vec3& p, uint32_t mask) { return SigmaT(p, mask); };
-    ForEachSegment(ray, spans, StepLength(ray), settings_.method, rng, sigmaAt,
-                   [&](float a, float b, float, const RGB& sigma_t, uint32_t) {
-                       tau += Depth(sigma_t, b - a);
-                       return std::min(tau.r, std::min(tau.g, tau.b)) < kOpaqueDepth;
-                   });
-    return ExpNeg(tau);
+    ForEachSegment(
+        ray, spans, StepLength(ray), settings_.method, rng, sigmaAt,
+        [&](float a, float b, float, const RGB& sigma_t, uint32_t, bool marched) {
+            tau += Depth(sigma_t, b - a);
+            const float least = std::min(tau.r, std::min(tau.g, tau.b)) - logW;
+            if (least >= kOpaqueDepth) return false;
+            if (!marched) return true;
+            const float T = std::exp(-least);
+            if (T >= kTransmittanceRoulette) return true;
+            const float p = T / kTransmittanceRoulette;
+            if (rng.Uniform() >= p) {
+                killed = true;
+                return false;
+            }
+            logW -= std::log(p);
+            return true;
+        });
+    return killed ? RGB(0) : ExpNeg(tau - RGB(logW));
 }
 
 // Spectral delta tracking (Kutz et al. 2017, with the average over channels as the

@@ -89,8 +89,14 @@ public:
 
     /// Samples the next interaction along `ray` (unit direction) before `tMax`.
     FreeFlight SampleFreeFlight(const Ray& ray, float tMax, Rng& rng) const;
+    /// The marched transmittance below which the rest of a march plays Russian
+    /// roulette (Transmittance).
+    static constexpr float kTransmittanceRoulette = 0.05f;
     /// Transmittance along `ray` (unit direction) from 0 to `tMax`, estimated by the
-    /// chosen strategy (exact for homogeneous spans with marching strategies).
+    /// chosen strategy (exact for homogeneous spans with marching strategies). Marched
+    /// through a grid, once the largest channel's is below kTransmittanceRoulette, the
+    /// rest plays Russian roulette (unbiased; it saves the steps a shadow ray would take
+    /// through an almost opaque cloud to e^-104).
     RGB Transmittance(const Ray& ray, float tMax, Rng& rng) const;
     /// The media and their coefficients at `p` (world).
     MediumPoint At(const Vec3& p) const;
