@@ -37,7 +37,9 @@ constexpr double kPilotMaxStretch = 3;
 constexpr double kPilotFit = 0.5;
 constexpr double kProbeShare = 0.1;
 constexpr double kMinProbePixels = 256;
-constexpr uint64_t kMinPilotPixels = 256;
+/// At least this many pixels: with 256, bdpt's figure on cloud-box (a few of the lamp's
+/// edge pixels carry the error) came out about 1.4 x below its whole image's.
+constexpr uint64_t kMinPilotPixels = 1024;
 
 /// A pilot's figure and how its time split: `startup` before the error starts to fall
 /// as 1/time (mlt's direct image and bootstrap; 0 for pt and bdpt), `work` after.
