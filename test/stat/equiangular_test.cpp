@@ -96,5 +96,46 @@ TEST(Equiangular, SpanIsTheAngleSubtendedAtTheLight) {
     EXPECT_NEAR(EquiangularSpan({ray, 3.0f, INFINITY, Vec3(3, 0, 2)}), 0.5 * kPi, 1e-6);
 }
 
+// The trig-free test agrees with the arctangents' span on random segments, finite and
+// infinite, wherever the span is not within 1e-9 of the angle (deterministic).
+TEST(Equiangular, SpanAtLeastAgreesWithTheSpan) {
+    Rng rng(17);
+    int compared = 0, above = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 o(rng.Uniform() * 4 - 2, rng.Uniform() * 4 - 2, rng.Uniform() * 4 - 2);
+        const Vec3 d = Normalize(Vec3(rng.Uniform() - 0.5f, rng.Uniform() - 0.5f,
+                                      rng.Uniform() - 0.5f + 1e-3f));
+        const Vec3 c(rng.Uniform() * 4 - 2, rng.Uniform() * 4 - 2, rng.Uniform() * 4 - 2);
+        const float a = rng.Uniform() * 3, len = rng.Uniform() * 5;
+        const EquiangularSegment s{Ray(o, d), a, i % 5 == 0 ? INFINITY : a + len, c};
+        for (double angle : {0.05, 0.25 * kPi, 1.0, 1.5}) {
+            const double span = EquiangularSpan(s);
+            if (std::abs(span - angle) < 1e-9) continue;
+            EXPECT_EQ(EquiangularSpanAtLeast(s, std::tan(angle)), span >= angle)
+                << "span " << span << " angle " << angle << " segment " << i;
+            ++compared;
+            above += span >= angle;
+        }
+    }
+    EXPECT_GT(above, compared / 10);  // both answers well represented
+    EXPECT_LT(above, compared * 9 / 10);
+}
+
+// The prepared sampler gives the free functions' samples and densities exactly.
+TEST(Equiangular, PreparedSamplerIsTheFreeFunctions) {
+    const EquiangularSegment s{Ray(Vec3(1, 1, 1), Normalize(Vec3(1, 2, 2))), 0.5f, 3.0f,
+                               Vec3(1, 1.2f, 1.1f)};
+    const std::optional<Equiangular> e = Equiangular::For(s);
+    ASSERT_TRUE(e);
+    for (float u : {0.0f, 0.1f, 0.5f, 0.9f, 0.999f}) {
+        const std::optional<float> t = e->Sample(u);
+        ASSERT_TRUE(t);
+        EXPECT_EQ(*t, *SampleEquiangular(s, u));
+        EXPECT_EQ(e->Pdf(*t), EquiangularPdf(s, *t));
+    }
+    EXPECT_EQ(e->Span(), EquiangularSpan(s));
+    EXPECT_FALSE(Equiangular::For({s.ray, 1.0f, 1.0f, s.light}));
+}
+
 }  // namespace
 }  // namespace mlt

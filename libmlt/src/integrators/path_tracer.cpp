@@ -194,6 +194,7 @@ double SegmentPoint::FreeFlight() const {
 /// weights and those of its competitors agree on where: they all test the span of the
 /// same (segment, light point).
 constexpr double kMinEquiangularSpan = 0.25 * kPi;
+constexpr double kTanMinEquiangularSpan = 1;  // tan(kMinEquiangularSpan)
 
 /// The equiangular strategy towards the point y of light `lightIndex` on `seg`, or
 /// nothing where it does not sample (not a target, too small a span, nothing of the
@@ -203,20 +204,20 @@ constexpr double kMinEquiangularSpan = 0.25 * kPi;
 /// lands in the short chord of a narrow cone near its apex, where the light is
 /// brightest. (The span is the whole segment's: a chord of a cone of half-angle alpha
 /// subtends at most about 2 alpha, which would switch narrow spots off.)
-std::optional<EquiangularSegment> EquiangularTowards(const PtSetup& setup,
-                                                     const MediaSegment& seg,
-                                                     int lightIndex, const Vec3& y) {
+std::optional<Equiangular> EquiangularTowards(const PtSetup& setup,
+                                              const MediaSegment& seg, int lightIndex,
+                                              const Vec3& y) {
     float a0, b0;
     if (!setup.IsTarget(lightIndex) || !seg.Bound(&a0, &b0) ||
-        EquiangularSpan({seg.ray, a0, b0, y}) < kMinEquiangularSpan)
+        !EquiangularSpanAtLeast({seg.ray, a0, b0, y}, kTanMinEquiangularSpan))
         return std::nullopt;
     const std::optional<std::pair<float, float>>& extent = seg.Extent();
     if (!extent) return std::nullopt;
     EquiangularSegment es{seg.ray, extent->first, extent->second, y};
-    if (EquiangularSpan(es) < kMinEquiangularSpan ||
+    if (!EquiangularSpanAtLeast(es, kTanMinEquiangularSpan) ||
         !setup.lights[size_t(lightIndex)]->LitInterval(seg.ray, &es.a, &es.b))
         return std::nullopt;
-    return es;
+    return Equiangular::For(es);
 }
 
 /// Emission reached by a sampled direction, MIS-weighted against light sampling (and,
@@ -230,11 +231,10 @@ RGB WeightedEmission(const Scene& scene, const PtSetup& setup, const RGB& Le,
     float pdfLight =
         scene.GetLightSampler().Pmf(lightIndex) * light.PdfLi(prev.p, wi, pLight, nLight);
     const SegmentPoint* sp = prev.onSegment ? &*prev.onSegment : nullptr;
-    const std::optional<EquiangularSegment> es =
+    const std::optional<Equiangular> es =
         sp ? EquiangularTowards(setup, sp->seg, lightIndex, pLight) : std::nullopt;
     if (!es) return Le * PowerHeuristic(1, prev.pdf, 1, pdfLight);
-    const StrategyDensities q(sp->FreeFlight(), prev.pdf, pdfLight,
-                              EquiangularPdf(*es, sp->t));
+    const StrategyDensities q(sp->FreeFlight(), prev.pdf, pdfLight, es->Pdf(sp->t));
     return Le * q.Weight(q.phaseSampled);
 }
 
@@ -282,11 +282,10 @@ RGB SampleDirect(const Scene& scene, const PtSetup& setup, const ScatterVertex& 
     const float pdfLight = choice.pmf * ls->pdf;
     const float pdfScatter = light.IsDelta() ? 0.0f : v.Pdf(scene, ls->wi);
     float w = light.IsDelta() ? 1.0f : PowerHeuristic(1, pdfLight, 1, pdfScatter);
-    const std::optional<EquiangularSegment> es =
+    const std::optional<Equiangular> es =
         sp ? EquiangularTowards(setup, sp->seg, choice.index, ls->pLight) : std::nullopt;
     if (es) {
-        const StrategyDensities q(sp->FreeFlight(), pdfScatter, pdfLight,
-                                  EquiangularPdf(*es, sp->t));
+        const StrategyDensities q(sp->FreeFlight(), pdfScatter, pdfLight, es->Pdf(sp->t));
         w = q.Weight(q.lightSampled);
     }
     return f * Tr * ls->L * (w / pdfLight);
@@ -311,11 +310,10 @@ RGB EquiangularDirect(const Scene& scene, const PtSetup& setup, const MediaSegme
     const Light& light = *scene.Lights()[choice.index];
     const std::optional<Vec3> y = light.SamplePoint(u, uc);
     if (!y) return RGB(0);
-    const std::optional<EquiangularSegment> towards =
+    const std::optional<Equiangular> es =
         EquiangularTowards(setup, seg, choice.index, *y);
-    if (!towards) return RGB(0);
-    const EquiangularSegment& es = *towards;
-    std::optional<float> t = SampleEquiangular(es, ut);
+    if (!es) return RGB(0);
+    std::optional<float> t = es->Sample(ut);
     if (!t) return RGB(0);
     const Vec3 x = seg.ray(*t);
     const MediumPoint mp = scene.Media().At(x);
@@ -328,7 +326,7 @@ RGB EquiangularDirect(const Scene& scene, const PtSetup& setup, const MediaSegme
     if (T0.IsBlack()) return RGB(0);
     const RGB Tr = ShadowTransmittance(scene, v, *ls, rng, counters);
     if (Tr.IsBlack()) return RGB(0);
-    const double pdf = EquiangularPdf(es, *t);
+    const double pdf = es->Pdf(*t);
     const double pdfLight = double(choice.pmf) * ls->pdf;
     const StrategyDensities q(FreeFlightWeightDensity(seg, *t),
                               light.IsDelta() ? 0.0 : v.Pdf(scene, ls->wi), pdfLight,

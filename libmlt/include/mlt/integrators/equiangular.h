@@ -21,6 +21,28 @@ struct EquiangularSegment {
     Vec3 light;          ///< the light's position c
 };
 
+/// One segment's sampler, set up once (two arctangents) for its samples and densities.
+class Equiangular {
+public:
+    /// Empty when degenerate.
+    static std::optional<Equiangular> For(const EquiangularSegment& s);
+    /// The distance t in [a, b] for u in [0, 1); empty when rounding leaves [a, b].
+    std::optional<float> Sample(float u) const;
+    /// The density at t (0 outside [a, b]).
+    double Pdf(float t) const;
+    double Span() const { return thetaB_ - thetaA_; }
+    const EquiangularSegment& Segment() const { return s_; }
+
+private:
+    EquiangularSegment s_;
+    double delta_ = 0, D_ = 0, thetaA_ = 0, thetaB_ = 0;
+};
+
+/// Whether EquiangularSpan(s) >= angle, for 0 < angle < pi / 2 given by its tangent,
+/// without trigonometry: with x and y the ends' (t - Delta) / D, theta_b - theta_a =
+/// atan2(x - y, 1 + x y). False when degenerate.
+bool EquiangularSpanAtLeast(const EquiangularSegment& s, double tanAngle);
+
 /// The distance t in [a, b] for u in [0, 1); empty when degenerate.
 std::optional<float> SampleEquiangular(const EquiangularSegment& s, float u);
 /// Its density at t (0 outside [a, b] or when degenerate).
