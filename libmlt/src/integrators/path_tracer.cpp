@@ -48,6 +48,15 @@ public:
 
     Ray ray;
     const CellMedia* cells;
+    /// The equiangular strategy last found on the segment (EquiangularTowards), by
+    /// light and point: a delta light's next-event estimate at the free-flight vertex
+    /// asks again for the one EquiangularDirect found.
+    struct Towards {
+        int light = -1;
+        Vec3 y;
+        std::optional<Equiangular> strategy;
+    };
+    mutable Towards towards;
 
 private:
     std::optional<std::pair<float, float>> FindExtent() const {
@@ -204,9 +213,8 @@ constexpr double kTanMinEquiangularSpan = 1;  // tan(kMinEquiangularSpan)
 /// lands in the short chord of a narrow cone near its apex, where the light is
 /// brightest. (The span is the whole segment's: a chord of a cone of half-angle alpha
 /// subtends at most about 2 alpha, which would switch narrow spots off.)
-std::optional<Equiangular> EquiangularTowards(const PtSetup& setup,
-                                              const MediaSegment& seg, int lightIndex,
-                                              const Vec3& y) {
+std::optional<Equiangular> FindEquiangular(const PtSetup& setup, const MediaSegment& seg,
+                                           int lightIndex, const Vec3& y) {
     float a0, b0;
     if (!setup.IsTarget(lightIndex) || !seg.Bound(&a0, &b0) ||
         !EquiangularSpanAtLeast({seg.ray, a0, b0, y}, kTanMinEquiangularSpan))
@@ -218,6 +226,16 @@ std::optional<Equiangular> EquiangularTowards(const PtSetup& setup,
         !setup.lights[size_t(lightIndex)]->LitInterval(seg.ray, &es.a, &es.b))
         return std::nullopt;
     return Equiangular::For(es);
+}
+
+/// FindEquiangular, remembered on the segment for the last (light, point).
+std::optional<Equiangular> EquiangularTowards(const PtSetup& setup,
+                                              const MediaSegment& seg, int lightIndex,
+                                              const Vec3& y) {
+    MediaSegment::Towards& last = seg.towards;
+    if (last.light != lightIndex || !(last.y == y))
+        last = {lightIndex, y, FindEquiangular(setup, seg, lightIndex, y)};
+    return last.strategy;
 }
 
 /// Emission reached by a sampled direction, MIS-weighted against light sampling (and,

@@ -18,13 +18,14 @@ float Exponential(Rng& rng) { return -std::log1p(-rng.Uniform()); }
 // Walks the marching segments [a, b] of all spans in order, with each segment's sample
 // point x and sigma_t there, until `visit(a, b, x, sigma_t, mask, marched)` returns
 // false. Constant spans are one exact segment (marched false). The lattice starts
-// where the ray enters the media.
+// where the ray enters the media; its random offset is drawn at the first marched span
+// (none for a ray through homogeneous media only).
 template <typename SigmaT, typename Visit>
 static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& spans,
                            float step, MarchMethod method, Rng& rng,
                            const SigmaT& sigmaAt, Visit&& visit) {
     const float tEntry = spans.front().t0;
-    const float offset = method == MarchMethod::RandomOffset ? rng.Uniform() : 0.5f;
+    float offset = -1;
     for (size_t k = 0; k < spans.size(); ++k) {
         const MediaSet::Span& s = spans[k];
         if (s.constant) {
@@ -32,6 +33,8 @@ static void ForEachSegment(const Ray& ray, const std::vector<MediaSet::Span>& sp
             if (!visit(s.t0, s.t1, x, sigmaAt(ray(x), s.mask), s.mask, false)) return;
             continue;
         }
+        if (offset < 0)
+            offset = method == MarchMethod::RandomOffset ? rng.Uniform() : 0.5f;
         // Marching needs no majorants: touching spans of the same media are one run, so
         // that span ends (one per macro cell) do not split segments.
         float t1 = s.t1;

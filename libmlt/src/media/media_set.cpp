@@ -50,6 +50,13 @@ MediaSet::MediaSet(std::vector<MediumPtr> media, const MarchSettings& settings)
         anyEmits_ = anyEmits_ || m->Emits();
         if (m->IsHomogeneous()) homogeneous_ |= 1u << (&m - media_.data());
     }
+    if (media_.size() == 1 && media_[0]->IsHomogeneous()) {
+        const AABB b = media_[0]->Bounds();
+        const bool unbounded = std::isinf(b.lo.x) && std::isinf(b.lo.y) &&
+                               std::isinf(b.lo.z) && std::isinf(b.hi.x) &&
+                               std::isinf(b.hi.y) && std::isinf(b.hi.z);
+        if (unbounded) fill_ = media_[0]->At(Vec3(0));
+    }
 }
 
 void MediumPoint::Add(int i, const MediumCoefficients& c) {
@@ -64,6 +71,10 @@ void MediumPoint::Add(int i, const MediumCoefficients& c) {
 MediumPoint MediaSet::Evaluate(const Vec3& p, const Vec3& gridPoint,
                                uint32_t mask) const {
     MediumPoint mp;
+    if (fill_ && mask == 1u) {
+        mp.Add(0, *fill_);
+        return mp;
+    }
     for (uint32_t bits = mask; bits; bits &= bits - 1) {
         int i = __builtin_ctz(bits);
         mp.Add(i, media_[i]->At(PointFor(i, p, gridPoint)));
@@ -72,6 +83,7 @@ MediumPoint MediaSet::Evaluate(const Vec3& p, const Vec3& gridPoint,
 }
 
 RGB MediaSet::SigmaT(const Vec3& p, uint32_t mask) const {
+    if (fill_ && mask == 1u) return fill_->SigmaT();
     if (mask == 1u) return media_[0]->At(p).SigmaT();
     RGB sigma_t(0);
     for (uint32_t bits = mask; bits; bits &= bits - 1)
@@ -89,6 +101,7 @@ RGB MediaSet::SigmaT(const Vec3& p, const Vec3& gridPoint, uint32_t mask) const 
 }
 
 uint32_t MediaSet::MaskAt(const Vec3& p) const {
+    if (fill_) return 1u;
     uint32_t mask = 0;
     for (size_t i = 0; i < media_.size(); ++i)
         if (media_[i]->Bounds().Contains(p)) mask |= 1u << i;
@@ -101,6 +114,10 @@ MediumPoint MediaSet::At(const Vec3& p) const { return Evaluate(p, MaskAt(p)); }
 // piece carries the media covering it and the sum of their majorants.
 void MediaSet::CollectSpans(const Ray& ray, float tMax, std::vector<Span>* out) const {
     out->clear();
+    if (fill_) {  // what HomogeneousMedium::AppendSpans gives, without the call
+        if (tMax > 0) out->push_back({0, tMax, fill_->SigmaT().MaxComponent(), true, 1u});
+        return;
+    }
     thread_local std::vector<MediumSpan> raw;
     if (media_.size() == 1) {
         raw.clear();

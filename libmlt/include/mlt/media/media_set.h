@@ -149,6 +149,9 @@ private:
                                 Rng& rng) const;
 
     std::vector<MediumPtr> media_;
+    /// One homogeneous medium filling the scene (fog): its coefficients, so that the
+    /// spans, sigma_t and the point need no call into the medium.
+    std::optional<MediumCoefficients> fill_;
     MarchSettings settings_;
     float minVoxel_ = kInfinity;
     uint32_t homogeneous_ = 0;  ///< bit i: medium i is homogeneous
