@@ -22,8 +22,11 @@ TEST(PixelSubset, SubsetsNestAndHoldTheirShare) {
         // margin for a uniform hash.
         EXPECT_NEAR(double(s.Count(kPixels)), expected, 5 * std::sqrt(expected))
             << stride;
-        for (uint64_t i = 0; i < kPixels; ++i)
-            if (finer.Contains(i)) ASSERT_TRUE(s.Contains(i)) << stride << " " << i;
+        for (uint64_t i = 0; i < kPixels; ++i) {
+            if (finer.Contains(i)) {
+                ASSERT_TRUE(s.Contains(i)) << stride << " " << i;
+            }
+        }
     }
     EXPECT_EQ(PixelSubset{1}.Count(100), 100u);
     EXPECT_FALSE(PixelSubset{1}.Active());

@@ -152,6 +152,25 @@ double MetaNumber(const Image& img, const char* key) {
     return it == img.metadata.end() ? 0 : std::atof(it->second.c_str());
 }
 
+uint64_t PixelCount(const Scene& scene) {
+    const Camera& c = scene.GetCamera();
+    return uint64_t(c.Width()) * uint64_t(c.Height());
+}
+
+/// A probe's or pilot's control: the user's cancel flag, no sample cap, at least
+/// `minSpp` samples a pixel of `subset` unless that takes `minSppTimeLimit`.
+RenderControl PilotControl(const RenderControl& control, PixelSubset subset,
+                           double timeLimit, int minSpp, double minSppTimeLimit) {
+    RenderControl c;
+    c.cancel = control.cancel;
+    c.timeLimit = timeLimit;
+    c.uncapped = true;
+    c.minSpp = minSpp;
+    c.minSppTimeLimit = minSppTimeLimit;
+    c.subset = subset;
+    return c;
+}
+
 /// One sample in each pixel of `subset`: its time (the pixel loop's) and samples.
 struct Probe {
     double seconds = 0;
@@ -159,14 +178,10 @@ struct Probe {
 };
 Probe RunProbe(const char* name, const Scene& scene, ThreadPool& pool,
                const RenderControl& control, PixelSubset subset, double seconds) {
-    RenderControl probe;
-    probe.cancel = control.cancel;
-    probe.timeLimit = 1e-9;  // stop after the first pass, which runs whole
-    probe.uncapped = true;
-    probe.minSpp = 1;
-    probe.minSppTimeLimit = seconds;
-    probe.subset = subset;
-    const RenderResult r = MakeIntegrator(name, "", "")->Render(scene, pool, probe);
+    // A time limit of 1e-9 stops after the first pass, which runs whole.
+    const RenderResult r =
+        MakeIntegrator(name, "", "")
+            ->Render(scene, pool, PilotControl(control, subset, 1e-9, 1, seconds));
     return {r.stats.seconds, r.stats.samples};
 }
 
@@ -179,8 +194,7 @@ Probe RunProbe(const char* name, const Scene& scene, ThreadPool& pool,
 /// time. Their time goes to `spent`.
 PixelSubset PilotSubset(const char* name, const Scene& scene, ThreadPool& pool,
                         const RenderControl& control, double seconds, double* spent) {
-    const Camera& c = scene.GetCamera();
-    const uint64_t pixels = uint64_t(c.Width()) * uint64_t(c.Height());
+    const uint64_t pixels = PixelCount(scene);
     auto stride = [&](double n) {
         return PixelSubset{int(std::clamp(double(pixels) / n, 1.0, double(pixels)))};
     };
@@ -208,22 +222,20 @@ Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
                const RenderControl& control, double seconds) {
     const bool isMlt = std::string(name) == "mlt";
     double probeSeconds = 0;
-    RenderControl pilot;
-    if (!isMlt)
-        pilot.subset = PilotSubset(name, scene, pool, control, seconds, &probeSeconds);
-    pilot.cancel = control.cancel;
-    pilot.timeLimit = std::max(seconds - probeSeconds, 1e-3);
-    pilot.uncapped = true;
-    pilot.minSpp = kPilotMinSpp;
-    pilot.minSppTimeLimit = kPilotMaxStretch * pilot.timeLimit;
-    RenderResult r = MakeIntegrator(name, "", "")->Render(scene, pool, pilot);
+    const PixelSubset subset =
+        isMlt ? PixelSubset{}
+              : PilotSubset(name, scene, pool, control, seconds, &probeSeconds);
+    const double timeLimit = std::max(seconds - probeSeconds, 1e-3);
+    RenderResult r = MakeIntegrator(name, "", "")
+                         ->Render(scene, pool,
+                                  PilotControl(control, subset, timeLimit, kPilotMinSpp,
+                                               kPilotMaxStretch * timeLimit));
     Pilot p;
     p.name = name;
-    p.subset = pilot.subset;
+    p.subset = subset;
     p.figure = r.stats.error;
     p.seconds = probeSeconds + r.stats.seconds;
-    const Camera& c = scene.GetCamera();
-    const uint64_t pixels = uint64_t(c.Width()) * uint64_t(c.Height());
+    const uint64_t pixels = PixelCount(scene);
     p.work = r.stats.seconds * double(pixels) /
              double(std::max<uint64_t>(1, p.subset.Count(pixels)));
     p.bRelStdErr = MetaNumber(r.image, "mlt/b_rel_stderr");
@@ -231,8 +243,7 @@ Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
         const double rate = MetaNumber(r.image, "mlt/mutations_per_second");
         p.work = rate > 0 ? double(r.stats.samples) / rate : 0;
         p.startup = std::max(0.0, p.seconds - p.work);
-        const double asked = double(MltBootstrapSamples(
-            scene.Render(), uint64_t(c.Width()) * uint64_t(c.Height())));
+        const double asked = double(MltBootstrapSamples(scene.Render(), pixels));
         const double taken = MetaNumber(r.image, "mlt/bootstrap_samples");
         p.startupFull =
             taken > 0 && taken < asked ? p.startup * asked / taken : p.startup;
