@@ -195,15 +195,14 @@ double SegmentPoint::FreeFlight() const {
     return *freeFlight_;
 }
 
-/// The smallest angle a segment must subtend at a light point for equiangular sampling
-/// towards it (EquiangularSpan): below it free flight does as well, without the extra
-/// shadow ray (measured on fog-room at 64 spp: spans of 0, pi/8, pi/4 and pi/3 give
-/// relative errors of 0.075 to 0.085, against 0.147 without equiangular sampling; the
-/// larger spans cost less time). A strategy may be switched off anywhere, if its
-/// weights and those of its competitors agree on where: they all test the span of the
-/// same (segment, light point).
-constexpr double kMinEquiangularSpan = 0.25 * kPi;
-constexpr double kTanMinEquiangularSpan = 1;  // tan(kMinEquiangularSpan)
+/// The tangent of the smallest angle, pi / 4, a segment must subtend at a light point
+/// for equiangular sampling towards it (EquiangularSpanAtLeast): below it free flight
+/// does as well, without the extra shadow ray (measured on fog-room at 64 spp: spans of
+/// 0, pi/8, pi/4 and pi/3 give relative errors of 0.075 to 0.085, against 0.147 without
+/// equiangular sampling; the larger spans cost less time). A strategy may be switched off
+/// anywhere, if its weights and those of its competitors agree on where: they all test
+/// the span of the same (segment, light point).
+constexpr double kTanMinEquiangularSpan = 1;
 
 /// The equiangular strategy towards the point y of light `lightIndex` on `seg`, or
 /// nothing where it does not sample (not a target, too small a span, nothing of the

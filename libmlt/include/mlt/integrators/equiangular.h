@@ -31,7 +31,6 @@ public:
     /// The density at t (0 outside [a, b]).
     double Pdf(float t) const;
     double Span() const { return thetaB_ - thetaA_; }
-    const EquiangularSegment& Segment() const { return s_; }
 
 private:
     EquiangularSegment s_;
