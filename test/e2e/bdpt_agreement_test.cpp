@@ -5,7 +5,8 @@
 // difference of the image means is printed (standard errors 0.1-0.35%).
 //
 // False-alarm rate: 2e-6 per test (support/stat_rule.h), Sidak over the blocks, the
-// centre share and the image mean.
+// centre share and the image mean. One more case compares bdpt with and without its
+// equiangular technique where pt cannot go (a spot seen through glass).
 //
 // pt cannot sample a caustic of a delta light (a point or spot seen through glass or a
 // mirror, a delta sun focused by glass): the versions of scenes with singular surfaces
@@ -33,8 +34,10 @@ struct Case {
     std::function<void(SceneDesc*)> edit;  // makes the small version
 };
 
+using Make = std::function<std::unique_ptr<Integrator>()>;
+
 test::RunSamples RenderRuns(const Case& c, const std::string& integrator, int spp,
-                            double* seconds) {
+                            double* seconds, const Make& make = nullptr) {
     SceneDesc desc = ParseSceneFile(test::SourcePath("scenes/" + c.scene));
     desc.film.width = c.width;
     desc.film.height = c.height;
@@ -47,7 +50,8 @@ test::RunSamples RenderRuns(const Case& c, const std::string& integrator, int sp
     for (int run = 0; run < c.runs; ++run) {
         desc.render.seed = test::Seed(1000 + uint64_t(run));
         std::unique_ptr<const Scene> scene = Scene::Build(desc);
-        RenderResult r = MakeIntegrator(integrator, "", "")->Render(*scene, pool, {});
+        RenderResult r = (make ? make() : MakeIntegrator(integrator, "", ""))
+                             ->Render(*scene, pool, {});
         EXPECT_EQ(r.stats.badSamples, 0u) << c.scene << " " << integrator;
         samples.Add(r.image);
     }
@@ -84,6 +88,26 @@ ShapeDesc AreaLightQuad(const Vec3& center, const Vec3& normal, const Vec3& u, f
 
 // Samples per pixel for pt, then for bdpt, and 24 runs of each (the work of the former 8
 // runs, split): standard errors of the image means between 0.1% and 0.35%.
+// bdpt against bdpt without equiangular sampling in next-event estimation, on
+// volume-caustic: the spot seen through the glass sphere in fog, where s = 1 alone
+// samples the fog vertex after the glass. The fog stops 0.1 below the spot and the point
+// light is left out, so that free flights followed by next-event estimation have a
+// finite variance (1/r^2 with r >= 0.1) and the t-test holds for both.
+TEST(BdptAgreement, EquiangularThroughGlass) {
+    const Case c{"volume-caustic.json", 32, 32, 24, 24, 24, [](SceneDesc* d) {
+                     d->lights.pop_back();
+                     d->media[0].bounds =
+                         std::make_pair(Vec3(-2, 0, -2), Vec3(2, 2.85f, 2));
+                 }};
+    double tOn, tOff;
+    test::RunSamples on = RenderRuns(c, "bdpt", c.sppBdpt, &tOn);
+    test::RunSamples off = RenderRuns(c, "bdpt", c.sppPt, &tOff,
+                                      [] { return std::make_unique<Bdpt>(false); });
+    std::cout << "[agreement] equiangular: on " << tOn << " s, off " << tOff << " s\n";
+    test::Family family(test::AgreementComparisons(c.width, c.height));
+    test::ExpectAgreement(on, off, family, "bdpt with vs without equiangular");
+}
+
 TEST(BdptAgreement, Cornell) {
     CheckAgreement({"cornell.json", 32, 32, 22, 6, 24, nullptr});
 }

@@ -1,9 +1,9 @@
-// Equiangular distance sampling (integrators/equiangular.h): the sampled distances
+// Equiangular distance sampling (path/equiangular.h): the sampled distances
 // against the stated density, chi-square over 64 equal-width bins of [a, b] (a finite
 // interval with the light beside its middle, and one near its start), and an infinite
 // interval over [0, 20] and the rest; the density integrates
 // to one. False-alarm rate: 2e-6 for the case, Sidak over its three chi-square tests.
-#include "mlt/integrators/equiangular.h"
+#include "mlt/path/equiangular.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,9 @@
 //   (power heuristic over every strategy's density), so they agree with BDPT's
 //   connection densities (path/connect.h) vertex by vertex;
 // - f(x) / p_s(x) of a replayed path (path/measurement.h with the cell model) equals the
-//   strategy's unweighted contribution on paths too short for Russian roulette;
+//   strategy's unweighted contribution on paths too short for Russian roulette; for
+//   s = 1's equiangular technique (towards the point light) the weight is s = 1's times
+//   its share and p its own density, both found again from the camera vertex's ray;
 // - replaying a sample reproduces the same path value;
 // - b plus the directly seen emitters equals the image mean of bdpt (Welch t over 80
 //   rounds of b and 24 bdpt runs), a budget that resolves 2%;
@@ -41,24 +43,63 @@ double StrategyDensity(const PathDensities& d, int s) {
     return p;
 }
 
+/// Next-event estimation on path x (light, medium vertex x1, camera vertex, ..., eye):
+/// the shares of free flight and of the equiangular technique at x1, and the latter's
+/// density over the former's, found again from the camera vertex's ray through x1 (the
+/// same line within rounding) as the strategies found them.
+struct NextEventShares {
+    double freeFlight = 1, equiangular = 0, densityRatio = 1;
+};
+NextEventShares SharesOf(const MltContext& ctx, const MltPath& x) {
+    const Vertex &light = x.v[0], &x1 = x.v[1], &from = x.v[2];
+    // The spawned origin is off the vertex: the direction from there.
+    Ray ray = SpawnFrom(from, DirectionTo(from, x1));
+    ray.d = Normalize(x1.p - ray.o);
+    std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
+    ray.tMax = si ? si->t : kInfinity;
+    const MediaSegment seg(ctx.scene, ctx.equiangular, ray, ray.tMax);
+    const float t = Dot(x1.p - ray.o, ray.d);
+    const std::optional<Equiangular> es = seg.Towards(light.lightIndex, light.p);
+    if (!es) return {};
+    const MediaSegment::Shares sh = seg.NextEventShares(light.lightIndex, light.p, t);
+    return {sh.freeFlight, sh.equiangular, es->Pdf(t) / seg.FreeFlightDensity(t)};
+}
+
 void CheckReplayedStrategies(const test::MltFixture& fx) {
     const MltContext& ctx = *fx.ctx;
     uint64_t rays = 0;
-    int checked = 0, ratioChecked = 0;
+    int checked = 0, ratioChecked = 0, equiangular = 0;
     double worstWeight = 0, worstRatio = 0;
     for (uint64_t i = 0; i < 3000; ++i) {
         for (const StrategyResult& r : BootstrapSample(ctx, 5, i, &rays)) {
-            std::optional<MltPath> x =
-                ReplayStrategy(ctx, 5, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> x = ReplayStrategy(ctx, 5, i, r, &rays);
             ASSERT_TRUE(x) << "sample " << i << " s=" << r.s << " t=" << r.t;
             PathDensities d = FullPathDensities(*fx.scene, *x);
-            double w = MisWeight(d, r.s);
+            // s = 1 from a medium vertex: its share of the strategy's weight, and for
+            // the equiangular technique its own density.
+            // (Found again from a medium vertex within 1e-2 of the camera vertex, the ray
+            // loses digits to float positions: those are left out.)
+            double share = 1, ratio = 1;
+            if (r.s == 1 && x->v[1].type == VertexType::Medium && ctx.equiangular.Any()) {
+                if (Distance(x->v[1].p, x->v[2].p) < 1e-2f) continue;
+                const NextEventShares sh = SharesOf(ctx, *x);
+                share = r.equiangular ? sh.equiangular : sh.freeFlight;
+                ratio = r.equiangular ? sh.densityRatio : 1;
+            }
+            if (r.equiangular) {
+                ASSERT_GT(share, 0) << *x;
+                ++equiangular;
+            }
+            double w = MisWeight(d, r.s) * share;
             worstWeight = std::max(worstWeight, RelDiff(w, r.weight));
-            EXPECT_LT(RelDiff(w, r.weight), 1e-3) << *x << " s=" << r.s;
+            EXPECT_LT(RelDiff(w, r.weight), 1e-3)
+                << *x << " s=" << r.s << " t=" << r.t << " eq=" << r.equiangular
+                << " share=" << share << " w1=" << MisWeight(d, r.s)
+                << " weight=" << r.weight;
             ++checked;
             // Russian roulette starts at the fourth scattering event of a subpath.
             if (r.s > 4 || r.t > 5) continue;
-            double fp = x->luminance / StrategyDensity(d, r.s);
+            double fp = x->luminance / (StrategyDensity(d, r.s) * ratio);
             worstRatio = std::max(worstRatio, RelDiff(fp, r.L.Luminance()));
             // Float arithmetic; paths into corners (vertices 1e-3 apart) lose digits.
             EXPECT_LT(RelDiff(fp, r.L.Luminance()), 1e-2) << *x << " s=" << r.s;
@@ -66,9 +107,13 @@ void CheckReplayedStrategies(const test::MltFixture& fx) {
         }
     }
     EXPECT_GT(checked, 2000);
+    if (ctx.equiangular.Any()) {
+        EXPECT_GT(equiangular, 100);
+    }
     std::printf(
-        "%d strategies: worst MIS weight rel. error %.2g; %d f/p checks: worst %.2g\n",
-        checked, worstWeight, ratioChecked, worstRatio);
+        "%d strategies (%d equiangular): worst MIS weight rel. error %.2g; %d f/p "
+        "checks: worst %.2g\n",
+        checked, equiangular, worstWeight, ratioChecked, worstRatio);
 }
 
 TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesFog) {
@@ -94,10 +139,8 @@ TEST(MltBootstrap, ReplayReproducesThePathValue) {
     uint64_t rays = 0;
     for (uint64_t i = 0; i < 200; ++i) {
         for (const StrategyResult& r : BootstrapSample(*fx.ctx, 9, i, &rays)) {
-            std::optional<MltPath> a =
-                ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
-            std::optional<MltPath> b =
-                ReplayStrategy(*fx.ctx, 9, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> a = ReplayStrategy(*fx.ctx, 9, i, r, &rays);
+            std::optional<MltPath> b = ReplayStrategy(*fx.ctx, 9, i, r, &rays);
             ASSERT_TRUE(a && b);
             EXPECT_EQ(a->luminance, b->luminance);
             EXPECT_EQ(a->color, b->color);
@@ -192,12 +235,13 @@ std::vector<double> BatchVariances(const std::vector<double>& x, int batches) {
 /// One bdpt camera sample's share of the image mean, times the sample count: what goes
 /// to its pixel plus its light-tracing splats (which the film scales by pixels over
 /// samples).
-double BdptSampleValue(const Scene& scene, const Propagation& pdfT, int x, int y,
-                       Rng& rng) {
+double BdptSampleValue(const Scene& scene, const Propagation& pdfT,
+                       const EquiangularTargets& equiangular, int x, int y, Rng& rng) {
     SampleCounters counters;
     const Vec2 u = rng.Uniform2();
     const Vec2 p(float(x) + u.x, float(y) + u.y);
-    double v = Bdpt::SamplePixel(scene, pdfT, p, PixelSampler::Independent(rng), counters)
+    double v = Bdpt::SamplePixel(scene, pdfT, p, PixelSampler::Independent(rng), counters,
+                                 &equiangular)
                    .Luminance();
     for (const Splat& sp : counters.splats) v += sp.value.Luminance();
     return std::isfinite(v) ? v : 0.0;
@@ -225,7 +269,8 @@ TEST(MltBootstrap, PerSampleVarianceMatchesBdpt) {
         // The same pixel as bootstrap sample i (stratified), an independent stream.
         Rng rng(HashSeed(test::Seed(4), 0x62647074, i));
         const int p = int(i % uint64_t(pixels));
-        bdpt.push_back(BdptSampleValue(*fx.scene, pdfT, p % width, p / width, rng));
+        bdpt.push_back(BdptSampleValue(*fx.scene, pdfT, fx.ctx->equiangular, p % width,
+                                       p / width, rng));
     }
     // 32 batches of 4096 samples: whole rounds of the stratified pixels each.
     const test::SampleMean b = test::MeanOf(BatchVariances(boot, 32));

@@ -153,8 +153,7 @@ std::vector<MltPath> Paths(const MltContext& ctx, bool fromLight, int count,
     for (uint64_t i = 0; int(paths.size()) < count && i < 400000; ++i)
         for (const StrategyResult& r : BootstrapSample(ctx, seed, i, &rays)) {
             if ((fromLight ? r.t != 1 : r.s != 0) || int(paths.size()) >= count) continue;
-            std::optional<MltPath> x =
-                ReplayStrategy(ctx, seed, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> x = ReplayStrategy(ctx, seed, i, r, &rays);
             if (x && TwoRefractions(*x)) paths.push_back(std::move(*x));
         }
     return paths;

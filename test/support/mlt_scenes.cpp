@@ -120,8 +120,7 @@ std::vector<MltPath> BootstrapPaths(const MltContext& ctx, int count, uint64_t s
     uint64_t rays = 0;
     for (uint64_t i = 0; int(paths.size()) < count && i < 100000; ++i) {
         for (const StrategyResult& r : BootstrapSample(ctx, seed, i, &rays)) {
-            std::optional<MltPath> x =
-                ReplayStrategy(ctx, seed, i, r.s, r.t, r.infiniteLight, &rays);
+            std::optional<MltPath> x = ReplayStrategy(ctx, seed, i, r, &rays);
             if (x && int(paths.size()) < count) paths.push_back(std::move(*x));
         }
     }

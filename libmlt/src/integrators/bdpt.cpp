@@ -23,7 +23,8 @@ void Deposit(const Contribution& c, RGB* L, SampleCounters& counters) {
     counters.splats.push_back({c.pRaster, v});
 }
 
-/// Every strategy (s, t) of one pair of subpaths with at most maxDepth scattering events.
+/// Every strategy (s, t) of one pair of subpaths with at most maxDepth scattering
+/// events, and the equiangular technique of s = 1 on every camera ray through media.
 RGB AllStrategies(const WalkContext& ctx, const std::vector<Vertex>& light,
                   const std::vector<Vertex>& camera, SampleCounters& counters) {
     const int maxDepth = ctx.scene.Render().maxDepth;
@@ -41,17 +42,29 @@ RGB AllStrategies(const WalkContext& ctx, const std::vector<Vertex>& light,
             if (auto c = Connect(ctx, light, s, camera, t)) Deposit(*c, &L, counters);
         }
     }
+    if (ctx.cameraRays)
+        for (const WalkRay& ray : *ctx.cameraRays)
+            if (ray.from + 1 <= maxDepth)
+                if (auto c = ConnectEquiangular(ctx, camera, ray))
+                    Deposit(*c, &L, counters);
     return L;
 }
 
 }  // namespace
 
 RGB Bdpt::SamplePixel(const Scene& scene, const Propagation& media, Vec2 p,
-                      const PixelSampler& sampler, SampleCounters& counters) {
+                      const PixelSampler& sampler, SampleCounters& counters,
+                      const EquiangularTargets* equiangular) {
     thread_local std::vector<Vertex> camera, light;
+    thread_local std::vector<WalkRay> rays;
     const int maxDepth = scene.Render().maxDepth;
     WalkContext ctx{scene, media, sampler, counters.rays};
-    CameraSubpath(ctx, p, maxDepth + 2, &camera);
+    const bool eq = equiangular && equiangular->Any();
+    CameraSubpath(ctx, p, maxDepth + 2, &camera, eq ? &rays : nullptr);
+    if (eq) {
+        ctx.equiangular = equiangular;
+        ctx.cameraRays = &rays;
+    }
     LightSubpath(ctx, maxDepth + 1, &light);
     RGB L(0);
     // Emission of media where the camera subpath scattered: no other strategy has it.
@@ -63,12 +76,15 @@ RGB Bdpt::SamplePixel(const Scene& scene, const Propagation& media, Vec2 p,
 RenderResult Bdpt::Render(const Scene& scene, ThreadPool& pool,
                           const RenderControl& control) {
     const MarcherPropagation media(scene.Media());
+    std::optional<EquiangularTargets> targets;
+    if (equiangular_) targets.emplace(scene);
     PixelLoopOptions options = ImageOptions(scene, control);
     options.tilesPerBatch = std::max(16, 4 * pool.Threads());
     return RenderPixels(
         scene, pool, Stop(control),
         [&](Vec2 p, const PixelSampler& sampler, SampleCounters& counters) {
-            return SamplePixel(scene, media, p, sampler, counters);
+            return SamplePixel(scene, media, p, sampler, counters,
+                               targets ? &*targets : nullptr);
         },
         options);
 }

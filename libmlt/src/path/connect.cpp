@@ -3,6 +3,7 @@
 #include "mlt/core/math.h"
 #include "mlt/geometry/ray_caster.h"
 #include "mlt/path/measurement.h"
+#include "mlt/path/media_segment.h"
 
 namespace mlt {
 namespace {
@@ -195,6 +196,19 @@ std::optional<Contribution> ConnectEye(const WalkContext& ctx,
     return c;
 }
 
+/// The shares of free flight and equiangular sampling (MediaSegment::NextEventShares)
+/// in next-event estimation from the medium vertex x on the camera subpath's ray
+/// `from` (the ray from camera[from]) towards the light vertex: all free flight's
+/// without ctx.equiangular.
+MediaSegment::Shares NextEventShares(const WalkContext& ctx, int from, const Vertex& x,
+                                     const Vertex& lightVertex) {
+    if (!ctx.equiangular || !ctx.equiangular->Any() || !ctx.cameraRays) return {};
+    const Ray& ray = (*ctx.cameraRays)[size_t(from)].ray;
+    const MediaSegment seg(ctx.scene, *ctx.equiangular, ray, ray.tMax);
+    return seg.NextEventShares(lightVertex.lightIndex, lightVertex.p,
+                               Dot(x.p - ray.o, ray.d));
+}
+
 /// s >= 1, t >= 2: an edge between qs and pt (qs sampled afresh when s = 1).
 std::optional<Contribution> ConnectInner(const WalkContext& ctx,
                                          const std::vector<Vertex>& light, int s,
@@ -221,10 +235,76 @@ std::optional<Contribution> ConnectInner(const WalkContext& ctx,
     if (c.L.IsBlack()) return std::nullopt;
     c.weight =
         Weigh(ctx.scene, light, s, &qs, camera, t, pt, PdfT(ctx, pt, qs, c.Tconn), d);
+    if (s == 1 && pt.type == VertexType::Medium)
+        c.weight *= NextEventShares(ctx, t - 2, pt, qs).freeFlight;
     return c;
 }
 
+/// The camera-side vertex at distance t of `ray`, with the walk's throughput to it
+/// (T / pdf, pdf the equiangular density) and its density as a free flight would have
+/// sampled it (bdpt's p for s = 1); `T` receives the edge's transmittance estimate.
+/// Empty where no medium is.
+std::optional<Vertex> EquiangularVertex(const WalkContext& ctx,
+                                        const std::vector<Vertex>& camera,
+                                        const WalkRay& ray, float t, double pdf, RGB* T) {
+    const Vertex& from = camera[size_t(ray.from)];
+    const Vec3 p = ray.ray(t);
+    Vertex x = MediumVertex(p, ctx.media.PointAt(p), RGB(0));
+    if (x.mp.count == 0) return std::nullopt;
+    *T = ctx.media.Transmittance(from, x, ctx.rng);
+    if (T->IsBlack()) return std::nullopt;
+    x.beta = ray.beta * *T / float(pdf);
+    x.T = ctx.media.DensityT(from, x, *T);
+    const Vertex* back = ray.from >= 1 ? &camera[size_t(ray.from - 1)] : nullptr;
+    x.pdfFwd = ForwardDensity(ctx.scene, TransportMode::Radiance, back, from, x);
+    return x;
+}
+
 }  // namespace
+
+std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
+                                               const std::vector<Vertex>& camera,
+                                               const WalkRay& ray, PathDensities* d) {
+    if (!ctx.equiangular || !ctx.equiangular->Any()) return std::nullopt;
+    const int t = ray.from + 2, bounce = t - 1;
+    const PixelSampler& sm = ctx.sampler;
+    const LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(
+        sm.Get1D(SampleDim(bounce, SampleUse::EquiangularChoice)));
+    const Vec2 u = sm.Get2D(SampleDim(bounce, SampleUse::EquiangularPoint));
+    const float uc = sm.Get1D(SampleDim(bounce, SampleUse::EquiangularSub)),
+                ut = sm.Get1D(SampleDim(bounce, SampleUse::EquiangularDistance));
+    if (choice.index < 0 || choice.pmf == 0 || !ctx.equiangular->IsTarget(choice.index))
+        return std::nullopt;
+    const Light& light = ctx.equiangular->LightAt(choice.index);
+    const std::optional<Vec3> y = light.SamplePoint(u, uc);
+    if (!y) return std::nullopt;
+    const MediaSegment seg(ctx.scene, *ctx.equiangular, ray.ray, ray.ray.tMax);
+    const std::optional<Equiangular> es = seg.Towards(choice.index, *y);
+    const std::optional<float> dist = es ? es->Sample(ut) : std::nullopt;
+    if (!dist) return std::nullopt;
+    const Vec3 p = ray.ray(*dist);
+    std::optional<LightLiSample> ls = light.SampleLi(p, u, uc);  // reaches y
+    std::optional<SampledLight> sl =
+        ls ? LightVertexOf(ctx.scene, choice.index, *ls) : std::nullopt;
+    if (!sl) return std::nullopt;
+    Contribution c;
+    c.sampledLight = sl->vertex;
+    c.cameraVertex =
+        EquiangularVertex(ctx, camera, ray, *dist, es->Pdf(*dist), &c.Tcamera);
+    if (!c.cameraVertex) return std::nullopt;
+    const Vertex& qs = *c.sampledLight;
+    const Vertex& x = *c.cameraVertex;
+    const Vertex& from = camera[size_t(ray.from)];
+    const RGB L = qs.beta * EmissionFactor(qs, x) * EdgeFactor(qs, x, RGB(1)) *
+                  ScatterFactor(ctx.scene, x, qs, from) * x.beta;
+    if (L.IsBlack()) return std::nullopt;
+    c.Tconn = ConnectionTransmittance(ctx, x, qs);
+    c.L = L * c.Tconn;
+    if (c.L.IsBlack()) return std::nullopt;
+    c.weight = Weigh(ctx.scene, {}, 1, &qs, camera, t, x, PdfT(ctx, x, qs, c.Tconn), d) *
+               seg.NextEventShares(choice.index, *y, *dist).equiangular;
+    return c;
+}
 
 std::optional<Contribution> Connect(const WalkContext& ctx,
                                     const std::vector<Vertex>& light, int s,
@@ -246,9 +326,13 @@ std::vector<Vertex> FullPath(const std::vector<Vertex>& light, int s,
     std::vector<Vertex> path;
     for (int i = 0; i < s; ++i)
         path.push_back(s == 1 && c.sampledLight ? *c.sampledLight : light[size_t(i)]);
-    for (int j = t - 1; j >= 0; --j)
-        path.push_back(s == 0 && j == t - 1 && c.sampledLight ? *c.sampledLight
-                                                              : camera[size_t(j)]);
+    for (int j = t - 1; j >= 0; --j) {
+        if (j == t - 1 && c.cameraVertex)
+            path.push_back(*c.cameraVertex);
+        else
+            path.push_back(s == 0 && j == t - 1 && c.sampledLight ? *c.sampledLight
+                                                                  : camera[size_t(j)]);
+    }
     return path;
 }
 

@@ -13,9 +13,10 @@ Ray SpawnFrom(const Vertex& v, const Vec3& w) {
 }
 
 std::optional<Hop> NextVertex(const WalkContext& ctx, const Vertex& from, const Ray& ray,
-                              bool escape) {
+                              bool escape, float* tSurface) {
     ++ctx.rays;
     std::optional<SurfaceInteraction> si = ctx.scene.Intersect(ray);
+    if (tSurface) *tSurface = si ? si->t : kInfinity;
     Flight ff = ctx.media.SampleFreeFlight(from, ray, si ? &*si : nullptr, ctx.rng);
     const RGB factor = ff.prefix * ff.weight;
     if (factor.IsBlack() || !factor.IsFinite()) return std::nullopt;
@@ -67,21 +68,38 @@ std::optional<ScatterSample> SampleScatter(const WalkContext& ctx, Vertex* v,
 
 namespace {
 
+/// A walk that ends on a ray without a vertex at its end (absorbed, or leaving the
+/// scene): with `rays` kept, the vertex before the ray's origin gets its pdfRev for
+/// that direction, as a vertex along the ray would give it (LinkDensities), so that
+/// equiangular sampling on the ray has its full MIS weight.
+void EndOnRay(const Scene& scene, TransportMode mode, const Ray& ray,
+              const std::vector<WalkRay>* rays, std::vector<Vertex>* path) {
+    if (!rays || path->size() < 2) return;
+    Vertex ahead = MediumVertex(path->back().p + ray.d, MediumPoint(), RGB(0));
+    LinkReverse(scene, mode, path->back(), ahead, &(*path)[path->size() - 2]);
+}
+
 /// Extends `path` by free flights and scattering from its last vertex along `ray`, with
 /// throughput `beta`, until it has `maxVertices` vertices, leaves the scene, or is
 /// absorbed (pbrt-v3's RandomWalk, with media and Russian roulette). Camera walks that
 /// leave the scene end on a light vertex at infinity when there are infinite lights.
+/// `rays`, when given, receives the rays cast (WalkRay).
 void RandomWalk(const WalkContext& ctx, Ray ray, RGB beta, TransportMode mode,
-                size_t maxVertices, std::vector<Vertex>* path) {
+                size_t maxVertices, std::vector<Vertex>* path,
+                std::vector<WalkRay>* rays = nullptr) {
     RGB throughput(1);
     for (int bounces = 0; path->size() < maxVertices; ++bounces) {
-        std::optional<Hop> hop =
-            NextVertex(ctx, path->back(), ray, mode == TransportMode::Radiance);
-        if (!hop) return;
+        float tSurface = kInfinity;
+        std::optional<Hop> hop = NextVertex(ctx, path->back(), ray,
+                                            mode == TransportMode::Radiance, &tSurface);
+        if (rays)
+            rays->push_back({int(path->size()) - 1, Ray(ray.o, ray.d, tSurface), beta});
+        if (!hop) return EndOnRay(ctx.scene, mode, ray, rays, path);
         beta *= hop->prefix;
         beta *= hop->weight;
         throughput *= hop->weight;
-        if (beta.IsBlack() || !beta.IsFinite()) return;
+        if (beta.IsBlack() || !beta.IsFinite())
+            return EndOnRay(ctx.scene, mode, ray, rays, path);
         hop->v.beta = beta;
         path->push_back(hop->v);
         LinkDensities(ctx.scene, mode, path);
@@ -111,36 +129,51 @@ void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* 
     Vertex& v = (*path)[k];
     Vertex& mid = (*path)[k - 1];
     Vertex* back = k >= 2 ? &(*path)[k - 2] : nullptr;
-    TransportMode adjoint = mode == TransportMode::Radiance ? TransportMode::Importance
-                                                            : TransportMode::Radiance;
+    // Each way with its own Fresnel term (equal in exact arithmetic).
+    if (mid.delta && back)
+        mid.deltaPdf =
+            SingularLobePdf(mid, DirectionTo(mid, *back), DirectionTo(mid, v), mode);
+    v.pdfFwd = ForwardDensity(scene, mode, back, mid, v);
+    if (back) LinkReverse(scene, mode, mid, v, back);
+}
+
+void LinkReverse(const Scene& scene, TransportMode mode, const Vertex& mid,
+                 const Vertex& ahead, Vertex* back) {
+    const TransportMode adjoint = mode == TransportMode::Radiance
+                                      ? TransportMode::Importance
+                                      : TransportMode::Radiance;
     if (mid.delta) {
-        // Each way with its own Fresnel term (equal in exact arithmetic), light-side
-        // densities through a refraction times J (SingularLobeDensity).
-        double fwd = mid.deltaPdf;
-        if (back) {
-            Vec3 toBack = DirectionTo(mid, *back), toNew = DirectionTo(mid, v);
-            mid.deltaPdf = SingularLobePdf(mid, toBack, toNew, mode);
-            fwd = SingularLobeDensity(mid, toBack, toNew, mode);
-            back->pdfRev = ConvertDensity(
-                SingularLobeDensity(mid, toNew, toBack, adjoint), mid, *back, mid.T);
-        }
-        v.pdfFwd = ConvertDensity(fwd, mid, v, v.T);
-        return;
+        // Light-side densities through a refraction times J (SingularLobeDensity).
+        back->pdfRev =
+            ConvertDensity(SingularLobeDensity(mid, DirectionTo(mid, ahead),
+                                               DirectionTo(mid, *back), adjoint),
+                           mid, *back, mid.T);
+    } else if (back->type != VertexType::Camera) {
+        back->pdfRev = PdfTo(scene, mid, &ahead, *back, mid.T, adjoint);
     }
-    v.pdfFwd = PdfTo(scene, mid, back, v, v.T, mode);
-    if (back && back->type != VertexType::Camera)
-        back->pdfRev = PdfTo(scene, mid, &v, *back, mid.T, adjoint);
+}
+
+double ForwardDensity(const Scene& scene, TransportMode mode, const Vertex* back,
+                      const Vertex& mid, const Vertex& v) {
+    if (!mid.delta) return PdfTo(scene, mid, back, v, v.T, mode);
+    const double fwd = back ? SingularLobeDensity(mid, DirectionTo(mid, *back),
+                                                  DirectionTo(mid, v), mode)
+                            : double(mid.deltaPdf);
+    return ConvertDensity(fwd, mid, v, v.T);
 }
 
 int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
-                  std::vector<Vertex>* path) {
+                  std::vector<Vertex>* path, std::vector<WalkRay>* rays) {
     path->clear();
+    if (rays) rays->clear();
+    if (!ctx.scene.HasMedia()) rays = nullptr;
     if (maxVertices < 1) return 0;
     const Camera& camera = ctx.scene.GetCamera();
     path->push_back(CameraVertex(camera));
     Ray ray = camera.GenerateRay(pRaster);
     if (camera.DirectionPdf(ray.d) > 0)
-        RandomWalk(ctx, ray, RGB(1), TransportMode::Radiance, size_t(maxVertices), path);
+        RandomWalk(ctx, ray, RGB(1), TransportMode::Radiance, size_t(maxVertices), path,
+                   rays);
     AccumulateMisSums(true, path);
     return int(path->size());
 }
@@ -231,21 +264,28 @@ std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vert
     if (choice.index < 0 || choice.pmf == 0) return std::nullopt;
     const Light& light = *ctx.scene.Lights()[choice.index];
     std::optional<LightLiSample> ls = light.SampleLi(ref.p, u, uc);
-    if (!ls || ls->pdf == 0 || ls->L.IsBlack()) return std::nullopt;
+    if (!ls) return std::nullopt;
+    return LightVertexOf(ctx.scene, choice.index, *ls);
+}
+
+std::optional<SampledLight> LightVertexOf(const Scene& scene, int lightIndex,
+                                          const LightLiSample& ls) {
+    if (ls.pdf == 0 || ls.L.IsBlack()) return std::nullopt;
+    const Light& light = *scene.Lights()[size_t(lightIndex)];
     SampledLight s;
     Vertex& v = s.vertex;
     v.type = VertexType::Light;
     v.light = &light;
-    v.lightIndex = choice.index;
+    v.lightIndex = lightIndex;
     v.infinite = light.IsInfinite();
-    v.p = ls->pLight;
-    v.ng = ls->nLight;
-    v.wInf = -ls->wi;
-    v.pdfFwd = LightOriginDensity(ctx.scene, v);
+    v.p = ls.pLight;
+    v.ng = ls.nLight;
+    v.wInf = -ls.wi;
+    v.pdfFwd = LightOriginDensity(scene, v);
     if (!(v.pdfFwd > 0)) return std::nullopt;
     v.beta = RGB(float(1 / v.pdfFwd));
-    s.distance = ls->distance;
-    s.wi = ls->wi;
+    s.distance = ls.distance;
+    s.wi = ls.wi;
     return s;
 }
 

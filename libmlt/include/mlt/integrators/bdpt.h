@@ -14,24 +14,35 @@
 /// MarcherPropagation); with `--marcher delta` the MIS densities use the deterministic
 /// cell model of the same media (media/cell_media.h).
 /// Emission of media is collected where camera subpaths scatter, as pt does (no other
-/// strategy samples it).
+/// strategy samples it). Next-event estimation from media adds equiangular sampling
+/// towards point, spot and small area lights on every camera ray through media
+/// (path/connect.h: ConnectEquiangular).
 
 #include "mlt/integrators/integrator.h"
 #include "mlt/integrators/pixel_loop.h"
+#include "mlt/path/media_segment.h"
 #include "mlt/path/subpath.h"
 
 namespace mlt {
 
 class Bdpt : public Integrator {
 public:
+    /// `equiangular` false leaves equiangular sampling out (tests and benchmarks
+    /// compare the two).
+    explicit Bdpt(bool equiangular = true) : equiangular_(equiangular) {}
     RenderResult Render(const Scene& scene, ThreadPool& pool,
                         const RenderControl& control) override;
 
     /// One camera sample through raster point p: returns what goes to p's pixel and
-    /// appends the light-tracing splats to `counters.splats`.
-    /// Its numbers come from `sampler` (core/sampler.h).
+    /// appends the light-tracing splats to `counters.splats`, with equiangular sampling
+    /// towards `equiangular`'s targets when given. Its numbers come from `sampler`
+    /// (core/sampler.h).
     static RGB SamplePixel(const Scene& scene, const Propagation& media, Vec2 p,
-                           const PixelSampler& sampler, SampleCounters& counters);
+                           const PixelSampler& sampler, SampleCounters& counters,
+                           const EquiangularTargets* equiangular = nullptr);
+
+private:
+    bool equiangular_;
 };
 
 }  // namespace mlt

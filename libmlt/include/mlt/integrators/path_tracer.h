@@ -4,7 +4,7 @@
 /// and environment lights (and a sun with an angular radius), singular BSDFs, Russian
 /// roulette, and `max_depth` scattering events. In media, free-flight sampling, and
 /// towards point and spot lights also equiangular distance sampling (MIS between the
-/// two; integrators/equiangular.h).
+/// two; path/equiangular.h).
 
 #include "mlt/integrators/integrator.h"
 #include "mlt/integrators/pixel_loop.h"

@@ -107,7 +107,7 @@ public:
     /// The point of the light that SampleLi(ref, u, uc) reaches from every ref whose
     /// sample exists: the position of a point or spot light, the area-sampled point of
     /// an area light; empty for infinite lights, whose samples depend on ref. Equiangular
-    /// sampling aims at it (integrators/equiangular.h).
+    /// sampling aims at it (path/equiangular.h).
     virtual std::optional<Vec3> SamplePoint(Vec2 u, float uc) const {
         (void)u;
         (void)uc;

@@ -9,6 +9,14 @@
 /// - t = 1: light tracing: the light vertex x_{s-1} seen by the eye, a splat.
 /// - otherwise a connection edge between two non-singular vertices.
 ///
+/// Next-event estimation from a medium vertex also has a second technique
+/// (ConnectEquiangular): the camera-side vertex sampled equiangularly towards the light
+/// point on the ray the free flight went along (Kulla and Fajardo 2012), as pt does.
+/// The two share strategy s = 1's weight by the power heuristic over their distance
+/// densities (MediaSegment::NextEventShares): MIS nested in the strategy's, so that the
+/// other strategies' weights need no segment. It takes the 1/r^2 of a point or spot
+/// light off the paths that only s = 1 samples (a light seen through glass in fog).
+///
 /// The unweighted contribution is f(x) / p_{s,t}(x), made of the subpaths' throughputs
 /// and the factors of path/measurement.h at the connection. Transmittance along the
 /// connection edge is estimated by the propagation model that sampled the subpaths
@@ -30,6 +38,10 @@ struct Contribution {
     RGB Tconn{1};  ///< transmittance estimate of the connection edge
     /// The light vertex of s = 1 (sampled by the connection itself).
     std::optional<Vertex> sampledLight;
+    /// ConnectEquiangular: the camera-side vertex it sampled (in place of camera[t-1])
+    /// and the transmittance estimate of its edge from camera[t-2].
+    std::optional<Vertex> cameraVertex;
+    RGB Tcamera{1};
 };
 
 /// Strategy (s, t) for light[0 .. s-1] and camera[0 .. t-1]. For s = 0 on a camera
@@ -43,6 +55,16 @@ std::optional<Contribution> Connect(const WalkContext& ctx,
                                     int infiniteLight = -1,
                                     PathDensities* densities = nullptr);
 
+/// Strategy s = 1 with the camera-side vertex sampled equiangularly on `ray` (one of
+/// ctx.cameraRays) towards a light point sampled as next-event estimation samples it:
+/// the path light, x, camera[ray.from .. 0], so t = ray.from + 2. Its weight is s = 1's
+/// times its share against free flight. Empty without ctx.equiangular, or where
+/// equiangular sampling does not aim. The numbers are those of bounce t - 1.
+std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
+                                               const std::vector<Vertex>& camera,
+                                               const WalkRay& ray,
+                                               PathDensities* densities = nullptr);
+
 /// The densities of the full path of strategy (s, t) that joins qs = x_{s-1} (the
 /// last of light[0 .. s-1], or a light vertex sampled for s = 1; null for s = 0) to
 /// pt = x_s (the last of camera[0 .. t-1]): the subpaths' own pdfFwd and pdfRev, then
@@ -53,7 +75,8 @@ void ConnectionDensities(const Scene& scene, const std::vector<Vertex>& light, i
                          const Vertex& pt, const RGB& Tc, PathDensities* d);
 
 /// The full path of a strategy, light to camera (for tests, and MLT): light[0 .. s-1]
-/// (or the contribution's sampled light when s = 1), then camera[t-1 .. 0].
+/// (or the contribution's sampled light when s = 1), then camera[t-1 .. 0] (the
+/// contribution's camera vertex in place of camera[t-1] when it has one).
 std::vector<Vertex> FullPath(const std::vector<Vertex>& light, int s,
                              const std::vector<Vertex>& camera, int t,
                              const Contribution& c);

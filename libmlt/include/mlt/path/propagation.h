@@ -52,6 +52,8 @@ public:
     virtual RGB Transmittance(const Vertex& a, const Vertex& b, Rng& rng) const = 0;
     /// The transmittance densities use for the edge a-b whose estimate is `estimate`.
     virtual RGB DensityT(const Vertex& a, const Vertex& b, const RGB& estimate) const = 0;
+    /// The media's coefficients at p, as the model's flights find them.
+    virtual MediumPoint PointAt(const Vec3& p) const = 0;
 };
 
 class MarcherPropagation final : public Propagation {
@@ -62,6 +64,7 @@ public:
                             const SurfaceInteraction* hit, Rng& rng) const override;
     RGB Transmittance(const Vertex& a, const Vertex& b, Rng& rng) const override;
     RGB DensityT(const Vertex& a, const Vertex& b, const RGB& estimate) const override;
+    MediumPoint PointAt(const Vec3& p) const override { return media_.At(p); }
     /// Whether densities use the cell model (delta tracking) rather than estimates.
     bool Deterministic() const { return bool(cells_); }
 
@@ -82,6 +85,7 @@ public:
     RGB DensityT(const Vertex&, const Vertex&, const RGB& estimate) const override {
         return estimate;  // the estimates are exact
     }
+    MediumPoint PointAt(const Vec3& p) const override { return media_.At(p); }
     const CellMedia& Media() const { return media_; }
 
 private:

@@ -16,6 +16,17 @@
 
 namespace mlt {
 
+class EquiangularTargets;
+
+/// A ray a camera walk cast from its vertex `from` (its index on the subpath), kept
+/// for equiangular sampling on it (path/connect.h: ConnectEquiangular) whatever the
+/// flight along it gave: a vertex, an absorption, or the ray leaving the scene.
+struct WalkRay {
+    int from = 0;
+    Ray ray;   ///< as spawned at the vertex, unit direction; tMax: the surface it met
+    RGB beta;  ///< the walk's throughput along it, before the flight's factor
+};
+
 /// What the walks of one sample share. Not thread-safe (the Rng).
 struct WalkContext {
     /// Every number from `rng` (mlt's walks).
@@ -31,6 +42,10 @@ struct WalkContext {
     PixelSampler sampler;      ///< the scattering, light and roulette numbers
     Rng& rng;                  ///< the propagation model's numbers (a variable count)
     uint64_t& rays;            ///< ray casts, closest-hit and occlusion
+    /// With equiangular sampling in next-event estimation (path/connect.h): the
+    /// targets, and the rays of the camera subpath the strategies join (CameraSubpath).
+    const EquiangularTargets* equiangular = nullptr;
+    const std::vector<WalkRay>* cameraRays = nullptr;
 };
 
 /// The next vertex of a walk that leaves `from` along `ray` (spawned at from, unit
@@ -38,7 +53,8 @@ struct WalkContext {
 /// ray hits, that surface, or, with `escape` and infinite lights in the scene, the
 /// light vertex at infinity the ray reaches (no light assigned: strategies pick one).
 /// Its T is the edge's transmittance for densities; beta and densities are unset.
-/// Empty when the ray leaves the scene otherwise or the flight is absorbed. One ray.
+/// Empty when the ray leaves the scene otherwise or the flight is absorbed. One ray;
+/// `tSurface`, when given, receives the distance of the surface it met (infinity: none).
 struct Hop {
     Vertex v;
     RGB weight;  ///< the flight's throughput factor (Flight::weight)
@@ -46,7 +62,7 @@ struct Hop {
     RGB T;       ///< the flight's transmittance estimate
 };
 std::optional<Hop> NextVertex(const WalkContext& ctx, const Vertex& from, const Ray& ray,
-                              bool escape);
+                              bool escape, float* tSurface = nullptr);
 
 /// The ray that leaves vertex v in the unit direction w (offset off surfaces).
 Ray SpawnFrom(const Vertex& v, const Vec3& w);
@@ -82,8 +98,10 @@ std::optional<LightStart> SampleLightStart(const WalkContext& ctx);
 /// Camera subpath through the raster point `pRaster`: the eye, then at most
 /// `maxVertices - 1` vertices; a ray that leaves the scene ends it with a light vertex
 /// at infinity when the scene has infinite lights. Returns the number of vertices.
+/// `rays`, when given, receives every ray the walk cast through a scene with media, in
+/// order (WalkRay).
 int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
-                  std::vector<Vertex>* path);
+                  std::vector<Vertex>* path, std::vector<WalkRay>* rays = nullptr);
 /// Light subpath: a light chosen in proportion to power, an emitted ray
 /// (Light::SampleLe), then at most `maxVertices - 1` further vertices. Returns the
 /// number of vertices (0 when the light emits nothing).
@@ -109,6 +127,10 @@ struct SampledLight {
 /// index on the camera subpath).
 std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref,
                                               int bounce = 0);
+/// The same vertex for light `lightIndex` chosen with probability `pmf`, from its
+/// sample `ls` (Light::SampleLi from some ref).
+std::optional<SampledLight> LightVertexOf(const Scene& scene, int lightIndex,
+                                          const LightLiSample& ls);
 
 /// After a vertex is appended to `path`: pdfFwd of the new vertex, and pdfRev of the one
 /// two back (sampled from the middle one coming from the new one), using the edges'
@@ -116,5 +138,13 @@ std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vert
 /// own Fresnel term (equal in exact arithmetic), the light side's through a refraction
 /// times J (path/vertex.h: SingularLobeDensity).
 void LinkDensities(const Scene& scene, TransportMode mode, std::vector<Vertex>* path);
+/// LinkDensities' reverse half: pdfRev of `back`, sampled from `mid` for what arrives
+/// at mid from `ahead` (only its direction from mid counts).
+void LinkReverse(const Scene& scene, TransportMode mode, const Vertex& mid,
+                 const Vertex& ahead, Vertex* back);
+/// The pdfFwd LinkDensities gives `v` sampled from `mid` (reached from `back`; null
+/// for a subpath's first vertex), leaving the vertices as they are.
+double ForwardDensity(const Scene& scene, TransportMode mode, const Vertex* back,
+                      const Vertex& mid, const Vertex& v);
 
 }  // namespace mlt

@@ -44,36 +44,62 @@ Vec2 StratifiedRaster(const Sampler& s, uint64_t seed, uint64_t sample) {
                 float(p / uint64_t(camera.Width())) + u.y);
 }
 
-/// The camera and light subpaths of a sample: bdpt's (path/subpath.h), in the cell
-/// model.
-void TraceSample(const Sampler& s, uint64_t seed, uint64_t sample,
-                 std::vector<Vertex>* light, std::vector<Vertex>* camera) {
+/// A sample's subpaths: bdpt's (path/subpath.h), in the cell model, with the camera
+/// subpath's rays for equiangular sampling.
+struct Subpaths {
+    std::vector<Vertex> light, camera;
+    std::vector<WalkRay> rays;
+};
+
+void TraceSample(const Sampler& s, uint64_t seed, uint64_t sample, Subpaths* paths) {
     const int maxVertices = s.ctx.settings.maxVertices;
-    CameraSubpath(Walker(s), StratifiedRaster(s, seed, sample), maxVertices, camera);
-    LightSubpath(Walker(s), maxVertices - 1, light);
+    const bool eq = s.ctx.equiangular.Any();
+    CameraSubpath(Walker(s), StratifiedRaster(s, seed, sample), maxVertices,
+                  &paths->camera, eq ? &paths->rays : nullptr);
+    if (!eq) paths->rays.clear();
+    LightSubpath(Walker(s), maxVertices - 1, &paths->light);
+}
+
+/// The context of the strategies that join a sample's subpaths.
+WalkContext Joiner(const Sampler& s, const Subpaths& paths) {
+    WalkContext ctx = Walker(s);
+    if (s.ctx.equiangular.Any()) {
+        ctx.equiangular = &s.ctx.equiangular;
+        ctx.cameraRays = &paths.rays;
+    }
+    return ctx;
 }
 
 /// Visits the strategies (s, t) of the chains (two or more edges, at most max_depth
-/// scattering events; an escaped camera vertex is one strategy per infinite light)
-/// with a contribution, in a fixed order, as visit(s, t, infiniteLight, c), until it
-/// returns false. The strategies are bdpt's (path/connect.h): s = 1 samples its light
-/// from the sample's stream, so a replay visits the strategies before it again.
+/// scattering events; an escaped camera vertex is one strategy per infinite light),
+/// then s = 1's equiangular technique on each camera ray, those with a contribution,
+/// in a fixed order, as visit(key, c), until it returns false. The strategies are
+/// bdpt's (path/connect.h): s = 1 samples its light from the sample's stream, so a
+/// replay visits the strategies before it again.
 template <typename Visit>
-void ForEachStrategy(const Sampler& sm, const std::vector<Vertex>& light,
-                     const std::vector<Vertex>& camera, Visit&& visit) {
+void ForEachStrategy(const Sampler& sm, const Subpaths& paths, Visit&& visit) {
     const std::vector<int> none = {-1};
     const int maxVertices = sm.ctx.settings.maxVertices;
+    const std::vector<Vertex>&light = paths.light, &camera = paths.camera;
     for (int t = 1; t <= int(camera.size()); ++t) {
         const bool escaped = camera[size_t(t - 1)].infinite;
         for (int s = 0; s <= int(light.size()); ++s) {
             if (s + t < 3 || s + t > maxVertices) continue;
             for (int inf : s == 0 && escaped ? sm.ctx.scene.InfiniteLights() : none) {
                 std::optional<Contribution> c =
-                    Connect(Walker(sm), light, s, camera, t, inf);
+                    Connect(Joiner(sm, paths), light, s, camera, t, inf);
                 if (!c || !(c->weight > 0) || c->L.IsBlack()) continue;
-                if (!visit(s, t, inf, *c)) return;
+                if (!visit(StrategyResult{s, t, inf, false, c->L, c->weight}, *c)) return;
             }
         }
+    }
+    for (const WalkRay& ray : paths.rays) {
+        const int t = ray.from + 2;
+        if (1 + t > maxVertices) continue;
+        std::optional<Contribution> c =
+            ConnectEquiangular(Joiner(sm, paths), camera, ray);
+        if (!c || !(c->weight > 0) || c->L.IsBlack()) continue;
+        if (!visit(StrategyResult{1, t, -1, true, c->L, c->weight}, *c)) return;
     }
 }
 
@@ -85,7 +111,9 @@ MltPath AssemblePath(const std::vector<Vertex>& light, int s,
     x.v = FullPath(light, s, camera, t, c);
     for (int i = 1; i < s; ++i) x.T.push_back(light[size_t(i)].T);
     if (s >= 1) x.T.push_back(c.Tconn);
-    for (int j = t - 1; j >= 1; --j) x.T.push_back(camera[size_t(j)].T);
+    for (int j = t - 1; j >= 1; --j)
+        x.T.push_back(j == t - 1 && c.cameraVertex ? c.cameraVertex->T
+                                                   : camera[size_t(j)].T);
     x.v.front().delta = false;
     return x;
 }
@@ -96,31 +124,32 @@ std::vector<StrategyResult> BootstrapSample(const MltContext& ctx, uint64_t seed
                                             uint64_t sample, uint64_t* rays) {
     Rng rng(HashSeed(seed, kBootstrapTag, sample));
     Sampler sm{ctx, rng, *rays};
-    thread_local std::vector<Vertex> light, camera;
-    TraceSample(sm, seed, sample, &light, &camera);
+    thread_local Subpaths paths;
+    TraceSample(sm, seed, sample, &paths);
     std::vector<StrategyResult> out;
-    ForEachStrategy(sm, light, camera, [&](int s, int t, int inf, const Contribution& c) {
-        out.push_back(StrategyResult{s, t, inf, c.L, c.weight});
+    ForEachStrategy(sm, paths, [&](const StrategyResult& r, const Contribution&) {
+        out.push_back(r);
         return true;
     });
     return out;
 }
 
 std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
-                                      uint64_t sample, int s, int t, int infiniteLight,
+                                      uint64_t sample, const StrategyResult& which,
                                       uint64_t* rays) {
     Rng rng(HashSeed(seed, kBootstrapTag, sample));
     Sampler sm{ctx, rng, *rays};
-    std::vector<Vertex> light, camera;
-    TraceSample(sm, seed, sample, &light, &camera);
+    Subpaths paths;
+    TraceSample(sm, seed, sample, &paths);
     std::optional<MltPath> x;
-    const int inf = s == 0 ? infiniteLight : -1;
-    ForEachStrategy(sm, light, camera,
-                    [&](int si, int ti, int infi, const Contribution& c) {
-                        if (si != s || ti != t || infi != inf) return true;
-                        x = AssemblePath(light, s, camera, t, c);
-                        return false;
-                    });
+    const int inf = which.s == 0 ? which.infiniteLight : -1;
+    ForEachStrategy(sm, paths, [&](const StrategyResult& r, const Contribution& c) {
+        if (r.s != which.s || r.t != which.t || r.infiniteLight != inf ||
+            r.equiangular != which.equiangular)
+            return true;
+        x = AssemblePath(paths.light, r.s, paths.camera, r.t, c);
+        return false;
+    });
     if (!x) return std::nullopt;
     EvaluatePath(ctx.scene, &*x);
     if (!(x->luminance > 0)) return std::nullopt;
@@ -219,8 +248,7 @@ std::optional<MltPath> StartPath(const MltContext& ctx, const Bootstrap& bs,
         if (u2 * total < acc) break;
     }
     if (!chosen) return std::nullopt;
-    return ReplayStrategy(ctx, seed, sample, chosen->s, chosen->t, chosen->infiniteLight,
-                          rays);
+    return ReplayStrategy(ctx, seed, sample, *chosen, rays);
 }
 
 }  // namespace mlt

@@ -59,16 +59,18 @@ Bootstrap RunBootstrap(const MltContext& ctx, uint64_t seed, uint64_t samples,
 struct StrategyResult {
     int s, t;
     int infiniteLight;  ///< s = 0 on an escaped camera vertex: which light; else -1
+    bool equiangular;   ///< s = 1's equiangular technique (path/connect.h)
     RGB L;              ///< f / p (Russian roulette included)
     double weight;      ///< power-heuristic MIS weight
 };
 std::vector<StrategyResult> BootstrapSample(const MltContext& ctx, uint64_t seed,
                                             uint64_t sample, uint64_t* rays);
 
-/// Rebuilds the full path of strategy (s, t) of bootstrap sample `sample`. Empty when
-/// the strategy does not apply (it does for every pool entry).
+/// Rebuilds the full path of the strategy `which` (its s, t, infiniteLight and
+/// equiangular) of bootstrap sample `sample`. Empty when the strategy does not apply
+/// (it does for every pool entry).
 std::optional<MltPath> ReplayStrategy(const MltContext& ctx, uint64_t seed,
-                                      uint64_t sample, int s, int t, int infiniteLight,
+                                      uint64_t sample, const StrategyResult& which,
                                       uint64_t* rays);
 
 /// A chain's first path: a pool sample chosen in proportion to its weight by u1 in

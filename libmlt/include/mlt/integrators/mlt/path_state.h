@@ -12,6 +12,7 @@
 
 #include "mlt/core/rng.h"
 #include "mlt/media/cell_media.h"
+#include "mlt/path/media_segment.h"
 #include "mlt/path/mis.h"
 #include "mlt/path/propagation.h"
 #include "mlt/path/subpath.h"
@@ -35,6 +36,9 @@ struct MltContext {
     const CellMedia& media;
     MltSettings settings;
     CellPropagation propagation{media};  ///< the walks' model (path/propagation.h)
+    /// The bootstrap's equiangular sampling in next-event estimation, as bdpt's
+    /// (path/connect.h: ConnectEquiangular).
+    EquiangularTargets equiangular{scene, &media};
     /// The angle one pixel subtends at the image centre (radians): the unit in which
     /// the light perturbation measures its angles.
     float PixelAngle() const;

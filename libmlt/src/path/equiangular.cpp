@@ -1,4 +1,4 @@
-#include "mlt/integrators/equiangular.h"
+#include "mlt/path/equiangular.h"
 
 #include <cmath>
 
