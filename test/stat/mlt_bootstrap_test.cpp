@@ -6,8 +6,10 @@
 //   connection densities (path/connect.h) vertex by vertex;
 // - f(x) / p_s(x) of a replayed path (path/measurement.h with the cell model) equals the
 //   strategy's unweighted contribution on paths too short for Russian roulette; for
-//   s = 1's equiangular technique (towards the point light) the weight is s = 1's times
-//   its share and p its own density, both found again from the camera vertex's ray;
+//   the equiangular techniques (after the glass and the mirror: s = 1's towards the
+//   lights, the connection's towards the camera vertex) the weight is the strategy's
+//   times the share and p the technique's own density, both found again from the
+//   singular vertex's ray;
 // - replaying a sample reproduces the same path value;
 // - b plus the directly seen emitters equals the image mean of bdpt (Welch t over 80
 //   rounds of b and 24 bdpt runs), a budget that resolves 2%;
@@ -43,15 +45,23 @@ double StrategyDensity(const PathDensities& d, int s) {
     return p;
 }
 
-/// Next-event estimation on path x (light, medium vertex x1, camera vertex, ..., eye):
-/// the shares of free flight and of the equiangular technique at x1, and the latter's
-/// density over the former's, found again from the camera vertex's ray through x1 (the
-/// same line within rounding) as the strategies found them.
-struct NextEventShares {
+/// The vertex x1 of strategy s that a ray from a singular vertex reached (s = 1: the
+/// camera side's v[1], joined to the light v[0]; s >= 2: the light side's v[s-1],
+/// joined to v[s]): the shares of free flight and of the equiangular technique in it,
+/// and the latter's density over the former's, found again from the singular vertex's
+/// ray through x1 (the same line within rounding) as the strategies found them. Empty
+/// where no equiangular technique competes (WalkRay::equiangular).
+struct Shares {
     double freeFlight = 1, equiangular = 0, densityRatio = 1;
 };
-NextEventShares SharesOf(const MltContext& ctx, const MltPath& x) {
-    const Vertex &light = x.v[0], &x1 = x.v[1], &from = x.v[2];
+std::optional<Shares> SharesOf(const MltContext& ctx, const MltPath& x, int s) {
+    const bool camera = s == 1;
+    const Vertex& x1 = x.v[size_t(camera ? 1 : s - 1)];
+    const Vertex& from = x.v[size_t(camera ? 2 : s - 2)];
+    const Vertex& target = x.v[size_t(camera ? 0 : s)];
+    if (x1.type != VertexType::Medium || !from.delta || !ctx.equiangular.Any())
+        return std::nullopt;
+    const int lightIndex = camera ? target.lightIndex : -1;
     // The spawned origin is off the vertex: the direction from there.
     Ray ray = SpawnFrom(from, DirectionTo(from, x1));
     ray.d = Normalize(x1.p - ray.o);
@@ -59,13 +69,14 @@ NextEventShares SharesOf(const MltContext& ctx, const MltPath& x) {
     ray.tMax = si ? si->t : kInfinity;
     const MediaSegment seg(ctx.scene, ctx.equiangular, ray, ray.tMax);
     const float t = Dot(x1.p - ray.o, ray.d);
-    const std::optional<Equiangular> es = seg.Towards(light.lightIndex, light.p);
-    if (!es) return {};
-    const MediaSegment::Shares sh = seg.NextEventShares(light.lightIndex, light.p, t);
-    return {sh.freeFlight, sh.equiangular, es->Pdf(t) / seg.FreeFlightDensity(t)};
+    const std::optional<Equiangular> es = seg.Towards(lightIndex, target.p);
+    if (!es) return Shares{};
+    const MediaSegment::Shares sh = seg.SharesAt(lightIndex, target.p, t);
+    return Shares{sh.freeFlight, sh.equiangular, es->Pdf(t) / seg.FreeFlightDensity(t)};
 }
 
-void CheckReplayedStrategies(const test::MltFixture& fx) {
+/// `minEquiangular`: how many of the strategies must be equiangular techniques.
+void CheckReplayedStrategies(const test::MltFixture& fx, int minEquiangular = 0) {
     const MltContext& ctx = *fx.ctx;
     uint64_t rays = 0;
     int checked = 0, ratioChecked = 0, equiangular = 0;
@@ -75,16 +86,16 @@ void CheckReplayedStrategies(const test::MltFixture& fx) {
             std::optional<MltPath> x = ReplayStrategy(ctx, 5, i, r, &rays);
             ASSERT_TRUE(x) << "sample " << i << " s=" << r.s << " t=" << r.t;
             PathDensities d = FullPathDensities(*fx.scene, *x);
-            // s = 1 from a medium vertex: its share of the strategy's weight, and for
-            // the equiangular technique its own density.
-            // (Found again from a medium vertex within 1e-2 of the camera vertex, the ray
-            // loses digits to float positions: those are left out.)
+            // A vertex after a singular one: the strategy's share of the weight, and
+            // for the equiangular technique its own density. (Found again from a
+            // medium vertex within 1e-2 of the singular one, the ray loses digits to
+            // float positions: those are left out.)
             double share = 1, ratio = 1;
-            if (r.s == 1 && x->v[1].type == VertexType::Medium && ctx.equiangular.Any()) {
-                if (Distance(x->v[1].p, x->v[2].p) < 1e-2f) continue;
-                const NextEventShares sh = SharesOf(ctx, *x);
-                share = r.equiangular ? sh.equiangular : sh.freeFlight;
-                ratio = r.equiangular ? sh.densityRatio : 1;
+            if (const std::optional<Shares> sh = SharesOf(ctx, *x, r.s)) {
+                const int i = r.s == 1 ? 1 : r.s - 1, j = r.s == 1 ? 2 : r.s - 2;
+                if (Distance(x->v[size_t(i)].p, x->v[size_t(j)].p) < 1e-2f) continue;
+                share = r.equiangular ? sh->equiangular : sh->freeFlight;
+                ratio = r.equiangular ? sh->densityRatio : 1;
             }
             if (r.equiangular) {
                 ASSERT_GT(share, 0) << *x;
@@ -107,9 +118,7 @@ void CheckReplayedStrategies(const test::MltFixture& fx) {
         }
     }
     EXPECT_GT(checked, 2000);
-    if (ctx.equiangular.Any()) {
-        EXPECT_GT(equiangular, 100);
-    }
+    EXPECT_GE(equiangular, minEquiangular);
     std::printf(
         "%d strategies (%d equiangular): worst MIS weight rel. error %.2g; %d f/p "
         "checks: worst %.2g\n",
@@ -118,7 +127,7 @@ void CheckReplayedStrategies(const test::MltFixture& fx) {
 
 TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesFog) {
     CheckReplayedStrategies(
-        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, "")));
+        test::MakeMltFixture(test::Sized(test::FogBoxScene(), 32, 24, "")), 100);
 }
 
 TEST(MltBootstrap, ReplayedPathsHaveBdptDensitiesVdb) {

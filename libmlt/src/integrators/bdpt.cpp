@@ -24,7 +24,7 @@ void Deposit(const Contribution& c, RGB* L, SampleCounters& counters) {
 }
 
 /// Every strategy (s, t) of one pair of subpaths with at most maxDepth scattering
-/// events, and the equiangular technique of s = 1 on every camera ray through media.
+/// events, and the equiangular techniques on the rays that leave singular vertices.
 RGB AllStrategies(const WalkContext& ctx, const std::vector<Vertex>& light,
                   const std::vector<Vertex>& camera, SampleCounters& counters) {
     const int maxDepth = ctx.scene.Render().maxDepth;
@@ -44,9 +44,15 @@ RGB AllStrategies(const WalkContext& ctx, const std::vector<Vertex>& light,
     }
     if (ctx.cameraRays)
         for (const WalkRay& ray : *ctx.cameraRays)
-            if (ray.from + 1 <= maxDepth)
+            if (ray.equiangular && ray.from + 1 <= maxDepth)
                 if (auto c = ConnectEquiangular(ctx, camera, ray))
                     Deposit(*c, &L, counters);
+    if (ctx.lightRays)
+        for (const WalkRay& ray : *ctx.lightRays)
+            for (int t = 1; ray.equiangular && t <= int(camera.size()); ++t)
+                if (ray.from + t <= maxDepth)
+                    if (auto c = ConnectEquiangularLight(ctx, light, ray, camera, t))
+                        Deposit(*c, &L, counters);
     return L;
 }
 
@@ -56,7 +62,7 @@ RGB Bdpt::SamplePixel(const Scene& scene, const Propagation& media, Vec2 p,
                       const PixelSampler& sampler, SampleCounters& counters,
                       const EquiangularTargets* equiangular) {
     thread_local std::vector<Vertex> camera, light;
-    thread_local std::vector<WalkRay> rays;
+    thread_local std::vector<WalkRay> rays, lightRays;
     const int maxDepth = scene.Render().maxDepth;
     WalkContext ctx{scene, media, sampler, counters.rays};
     const bool eq = equiangular && equiangular->Any();
@@ -64,8 +70,9 @@ RGB Bdpt::SamplePixel(const Scene& scene, const Propagation& media, Vec2 p,
     if (eq) {
         ctx.equiangular = equiangular;
         ctx.cameraRays = &rays;
+        ctx.lightRays = &lightRays;
     }
-    LightSubpath(ctx, maxDepth + 1, &light);
+    LightSubpath(ctx, maxDepth + 1, &light, eq ? &lightRays : nullptr);
     RGB L(0);
     // Emission of media where the camera subpath scattered: no other strategy has it.
     for (size_t j = 1; j < camera.size(); ++j)

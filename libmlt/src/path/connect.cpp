@@ -164,6 +164,35 @@ std::optional<Contribution> ConnectEmitter(const WalkContext& ctx,
     return c;
 }
 
+/// The shares of free flight and equiangular sampling (MediaSegment::SharesAt)
+/// in next-event estimation from the medium vertex x on the camera subpath's ray
+/// `from` (the ray from camera[from]) towards the light vertex: all free flight's
+/// without ctx.equiangular.
+MediaSegment::Shares NextEventShares(const WalkContext& ctx, int from, const Vertex& x,
+                                     const Vertex& lightVertex) {
+    if (!ctx.equiangular || !ctx.equiangular->Any() || !ctx.cameraRays ||
+        size_t(from) >= ctx.cameraRays->size())
+        return {};
+    const WalkRay& wr = (*ctx.cameraRays)[size_t(from)];
+    if (!wr.equiangular) return {};
+    const MediaSegment seg(ctx.scene, *ctx.equiangular, wr.ray, wr.ray.tMax);
+    return seg.SharesAt(lightVertex.lightIndex, lightVertex.p,
+                        Dot(x.p - wr.ray.o, wr.ray.d));
+}
+
+/// The same for the connection of the medium vertex x on the light subpath's ray
+/// `from` to the camera-side vertex pt (ConnectEquiangularLight).
+MediaSegment::Shares ConnectionShares(const WalkContext& ctx, int from, const Vertex& x,
+                                      const Vertex& pt) {
+    if (!ctx.equiangular || !ctx.equiangular->Any() || !ctx.lightRays ||
+        size_t(from) >= ctx.lightRays->size())
+        return {};
+    const WalkRay& wr = (*ctx.lightRays)[size_t(from)];
+    if (!wr.equiangular) return {};
+    const MediaSegment seg(ctx.scene, *ctx.equiangular, wr.ray, wr.ray.tMax);
+    return seg.SharesAt(-1, pt.p, Dot(x.p - wr.ray.o, wr.ray.d));
+}
+
 /// t = 1: the eye sees qs (a light subpath vertex, or a light sampled from the eye).
 std::optional<Contribution> ConnectEye(const WalkContext& ctx,
                                        const std::vector<Vertex>& light, int s,
@@ -191,22 +220,11 @@ std::optional<Contribution> ConnectEye(const WalkContext& ctx,
     if (c.L.IsBlack()) return std::nullopt;
     c.weight =
         Weigh(ctx.scene, light, s, &qs, camera, 1, eye, PdfT(ctx, eye, qs, c.Tconn), d);
+    if (s >= 2 && qs.type == VertexType::Medium)
+        c.weight *= ConnectionShares(ctx, s - 2, qs, eye).freeFlight;
     c.splat = true;
     c.pRaster = *raster;
     return c;
-}
-
-/// The shares of free flight and equiangular sampling (MediaSegment::NextEventShares)
-/// in next-event estimation from the medium vertex x on the camera subpath's ray
-/// `from` (the ray from camera[from]) towards the light vertex: all free flight's
-/// without ctx.equiangular.
-MediaSegment::Shares NextEventShares(const WalkContext& ctx, int from, const Vertex& x,
-                                     const Vertex& lightVertex) {
-    if (!ctx.equiangular || !ctx.equiangular->Any() || !ctx.cameraRays) return {};
-    const Ray& ray = (*ctx.cameraRays)[size_t(from)].ray;
-    const MediaSegment seg(ctx.scene, *ctx.equiangular, ray, ray.tMax);
-    return seg.NextEventShares(lightVertex.lightIndex, lightVertex.p,
-                               Dot(x.p - ray.o, ray.d));
 }
 
 /// s >= 1, t >= 2: an edge between qs and pt (qs sampled afresh when s = 1).
@@ -237,6 +255,8 @@ std::optional<Contribution> ConnectInner(const WalkContext& ctx,
         Weigh(ctx.scene, light, s, &qs, camera, t, pt, PdfT(ctx, pt, qs, c.Tconn), d);
     if (s == 1 && pt.type == VertexType::Medium)
         c.weight *= NextEventShares(ctx, t - 2, pt, qs).freeFlight;
+    if (s >= 2 && qs.type == VertexType::Medium)
+        c.weight *= ConnectionShares(ctx, s - 2, qs, pt).freeFlight;
     return c;
 }
 
@@ -245,9 +265,10 @@ std::optional<Contribution> ConnectInner(const WalkContext& ctx,
 /// sampled it (bdpt's p for s = 1); `T` receives the edge's transmittance estimate.
 /// Empty where no medium is.
 std::optional<Vertex> EquiangularVertex(const WalkContext& ctx,
-                                        const std::vector<Vertex>& camera,
-                                        const WalkRay& ray, float t, double pdf, RGB* T) {
-    const Vertex& from = camera[size_t(ray.from)];
+                                        const std::vector<Vertex>& path,
+                                        TransportMode mode, const WalkRay& ray, float t,
+                                        double pdf, RGB* T) {
+    const Vertex& from = path[size_t(ray.from)];
     const Vec3 p = ray.ray(t);
     Vertex x = MediumVertex(p, ctx.media.PointAt(p), RGB(0));
     if (x.mp.count == 0) return std::nullopt;
@@ -255,8 +276,8 @@ std::optional<Vertex> EquiangularVertex(const WalkContext& ctx,
     if (T->IsBlack()) return std::nullopt;
     x.beta = ray.beta * *T / float(pdf);
     x.T = ctx.media.DensityT(from, x, *T);
-    const Vertex* back = ray.from >= 1 ? &camera[size_t(ray.from - 1)] : nullptr;
-    x.pdfFwd = ForwardDensity(ctx.scene, TransportMode::Radiance, back, from, x);
+    const Vertex* back = ray.from >= 1 ? &path[size_t(ray.from - 1)] : nullptr;
+    x.pdfFwd = ForwardDensity(ctx.scene, mode, back, from, x);
     return x;
 }
 
@@ -265,7 +286,8 @@ std::optional<Vertex> EquiangularVertex(const WalkContext& ctx,
 std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
                                                const std::vector<Vertex>& camera,
                                                const WalkRay& ray, PathDensities* d) {
-    if (!ctx.equiangular || !ctx.equiangular->Any()) return std::nullopt;
+    if (!ctx.equiangular || !ctx.equiangular->Any() || !ray.equiangular)
+        return std::nullopt;
     const int t = ray.from + 2, bounce = t - 1;
     const PixelSampler& sm = ctx.sampler;
     const LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(
@@ -289,8 +311,8 @@ std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
     if (!sl) return std::nullopt;
     Contribution c;
     c.sampledLight = sl->vertex;
-    c.cameraVertex =
-        EquiangularVertex(ctx, camera, ray, *dist, es->Pdf(*dist), &c.Tcamera);
+    c.cameraVertex = EquiangularVertex(ctx, camera, TransportMode::Radiance, ray, *dist,
+                                       es->Pdf(*dist), &c.Tcamera);
     if (!c.cameraVertex) return std::nullopt;
     const Vertex& qs = *c.sampledLight;
     const Vertex& x = *c.cameraVertex;
@@ -302,7 +324,78 @@ std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
     c.L = L * c.Tconn;
     if (c.L.IsBlack()) return std::nullopt;
     c.weight = Weigh(ctx.scene, {}, 1, &qs, camera, t, x, PdfT(ctx, x, qs, c.Tconn), d) *
-               seg.NextEventShares(choice.index, *y, *dist).equiangular;
+               seg.SharesAt(choice.index, *y, *dist).equiangular;
+    return c;
+}
+
+namespace {
+
+/// ConnectEquiangularLight's connection of its vertex qs (in c) to the eye: a splat,
+/// as ConnectEye joins a light subpath's vertex.
+bool JoinEye(const WalkContext& ctx, const std::vector<Vertex>& light, int s,
+             const std::vector<Vertex>& camera, Contribution* c, PathDensities* d) {
+    const Vertex& eye = camera[0];
+    const Vertex& qs = *c->lightVertex;
+    std::optional<Vec2> raster =
+        ctx.scene.GetCamera().RasterPosition(DirectionTo(eye, qs));
+    if (!raster) return false;
+    const RGB L = qs.beta * ScatterFactor(ctx.scene, qs, light[size_t(s - 2)], eye) *
+                  EdgeFactor(qs, eye, RGB(1)) * ImportanceFactor(ctx.scene, eye, qs);
+    if (L.IsBlack()) return false;
+    c->Tconn = ConnectionTransmittance(ctx, eye, qs);
+    c->L = L * c->Tconn;
+    if (c->L.IsBlack()) return false;
+    c->weight =
+        Weigh(ctx.scene, light, s, &qs, camera, 1, eye, PdfT(ctx, eye, qs, c->Tconn), d);
+    c->splat = true;
+    c->pRaster = *raster;
+    return true;
+}
+
+/// The same to camera[t-1] (t >= 2), as ConnectInner joins them.
+bool JoinCamera(const WalkContext& ctx, const std::vector<Vertex>& light, int s,
+                const std::vector<Vertex>& camera, int t, Contribution* c,
+                PathDensities* d) {
+    const Vertex& pt = camera[size_t(t - 1)];
+    const Vertex& ptMinus = camera[size_t(t - 2)];
+    const Vertex& qs = *c->lightVertex;
+    const RGB fq = ScatterFactor(ctx.scene, qs, light[size_t(s - 2)], pt);
+    const RGB fp = ScatterFactor(ctx.scene, pt, qs, ptMinus);
+    const RGB L = qs.beta * fq * EdgeFactor(qs, pt, RGB(1)) * fp * pt.beta;
+    if (L.IsBlack()) return false;
+    c->Tconn = ConnectionTransmittance(ctx, pt, qs);
+    c->L = L * c->Tconn;
+    if (c->L.IsBlack()) return false;
+    c->weight =
+        Weigh(ctx.scene, light, s, &qs, camera, t, pt, PdfT(ctx, pt, qs, c->Tconn), d);
+    return true;
+}
+
+}  // namespace
+
+std::optional<Contribution> ConnectEquiangularLight(const WalkContext& ctx,
+                                                    const std::vector<Vertex>& light,
+                                                    const WalkRay& ray,
+                                                    const std::vector<Vertex>& camera,
+                                                    int t, PathDensities* d) {
+    if (!ctx.equiangular || !ctx.equiangular->Any() || !ray.equiangular || t < 1)
+        return std::nullopt;
+    const Vertex& pt = camera[size_t(t - 1)];
+    if (pt.delta || pt.infinite) return std::nullopt;
+    const int s = ray.from + 2;
+    const MediaSegment seg(ctx.scene, *ctx.equiangular, ray.ray, ray.ray.tMax);
+    const std::optional<Equiangular> es = seg.Towards(-1, pt.p);
+    const std::optional<float> dist = es ? es->Sample(ctx.rng.Uniform()) : std::nullopt;
+    if (!dist) return std::nullopt;
+    Contribution c;
+    RGB T0;
+    c.lightVertex = EquiangularVertex(ctx, light, TransportMode::Importance, ray, *dist,
+                                      es->Pdf(*dist), &T0);
+    if (!c.lightVertex) return std::nullopt;
+    if (!(t == 1 ? JoinEye(ctx, light, s, camera, &c, d)
+                 : JoinCamera(ctx, light, s, camera, t, &c, d)))
+        return std::nullopt;
+    c.weight *= seg.SharesAt(-1, pt.p, *dist).equiangular;
     return c;
 }
 
@@ -324,8 +417,12 @@ std::vector<Vertex> FullPath(const std::vector<Vertex>& light, int s,
                              const std::vector<Vertex>& camera, int t,
                              const Contribution& c) {
     std::vector<Vertex> path;
-    for (int i = 0; i < s; ++i)
-        path.push_back(s == 1 && c.sampledLight ? *c.sampledLight : light[size_t(i)]);
+    for (int i = 0; i < s; ++i) {
+        if (i == s - 1 && c.lightVertex)
+            path.push_back(*c.lightVertex);
+        else
+            path.push_back(s == 1 && c.sampledLight ? *c.sampledLight : light[size_t(i)]);
+    }
     for (int j = t - 1; j >= 0; --j) {
         if (j == t - 1 && c.cameraVertex)
             path.push_back(*c.cameraVertex);

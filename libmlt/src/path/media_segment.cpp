@@ -84,14 +84,16 @@ std::optional<Equiangular> FindEquiangular(const MediaSegment& seg, int lightInd
                                            const Vec3& y) {
     float a0, b0;
     const EquiangularTargets& targets = seg.Targets();
-    if (!targets.Any() || !targets.IsTarget(lightIndex) || !seg.Bound(&a0, &b0) ||
+    const bool light = lightIndex >= 0;
+    if (!targets.Any() || (light && !targets.IsTarget(lightIndex)) ||
+        !seg.Bound(&a0, &b0) ||
         !EquiangularSpanAtLeast({seg.GetRay(), a0, b0, y}, kTanMinEquiangularSpan))
         return std::nullopt;
     const std::optional<std::pair<float, float>>& extent = seg.Extent();
     if (!extent) return std::nullopt;
     EquiangularSegment es{seg.GetRay(), extent->first, extent->second, y};
     if (!EquiangularSpanAtLeast(es, kTanMinEquiangularSpan) ||
-        !targets.LightAt(lightIndex).LitInterval(seg.GetRay(), &es.a, &es.b))
+        (light && !targets.LightAt(lightIndex).LitInterval(seg.GetRay(), &es.a, &es.b)))
         return std::nullopt;
     return Equiangular::For(es);
 }
@@ -108,8 +110,8 @@ double MediaSegment::FreeFlightDensity(float t) const {
     return double((cells.At(ray_(t)).sigma_t * T).Average());
 }
 
-MediaSegment::Shares MediaSegment::NextEventShares(int lightIndex, const Vec3& y,
-                                                   float t) const {
+MediaSegment::Shares MediaSegment::SharesAt(int lightIndex, const Vec3& y,
+                                            float t) const {
     const std::optional<Equiangular> es = Towards(lightIndex, y);
     const double pe = es ? es->Pdf(t) : 0.0;
     if (!(pe > 0)) return {};

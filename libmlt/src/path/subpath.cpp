@@ -74,7 +74,7 @@ namespace {
 /// equiangular sampling on the ray has its full MIS weight.
 void EndOnRay(const Scene& scene, TransportMode mode, const Ray& ray,
               const std::vector<WalkRay>* rays, std::vector<Vertex>* path) {
-    if (!rays || path->size() < 2) return;
+    if (!rays || rays->empty() || !rays->back().equiangular || path->size() < 2) return;
     Vertex ahead = MediumVertex(path->back().p + ray.d, MediumPoint(), RGB(0));
     LinkReverse(scene, mode, path->back(), ahead, &(*path)[path->size() - 2]);
 }
@@ -93,7 +93,8 @@ void RandomWalk(const WalkContext& ctx, Ray ray, RGB beta, TransportMode mode,
         std::optional<Hop> hop = NextVertex(ctx, path->back(), ray,
                                             mode == TransportMode::Radiance, &tSurface);
         if (rays)
-            rays->push_back({int(path->size()) - 1, Ray(ray.o, ray.d, tSurface), beta});
+            rays->push_back({int(path->size()) - 1, Ray(ray.o, ray.d, tSurface), beta,
+                             path->back().delta});
         if (!hop) return EndOnRay(ctx.scene, mode, ray, rays, path);
         beta *= hop->prefix;
         beta *= hop->weight;
@@ -210,8 +211,11 @@ double LightStart::OriginDensity() const {
     return double(pmf) * (v.infinite ? pdfDir : pdfPos);
 }
 
-int LightSubpath(const WalkContext& ctx, int maxVertices, std::vector<Vertex>* path) {
+int LightSubpath(const WalkContext& ctx, int maxVertices, std::vector<Vertex>* path,
+                 std::vector<WalkRay>* rays) {
     path->clear();
+    if (rays) rays->clear();
+    if (!ctx.scene.HasMedia()) rays = nullptr;
     if (maxVertices < 1) return 0;
     std::optional<LightStart> ls = SampleLightStart(ctx);
     if (!ls) return 0;
@@ -226,7 +230,8 @@ int LightSubpath(const WalkContext& ctx, int maxVertices, std::vector<Vertex>* p
     }
     // From a light at infinity the walk starts on its emission disk.
     const Ray ray = v.infinite ? ls->ray : SpawnRay(v.p, v.ng, ls->ray.d);
-    RandomWalk(ctx, ray, beta, TransportMode::Importance, size_t(maxVertices), path);
+    RandomWalk(ctx, ray, beta, TransportMode::Importance, size_t(maxVertices), path,
+               rays);
     // From a light at infinity the next vertex is a disk point, then straight on.
     if (path->size() > 1 && (*path)[0].infinite)
         (*path)[1].pdfFwd =

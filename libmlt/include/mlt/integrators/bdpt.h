@@ -14,9 +14,10 @@
 /// MarcherPropagation); with `--marcher delta` the MIS densities use the deterministic
 /// cell model of the same media (media/cell_media.h).
 /// Emission of media is collected where camera subpaths scatter, as pt does (no other
-/// strategy samples it). Next-event estimation from media adds equiangular sampling
-/// towards point, spot and small area lights on every camera ray through media
-/// (path/connect.h: ConnectEquiangular).
+/// strategy samples it). On rays that leave glass or a mirror into media, next-event
+/// estimation and the connections add equiangular distance sampling (towards the
+/// light, or towards the camera vertex joined: path/connect.h, ConnectEquiangular and
+/// ConnectEquiangularLight; docs/bdpt.md).
 
 #include "mlt/integrators/integrator.h"
 #include "mlt/integrators/pixel_loop.h"

@@ -42,6 +42,9 @@ struct Contribution {
     /// and the transmittance estimate of its edge from camera[t-2].
     std::optional<Vertex> cameraVertex;
     RGB Tcamera{1};
+    /// ConnectEquiangularLight: the light-side vertex it sampled (in place of
+    /// light[s-1]), its edge's transmittance estimate from light[s-2] in its T.
+    std::optional<Vertex> lightVertex;
 };
 
 /// Strategy (s, t) for light[0 .. s-1] and camera[0 .. t-1]. For s = 0 on a camera
@@ -65,6 +68,17 @@ std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
                                                const WalkRay& ray,
                                                PathDensities* densities = nullptr);
 
+/// Strategy (s, t) with the light-side vertex sampled equiangularly on `ray` (one of
+/// ctx.lightRays) towards camera[t-1], then joined to it: the path light[0 ..
+/// ray.from], x, camera[t-1 .. 0], so s = ray.from + 2; for t = 1 a splat, as light
+/// tracing's (the eye's importance has the same 1/d^2). Its weight is (s, t)'s times
+/// its share against free flight. Empty without ctx.equiangular, where equiangular
+/// sampling does not aim, or when camera[t-1] cannot be joined. Its distance comes
+/// from the propagation model's stream.
+std::optional<Contribution> ConnectEquiangularLight(
+    const WalkContext& ctx, const std::vector<Vertex>& light, const WalkRay& ray,
+    const std::vector<Vertex>& camera, int t, PathDensities* densities = nullptr);
+
 /// The densities of the full path of strategy (s, t) that joins qs = x_{s-1} (the
 /// last of light[0 .. s-1], or a light vertex sampled for s = 1; null for s = 0) to
 /// pt = x_s (the last of camera[0 .. t-1]): the subpaths' own pdfFwd and pdfRev, then
@@ -76,7 +90,8 @@ void ConnectionDensities(const Scene& scene, const std::vector<Vertex>& light, i
 
 /// The full path of a strategy, light to camera (for tests, and MLT): light[0 .. s-1]
 /// (or the contribution's sampled light when s = 1), then camera[t-1 .. 0] (the
-/// contribution's camera vertex in place of camera[t-1] when it has one).
+/// contribution's camera and light vertices in place of camera[t-1] and light[s-1]
+/// when it has them).
 std::vector<Vertex> FullPath(const std::vector<Vertex>& light, int s,
                              const std::vector<Vertex>& camera, int t,
                              const Contribution& c);

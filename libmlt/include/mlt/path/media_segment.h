@@ -62,8 +62,9 @@ public:
         *b = b0_;
         return inBounds_;
     }
-    /// The equiangular strategy towards the point y of light `lightIndex`, or nothing
-    /// where it does not sample (FindEquiangular), remembered for the last (light, y):
+    /// The equiangular strategy towards the point y of light `lightIndex` (-1: a
+    /// point that is no light, such as a camera subpath's vertex), or nothing where it
+    /// does not sample (FindEquiangular), remembered for the last (light, y):
     /// a delta light's next-event estimate at the free-flight vertex asks again for the
     /// one the equiangular strategy found.
     std::optional<Equiangular> Towards(int lightIndex, const Vec3& y) const;
@@ -72,14 +73,14 @@ public:
     /// function serves, if all strategies' weights use the same one: they then sum to
     /// one.
     double FreeFlightDensity(float t) const;
-    /// Power-heuristic shares of free flight followed by next-event estimation and of
-    /// equiangular sampling at distance t towards y of light `lightIndex` (the
-    /// light's choice and point are common to both, so the distance densities alone
-    /// decide): {1, 0} where equiangular sampling does not aim. They sum to one.
+    /// Power-heuristic shares of free flight and of equiangular sampling towards y
+    /// (of light `lightIndex`, as for Towards) in a vertex at distance t that is then
+    /// joined to y (everything else is common to both, so the distance densities
+    /// alone decide): {1, 0} where equiangular sampling does not aim. They sum to one.
     struct Shares {
         double freeFlight = 1, equiangular = 0;
     };
-    Shares NextEventShares(int lightIndex, const Vec3& y, float t) const;
+    Shares SharesAt(int lightIndex, const Vec3& y, float t) const;
 
     const Ray& GetRay() const { return ray_; }
     const EquiangularTargets& Targets() const { return *targets_; }
@@ -105,7 +106,8 @@ private:
 
 /// The equiangular strategy towards the point y of light `lightIndex` on `seg`, or
 /// nothing where it does not sample (not a target, too small a span, nothing of the
-/// segment lit).
+/// segment lit). For lightIndex -1, y is a point that is no light: only the span
+/// counts.
 std::optional<Equiangular> FindEquiangular(const MediaSegment& seg, int lightIndex,
                                            const Vec3& y);
 

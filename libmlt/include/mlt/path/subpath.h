@@ -18,13 +18,21 @@ namespace mlt {
 
 class EquiangularTargets;
 
-/// A ray a camera walk cast from its vertex `from` (its index on the subpath), kept
-/// for equiangular sampling on it (path/connect.h: ConnectEquiangular) whatever the
+/// A ray a walk cast from its vertex `from` (its index on the subpath), kept for
+/// equiangular sampling on it (path/connect.h: ConnectEquiangular) whatever the
 /// flight along it gave: a vertex, an absorption, or the ray leaving the scene.
 struct WalkRay {
     int from = 0;
     Ray ray;   ///< as spawned at the vertex, unit direction; tMax: the surface it met
     RGB beta;  ///< the walk's throughput along it, before the flight's factor
+    /// Whether equiangular sampling applies on it: the ray leaves a singular vertex
+    /// (glass, a mirror), after which one strategy alone samples a medium vertex on
+    /// it (next-event estimation on a camera ray, the connection on a light ray).
+    /// From other vertices other strategies sample the fog next to a point light
+    /// too, and the extra shadow ray did not pay
+    /// (128 x 96, 6 s, 4 seeds: spot-fog's RMSE 0.0126 -> 0.0138, fog-room 0.0139 ->
+    /// 0.0138; volume-caustic 0.0104 against 0.0125 when every ray had it).
+    bool equiangular = false;
 };
 
 /// What the walks of one sample share. Not thread-safe (the Rng).
@@ -46,6 +54,7 @@ struct WalkContext {
     /// targets, and the rays of the camera subpath the strategies join (CameraSubpath).
     const EquiangularTargets* equiangular = nullptr;
     const std::vector<WalkRay>* cameraRays = nullptr;
+    const std::vector<WalkRay>* lightRays = nullptr;  ///< the same for LightSubpath
 };
 
 /// The next vertex of a walk that leaves `from` along `ray` (spawned at from, unit
@@ -104,8 +113,9 @@ int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
                   std::vector<Vertex>* path, std::vector<WalkRay>* rays = nullptr);
 /// Light subpath: a light chosen in proportion to power, an emitted ray
 /// (Light::SampleLe), then at most `maxVertices - 1` further vertices. Returns the
-/// number of vertices (0 when the light emits nothing).
-int LightSubpath(const WalkContext& ctx, int maxVertices, std::vector<Vertex>* path);
+/// number of vertices (0 when the light emits nothing). `rays` as for CameraSubpath.
+int LightSubpath(const WalkContext& ctx, int maxVertices, std::vector<Vertex>* path,
+                 std::vector<WalkRay>* rays = nullptr);
 
 /// Fills Vertex::misSum along a subpath once its densities are final (both subpath
 /// functions call it): with r_k = pdfRev_k / pdfFwd_k and c_k whether a connection

@@ -48,7 +48,7 @@ Vec2 StratifiedRaster(const Sampler& s, uint64_t seed, uint64_t sample) {
 /// subpath's rays for equiangular sampling.
 struct Subpaths {
     std::vector<Vertex> light, camera;
-    std::vector<WalkRay> rays;
+    std::vector<WalkRay> rays, lightRays;
 };
 
 void TraceSample(const Sampler& s, uint64_t seed, uint64_t sample, Subpaths* paths) {
@@ -57,7 +57,9 @@ void TraceSample(const Sampler& s, uint64_t seed, uint64_t sample, Subpaths* pat
     CameraSubpath(Walker(s), StratifiedRaster(s, seed, sample), maxVertices,
                   &paths->camera, eq ? &paths->rays : nullptr);
     if (!eq) paths->rays.clear();
-    LightSubpath(Walker(s), maxVertices - 1, &paths->light);
+    LightSubpath(Walker(s), maxVertices - 1, &paths->light,
+                 eq ? &paths->lightRays : nullptr);
+    if (!eq) paths->lightRays.clear();
 }
 
 /// The context of the strategies that join a sample's subpaths.
@@ -66,13 +68,15 @@ WalkContext Joiner(const Sampler& s, const Subpaths& paths) {
     if (s.ctx.equiangular.Any()) {
         ctx.equiangular = &s.ctx.equiangular;
         ctx.cameraRays = &paths.rays;
+        ctx.lightRays = &paths.lightRays;
     }
     return ctx;
 }
 
 /// Visits the strategies (s, t) of the chains (two or more edges, at most max_depth
 /// scattering events; an escaped camera vertex is one strategy per infinite light),
-/// then s = 1's equiangular technique on each camera ray, those with a contribution,
+/// then the equiangular techniques on the camera rays and on the light rays (with each
+/// camera vertex), those with a contribution,
 /// in a fixed order, as visit(key, c), until it returns false. The strategies are
 /// bdpt's (path/connect.h): s = 1 samples its light from the sample's stream, so a
 /// replay visits the strategies before it again.
@@ -95,11 +99,21 @@ void ForEachStrategy(const Sampler& sm, const Subpaths& paths, Visit&& visit) {
     }
     for (const WalkRay& ray : paths.rays) {
         const int t = ray.from + 2;
-        if (1 + t > maxVertices) continue;
+        if (!ray.equiangular || 1 + t > maxVertices) continue;
         std::optional<Contribution> c =
             ConnectEquiangular(Joiner(sm, paths), camera, ray);
         if (!c || !(c->weight > 0) || c->L.IsBlack()) continue;
         if (!visit(StrategyResult{1, t, -1, true, c->L, c->weight}, *c)) return;
+    }
+    for (const WalkRay& ray : paths.lightRays) {
+        const int s = ray.from + 2;
+        for (int t = 1; ray.equiangular && t <= int(camera.size()); ++t) {
+            if (s + t > maxVertices) continue;
+            std::optional<Contribution> c =
+                ConnectEquiangularLight(Joiner(sm, paths), light, ray, camera, t);
+            if (!c || !(c->weight > 0) || c->L.IsBlack()) continue;
+            if (!visit(StrategyResult{s, t, -1, true, c->L, c->weight}, *c)) return;
+        }
     }
 }
 
@@ -109,7 +123,9 @@ MltPath AssemblePath(const std::vector<Vertex>& light, int s,
                      const std::vector<Vertex>& camera, int t, const Contribution& c) {
     MltPath x;
     x.v = FullPath(light, s, camera, t, c);
-    for (int i = 1; i < s; ++i) x.T.push_back(light[size_t(i)].T);
+    for (int i = 1; i < s; ++i)
+        x.T.push_back(i == s - 1 && c.lightVertex ? c.lightVertex->T
+                                                  : light[size_t(i)].T);
     if (s >= 1) x.T.push_back(c.Tconn);
     for (int j = t - 1; j >= 1; --j)
         x.T.push_back(j == t - 1 && c.cameraVertex ? c.cameraVertex->T
