@@ -129,22 +129,35 @@ Mean MeanOver(const Pilot& p, const PixelSubset& over) {
 /// image mean lies below another's by more than the two-sided critical value (Sidak
 /// over the pairs, alpha 1e-3) misses light and is not chosen. Two pilots are compared
 /// on the pixels both rendered (the smaller subset: subsets nest).
-void MarkMissingLight(Pilot (&pilots)[kCandidateCount]) {
-    const double z = NormalTwoSidedCritical(
+/// By how many standard errors the image mean of `low` lies below that of `high`, on
+/// the pixels both rendered (0 unless both have a figure).
+double DarkerBy(const Pilot& low, const Pilot& high) {
+    if (&low == &high || !low.figure.valid || !high.figure.valid) return 0;
+    const PixelSubset& both =
+        low.subset.stride > high.subset.stride ? low.subset : high.subset;
+    const Mean a = MeanOver(low, both), b = MeanOver(high, both);
+    const double se = std::sqrt(a.variance + b.variance);
+    return se > 0 ? (b.mean - a.mean) / se : 0;
+}
+
+double MissingLightCritical() {
+    return NormalTwoSidedCritical(
         SidakLevel(1e-3, kCandidateCount * (kCandidateCount - 1) / 2));
-    for (Pilot& low : pilots)
+}
+
+void MarkMissingLight(Pilot (&pilots)[kCandidateCount]) {
+    const double z = MissingLightCritical();
+    for (Pilot& low : pilots) {
+        low.missesLightOf = nullptr;
+        low.missZ = 0;
         for (const Pilot& high : pilots) {
-            if (&low == &high || !low.figure.valid || !high.figure.valid) continue;
-            const PixelSubset& both =
-                low.subset.stride > high.subset.stride ? low.subset : high.subset;
-            const Mean a = MeanOver(low, both), b = MeanOver(high, both);
-            const double se = std::sqrt(a.variance + b.variance);
-            const double d = se > 0 ? (b.mean - a.mean) / se : 0;
+            const double d = DarkerBy(low, high);
             if (d > z && d > low.missZ) {
                 low.missesLightOf = high.name;
                 low.missZ = d;
             }
         }
+    }
 }
 
 double MetaNumber(const Image& img, const char* key) {
@@ -252,6 +265,27 @@ Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
     return p;
 }
 
+/// A chosen pilot whose image mean lies below another's by more than this many
+/// standard errors, but not beyond the missing-light test's critical value, is looked
+/// at again (SecondLook). Two unbiased pilots differ so much with probability 0.046.
+constexpr double kSuspectZ = 2;
+
+/// The index of the pilot whose image is brighter than the winner's by kSuspectZ to
+/// the critical value, the largest such difference; -1 when there is none.
+int Suspect(const Pilot (&pilots)[kCandidateCount], const Pilot& winner) {
+    const double z = MissingLightCritical();
+    int found = -1;
+    double worst = kSuspectZ;
+    for (int i = 0; i < kCandidateCount; ++i) {
+        const double d = DarkerBy(winner, pilots[i]);
+        if (d > worst && d <= z) {
+            found = i;
+            worst = d;
+        }
+    }
+    return found;
+}
+
 /// The pilot with the lowest predicted error at `budget` among those with a figure
 /// that do not miss light, else among all with a figure; bdpt when none has one.
 const Pilot& Winner(const Pilot (&pilots)[kCandidateCount], double budget) {
@@ -292,13 +326,30 @@ RenderResult AutoIntegrator::Render(const Scene& scene, ThreadPool& pool,
                     budget = std::min(budget, p.startupFull + p.Cost() / Sqr(target));
     }
     MarkMissingLight(pilots);
-    const Pilot& winner = Winner(pilots, budget);
+    const Pilot* winner = &Winner(pilots, budget);
+    // A second look where the test could not decide (a caustic that a short pilot
+    // seldom samples: glass-in-fog's sun through the glass, seen by pt only when a
+    // BSDF sample hits the sun's disk): the winner's and the brighter pilot's again, at
+    // twice their time, and the choice made on those alone. Their first samples repeat
+    // the first pilots'; the false-alarm rate of the two tests together is at most
+    // twice the test's.
+    std::string secondLook;
+    if (const int i = Suspect(pilots, *winner); i >= 0) {
+        const int w = int(winner - pilots);
+        secondLook = std::string(kCandidates[w]) + "," + kCandidates[i];
+        for (int k : {w, i})
+            pilots[k] = RunPilot(kCandidates[k], scene, pool, control,
+                                 2 * total * kCandidateWeights[k]);
+        MarkMissingLight(pilots);
+        winner = &Winner(pilots, budget);
+    }
 
     RenderControl rest = control;
     const double spent = std::chrono::duration<double>(Clock::now() - start).count();
     if (control.timeLimit > 0) rest.timeLimit = std::max(1e-3, control.timeLimit - spent);
-    RenderResult result = MakeIntegrator(winner.name, "", "")->Render(scene, pool, rest);
-    result.image.metadata["auto/choice"] = winner.name;
+    RenderResult result = MakeIntegrator(winner->name, "", "")->Render(scene, pool, rest);
+    result.image.metadata["auto/choice"] = winner->name;
+    if (!secondLook.empty()) result.image.metadata["auto/second_look"] = secondLook;
     for (const Pilot& p : pilots)
         result.image.metadata[std::string("auto/pilot/") + p.name] = Describe(p, budget);
     result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
