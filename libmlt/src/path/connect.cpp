@@ -164,33 +164,32 @@ std::optional<Contribution> ConnectEmitter(const WalkContext& ctx,
     return c;
 }
 
-/// The shares of free flight and equiangular sampling (MediaSegment::SharesAt)
-/// in next-event estimation from the medium vertex x on the camera subpath's ray
-/// `from` (the ray from camera[from]) towards the light vertex: all free flight's
-/// without ctx.equiangular.
-MediaSegment::Shares NextEventShares(const WalkContext& ctx, int from, const Vertex& x,
-                                     const Vertex& lightVertex) {
-    if (!ctx.equiangular || !ctx.equiangular->Any() || !ctx.cameraRays ||
-        size_t(from) >= ctx.cameraRays->size())
+/// The shares of free flight and equiangular sampling (MediaSegment::SharesAt) in
+/// the medium vertex x on ray `from` of `rays` (the ray from the subpath's vertex
+/// `from`), joined to y (of light `lightIndex`, or -1): all free flight's without
+/// ctx.equiangular or where the ray has no equiangular technique.
+MediaSegment::Shares RayShares(const WalkContext& ctx, const std::vector<WalkRay>* rays,
+                               int from, const Vertex& x, int lightIndex, const Vec3& y) {
+    if (!ctx.equiangular || !ctx.equiangular->Any() || !rays ||
+        size_t(from) >= rays->size())
         return {};
-    const WalkRay& wr = (*ctx.cameraRays)[size_t(from)];
+    const WalkRay& wr = (*rays)[size_t(from)];
     if (!wr.equiangular) return {};
     const MediaSegment seg(ctx.scene, *ctx.equiangular, wr.ray, wr.ray.tMax);
-    return seg.SharesAt(lightVertex.lightIndex, lightVertex.p,
-                        Dot(x.p - wr.ray.o, wr.ray.d));
+    return seg.SharesAt(lightIndex, y, Dot(x.p - wr.ray.o, wr.ray.d));
 }
 
-/// The same for the connection of the medium vertex x on the light subpath's ray
-/// `from` to the camera-side vertex pt (ConnectEquiangularLight).
+/// Next-event estimation from x on camera ray `from` towards the light vertex.
+MediaSegment::Shares NextEventShares(const WalkContext& ctx, int from, const Vertex& x,
+                                     const Vertex& lightVertex) {
+    return RayShares(ctx, ctx.cameraRays, from, x, lightVertex.lightIndex, lightVertex.p);
+}
+
+/// The connection of x on light ray `from` to the camera-side vertex pt
+/// (ConnectEquiangularLight).
 MediaSegment::Shares ConnectionShares(const WalkContext& ctx, int from, const Vertex& x,
                                       const Vertex& pt) {
-    if (!ctx.equiangular || !ctx.equiangular->Any() || !ctx.lightRays ||
-        size_t(from) >= ctx.lightRays->size())
-        return {};
-    const WalkRay& wr = (*ctx.lightRays)[size_t(from)];
-    if (!wr.equiangular) return {};
-    const MediaSegment seg(ctx.scene, *ctx.equiangular, wr.ray, wr.ray.tMax);
-    return seg.SharesAt(-1, pt.p, Dot(x.p - wr.ray.o, wr.ray.d));
+    return RayShares(ctx, ctx.lightRays, from, x, -1, pt.p);
 }
 
 /// t = 1: the eye sees qs (a light subpath vertex, or a light sampled from the eye).
