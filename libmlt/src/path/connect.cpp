@@ -192,6 +192,51 @@ MediaSegment::Shares ConnectionShares(const WalkContext& ctx, int from, const Ve
     return RayShares(ctx, ctx.lightRays, from, x, -1, pt.p);
 }
 
+/// Light tracing's end (t = 1): the eye sees qs, the last light-side vertex (a light
+/// vertex when s = 1): c's splat, L, Tconn and weight (without a technique's share).
+/// False when nothing arrives.
+bool JoinEye(const WalkContext& ctx, const std::vector<Vertex>& light, int s,
+             const Vertex& qs, const std::vector<Vertex>& camera, Contribution* c,
+             PathDensities* d) {
+    const Vertex& eye = camera[0];
+    std::optional<Vec2> raster =
+        ctx.scene.GetCamera().RasterPosition(DirectionTo(eye, qs));
+    if (!raster) return false;
+    const RGB f = s == 1 ? EmissionFactor(qs, eye)
+                         : ScatterFactor(ctx.scene, qs, light[size_t(s - 2)], eye);
+    const RGB L =
+        qs.beta * f * EdgeFactor(qs, eye, RGB(1)) * ImportanceFactor(ctx.scene, eye, qs);
+    if (L.IsBlack()) return false;
+    c->Tconn = ConnectionTransmittance(ctx, eye, qs);
+    c->L = L * c->Tconn;
+    if (c->L.IsBlack()) return false;
+    c->weight =
+        Weigh(ctx.scene, light, s, &qs, camera, 1, eye, PdfT(ctx, eye, qs, c->Tconn), d);
+    c->splat = true;
+    c->pRaster = *raster;
+    return true;
+}
+
+/// The edge between qs (the last light-side vertex, a light vertex when s = 1) and pt
+/// (the last camera-side vertex, after camera[t-2]): c's L, Tconn and weight (without a
+/// technique's share). False when nothing arrives.
+bool JoinCamera(const WalkContext& ctx, const std::vector<Vertex>& light, int s,
+                const Vertex& qs, const std::vector<Vertex>& camera, int t,
+                const Vertex& pt, Contribution* c, PathDensities* d) {
+    const Vertex& ptMinus = camera[size_t(t - 2)];
+    const RGB fq = s == 1 ? EmissionFactor(qs, pt)
+                          : ScatterFactor(ctx.scene, qs, light[size_t(s - 2)], pt);
+    const RGB fp = ScatterFactor(ctx.scene, pt, qs, ptMinus);
+    const RGB L = qs.beta * fq * EdgeFactor(qs, pt, RGB(1)) * fp * pt.beta;
+    if (L.IsBlack()) return false;
+    c->Tconn = ConnectionTransmittance(ctx, pt, qs);
+    c->L = L * c->Tconn;
+    if (c->L.IsBlack()) return false;
+    c->weight =
+        Weigh(ctx.scene, light, s, &qs, camera, t, pt, PdfT(ctx, pt, qs, c->Tconn), d);
+    return true;
+}
+
 /// t = 1: the eye sees qs (a light subpath vertex, or a light sampled from the eye).
 std::optional<Contribution> ConnectEye(const WalkContext& ctx,
                                        const std::vector<Vertex>& light, int s,
@@ -205,24 +250,9 @@ std::optional<Contribution> ConnectEye(const WalkContext& ctx,
         c.sampledLight = sl->vertex;
     }
     const Vertex& qs = s == 1 ? *c.sampledLight : light[size_t(s - 1)];
-    if (qs.delta) return std::nullopt;
-    std::optional<Vec2> raster =
-        ctx.scene.GetCamera().RasterPosition(DirectionTo(eye, qs));
-    if (!raster) return std::nullopt;
-    RGB f = s == 1 ? EmissionFactor(qs, eye)
-                   : ScatterFactor(ctx.scene, qs, light[size_t(s - 2)], eye);
-    RGB L =
-        qs.beta * f * EdgeFactor(qs, eye, RGB(1)) * ImportanceFactor(ctx.scene, eye, qs);
-    if (L.IsBlack()) return std::nullopt;
-    c.Tconn = ConnectionTransmittance(ctx, eye, qs);
-    c.L = L * c.Tconn;
-    if (c.L.IsBlack()) return std::nullopt;
-    c.weight =
-        Weigh(ctx.scene, light, s, &qs, camera, 1, eye, PdfT(ctx, eye, qs, c.Tconn), d);
+    if (qs.delta || !JoinEye(ctx, light, s, qs, camera, &c, d)) return std::nullopt;
     if (s >= 2 && qs.type == VertexType::Medium)
         c.weight *= ConnectionShares(ctx, s - 2, qs, eye).freeFlight;
-    c.splat = true;
-    c.pRaster = *raster;
     return c;
 }
 
@@ -232,7 +262,6 @@ std::optional<Contribution> ConnectInner(const WalkContext& ctx,
                                          const std::vector<Vertex>& camera, int t,
                                          PathDensities* d) {
     const Vertex& pt = camera[size_t(t - 1)];
-    const Vertex& ptMinus = camera[size_t(t - 2)];
     if (pt.delta || pt.infinite) return std::nullopt;
     Contribution c;
     if (s == 1) {
@@ -241,17 +270,8 @@ std::optional<Contribution> ConnectInner(const WalkContext& ctx,
         c.sampledLight = sl->vertex;
     }
     const Vertex& qs = s == 1 ? *c.sampledLight : light[size_t(s - 1)];
-    if (qs.delta) return std::nullopt;
-    RGB fq = s == 1 ? EmissionFactor(qs, pt)
-                    : ScatterFactor(ctx.scene, qs, light[size_t(s - 2)], pt);
-    RGB fp = ScatterFactor(ctx.scene, pt, qs, ptMinus);
-    RGB L = qs.beta * fq * EdgeFactor(qs, pt, RGB(1)) * fp * pt.beta;
-    if (L.IsBlack()) return std::nullopt;
-    c.Tconn = ConnectionTransmittance(ctx, pt, qs);
-    c.L = L * c.Tconn;
-    if (c.L.IsBlack()) return std::nullopt;
-    c.weight =
-        Weigh(ctx.scene, light, s, &qs, camera, t, pt, PdfT(ctx, pt, qs, c.Tconn), d);
+    if (qs.delta || !JoinCamera(ctx, light, s, qs, camera, t, pt, &c, d))
+        return std::nullopt;
     if (s == 1 && pt.type == VertexType::Medium)
         c.weight *= NextEventShares(ctx, t - 2, pt, qs).freeFlight;
     if (s >= 2 && qs.type == VertexType::Medium)
@@ -313,64 +333,11 @@ std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
     c.cameraVertex = EquiangularVertex(ctx, camera, TransportMode::Radiance, ray, *dist,
                                        es->Pdf(*dist), &c.Tcamera);
     if (!c.cameraVertex) return std::nullopt;
-    const Vertex& qs = *c.sampledLight;
-    const Vertex& x = *c.cameraVertex;
-    const Vertex& from = camera[size_t(ray.from)];
-    const RGB L = qs.beta * EmissionFactor(qs, x) * EdgeFactor(qs, x, RGB(1)) *
-                  ScatterFactor(ctx.scene, x, qs, from) * x.beta;
-    if (L.IsBlack()) return std::nullopt;
-    c.Tconn = ConnectionTransmittance(ctx, x, qs);
-    c.L = L * c.Tconn;
-    if (c.L.IsBlack()) return std::nullopt;
-    c.weight = Weigh(ctx.scene, {}, 1, &qs, camera, t, x, PdfT(ctx, x, qs, c.Tconn), d) *
-               seg.SharesAt(choice.index, *y, *dist).equiangular;
+    if (!JoinCamera(ctx, {}, 1, *c.sampledLight, camera, t, *c.cameraVertex, &c, d))
+        return std::nullopt;
+    c.weight *= seg.SharesAt(choice.index, *y, *dist).equiangular;
     return c;
 }
-
-namespace {
-
-/// ConnectEquiangularLight's connection of its vertex qs (in c) to the eye: a splat,
-/// as ConnectEye joins a light subpath's vertex.
-bool JoinEye(const WalkContext& ctx, const std::vector<Vertex>& light, int s,
-             const std::vector<Vertex>& camera, Contribution* c, PathDensities* d) {
-    const Vertex& eye = camera[0];
-    const Vertex& qs = *c->lightVertex;
-    std::optional<Vec2> raster =
-        ctx.scene.GetCamera().RasterPosition(DirectionTo(eye, qs));
-    if (!raster) return false;
-    const RGB L = qs.beta * ScatterFactor(ctx.scene, qs, light[size_t(s - 2)], eye) *
-                  EdgeFactor(qs, eye, RGB(1)) * ImportanceFactor(ctx.scene, eye, qs);
-    if (L.IsBlack()) return false;
-    c->Tconn = ConnectionTransmittance(ctx, eye, qs);
-    c->L = L * c->Tconn;
-    if (c->L.IsBlack()) return false;
-    c->weight =
-        Weigh(ctx.scene, light, s, &qs, camera, 1, eye, PdfT(ctx, eye, qs, c->Tconn), d);
-    c->splat = true;
-    c->pRaster = *raster;
-    return true;
-}
-
-/// The same to camera[t-1] (t >= 2), as ConnectInner joins them.
-bool JoinCamera(const WalkContext& ctx, const std::vector<Vertex>& light, int s,
-                const std::vector<Vertex>& camera, int t, Contribution* c,
-                PathDensities* d) {
-    const Vertex& pt = camera[size_t(t - 1)];
-    const Vertex& ptMinus = camera[size_t(t - 2)];
-    const Vertex& qs = *c->lightVertex;
-    const RGB fq = ScatterFactor(ctx.scene, qs, light[size_t(s - 2)], pt);
-    const RGB fp = ScatterFactor(ctx.scene, pt, qs, ptMinus);
-    const RGB L = qs.beta * fq * EdgeFactor(qs, pt, RGB(1)) * fp * pt.beta;
-    if (L.IsBlack()) return false;
-    c->Tconn = ConnectionTransmittance(ctx, pt, qs);
-    c->L = L * c->Tconn;
-    if (c->L.IsBlack()) return false;
-    c->weight =
-        Weigh(ctx.scene, light, s, &qs, camera, t, pt, PdfT(ctx, pt, qs, c->Tconn), d);
-    return true;
-}
-
-}  // namespace
 
 std::optional<Contribution> ConnectEquiangularLight(const WalkContext& ctx,
                                                     const std::vector<Vertex>& light,
@@ -391,8 +358,9 @@ std::optional<Contribution> ConnectEquiangularLight(const WalkContext& ctx,
     c.lightVertex = EquiangularVertex(ctx, light, TransportMode::Importance, ray, *dist,
                                       es->Pdf(*dist), &T0);
     if (!c.lightVertex) return std::nullopt;
-    if (!(t == 1 ? JoinEye(ctx, light, s, camera, &c, d)
-                 : JoinCamera(ctx, light, s, camera, t, &c, d)))
+    const Vertex& qs = *c.lightVertex;
+    if (!(t == 1 ? JoinEye(ctx, light, s, qs, camera, &c, d)
+                 : JoinCamera(ctx, light, s, qs, camera, t, pt, &c, d)))
         return std::nullopt;
     c.weight *= seg.SharesAt(-1, pt.p, *dist).equiangular;
     return c;
