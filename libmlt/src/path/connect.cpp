@@ -330,8 +330,9 @@ std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
     if (!sl) return std::nullopt;
     Contribution c;
     c.sampledLight = sl->vertex;
+    RGB T0;
     c.cameraVertex = EquiangularVertex(ctx, camera, TransportMode::Radiance, ray, *dist,
-                                       es->Pdf(*dist), &c.Tcamera);
+                                       es->Pdf(*dist), &T0);
     if (!c.cameraVertex) return std::nullopt;
     if (!JoinCamera(ctx, {}, 1, *c.sampledLight, camera, t, *c.cameraVertex, &c, d))
         return std::nullopt;

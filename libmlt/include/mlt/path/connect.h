@@ -38,10 +38,9 @@ struct Contribution {
     RGB Tconn{1};  ///< transmittance estimate of the connection edge
     /// The light vertex of s = 1 (sampled by the connection itself).
     std::optional<Vertex> sampledLight;
-    /// ConnectEquiangular: the camera-side vertex it sampled (in place of camera[t-1])
-    /// and the transmittance estimate of its edge from camera[t-2].
+    /// ConnectEquiangular: the camera-side vertex it sampled (in place of camera[t-1]),
+    /// its edge's transmittance from camera[t-2] in its T.
     std::optional<Vertex> cameraVertex;
-    RGB Tcamera{1};
     /// ConnectEquiangularLight: the light-side vertex it sampled (in place of
     /// light[s-1]), its edge's transmittance estimate from light[s-2] in its T.
     std::optional<Vertex> lightVertex;
