@@ -16,6 +16,11 @@ option(MLT_WERROR "Treat warnings in the library and the apps as errors (CI sets
 include(cmake/Dependencies.cmake)
 
 add_compile_options(-Wall -Wextra)
+# Front ends (the apps' command lines, the tests) spend no render time in their own
+# code: in an optimised build they compile at -O1, which halves their build time. The
+# library keeps the build type's flags.
+set(MLT_FRONT_END_OPT
+  $<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>,$<CONFIG:MinSizeRel>>:-O1>)
 
 add_subdirectory(libmlt)
 add_subdirectory(apps)

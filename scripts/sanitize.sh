@@ -18,12 +18,18 @@ if [ ! -f "$build_dir/build.ninja" ]; then
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
     >/dev/null
 fi
+start=$SECONDS
 cmake --build "$build_dir" -- -j"$(nproc)" mlt-render mlt-imgtool mlt-vdbgen mlt-vdbinfo \
   mlt_unit_tests mlt_e2e_tests mlt-fuzz-inputs
+echo "sanitize.sh: build took $((SECONDS - start)) s"
+start=$SECONDS
 export ASAN_OPTIONS=abort_on_error=0:halt_on_error=1:detect_leaks=1:exitcode=99
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd "$build_dir" &&
   ctest --output-on-failure -j"$(nproc)" -L 'unit|e2e' -E 'Agreement|Furnace|Slab|unit\.scale' "$@")
+echo "sanitize.sh: tests took $((SECONDS - start)) s"
+start=$SECONDS
 "$build_dir/test/mlt-fuzz-inputs" --render "$PWD/$build_dir/apps/mlt-render" \
   --cases "${MLT_FUZZ_CASES:-400}" --vdb "${MLT_FUZZ_VDB_CASES:-200}" \
   --seed "${MLT_FUZZ_SEED:-1}" --timeout 120 --corpus "$build_dir/fuzz-findings"
+echo "sanitize.sh: fuzzing took $((SECONDS - start)) s"

@@ -4,11 +4,18 @@
 # a subset), then the sanitizer and fuzz gate (scripts/sanitize.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install-deps.sh
-./scripts/check-format.sh
-./scripts/build.sh
-(cd "${MLT_BUILD_DIR:-build}" && ctest --output-on-failure -j"$(nproc)" "$@")
+# Each step's time goes to the log (CI's budget is 30 minutes for the whole run).
+step() {
+  local start=$SECONDS
+  "$@"
+  echo "test.sh: $* took $((SECONDS - start)) s"
+}
+step ./scripts/install-deps.sh
+step ./scripts/check-format.sh
+step ./scripts/build.sh
+run_tests() { (cd "${MLT_BUILD_DIR:-build}" && ctest --output-on-failure -j"$(nproc)" "$@"); }
+step run_tests "$@"
 # The whole suite also runs the sanitizer and fuzz gate (a subset, e.g. -L unit, does not).
 if [ $# -eq 0 ] && [ "${MLT_SKIP_SANITIZERS:-0}" != 1 ]; then
-  ./scripts/sanitize.sh
+  step ./scripts/sanitize.sh
 fi

@@ -11,11 +11,20 @@ target_compile_definitions(mlt_test_support PUBLIC
   MLT_BINARY_DIR="${PROJECT_BINARY_DIR}"
   MLT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
+# The hot code is the library's (built -O3); the test programs' own code is gtest's
+# macros and loops that call into it, so they build at -O1 (MLT_FRONT_END_OPT, a third of
+# the compile time) and share a precompiled gtest and standard library (each of the 90
+# files parsed them for about 2 s). The statistical tests' samples come from the library:
+# the same images.
+set(MLT_TEST_PCH <gtest/gtest.h> <algorithm> <cmath> <cstdint> <cstdio> <functional>
+  <memory> <string> <vector>)
 foreach(label unit stat e2e)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/*.cpp)
   if(sources)
     add_executable(mlt_${label}_tests ${sources})
     target_link_libraries(mlt_${label}_tests PRIVATE mlt_test_support GTest::gtest_main)
+    target_compile_options(mlt_${label}_tests PRIVATE ${MLT_FRONT_END_OPT})
+    target_precompile_headers(mlt_${label}_tests PRIVATE ${MLT_TEST_PCH})
     gtest_discover_tests(mlt_${label}_tests
       WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
       PROPERTIES LABELS ${label}

@@ -127,7 +127,7 @@ void ForEachVoxel(const Lattice& l,
 
 openvdb::FloatGrid::Ptr ScalarGrid(const char* name, const Lattice& l,
                                    const std::function<double(const Vec3d&)>& value) {
-    auto grid = openvdb::FloatGrid::create(0.0f);
+    auto grid = NewFloatGrid(0.0f);
     auto acc = grid->getAccessor();
     ForEachVoxel(l, [&](const openvdb::Coord& ijk, const Vec3d& p) {
         const float v = float(std::clamp(value(p), 0.0, 1e6));
@@ -141,7 +141,7 @@ openvdb::FloatGrid::Ptr ScalarGrid(const char* name, const Lattice& l,
 }
 
 openvdb::Vec3SGrid::Ptr ColourGrid(const Lattice& l) {
-    auto grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(0));
+    auto grid = NewVec3Grid(openvdb::Vec3s(0));
     auto acc = grid->getAccessor();
     ForEachVoxel(l, [&](const openvdb::Coord& ijk, const Vec3d& p) {
         acc.setValueOn(ijk, SmokeColour(p));

@@ -13,8 +13,6 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "mlt/core/error.h"
-#include "mlt/io/atomic_file.h"
 #include "vdb_write.h"
 
 namespace mlt {
@@ -195,7 +193,7 @@ FloatGrid::Ptr GridFromFunction(const std::array<int, 3>& dims,
                                 const VdbGridSpec& spec) {
     const float band =
         spec.asLevelSet ? float(3 * std::cbrt(xform->voxelVolume())) : 0.0f;
-    FloatGrid::Ptr grid = FloatGrid::create(spec.asLevelSet ? band : spec.background);
+    FloatGrid::Ptr grid = NewFloatGrid(spec.asLevelSet ? band : spec.background);
     auto acc = grid->getAccessor();
     for (int k = 0; k < dims[2] && spec.value; ++k)
         for (int j = 0; j < dims[1]; ++j)
@@ -228,7 +226,7 @@ openvdb::Vec3SGrid::Ptr Vec3GridFromFunction(const std::array<int, 3>& dims,
         }
         return spec.value ? Vec3s(spec.value(i, j, k)) : background;
     };
-    openvdb::Vec3SGrid::Ptr grid = openvdb::Vec3SGrid::create(background);
+    openvdb::Vec3SGrid::Ptr grid = NewVec3Grid(background);
     auto acc = grid->getAccessor();
     for (int k = 0; k < dims[2]; ++k)
         for (int j = 0; j < dims[1]; ++j)
@@ -261,22 +259,6 @@ openvdb::GridBase::Ptr GridOfSpec(const std::array<int, 3>& dims,
 
 }  // namespace
 
-/// Writes `grids` to `path` atomically; OpenVDB errors become InputError naming `path`.
-void WriteVdbGrids(const std::string& path, const openvdb::GridPtrVec& grids) {
-    openvdb::initialize();
-    openvdb::MetaMap fileMeta;
-    fileMeta.insertMeta("creator", openvdb::StringMetadata("mlt"));
-    WriteFileAtomically(path, [&](const std::string& tmpPath) {
-        try {
-            openvdb::io::File file(tmpPath);
-            file.write(grids, fileMeta);
-            file.close();
-        } catch (const openvdb::Exception& e) {
-            throw InputError(path, "", std::string("cannot write VDB file: ") + e.what());
-        }
-    });
-}
-
 double FractalNoise(const std::array<double, 3>& p, int octaves, uint32_t seed) {
     return Fbm(Vec3d(p[0], p[1], p[2]), octaves, seed);
 }
@@ -292,7 +274,7 @@ void WriteProceduralVolume(ProceduralVolume kind, int resolution,
     int dims[3];
     for (int a = 0; a < 3; ++a) dims[a] = int(std::lround((hi[a] - lo[a]) / voxel));
 
-    FloatGrid::Ptr grid = FloatGrid::create(0.0f);
+    FloatGrid::Ptr grid = NewFloatGrid(0.0f);
     auto acc = grid->getAccessor();
     for (int k = 0; k < dims[2]; ++k)
         for (int j = 0; j < dims[1]; ++j)
@@ -333,7 +315,7 @@ void WriteVdbFromFunction(const std::string& path, const std::string& gridName,
 void WriteVdbVoxels(const std::string& path, const std::string& gridName,
                     const std::vector<VdbVoxel>& voxels, float background) {
     openvdb::initialize();
-    FloatGrid::Ptr grid = FloatGrid::create(background);
+    FloatGrid::Ptr grid = NewFloatGrid(background);
     auto acc = grid->getAccessor();
     for (const VdbVoxel& v : voxels)
         acc.setValueOn(openvdb::Coord(v.ijk[0], v.ijk[1], v.ijk[2]), v.value);
