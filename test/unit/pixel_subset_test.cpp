@@ -14,20 +14,28 @@ namespace mlt {
 namespace {
 
 TEST(PixelSubset, SubsetsNestAndHoldTheirShare) {
-    constexpr uint64_t kPixels = 1 << 16;
-    for (int stride : {2, 7, 16, 64}) {
-        const PixelSubset s{stride}, finer{stride * 2};
-        const double expected = double(kPixels) / stride;
-        // A fixed hash, so a fixed count; 5 binomial standard deviations is a wide
-        // margin for a uniform hash.
-        EXPECT_NEAR(double(s.Count(kPixels)), expected, 5 * std::sqrt(expected))
-            << stride;
-        for (uint64_t i = 0; i < kPixels; ++i) {
-            if (finer.Contains(i)) {
-                ASSERT_TRUE(s.Contains(i)) << stride << " " << i;
+    constexpr uint64_t kPixels = 1 << 16, kRun = PixelSubset::kRun;
+    for (uint64_t seed : {0, 1, 7}) {
+        for (int stride : {2, 7, 16, 64}) {
+            const PixelSubset s{stride, seed}, finer{stride * 2, seed};
+            // Stratified: every run of kRun pixels holds its share, to one pixel.
+            for (uint64_t run = 0; run < kPixels / kRun; ++run) {
+                int n = 0;
+                for (uint64_t j = 0; j < kRun; ++j) n += s.Contains(run * kRun + j);
+                ASSERT_NEAR(n, double(kRun) / stride, 1.0) << stride << " " << run;
+            }
+            for (uint64_t i = 0; i < kPixels; ++i) {
+                if (finer.Contains(i)) {
+                    ASSERT_TRUE(s.Contains(i)) << stride << " " << i;
+                }
             }
         }
     }
+    // Another seed, other pixels.
+    int same = 0;
+    for (uint64_t i = 0; i < kPixels; ++i)
+        same += PixelSubset{8, 1}.Contains(i) && PixelSubset{8, 2}.Contains(i);
+    EXPECT_LT(same, int(kPixels / 8 / 4));
     EXPECT_EQ(PixelSubset{1}.Count(100), 100u);
     EXPECT_FALSE(PixelSubset{1}.Active());
 }

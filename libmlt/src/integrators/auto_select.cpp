@@ -11,6 +11,7 @@
 #include "mlt/core/statistics.h"
 #include "mlt/integrators/integrators.h"
 #include "mlt/integrators/mlt.h"
+#include "mlt/integrators/mlt/chain_groups.h"
 
 namespace mlt {
 namespace {
@@ -53,6 +54,7 @@ struct Pilot {
     PixelSubset subset;
     Image image;
     double bRelStdErr = 0;
+    bool mlt = false;
     /// Another pilot's image is brighter beyond the noise: this one misses light.
     const char* missesLightOf = nullptr;
     double missZ = 0;
@@ -79,6 +81,19 @@ struct Pilot {
             budget - std::min(startupFull, budget * MltStartup::kBootstrap);
         return Cost() / std::max(left, 1e-9);
     }
+    /// The predicted relRmse after `budget` seconds as the race between the pilots
+    /// compares it: pt's and bdpt's as predicted (their figures come from thousands of
+    /// independent samples), mlt's at its upper bound (kBoundConfidence) with the 7
+    /// degrees of freedom of its 8 groups. A time-limited mlt pilot runs its chains'
+    /// first rounds in order, 8 per thread at a time: on 2 threads about 16 chains (2 a
+    /// group) make its image; their spread from chain to chain is heavy tailed (a chain
+    /// that finds the caustic), and 8 groups' sample variance of it is low more often
+    /// than not: on volume-caustic mlt's pilot predicted 0.14 where its render ended at
+    /// 0.26, bdpt's 0.14 to 0.17 where it ended at 0.17, and `auto` chose mlt.
+    double Raced(double budget) const {
+        const double e = std::sqrt(Predicted(budget));
+        return mlt ? RelRmseUpperBound(e, ChainGroups::kMaxGroups - 1) : e;
+    }
 };
 
 /// ", one pixel in k" for a subset, else "".
@@ -87,13 +102,14 @@ std::string Pixels(const PixelSubset& s) {
 }
 
 std::string Describe(const Pilot& p, double budget) {
-    char buf[300];
+    char buf[360];
     const int n = std::snprintf(
         buf, sizeof buf,
         "rel_rmse %.4g in %.3f s (start-up %.3f s%s), reliable %s; predicted rel_rmse "
-        "%.4g at %.3g s",
+        "%.4g at %.3g s, raced at %.4g",
         p.figure.relRmse, p.seconds, p.startup, Pixels(p.subset).c_str(),
-        p.figure.reliable ? "yes" : "no", std::sqrt(p.Predicted(budget)), budget);
+        p.figure.reliable ? "yes" : "no", std::sqrt(p.Predicted(budget)), budget,
+        p.Raced(budget));
     if (p.missesLightOf && n > 0 && size_t(n) < sizeof buf)
         std::snprintf(buf + n, sizeof buf - size_t(n),
                       "; misses light: its mean is below %s's by %.1f standard errors",
@@ -209,7 +225,8 @@ PixelSubset PilotSubset(const char* name, const Scene& scene, ThreadPool& pool,
                         const RenderControl& control, double seconds, double* spent) {
     const uint64_t pixels = PixelCount(scene);
     auto stride = [&](double n) {
-        return PixelSubset{int(std::clamp(double(pixels) / n, 1.0, double(pixels)))};
+        return PixelSubset{int(std::clamp(double(pixels) / n, 1.0, double(pixels))),
+                           scene.Render().seed};
     };
     const Probe first =
         RunProbe(name, scene, pool, control, stride(kMinProbePixels), seconds);
@@ -228,7 +245,7 @@ PixelSubset PilotSubset(const char* name, const Scene& scene, ThreadPool& pool,
     const double k =
         std::ceil(kPilotMinSpp * perSample * double(pixels) / (kPilotFit * left));
     const double maxStride = std::max(1.0, double(pixels / kMinPilotPixels));
-    return PixelSubset{int(std::clamp(k, 1.0, maxStride))};
+    return PixelSubset{int(std::clamp(k, 1.0, maxStride)), scene.Render().seed};
 }
 
 Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
@@ -252,6 +269,7 @@ Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
     p.work = r.stats.seconds * double(pixels) /
              double(std::max<uint64_t>(1, p.subset.Count(pixels)));
     p.bRelStdErr = MetaNumber(r.image, "mlt/b_rel_stderr");
+    p.mlt = isMlt;
     if (isMlt) {
         const double rate = MetaNumber(r.image, "mlt/mutations_per_second");
         p.work = rate > 0 ? double(r.stats.samples) / rate : 0;
@@ -286,8 +304,9 @@ int Suspect(const Pilot (&pilots)[kCandidateCount], const Pilot& winner) {
     return found;
 }
 
-/// The pilot with the lowest predicted error at `budget` among those with a figure
-/// that do not miss light, else among all with a figure; bdpt when none has one.
+/// The pilot with the lowest predicted error at `budget` as raced (Pilot::Raced)
+/// among those with a figure that do not miss light, else among all with a figure;
+/// bdpt when none has one.
 const Pilot& Winner(const Pilot (&pilots)[kCandidateCount], double budget) {
     const Pilot* best = nullptr;
     for (bool strict : {true, false}) {
@@ -296,7 +315,7 @@ const Pilot& Winner(const Pilot (&pilots)[kCandidateCount], double budget) {
                 !std::isfinite(p.Predicted(budget)))
                 continue;
             if (strict && p.missesLightOf) continue;
-            if (!best || p.Predicted(budget) < best->Predicted(budget)) best = &p;
+            if (!best || p.Raced(budget) < best->Raced(budget)) best = &p;
         }
         if (best) return *best;
     }

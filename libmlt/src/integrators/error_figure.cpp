@@ -49,18 +49,16 @@ double LayerDof(const std::vector<RGB>& variance) {
     return su2 > 0 ? (k + 2) * su * su / su2 : 0;
 }
 
-/// The upper bound of a relative RMSE `e` whose MSE has `dof` degrees of freedom:
-/// e * sqrt(dof / chi2_p(dof)), p = 1 - kBoundConfidence, with the Wilson-Hilferty
-/// quantile chi2_p(n) = n (1 - 2 / (9 n) + z_p sqrt(2 / (9 n)))^3.
-double UpperBound(double e, double dof) {
+}  // namespace
+
+// The Wilson-Hilferty quantile chi2_p(n) = n (1 - 2 / (9 n) + z_p sqrt(2 / (9 n)))^3.
+double RelRmseUpperBound(double e, double dof) {
     if (!(dof > 0) || !std::isfinite(e)) return e;
     const double z = -NormalTwoSidedCritical(2 * (1 - kBoundConfidence));
     const double c = 1 - 2 / (9 * dof) + z * std::sqrt(2 / (9 * dof));
     if (!(c > 0)) return std::numeric_limits<double>::infinity();
     return e * std::sqrt(1 / (c * c * c));
 }
-
-}  // namespace
 
 std::string ErrorFigure::Reliability() const {
     if (!valid) return "no (no estimate)";
@@ -82,7 +80,7 @@ ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& 
     f.relRmse = e.relRmse;
     f.relMse = e.relMse;
     f.dof = LayerDof(variance);
-    f.relRmseBound = UpperBound(f.relRmse, f.dof);
+    f.relRmseBound = RelRmseUpperBound(f.relRmse, f.dof);
     if (!halfA.empty() && !halfB.empty())
         f.halvesP = HalvesP(halfA, halfB, &f.halvesSpread);
     f.reliable = std::isfinite(f.relRmse) && f.halvesP >= kHalvesAlpha;

@@ -46,6 +46,10 @@ struct ErrorFigure {
     std::string Reliability() const;
 };
 
+/// The upper bound at kBoundConfidence of a relative RMSE `e` whose MSE has `dof`
+/// degrees of freedom: e * sqrt(dof / chi2_{1 - confidence}(dof)); `e` when dof <= 0.
+double RelRmseUpperBound(double e, double dof);
+
 /// The figure of `pixels` with its `variance`; `halfA`, `halfB` the two halves'
 /// estimates of a part of that variance (empty when there are none: unreliable).
 ErrorFigure AssessError(const std::vector<RGB>& pixels, const std::vector<RGB>& variance,

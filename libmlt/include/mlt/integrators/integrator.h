@@ -37,19 +37,29 @@ struct Shard {
     bool Owns(int group) const { return group % count == index; }
 };
 
-/// About one pixel in `stride`, chosen by a hash of the pixel's index (y * width + x;
-/// the same for every seed and scene), to which a pt or bdpt render may be confined:
-/// `auto`'s pilots measure an integrator's error on a scene too slow for a whole image
-/// in their share of the time (auto_select.h). A pixel is in when its hash, as a number
-/// u in [0, 1), is below 1 / stride, so that a subset holds every larger stride's.
+/// About one pixel in `stride`, to which a pt or bdpt render may be confined: `auto`'s
+/// pilots measure an integrator's error on a scene too slow for a whole image in their
+/// share of the time (auto_select.h). Each pixel has a number u in [0, 1) and is in when
+/// u < 1 / stride, so that a subset holds every larger stride's (two pilots compare
+/// their images on the pixels both rendered). The pixels in runs of kRun (y * width + x)
+/// are the run's kRun strata (j + jitter) / kRun in an order (an odd multiplier and an
+/// offset mod kRun) and with a jitter hashed from the run and `seed`: every run holds
+/// its share, so the subset follows the image's regions (a fixed hash of the pixel
+/// alone put 11 to 15% more of door-slit's noisy pixels in its 1-in-8 and 1-in-12
+/// subsets, every seed, and bdpt's pilot predicted that much too high), and another
+/// seed draws other pixels.
 struct PixelSubset {
     int stride = 1;
+    uint64_t seed = 0;
+    static constexpr uint64_t kRun = 64;
     bool Active() const { return stride > 1; }
-    bool Contains(uint64_t pixel) const {
-        constexpr uint64_t kOne = uint64_t(1) << 53;
-        return stride <= 1 ||
-               (HashSeed(0x6d6c742d73756273ULL, pixel) >> 11) < kOne / uint64_t(stride);
+    double U(uint64_t pixel) const {
+        const uint64_t h = HashSeed(seed ^ 0x6d6c742d73756273ULL, pixel / kRun);
+        const uint64_t j = pixel % kRun, odd = (h | 1) % kRun, offset = (h >> 8) % kRun;
+        const double jitter = double((h >> 16) & 0xffff) / 65536.0;
+        return (double((odd * j + offset) % kRun) + jitter) / double(kRun);
     }
+    bool Contains(uint64_t pixel) const { return stride <= 1 || U(pixel) * stride < 1; }
     /// The pixels of an image of `pixels` pixels in the subset.
     uint64_t Count(uint64_t pixels) const {
         uint64_t n = 0;
