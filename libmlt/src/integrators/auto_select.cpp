@@ -54,7 +54,6 @@ struct Pilot {
     PixelSubset subset;
     Image image;
     double bRelStdErr = 0;
-    bool mlt = false;
     /// Another pilot's image is brighter beyond the noise: this one misses light.
     const char* missesLightOf = nullptr;
     double missZ = 0;
@@ -81,6 +80,7 @@ struct Pilot {
             budget - std::min(startupFull, budget * MltStartup::kBootstrap);
         return Cost() / std::max(left, 1e-9);
     }
+    bool IsMlt() const { return std::string(name) == "mlt"; }
     /// The predicted relRmse after `budget` seconds as the race between the pilots
     /// compares it: pt's and bdpt's as predicted (their figures come from thousands of
     /// independent samples), mlt's at its upper bound (kBoundConfidence) with the 7
@@ -92,7 +92,7 @@ struct Pilot {
     /// 0.26, bdpt's 0.14 to 0.17 where it ended at 0.17, and `auto` chose mlt.
     double Raced(double budget) const {
         const double e = std::sqrt(Predicted(budget));
-        return mlt ? RelRmseUpperBound(e, ChainGroups::kMaxGroups - 1) : e;
+        return IsMlt() ? RelRmseUpperBound(e, ChainGroups::kMaxGroups - 1) : e;
     }
 };
 
@@ -269,7 +269,6 @@ Pilot RunPilot(const char* name, const Scene& scene, ThreadPool& pool,
     p.work = r.stats.seconds * double(pixels) /
              double(std::max<uint64_t>(1, p.subset.Count(pixels)));
     p.bRelStdErr = MetaNumber(r.image, "mlt/b_rel_stderr");
-    p.mlt = isMlt;
     if (isMlt) {
         const double rate = MetaNumber(r.image, "mlt/mutations_per_second");
         p.work = rate > 0 ? double(r.stats.samples) / rate : 0;
