@@ -60,6 +60,7 @@ Image Render(const SceneSize& s, const std::string& integrator, uint64_t seed,
         {"/render/seed", std::to_string(seed)},
         {"/render/max_depth", "6"},
     };
+    if (std::string(s.name) == "cloud-box") o.push_back(test::kCloudBoxTestMarcher);
     o.insert(o.end(), work.begin(), work.end());
     SceneDesc desc =
         ParseSceneFile(test::SourcePath(std::string("scenes/") + s.name + ".json"), o);

@@ -131,7 +131,8 @@ TEST(MltAgreement, CloudBox) {
     Budget b;
     b.bdptSpp = 6;
     b.bootstrapRounds = 2;
-    CheckAgreement(FromFile("cloud-box"), {kAll, kSensor, kLight, kPropagation}, b);
+    CheckAgreement(FromFile("cloud-box", {test::kCloudBoxTestMarcher}),
+                   {kAll, kSensor, kLight, kPropagation}, b);
 }
 
 TEST(MltAgreement, FogRoom) {

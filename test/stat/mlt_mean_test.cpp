@@ -105,7 +105,11 @@ MeanCase Case(const std::string& name, int runs, int bdptSpp, int bootstrapRound
 
 TEST(MltMean, FogRoom) { CheckMean(Case("fog-room", 24, 16, 16)); }
 
-TEST(MltMean, CloudBox) { CheckMean(Case("cloud-box", 48, 2, 2)); }
+TEST(MltMean, CloudBox) {
+    MeanCase c = Case("cloud-box", 48, 2, 2);
+    c.extra.push_back(test::kCloudBoxTestMarcher);
+    CheckMean(c);
+}
 
 // Paths light - singular - medium - medium - singular - eye (the glass sphere in the
 // fog) have only the medium-medium connection as a strategy, whose 1 / d^2 gives every

@@ -87,14 +87,15 @@ TEST(TargetError, MltStopsAtTheTargetAndMeetsIt) { CheckTarget("mlt"); }
 
 /// Scene `name` of scenes/ at `size` x `size`, max_depth 6, bdpt, target 0.05, no cap.
 SceneDesc SmallUncapped(const char* name, int size, uint64_t seed) {
+    std::vector<SceneOverride> o = {{"/film/width", std::to_string(size)},
+                                    {"/film/height", std::to_string(size)},
+                                    {"/render/max_depth", "6"},
+                                    {"/render/integrator", "\"bdpt\""},
+                                    {"/render/target_error", "0.05"},
+                                    {"/render/seed", std::to_string(seed)}};
+    if (std::string(name) == "cloud-box") o.push_back(test::kCloudBoxTestMarcher);
     SceneDesc d =
-        ParseSceneFile(test::SourcePath(std::string("scenes/") + name + ".json"),
-                       {{"/film/width", std::to_string(size)},
-                        {"/film/height", std::to_string(size)},
-                        {"/render/max_depth", "6"},
-                        {"/render/integrator", "\"bdpt\""},
-                        {"/render/target_error", "0.05"},
-                        {"/render/seed", std::to_string(seed)}});
+        ParseSceneFile(test::SourcePath(std::string("scenes/") + name + ".json"), o);
     d.render.sppGiven = d.render.mutationsGiven = false;
     return d;
 }

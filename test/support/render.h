@@ -4,8 +4,15 @@
 #include <string>
 
 #include "mlt/integrators/integrator.h"
+#include "mlt/scene/scene_parser.h"
 
 namespace mlt::test {
+
+/// The marcher of the statistical tests on scenes/cloud-box.json: their sample counts
+/// and the spreads they state were measured with it (the scene's own until 2026-12-22;
+/// the scene now ships with delta tracking, docs/speed-accuracy.md).
+inline const SceneOverride kCloudBoxTestMarcher{"/render/marcher/method",
+                                                "\"random_offset\""};
 
 /// Renders the scene in `json` (relative paths resolve against `directory`) with the
 /// integrator its render block names, on `threads` threads.
