@@ -124,8 +124,8 @@ RGB ShadowTransmittance(const Scene& scene, const ScatterVertex& v,
 /// point (EquiangularDirect). The numbers are those of bounce `depth`.
 RGB SampleDirect(const Scene& scene, const ScatterVertex& v, const PixelSampler& sampler,
                  int depth, SampleCounters& counters, const SegmentPoint* sp = nullptr) {
-    LightSampler::Choice choice = scene.GetLightSampler().Sample(
-        sampler.Get1D(SampleDim(depth, SampleUse::LightChoice)));
+    LightSampler::Choice choice =
+        scene.GetLightSampler().Sample(sampler, SampleDim(depth, SampleUse::LightChoice));
     Vec2 u = sampler.Get2D(SampleDim(depth, SampleUse::LightPoint));
     float uc = sampler.Get1D(SampleDim(depth, SampleUse::LightSub));
     if (choice.index < 0 || choice.pmf == 0) return RGB(0);
@@ -158,7 +158,7 @@ RGB EquiangularDirect(const Scene& scene, const EquiangularTargets& targets,
                       const MediaSegment& seg, const PixelSampler& sampler, int depth,
                       SampleCounters& counters) {
     LightSampler::Choice choice = scene.GetLightSampler().Sample(
-        sampler.Get1D(SampleDim(depth, SampleUse::EquiangularChoice)));
+        sampler, SampleDim(depth, SampleUse::EquiangularChoice));
     Vec2 u = sampler.Get2D(SampleDim(depth, SampleUse::EquiangularPoint));
     float uc = sampler.Get1D(SampleDim(depth, SampleUse::EquiangularSub)),
           ut = sampler.Get1D(SampleDim(depth, SampleUse::EquiangularDistance));
@@ -259,7 +259,9 @@ RGB Li(const Scene& scene, const EquiangularTargets& targets, Ray ray,
             ScatterVertex v{si->p, si->ng, wo, &*si, nullptr};
             L += beta * SampleDirect(scene, v, sampler, depth, counters);
         }
-        float uLobe = sampler.Get1D(SampleDim(depth, SampleUse::Lobe));
+        const float uLobe = si->bsdf->ChoosesLobe()
+                                ? sampler.Get1D(SampleDim(depth, SampleUse::Lobe))
+                                : 0.5f;
         std::optional<BsdfSample> bs = si->bsdf->Sample(
             woLocal, uLobe, sampler.Get2D(SampleDim(depth, SampleUse::Direction)),
             TransportMode::Radiance);

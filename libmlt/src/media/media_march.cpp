@@ -13,6 +13,11 @@ using optical::kOpaqueDepth;
 
 float Exponential(Rng& rng) { return -std::log1p(-rng.Uniform()); }
 
+/// Just below -ln(MediaSet::kTransmittanceRoulette) = 2.995732: an optical depth at most
+/// this has exp(-depth) > 0.05 however exp rounds, so the test needs no exp (an exp a
+/// step cost the marched transmittance 17% of its look-up rate, media_bench section 3).
+constexpr float kRouletteDepth = 2.9957f;
+
 }  // namespace
 
 // Walks the marching segments [a, b] of all spans in order, with each segment's sample
@@ -110,6 +115,7 @@ RGB MediaSet::MarchTransmittance(const Ray& ray, const std::vector<Span>& spans,
             const float least = std::min(tau.r, std::min(tau.g, tau.b)) - logW;
             if (least >= kOpaqueDepth) return false;
             if (!marched) return true;
+            if (least <= kRouletteDepth) return true;  // T >= 0.05, no exp a step
             const float T = std::exp(-least);
             if (T >= kTransmittanceRoulette) return true;
             const float p = T / kTransmittanceRoulette;

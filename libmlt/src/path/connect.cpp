@@ -310,7 +310,7 @@ std::optional<Contribution> ConnectEquiangular(const WalkContext& ctx,
     const int t = ray.from + 2, bounce = t - 1;
     const PixelSampler& sm = ctx.sampler;
     const LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(
-        sm.Get1D(SampleDim(bounce, SampleUse::EquiangularChoice)));
+        sm, SampleDim(bounce, SampleUse::EquiangularChoice));
     const Vec2 u = sm.Get2D(SampleDim(bounce, SampleUse::EquiangularPoint));
     const float uc = sm.Get1D(SampleDim(bounce, SampleUse::EquiangularSub)),
                 ut = sm.Get1D(SampleDim(bounce, SampleUse::EquiangularDistance));

@@ -42,8 +42,11 @@ std::optional<ScatterSample> SampleScatter(const WalkContext& ctx, Vertex* v,
                                            const Vec3& wo, TransportMode mode,
                                            int bounce) {
     const bool camera = mode == TransportMode::Radiance;
-    float uc = ctx.sampler.Get1D(
-        SampleDim(bounce, camera ? SampleUse::Lobe : SampleUse::LightLobe));
+    const bool lobe =
+        v->type != VertexType::Surface || !v->bsdf || v->bsdf->ChoosesLobe();
+    float uc = lobe ? ctx.sampler.Get1D(SampleDim(
+                          bounce, camera ? SampleUse::Lobe : SampleUse::LightLobe))
+                    : 0.5f;
     Vec2 u = ctx.sampler.Get2D(
         SampleDim(bounce, camera ? SampleUse::Direction : SampleUse::LightDirection));
     ScatterSample out;
@@ -181,7 +184,7 @@ int CameraSubpath(const WalkContext& ctx, Vec2 pRaster, int maxVertices,
 
 std::optional<LightStart> SampleLightStart(const WalkContext& ctx) {
     LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(
-        ctx.sampler.Get1D(SampleDim(0, SampleUse::EmitChoice)));
+        ctx.sampler, SampleDim(0, SampleUse::EmitChoice));
     Vec2 uPos = ctx.sampler.Get2D(SampleDim(0, SampleUse::EmitPoint)),
          uDir = ctx.sampler.Get2D(SampleDim(0, SampleUse::EmitDirection));
     float uc = ctx.sampler.Get1D(SampleDim(0, SampleUse::EmitSub));
@@ -263,7 +266,7 @@ void AccumulateMisSums(bool cameraSubpath, std::vector<Vertex>* path) {
 std::optional<SampledLight> SampleLightVertex(const WalkContext& ctx, const Vertex& ref,
                                               int bounce) {
     LightSampler::Choice choice = ctx.scene.GetLightSampler().Sample(
-        ctx.sampler.Get1D(SampleDim(bounce, SampleUse::LightChoice)));
+        ctx.sampler, SampleDim(bounce, SampleUse::LightChoice));
     Vec2 u = ctx.sampler.Get2D(SampleDim(bounce, SampleUse::LightPoint));
     float uc = ctx.sampler.Get1D(SampleDim(bounce, SampleUse::LightSub));
     if (choice.index < 0 || choice.pmf == 0) return std::nullopt;

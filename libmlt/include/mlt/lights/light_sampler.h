@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "mlt/core/distribution.h"
+#include "mlt/core/sampler.h"
 #include "mlt/lights/light.h"
 
 namespace mlt {
@@ -20,6 +21,12 @@ public:
     };
     /// A light index and its probability; index -1 when the scene has no light.
     Choice Sample(float u) const;
+    /// The light for dimension `dim` of `sampler`, whose number is drawn only when there
+    /// is a choice: a scene with one light spends no dimension on it (a Sobol number
+    /// costs a few dozen cycles, core/sampler.h).
+    Choice Sample(const PixelSampler& sampler, uint32_t dim) const {
+        return Sample(dist_.Size() > 1 ? sampler.Get1D(dim) : 0.5f);
+    }
     float Pmf(int index) const { return dist_.Empty() ? 0 : dist_.Pmf(index); }
 
 private:

@@ -42,6 +42,9 @@ public:
     virtual float Pdf(const Vec3& wo, const Vec3& wi, TransportMode mode) const = 0;
     /// True when every lobe is a delta (mirror, glass): no light sampling there.
     virtual bool IsSingular() const = 0;
+    /// False when Sample ignores `uLobe` (one lobe): the walk then draws no number for
+    /// it.
+    virtual bool ChoosesLobe() const { return true; }
     virtual std::string ToString() const = 0;
 };
 

@@ -18,6 +18,7 @@ public:
     /// |cos wi| / pi on the side of wo, else zero.
     float Pdf(const Vec3& wo, const Vec3& wi, TransportMode mode) const override;
     bool IsSingular() const override { return false; }
+    bool ChoosesLobe() const override { return false; }
     std::string ToString() const override;
 
     const RGB& Albedo() const { return albedo_; }

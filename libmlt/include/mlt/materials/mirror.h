@@ -18,6 +18,7 @@ public:
     /// Zero: the lobe is a delta.
     float Pdf(const Vec3& wo, const Vec3& wi, TransportMode mode) const override;
     bool IsSingular() const override { return true; }
+    bool ChoosesLobe() const override { return false; }
     std::string ToString() const override;
 
     const RGB& Reflectance() const { return reflectance_; }
