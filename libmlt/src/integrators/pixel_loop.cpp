@@ -108,6 +108,7 @@ struct Loop {
     const int cellsX, cells, stride;  // stratification: cellsX^2 cells per pixel
     const bool probed;                // ProbeCells in the last pass
     const double totalSamples;
+    double secondsPerTileSample = 0;  // the last batch's wall time (PacedBatch)
     std::atomic<uint64_t> samplesDone{0};
 };
 
@@ -242,10 +243,16 @@ int64_t RenderPass(Loop& loop, ThreadPool& pool, const std::vector<Tile>& tiles,
                           : wholeTiles                   ? 2 * int64_t(pool.Threads())
                                                          : n;
     const Stop* tileStop = wholeTiles ? nullptr : stop;
+    const int64_t least = std::min(batch, int64_t(pool.Threads()));
     int64_t b0 = first;
-    for (; b0 < n; b0 += batch) {
+    for (int64_t b1; b0 < n; b0 = b1) {
         if (stop && (wholeTiles ? (*stop)() : stop->Stopped())) break;
-        const int64_t b1 = std::min(n, b0 + batch);
+        const int64_t size = wholeTiles && stop ? PacedBatch(stop->SecondsLeft(),
+                                                             loop.secondsPerTileSample,
+                                                             s1 - s0, least, batch)
+                                                : batch;
+        b1 = std::min(n, b0 + size);
+        const auto start = std::chrono::steady_clock::now();
         pool.ParallelFor(b1 - b0, [&](int64_t bi) {
             // Counted in the task and added to the tile's at the end: the integrator
             // bumps `rays` on every ray, and neighbouring tiles' counters share a
@@ -261,6 +268,10 @@ int64_t RenderPass(Loop& loop, ThreadPool& pool, const std::vector<Tile>& tiles,
             std::vector<Splat>().swap(c.splats);
             std::vector<uint8_t>().swap(c.splatGroups);
         }
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                .count();
+        loop.secondsPerTileSample = seconds / (double(b1 - b0) * double(s1 - s0));
         if (!wholeTiles && stop && stop->Stopped()) return b0;  // b0's batch is partial
     }
     return std::min(b0, n);
@@ -462,6 +473,15 @@ RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop
     }
     if (options.shard.active) result.shard.parts["groups"] = groups->Save();
     return result;
+}
+
+int64_t PacedBatch(double secondsLeft, double secondsPerTileSample, int samples,
+                   int64_t least, int64_t most) {
+    if (!(secondsPerTileSample > 0) || !(secondsLeft < 1e30)) return most;
+    const double fit =
+        secondsLeft / (secondsPerTileSample * double(std::max(1, samples)));
+    if (!(fit < double(most))) return most;
+    return std::max(least, int64_t(fit));
 }
 
 }  // namespace mlt

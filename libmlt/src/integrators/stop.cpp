@@ -1,5 +1,8 @@
 #include "mlt/integrators/stop.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace mlt {
 
 Stop::Stop(const RenderControl& control, Clock::time_point start)
@@ -59,6 +62,15 @@ StopReason Stop::Reason() const {
 double Stop::TimeFraction() const {
     if (!hasDeadline_ || budget_.count() <= 0) return 0;
     return std::chrono::duration<double>(Clock::now() - start_) / budget_;
+}
+
+double Stop::SecondsLeft() const {
+    double left =
+        parent_ ? parent_->SecondsLeft() : std::numeric_limits<double>::infinity();
+    if (hasDeadline_)
+        left = std::min(left,
+                        std::chrono::duration<double>(deadline_ - Clock::now()).count());
+    return std::max(0.0, left);
 }
 
 }  // namespace mlt

@@ -114,4 +114,13 @@ using PixelSampleFn =
 RenderResult RenderPixels(const Scene& scene, ThreadPool& pool, const Stop& stop,
                           const PixelSampleFn& fn, const PixelLoopOptions& options = {});
 
+/// The tiles of the next batch when the stop is checked only between batches (a
+/// checkpointed render): as many as fit in the `secondsLeft` of a time limit at the
+/// last batch's wall seconds per tile and sample, `samples` a pixel each, within
+/// [least, most]; `most` without a limit or before any batch (rate 0). So a render
+/// ends within about one tile per thread of its limit, where a fixed batch of bdpt
+/// (16 tiles of 16 samples) took up to 2.4 s on cloud-box at 128 x 128.
+int64_t PacedBatch(double secondsLeft, double secondsPerTileSample, int samples,
+                   int64_t least, int64_t most);
+
 }  // namespace mlt

@@ -41,6 +41,9 @@ public:
     StopReason Reason() const;
     /// The fraction of the time limit used so far; 0 without one.
     double TimeFraction() const;
+    /// Seconds until the time limit (of this one or a parent), at most 0 once passed;
+    /// infinity without one.
+    double SecondsLeft() const;
 
 private:
     const Stop* parent_ = nullptr;
