@@ -14,8 +14,9 @@ using optical::kOpaqueDepth;
 float Exponential(Rng& rng) { return -std::log1p(-rng.Uniform()); }
 
 /// Just below -ln(MediaSet::kTransmittanceRoulette) = 2.995732: an optical depth at most
-/// this has exp(-depth) > 0.05 however exp rounds, so the test needs no exp (an exp a
-/// step cost the marched transmittance 17% of its look-up rate, media_bench section 3).
+/// this has exp(-depth) > 0.05 however exp rounds, so the test needs no exp a step
+/// (with one, media_bench section 3 had the marcher at 75% of a bare OpenVDB march,
+/// against 91 to 93% before the roulette).
 constexpr float kRouletteDepth = 2.9957f;
 
 }  // namespace
